@@ -82,6 +82,13 @@ set_source_files_properties(src/gravity/p2p_double.cpp PROPERTIES COMPILE_OPTION
 # contact: the SSDEM broad phase, pair loop and histories (the law itself is header-only in dem/).
 gravel_module(contact   DEPENDS gravel_tree gravel_domain gravel_particles gravel_parallel gravel_config OpenMP::OpenMP_CXX)
 target_compile_options(gravel_contact PRIVATE -fno-math-errno)
+# The pair kernel once per instruction set, chosen at run time like the gravity kernels. Its branches are
+# selects: -fno-trapping-math lets the compiler evaluate both sides (we never trap on FP exceptions); it
+# changes no result (no reassociation, unlike -ffast-math).
+set_source_files_properties(src/contact/pair_kernel_avx512.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mavx2;-mfma;-mprefer-vector-width=512;-fno-trapping-math;-Wno-maybe-uninitialized")
+set_source_files_properties(src/contact/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-fno-trapping-math")
+set_source_files_properties(src/contact/pair_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 gravel_module(integrate DEPENDS gravel_particles)
 gravel_module(analysis  DEPENDS gravel_particles gravel_parallel)
 gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis gravel_io gravel_ic)

@@ -6,6 +6,7 @@
 #include "gravel/ic/centre_of_mass.hpp"
 #include "gravel/ic/kepler.hpp"
 #include "gravel/ic/plummer.hpp"
+#include "gravel/ic/sphere_cloud.hpp"
 #include "gravel/ic/uniform_sphere.hpp"
 
 namespace gravel::ic {
@@ -13,7 +14,8 @@ namespace {
 
 template <class Kind>
 constexpr bool generated_kind = std::is_same_v<Kind, config::UniformSphere> ||
-                                std::is_same_v<Kind, config::Plummer> || std::is_same_v<Kind, config::Kepler>;
+                                std::is_same_v<Kind, config::Plummer> || std::is_same_v<Kind, config::Kepler> ||
+                                std::is_same_v<Kind, config::SphereCloud>;
 
 [[noreturn]] void not_generated(const std::string& kind, const std::string& path) {
   throw ConfigError("Initial conditions of kind '" + kind + "' are read from the file '" + path +
@@ -30,7 +32,8 @@ std::uint64_t particle_count(const config::Initial& initial) {
   return std::visit(
       [](const auto& p) -> std::uint64_t {
         using Kind = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<Kind, config::UniformSphere> || std::is_same_v<Kind, config::Plummer>)
+        if constexpr (std::is_same_v<Kind, config::UniformSphere> || std::is_same_v<Kind, config::Plummer> ||
+                      std::is_same_v<Kind, config::SphereCloud>)
           return p.n < 0 ? 0 : static_cast<std::uint64_t>(p.n);
         else if constexpr (std::is_same_v<Kind, config::Kepler>)
           return 2;
@@ -52,6 +55,8 @@ particles::ParticleSet generate(const config::Initial& initial, double G, std::u
           return plummer(p, G, seed, range);
         else if constexpr (std::is_same_v<Kind, config::Kepler>)
           return kepler(p, G, range);
+        else if constexpr (std::is_same_v<Kind, config::SphereCloud>)
+          return sphere_cloud(p, seed, range);
         else if constexpr (std::is_same_v<Kind, config::SnapshotFile>)
           not_generated("snapshot", p.path);
         else

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace gravel::ic::detail {
 
@@ -16,76 +17,72 @@ double wrap(double x, double box) noexcept {
   return x < box ? x : x - box;  // x in [-tiny, 0) rounds to box above
 }
 
-PeriodicGrid::PeriodicGrid(std::span<const Point> positions, double box, double min_cell) : box_(box) {
+PeriodicGrid::PeriodicGrid(std::span<const Point> positions, double box, double cell, double max_reach)
+    : box_(box) {
   const auto n = static_cast<std::uint32_t>(positions.size());
-  const double fit = std::floor(box / min_cell);
-  // More cells than points buys nothing; the cap also keeps the cell count an exact 32-bit integer.
-  n_side_ = static_cast<int>(std::clamp(fit, 1.0, std::max(1.0, std::cbrt(static_cast<double>(n)) + 1.0)));
-  if (n_side_ < 3) n_side_ = 1;
-  const auto side = static_cast<std::uint32_t>(n_side_);
-  const std::uint32_t n_cells = side * side * side;
+  // At most ~8 cells per point: finer buys nothing, and the cell count stays an exact 32-bit integer.
+  const double cap = std::cbrt(8.0 * std::max<double>(n, 1)) + 1.0;
+  int side = static_cast<int>(std::clamp(std::floor(box / cell), 1.0, cap));
+  int reach_cells = 1;
+  for (; side >= 3; --side) {
+    reach_cells = static_cast<int>(std::ceil(max_reach / (box / side)));
+    if (2 * reach_cells + 1 <= side) break;  // the cells within reach of a cell are distinct cells
+  }
+  n_side_ = side >= 3 ? side : 1;
+  const auto s = static_cast<std::uint32_t>(n_side_);
+  const std::uint32_t n_cells = s * s * s;
   const double per_length = n_side_ / box;
+  auto index = [&](double x) { return std::min(s - 1, static_cast<std::uint32_t>(x * per_length)); };
 
-  auto cell_index = [&](double x) {
-    return std::min(side - 1, static_cast<std::uint32_t>(x * per_length));
-  };
-  std::vector<std::uint32_t> cell(n);
+  std::vector<std::uint32_t> cell_of_input(n);
   cell_start_.assign(n_cells + 1, 0);
   for (std::uint32_t i = 0; i < n; ++i) {
     const Point& p = positions[i];
-    cell[i] = n_side_ == 1 ? 0 : (cell_index(p.z) * side + cell_index(p.y)) * side + cell_index(p.x);
-    ++cell_start_[cell[i] + 1];
+    cell_of_input[i] = n_side_ == 1 ? 0 : (index(p.z) * s + index(p.y)) * s + index(p.x);
+    ++cell_start_[cell_of_input[i] + 1];
   }
   for (std::uint32_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
   order_.resize(n);
   cell_of_.resize(n);
   std::vector<std::uint32_t> next(cell_start_.begin(), cell_start_.end() - 1);
   for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t k = next[cell[i]]++;
+    const std::uint32_t k = next[cell_of_input[i]]++;
     order_[k] = i;
-    cell_of_[k] = cell[i];
+    cell_of_[k] = cell_of_input[i];
   }
   if (n_side_ == 1) return;
 
-  // The 13 offsets lexicographically after (0, 0, 0): with the own cell's later points, every adjacent
-  // pair of cells once. With >= 3 cells a side the 26 neighbours of a cell are distinct cells.
-  forward_.resize(n_cells);
-  forward_image_.resize(n_cells);
-  for (int cz = 0; cz < n_side_; ++cz)
-    for (int cy = 0; cy < n_side_; ++cy)
-      for (int cx = 0; cx < n_side_; ++cx) {
-        const std::uint32_t c = (static_cast<std::uint32_t>(cz) * side + cy) * side + cx;
-        int m = 0;
-        for (int dz = 0; dz <= 1; ++dz)
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-              if (dz == 0 && (dy < 0 || (dy == 0 && dx <= 0))) continue;
-              int x = cx + dx, y = cy + dy, z = cz + dz;
-              // A neighbour found across the low face of the cube lies near `box`: its image next to this
-              // cell is shifted by -box (s = -1); across the high face, by +box.
-              int sx = 0, sy = 0, sz = 0;
-              if (x < 0) x += n_side_, sx = -1;
-              if (x >= n_side_) x -= n_side_, sx = 1;
-              if (y < 0) y += n_side_, sy = -1;
-              if (y >= n_side_) y -= n_side_, sy = 1;
-              if (z >= n_side_) z -= n_side_, sz = 1;
-              forward_[c][m] = (static_cast<std::uint32_t>(z) * side + y) * side + x;
-              forward_image_[c][m] = static_cast<std::uint8_t>(9 * (sz + 1) + 3 * (sy + 1) + (sx + 1));
-              ++m;
-            }
+  const double h = box / n_side_;
+  const int m = reach_cells;
+  for (int dz = -m; dz <= m; ++dz)
+    for (int dy = -m; dy <= m; ++dy)
+      for (int dx = -m; dx <= m; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        auto gap = [](int d) { return std::max(0, std::abs(d) - 1); };
+        const double min_distance = h * std::sqrt(static_cast<double>(gap(dx) * gap(dx) + gap(dy) * gap(dy) +
+                                                                      gap(dz) * gap(dz)));
+        if (min_distance >= max_reach) continue;
+        const bool forward = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
+        offsets_.push_back(Offset{dx, dy, dz, min_distance, forward});
       }
+  std::sort(offsets_.begin(), offsets_.end(), [](const Offset& a, const Offset& b) {
+    return std::tie(a.min_distance, a.dz, a.dy, a.dx) < std::tie(b.min_distance, b.dz, b.dy, b.dx);
+  });
 }
 
 double min_periodic_gap(std::span<const Vec3> positions, std::span<const double> radii, double box) {
   const std::size_t n = positions.size();
+  if (n < 2) return std::numeric_limits<double>::infinity();
   std::vector<Point> wrapped(n);
-  double r_max = 0.0;
+  double r_min = radii[0], r_max = radii[0], r_sum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     wrapped[i] = Point{wrap(positions[i].x(), box), wrap(positions[i].y(), box), wrap(positions[i].z(), box)};
+    r_min = std::min(r_min, radii[i]);
     r_max = std::max(r_max, radii[i]);
+    r_sum += radii[i];
   }
-  const double reach = 2.5 * r_max;  // gaps up to half the largest radius
-  const PeriodicGrid grid(wrapped, box, reach);
+  // Each pair is measured from its larger sphere (ties: the later one), which reaches 2 r + r_min.
+  const PeriodicGrid grid(wrapped, box, 2.0 * r_sum / static_cast<double>(n) + r_min, 2.0 * r_max + r_min);
   std::vector<Point> sorted(n);
   std::vector<double> radius(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -94,16 +91,18 @@ double min_periodic_gap(std::span<const Vec3> positions, std::span<const double>
   }
   const PeriodicImages images(box);
   double gap = std::numeric_limits<double>::infinity();
-  for (std::uint32_t k = 0; k < n; ++k) {
-    const Point& p = sorted[k];
-    grid.for_each_half_neighbour(k, sorted, [&](std::uint32_t l, std::uint8_t image) {
-      const Point& s = images.shift(image);
-      const double dx = sorted[l].x + s.x - p.x, dy = sorted[l].y + s.y - p.y, dz = sorted[l].z + s.z - p.z;
-      const double contact = radius[k] + radius[l];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      if (d2 < reach * reach) gap = std::min(gap, std::sqrt(d2) - contact);
-    });
-  }
+  std::uint32_t k = 0;
+  grid.for_each_candidate<false>(
+      sorted, [&](std::uint32_t p) { return 2.0 * radius[p] + r_min; }, [&](std::uint32_t p) { k = p; },
+      [&](std::uint32_t l, std::uint8_t image) {
+        if (radius[l] > radius[k] || (radius[l] == radius[k] && l < k)) return;
+        const Point& s = images.shift(image);
+        const double dx = sorted[l].x + s.x - sorted[k].x, dy = sorted[l].y + s.y - sorted[k].y,
+                     dz = sorted[l].z + s.z - sorted[k].z;
+        const double reach = radius[k] + radius[l] + r_min;
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < reach * reach) gap = std::min(gap, std::sqrt(d2) - (radius[k] + radius[l]));
+      });
   return gap;
 }
 

@@ -22,7 +22,7 @@ constexpr const char* kHelp = R"(usage: gravel bench contacts [--scene dense-clu
 
 Steps an SSDEM scene with every contact slot on (Hooke + dashpot eps_n 0.5, tangential spring mu_s 0.5,
 rolling mu_r 0.1, twisting mu_t 0.1, beta 0.5, cohesion) and dt = contact duration / 30:
-  dense-cluster: N equal spheres (R = 1 m, 2000 kg/m^3) of a random close packing (phi = 0.6) filling a
+  dense-cluster: N equal spheres (R = 1 m, 2000 kg/m^3) of a random close packing (jammed, phi ~0.637) filling a
   ball, speeds uniform in [0, 0.1 m/s]; k_n from max_overlap = 1 % and max_speed = 0.14 m/s (so that the
   fastest head-on pair overlaps about 1 % of a radius); no gravity unless --gravity (tree, theta 0.7, order 4).
 Defaults: N = 100000, S = 500 measured steps after W = 50, all threads. Under mpirun, R ranks share the

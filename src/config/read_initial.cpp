@@ -35,6 +35,7 @@ const std::vector<KindKeys>& kind_keys() {
       {"plummer", {"n", "total_mass", "scale_radius", "particle_radius", "cutoff"}},
       {"kepler",
        {"primary_mass", "secondary_mass", "semi_major_axis", "eccentricity", "start", "particle_radius"}},
+      {"sphere_cloud", {"n", "radius", "density", "packing_fraction", "velocity_dispersion", "spin_period"}},
       {"snapshot", {"file"}},
       {"ss", {"file"}},
   };
@@ -107,6 +108,21 @@ void read_initial(Section& s, Initial& initial) {
     const double pericentre = p.semi_major_axis * (1.0 - p.eccentricity);
     if (2.0 * p.particle_radius >= pericentre)
       s.fail("particle_radius", "makes the two bodies touch at pericentre (2 R >= a (1 - e))");
+    initial = p;
+  } else if (kind == "sphere_cloud") {
+    SphereCloud p;
+    p.n = particle_count(s);
+    p.radius = positive(s, "radius", units::length);
+    p.density = positive(s, "density", units::density);
+    p.packing_fraction = s.number("packing_fraction", 0.2);
+    if (!(p.packing_fraction > 0.0 && p.packing_fraction <= 0.6))
+      s.fail("packing_fraction", "must be in (0, 0.6] (a random packing jams near 0.64), got " + format_double(p.packing_fraction));
+    p.velocity_dispersion = s.quantity("velocity_dispersion", units::speed, 0.0);
+    if (!(p.velocity_dispersion >= 0.0))
+      s.fail("velocity_dispersion", "must be >= 0, got " + with_unit(p.velocity_dispersion, units::speed));
+    p.spin_period = s.optional_quantity("spin_period", units::time);
+    if (p.spin_period && !(*p.spin_period > 0.0))
+      s.fail("spin_period", "must be > 0, got " + with_unit(*p.spin_period, units::time));
     initial = p;
   } else if (kind == "snapshot") {
     initial = SnapshotFile{s.text("file", std::nullopt)};

@@ -6,6 +6,7 @@
 
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/timer.hpp"
+#include "pair_kernel.hpp"
 
 namespace gravel::contact {
 namespace {
@@ -27,116 +28,134 @@ constexpr double kTunnelFraction = 0.25;
 
 }  // namespace
 
-template <class Tan, class Roll, class Twist, class Coh>
-void Ssdem::pair_pass(const Tan& tangential, const Roll& rolling, const Twist& twisting, const Coh& cohesion,
-                      double dt) {
+void Ssdem::pair_pass(double dt) {
   const auto& state = bodies_.state;
   const auto& id = bodies_.id;
-  auto contacts = pairs_.contacts();
-  const std::size_t n_pairs = contacts.size();
-  responses_.resize(n_pairs);
+  ContactArrays& P = pairs_.contacts();
+  const std::size_t n_pairs = P.size();
   in_contact_.resize(n_pairs);
-  const dem::Normal& normal = law_.normal;
   Extreme overlap, tunnel;
-  std::uint64_t touching = 0;
 
+  // 1. Which candidates touch; and whether any pair closes so fast that it could pass through. That needs
+  // |v_a - v_b| dt > f (R_a + R_b), so at least one body with |v| dt > f R: without one, no pair is checked.
+  fast_.resize(state.size());
+  int any_fast = 0;
+  for (std::size_t k = 0; k < state.size(); ++k) {
+    const double reach = kTunnelFraction * state[k].radius;
+    fast_[k] = state[k].velocity.squaredNorm() * dt * dt > reach * reach;
+    any_fast |= fast_[k];
+  }
+  const double* flat = reinterpret_cast<const double*>(state.data());
+  const std::uint32_t* pa = P.a.data();
+  const std::uint32_t* pb = P.b.data();
+  std::uint8_t* touches = in_contact_.data();
 #pragma omp parallel
   {
-    Extreme my_overlap, my_tunnel;
-    std::uint64_t my_touching = 0;
 #pragma omp for schedule(static) nowait
     for (std::size_t k = 0; k < n_pairs; ++k) {
-      Contact& c = contacts[k];
-      const BodyState& A = state[c.a];
-      const BodyState& B = state[c.b];
-      const Vec3 dx = B.position - A.position;
-      const double d2 = dx.squaredNorm();
-      const double sum = A.radius + B.radius;
-      // Tunnelling: approaching fast enough to close more than a fraction of the radii in one step.
-      const double approach = -(B.velocity - A.velocity).dot(dx) * dt;  // closing distance * d
-      if (approach > 0.0 && approach * approach > kTunnelFraction * kTunnelFraction * sum * sum * d2) {
-        const double d = std::sqrt(d2), closing = approach / d;
-        if (closing > d - sum) my_tunnel.offer(closing / sum, id[c.a], id[c.b], closing);
-      }
-      if (d2 >= sum * sum) {
-        in_contact_[k] = 0;
-        if (c.history.age > 0) {
-          // The contact ended: what its springs held is lost (dissipated).
-          responses_[k] = dem::Response{};
-          responses_[k].power = dt > 0.0 ? c.history.energy : 0.0;
-          in_contact_[k] = 2;
-          c.history = dem::History{};
+      const double* A = flat + 14 * static_cast<std::size_t>(pa[k]);
+      const double* B = flat + 14 * static_cast<std::size_t>(pb[k]);
+      const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
+      touches[k] = dx * dx + dy * dy + dz * dz < sum * sum;
+    }
+    if (any_fast) {
+      Extreme my_tunnel;
+#pragma omp for schedule(static) nowait
+      for (std::size_t k = 0; k < n_pairs; ++k) {
+        if (!fast_[pa[k]] && !fast_[pb[k]]) continue;
+        const BodyState& A = state[pa[k]];
+        const BodyState& B = state[pb[k]];
+        const Vec3 dx = B.position - A.position;
+        const double d2 = dx.squaredNorm(), sum = A.radius + B.radius;
+        const double approach = -(B.velocity - A.velocity).dot(dx) * dt;  // closing distance * d
+        if (approach > 0.0 && approach * approach > kTunnelFraction * kTunnelFraction * sum * sum * d2) {
+          const double d = std::sqrt(d2), closing = approach / d;
+          if (closing > d - sum) my_tunnel.offer(closing / sum, id[pa[k]], id[pb[k]], closing);
         }
-        continue;
       }
-      const double d = std::sqrt(d2);
-      const Vec3 n = dx / d;
-      dem::Geometry g;
-      g.n = n;
-      g.overlap = sum - d;
-      g.lever_i = (A.radius * A.radius - B.radius * B.radius + d2) / (2.0 * d);
-      g.lever_j = d - g.lever_i;
-      g.reduced_radius = A.radius * B.radius / sum;
-      g.roll_correction = (g.lever_j - g.lever_i) / (2.0 * g.lever_i * g.lever_j);
-      dem::Motion m;
-      m.relative_velocity = (B.velocity - A.velocity) - g.lever_j * B.spin.cross(n) - g.lever_i * A.spin.cross(n);
-      m.spin_i = A.spin;
-      m.spin_j = B.spin;
-      m.half_spin_i = A.half_spin;
-      m.half_spin_j = B.half_spin;
-      m.reduced_mass = A.mass * B.mass / (A.mass + B.mass);
-      const double before = c.history.energy;
-      dem::Response r = dem::contact_response(normal, tangential, rolling, twisting, cohesion, g, m, c.history, dt);
-      // Work done on the bodies over the step, less what went into the springs: dissipated.
-      r.power = dt > 0.0 ? -r.power * dt - (r.stored - before) : 0.0;
-      responses_[k] = r;
-      in_contact_[k] = 1;
-      ++my_touching;
-      my_overlap.offer(g.overlap / std::min(A.radius, B.radius), id[c.a], id[c.b], g.overlap);
-    }
 #pragma omp critical
-    {
-      overlap.merge(my_overlap);
       tunnel.merge(my_tunnel);
-      touching += my_touching;
     }
   }
 
-  // Sums per body in pair order: the same bits for any thread count.
-  std::fill(loads_.begin(), loads_.end(), Load{});
+  // 2. The touching list; contacts that ended lose their history (what the springs held is dissipated).
   double dissipated = 0.0, stored = 0.0;
+  touching_.resize(n_pairs);
+  std::uint32_t* list = touching_.data();
+  std::uint32_t* age = P.age.data();
+  std::size_t n_touching = 0;
   for (std::size_t k = 0; k < n_pairs; ++k) {
-    if (in_contact_[k] == 0) continue;
-    const dem::Response& r = responses_[k];
-    dissipated += r.power;
-    if (in_contact_[k] == 2) continue;
-    stored += r.stored;
-    Load& a = loads_[contacts[k].a];
-    Load& b = loads_[contacts[k].b];
-    a.force += r.force;
-    a.torque += r.torque_i;
-    b.force -= r.force;
-    b.torque += r.torque_j;
-  }
-
-  // Walls and fixed spheres (validation scenes only).
-  for (BoundaryContact& c : boundaries_.contacts()) {
-    const BodyState& A = state[c.body];
-    dem::Geometry g;
-    dem::Motion m;
-    if (!boundaries_.contact(A, c.boundary, g, m)) {
-      if (c.history.age > 0 && dt > 0.0) dissipated += c.history.energy;
-      c.history = dem::History{};
-      continue;
+    const std::uint32_t touch = touches[k];
+    if (!touch && age[k] > 0) {
+      if (dt > 0.0) dissipated += P.energy[k];
+      P.set_history(k, dem::History{});
     }
-    const double before = c.history.energy;
-    const dem::Response r = dem::contact_response(normal, tangential, rolling, twisting, cohesion, g, m, c.history, dt);
-    if (dt > 0.0) dissipated += -r.power * dt - (r.stored - before);
-    stored += r.stored;
-    loads_[c.body].force += r.force;
-    loads_[c.body].torque += r.torque_i;
-    ++touching;
-    overlap.offer(g.overlap / boundaries_.partner_radius(A, c.boundary), id[c.body], boundary_id(c.boundary), g.overlap);
+    list[n_touching] = static_cast<std::uint32_t>(k);  // kept only if it touches
+    n_touching += touch;
+    age[k] += touch;
+  }
+  touching_.resize(n_touching);
+
+  // 3. The law, vectorised over blocks of touching pairs.
+  results_.resize(n_touching);
+  TouchingResults& r = results_;
+  const detail::KernelOutput out{r.fx.data(), r.fy.data(), r.fz.data(), r.tax.data(), r.tay.data(), r.taz.data(),
+                                 r.tbx.data(), r.tby.data(), r.tbz.data(), r.dissipated.data(), r.stored.data(),
+                                 r.overlap_ratio.data()};
+  const detail::KernelLaw law = detail::flatten(law_, dt);
+  const detail::PairKernel kernel = detail::best_pair_kernels().evaluate;
+  constexpr std::size_t kChunk = 512;
+#pragma omp parallel for schedule(static)
+  for (std::size_t first = 0; first < n_touching; first += kChunk)
+    kernel(law, flat, P, touching_.data(), first, std::min(n_touching, first + kChunk), out);
+
+  // 4. Sums per body in pair order: the same bits for any thread count.
+  std::fill(loads_.begin(), loads_.end(), Load{});
+  Load* loads = loads_.data();
+  for (std::size_t t = 0; t < n_touching; ++t) {
+    const std::uint32_t k = touching_[t];
+    Load& a = loads[pa[k]];
+    Load& b = loads[pb[k]];
+    a.force.x() += out.fx[t], a.force.y() += out.fy[t], a.force.z() += out.fz[t];
+    b.force.x() -= out.fx[t], b.force.y() -= out.fy[t], b.force.z() -= out.fz[t];
+    a.torque.x() += out.tax[t], a.torque.y() += out.tay[t], a.torque.z() += out.taz[t];
+    b.torque.x() += out.tbx[t], b.torque.y() += out.tby[t], b.torque.z() += out.tbz[t];
+    dissipated += out.dissipated[t];
+    stored += out.stored[t];
+  }
+  // The deepest overlap (ties: the first in pair order, which is fixed).
+  std::size_t deepest = n_touching;
+  double ratio = 0.0;
+  for (std::size_t t = 0; t < n_touching; ++t)
+    if (out.overlap_ratio[t] > ratio) ratio = out.overlap_ratio[t], deepest = t;
+  if (deepest < n_touching) {
+    const std::uint32_t k = touching_[deepest];
+    overlap.offer(ratio, id[pa[k]], id[pb[k]], ratio * std::min(state[pa[k]].radius, state[pb[k]].radius));
+  }
+  std::uint64_t touching = n_touching;
+
+  // Walls and fixed spheres (validation scenes only): the reference law, one body at a time.
+  if (!boundaries_.empty()) {
+    std::visit([&](const auto& tangential, const auto& rolling, const auto& twisting, const auto& cohesion) {
+      for (BoundaryContact& c : boundaries_.contacts()) {
+        const BodyState& A = state[c.body];
+        dem::Geometry g;
+        dem::Motion m;
+        if (!boundaries_.contact(A, c.boundary, g, m)) {
+          if (c.history.age > 0 && dt > 0.0) dissipated += c.history.energy;
+          c.history = dem::History{};
+          continue;
+        }
+        const double before = c.history.energy;
+        const dem::Response r = dem::contact_response(law_.normal, tangential, rolling, twisting, cohesion, g, m, c.history, dt);
+        if (dt > 0.0) dissipated += -r.power * dt - (r.stored - before);
+        stored += r.stored;
+        loads_[c.body].force += r.force;
+        loads_[c.body].torque += r.torque_i;
+        ++touching;
+        overlap.offer(g.overlap / boundaries_.partner_radius(A, c.boundary), id[c.body], boundary_id(c.boundary), g.overlap);
+      }
+    }, law_.tangential, law_.rolling, law_.twisting, law_.cohesion);
   }
 
   step_.touching = touching;
@@ -155,9 +174,7 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
   }
   stats_.exchange_seconds += clock.seconds();
   clock.reset();
-  std::visit([&](const auto& tangential, const auto& rolling, const auto& twisting, const auto& cohesion) {
-    pair_pass(tangential, rolling, twisting, cohesion, dt);
-  }, law_.tangential, law_.rolling, law_.twisting, law_.cohesion);
+  pair_pass(dt);
   stats_.pair_seconds += clock.seconds();
   clock.reset();
   if (comm.size() > 1) {

@@ -79,13 +79,17 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
 
   // Each thread takes a contiguous range of bodies, so concatenating the threads' lists in thread order
   // gives pairs sorted by a whatever the thread count.
+  struct Found {
+    std::uint32_t a, b;
+    const dem::History* history;
+  };
   const int threads = omp_get_max_threads();
-  std::vector<std::vector<Contact>> found(threads);
+  std::vector<std::vector<Found>> found(threads);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const std::size_t begin = n_local * t / threads, end = n_local * (t + 1) / threads;
-    std::vector<Contact>& out = found[t];
+    std::vector<Found>& out = found[t];
     std::vector<std::uint32_t> partners;
     for (std::size_t a = begin; a < end; ++a) {
       const Vec3& x = state[a].position;
@@ -104,26 +108,28 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
         });
       }
       std::sort(partners.begin(), partners.end());
-      for (std::uint32_t b : partners) {
-        Contact c;
-        c.a = static_cast<std::uint32_t>(a);
-        c.b = b;
-        if (const dem::History* h = table.find(id[a], id[b])) c.history = *h;
-        out.push_back(c);
-      }
+      for (std::uint32_t b : partners) out.push_back({static_cast<std::uint32_t>(a), b, table.find(id[a], id[b])});
     }
   }
-  contacts_.clear();
   std::size_t total = 0;
   for (const auto& f : found) total += f.size();
-  contacts_.reserve(total);
-  for (const auto& f : found) contacts_.insert(contacts_.end(), f.begin(), f.end());
+  contacts_.resize(total);
+  std::size_t k = 0;
+  const dem::History fresh;
+  for (const auto& f : found) {
+    for (const Found& c : f) {
+      contacts_.a[k] = c.a;
+      contacts_.b[k] = c.b;
+      contacts_.set_history(k, c.history ? *c.history : fresh);
+      ++k;
+    }
+  }
 }
 
 std::vector<Entry> PairList::touching(const Bodies& bodies) const {
   std::vector<Entry> out;
-  for (const Contact& c : contacts_)
-    if (c.history.age > 0) out.push_back(Entry{bodies.id[c.a], bodies.id[c.b], c.history});
+  for (std::size_t k = 0; k < contacts_.size(); ++k)
+    if (contacts_.age[k] > 0) out.push_back(Entry{bodies.id[contacts_.a[k]], bodies.id[contacts_.b[k]], contacts_.history(k)});
   return out;
 }
 

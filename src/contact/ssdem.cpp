@@ -101,8 +101,11 @@ bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parall
   int due = rebuild_requested_ || !built_ || p.size() != bodies_.n_local;
   for (std::size_t k = 0; k < bodies_.n_local && !due; ++k) {
     const std::size_t r = row(k);
-    const double moved = (p.position[r] - reference_[k]).norm() + p.velocity[r].norm() * dt;
-    due = moved > margin_[k];
+    // Cheap first: both parts within half the margin need no square root.
+    const double half2 = 0.25 * margin_[k] * margin_[k];
+    const double moved2 = (p.position[r] - reference_[k]).squaredNorm(), ahead2 = p.velocity[r].squaredNorm() * dt * dt;
+    if (moved2 <= half2 && ahead2 <= half2) continue;
+    due = std::sqrt(moved2) + std::sqrt(ahead2) > margin_[k];
   }
   return comm.max(due) != 0;
 }

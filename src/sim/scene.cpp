@@ -18,6 +18,8 @@ std::string describe_initial(const config::Initial& initial) {
         if constexpr (std::is_same_v<C, config::UniformSphere>) return "uniform sphere, N = " + std::to_string(c.n);
         else if constexpr (std::is_same_v<C, config::Plummer>) return "Plummer sphere, N = " + std::to_string(c.n);
         else if constexpr (std::is_same_v<C, config::Kepler>) return "Kepler two-body orbit, e = " + format_double(c.eccentricity);
+        else if constexpr (std::is_same_v<C, config::SphereCloud>)
+          return "cloud of " + std::to_string(c.n) + " equal spheres, packing fraction " + format_double(c.packing_fraction);
         else if constexpr (std::is_same_v<C, config::SnapshotFile>) return "gravel snapshot " + c.path;
         else return "pkdgrav .ss file " + c.path;
       },

@@ -51,6 +51,18 @@ struct Kepler {
   double particle_radius = 0.0;  // m (0: point masses, pure Newtonian gravity)
 };
 
+/// Equal spheres that do not overlap, at random in a ball (a loose cloud for settling and collision scenes):
+/// a random packing at `packing_fraction`, the n spheres nearest to its centre. Isotropic Gaussian
+/// velocities of `velocity_dispersion` per axis, plus rigid rotation about z if `spin_period` is set.
+struct SphereCloud {
+  std::int64_t n = 0;
+  double radius = 0.0;               // m, of each sphere
+  double density = 0.0;              // kg/m^3, of the spheres' material
+  double packing_fraction = 0.2;     // of the cloud
+  double velocity_dispersion = 0.0;  // m/s, per axis
+  std::optional<double> spin_period; // s
+};
+
 /// A gravel HDF5 snapshot (or checkpoint) used as initial conditions.
 struct SnapshotFile {
   std::string path;
@@ -61,7 +73,7 @@ struct SsFile {
   std::string path;
 };
 
-using Initial = std::variant<UniformSphere, Plummer, Kepler, SnapshotFile, SsFile>;
+using Initial = std::variant<UniformSphere, Plummer, Kepler, SphereCloud, SnapshotFile, SsFile>;
 
 // ---- [gravity] -------------------------------------------------------------------------------------------
 

@@ -19,6 +19,8 @@ struct BodyState {
   Vec3 spin;       // rad/s, predicted
   Vec3 half_spin;  // rad/s, omega_{n+1/2}: drove the last drift (transports the springs)
 };
+// The pair kernel reads bodies as 14 consecutive doubles (pair_kernel.inc).
+static_assert(sizeof(BodyState) == 14 * sizeof(double));
 
 /// Force and torque on one body, summed over its contacts.
 struct Load {

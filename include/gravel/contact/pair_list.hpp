@@ -8,16 +8,11 @@
 #include <vector>
 
 #include "gravel/contact/bodies.hpp"
+#include "gravel/contact/contact_arrays.hpp"
 #include "gravel/dem/pair_force.hpp"
 #include "gravel/tree/tree.hpp"
 
 namespace gravel::contact {
-
-/// One candidate pair: body indices (a local; b local or a ghost) and the history of their contact.
-struct Contact {
-  std::uint32_t a = 0, b = 0;
-  dem::History history;
-};
 
 /// A contact's history keyed by the two global ids (id_a < id_b; a boundary partner has id_b =
 /// boundary_id(k)): the form in which histories migrate, are checkpointed and seed a rebuilt list.
@@ -40,14 +35,14 @@ class PairList {
                const tree::Tree* ghost_tree, std::span<const Entry> carried);
 
   [[nodiscard]] std::size_t size() const { return contacts_.size(); }
-  [[nodiscard]] std::span<Contact> contacts() { return contacts_; }
-  [[nodiscard]] std::span<const Contact> contacts() const { return contacts_; }
+  [[nodiscard]] ContactArrays& contacts() { return contacts_; }
+  [[nodiscard]] const ContactArrays& contacts() const { return contacts_; }
 
   /// The histories of the pairs in contact (age > 0), by ids.
   [[nodiscard]] std::vector<Entry> touching(const Bodies& bodies) const;
 
  private:
-  std::vector<Contact> contacts_;
+  ContactArrays contacts_;
 };
 
 }  // namespace gravel::contact

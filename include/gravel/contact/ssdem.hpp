@@ -64,6 +64,14 @@ struct ContactTiming {
 /// The contact law for these parameters (k_t defaults to 2/7 k_n).
 [[nodiscard]] dem::Law make_law(const config::Ssdem& c, double k_n);
 
+/// The pair kernel's results for the touching pairs of one step, one array per quantity.
+struct TouchingResults {
+  std::vector<double> fx, fy, fz, tax, tay, taz, tbx, tby, tbz, dissipated, stored, overlap_ratio;
+  void resize(std::size_t n) {
+    for (auto* v : {&fx, &fy, &fz, &tax, &tay, &taz, &tbx, &tby, &tbz, &dissipated, &stored, &overlap_ratio}) v->resize(n);
+  }
+};
+
 class Ssdem {
  public:
   Ssdem(const config::Ssdem& config, const ContactTiming& timing);
@@ -115,9 +123,8 @@ class Ssdem {
   [[nodiscard]] std::vector<Entry> take_seeded() { return std::move(seeded_); }
 
  private:
-  template <class Tan, class Roll, class Twist, class Coh>
-  void pair_pass(const Tan& tangential, const Roll& rolling, const Twist& twisting, const Coh& cohesion,
-                 double dt);
+  /// The narrow phase, the law for every touching pair and the sums per body (evaluate.cpp).
+  void pair_pass(double dt);
   void collect_stats(const parallel::Communicator& comm);
   [[nodiscard]] std::size_t row(std::size_t body) const { return row_of_body_.empty() ? body : row_of_body_[body]; }
 
@@ -137,8 +144,10 @@ class Ssdem {
   std::vector<Vec3> reference_;           // per local body: position at the rebuild
   std::vector<std::uint32_t> row_of_body_;  // local body -> particle row (empty: the identity)
   std::vector<Load> loads_;               // per body (ghosts too), this step
-  std::vector<dem::Response> responses_;  // per candidate pair, this step
   std::vector<std::uint8_t> in_contact_;  // per candidate pair, this step
+  std::vector<std::uint8_t> fast_;        // per body: could close a pair by a quarter of its radius in a step
+  std::vector<std::uint32_t> touching_;   // the candidates in contact this step
+  TouchingResults results_;               // per touching pair, this step
   std::vector<Entry> seeded_;
   struct StepRecord {
     std::uint64_t touching = 0;

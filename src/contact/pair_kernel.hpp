@@ -1,0 +1,55 @@
+// contact (internal): the vectorised pair kernel — the contact law of dem/pair_force.hpp evaluated for
+// blocks of touching pairs, one field per array, compiled once per instruction set (pair_kernel.inc) and
+// chosen at run time. dem::contact_response stays the reference it is tested against.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "gravel/contact/contact_arrays.hpp"
+#include "gravel/dem/law.hpp"
+
+namespace gravel::contact::detail {
+
+/// The law flattened into numbers: slots that are off have their flag false.
+struct KernelLaw {
+  double dt = 0.0;
+  double k_n = 0.0, normal_damping = 0.0;  // C_n / sqrt(mu)
+  bool tangential = false, cundall_strack = false;
+  double k_t = 0.0, tangential_damping = 0.0, mu_s = 0.0;
+  bool rolling = false;
+  double mu_r = 0.0, beta_r = 0.0;
+  bool twisting = false;
+  double mu_t = 0.0, beta_t = 0.0;
+  bool cohesion = false;
+  double cohesion_c = 0.0, beta_c = 0.0;
+};
+[[nodiscard]] KernelLaw flatten(const dem::Law& law, double dt);
+
+/// Per touching pair results (arrays of the touching count).
+struct KernelOutput {
+  double *fx, *fy, *fz;        // force on a
+  double *tax, *tay, *taz;     // torque on a
+  double *tbx, *tby, *tbz;     // torque on b
+  double* dissipated;          // J this step (0 at dt = 0)
+  double* stored;              // J in the springs afterwards
+  double* overlap_ratio;       // overlap / smaller radius
+};
+
+/// Evaluates touching pairs [begin, end) of `touching` (pair indices into `pairs`): reads the bodies
+/// (`bodies`: 14 doubles per body, the layout of BodyState), updates the pairs' histories and writes the
+/// results at the same positions in `out`.
+using PairKernel = void (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs,
+                            const std::uint32_t* touching, std::size_t begin, std::size_t end, const KernelOutput& out);
+
+struct PairKernels {
+  PairKernel evaluate;
+  const char* isa;
+};
+const PairKernels& pair_kernels_sse2();
+const PairKernels& pair_kernels_avx2();
+const PairKernels& pair_kernels_avx512();
+/// The widest this CPU runs (GRAVEL_SIMD=sse2|avx2|avx512 overrides, as for the gravity kernels).
+const PairKernels& best_pair_kernels();
+
+}  // namespace gravel::contact::detail

@@ -1,0 +1,336 @@
+// The pair kernel's body, included once per instruction set (pair_kernel_<isa>.cpp) inside a namespace of
+// its own. The same equations as dem::contact_response (PHYSICS.md §2.1-2.6), written as a sequence of
+// stages over a block of pairs, each stage a loop over the block's lanes that the compiler vectorises
+// (every branch a select). Slots that are off skip their stage.
+//
+// Two differences from the reference, both at round-off level: the spring transport rotates by cos/sin
+// from polynomials (|error| < 1e-16 after range reduction) and carries the old normal onto the new one
+// with the unnormalised Rodrigues form c v + k x v + (k.v) k / (1 + c), which needs no square root.
+
+#include <cmath>
+
+namespace {
+
+constexpr int kBlock = 32;
+
+/// Round to nearest for |x| < 2^51 (no libm call, so that it vectorises).
+inline double round_nearest(double x) {
+  constexpr double shifter = 6755399441055744.0;  // 1.5 * 2^52
+  return (x + shifter) - shifter;
+}
+
+/// cos and sin of any angle: reduction to [-pi/4, pi/4] by quadrants, then Taylor polynomials (through
+/// r^16 and r^15, below 1e-16 on that interval).
+inline void cos_sin(double angle, double& c, double& s) {
+  constexpr double two_over_pi = 0.63661977236758134308;
+  constexpr double half_pi_hi = 1.5707963267948966192;     // double nearest pi/2
+  constexpr double half_pi_lo = 6.123233995736766036e-17;  // pi/2 - half_pi_hi
+  const double q = round_nearest(angle * two_over_pi);
+  const double r = (angle - q * half_pi_hi) - q * half_pi_lo;
+  const double r2 = r * r;
+  const double sr = r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
+                    r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800 + r2 * (-1.0 / 1307674368000.0)))))));
+  const double cr = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
+                    r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))))))));
+  const double quadrant = q - 4.0 * round_nearest((q - 1.5) * 0.25);  // q mod 4: 0, 1, 2 or 3
+  const bool odd = quadrant == 1.0 || quadrant == 3.0;
+  const double sin_sign = quadrant >= 2.0 ? -1.0 : 1.0;
+  const double cos_sign = (quadrant == 1.0 || quadrant == 2.0) ? -1.0 : 1.0;
+  s = sin_sign * (odd ? cr : sr);
+  c = cos_sign * (odd ? sr : cr);
+}
+
+/// The fields of one block, one array per quantity.
+struct Block {
+  // Bodies a and b (predicted velocities and spins; half-step spins).
+  alignas(64) double xa[kBlock], ya[kBlock], za[kBlock], xb[kBlock], yb[kBlock], zb[kBlock];
+  alignas(64) double vxa[kBlock], vya[kBlock], vza[kBlock], vxb[kBlock], vyb[kBlock], vzb[kBlock];
+  alignas(64) double wxa[kBlock], wya[kBlock], wza[kBlock], wxb[kBlock], wyb[kBlock], wzb[kBlock];
+  alignas(64) double hxa[kBlock], hya[kBlock], hza[kBlock], hxb[kBlock], hyb[kBlock], hzb[kBlock];
+  alignas(64) double ra[kBlock], rb[kBlock], ma[kBlock], mb[kBlock];
+  // The pairs' histories, gathered here and scattered back, so that the stages touch only the block.
+  alignas(64) double shx[kBlock], shy[kBlock], shz[kBlock], nox[kBlock], noy[kBlock], noz[kBlock];
+  alignas(64) double rox[kBlock], roy[kBlock], roz[kBlock], twist[kBlock], energy[kBlock];
+  // Geometry and motion.
+  alignas(64) double nx[kBlock], ny[kBlock], nz[kBlock], overlap[kBlock], la[kBlock], lb[kBlock];
+  alignas(64) double rstar[kBlock], sqrt_mu[kBlock];
+  alignas(64) double ux[kBlock], uy[kBlock], uz[kBlock], utx[kBlock], uty[kBlock], utz[kBlock];
+  alignas(64) double fn_size[kBlock];  // |F_N| before cohesion (the friction limits)
+  // Transport of the springs: rotation about the mean normal, then old normal onto new.
+  alignas(64) double mx[kBlock], my[kBlock], mz[kBlock], cos1[kBlock], sin1[kBlock];
+  alignas(64) double kx[kBlock], ky[kBlock], kz[kBlock], c2[kBlock], inv1c[kBlock];
+  // Results.
+  alignas(64) double fx[kBlock], fy[kBlock], fz[kBlock];
+  alignas(64) double tax[kBlock], tay[kBlock], taz[kBlock], tbx[kBlock], tby[kBlock], tbz[kBlock];
+  alignas(64) double spin_power[kBlock], stored[kBlock];
+};
+
+/// v <- the two transport rotations of lane l (v a spring vector).
+inline void transport(const Block& B, int l, double& vx, double& vy, double& vz) {
+  // 1. About the mean normal m by the angle (Rodrigues, unit axis).
+  {
+    const double c = B.cos1[l], s = B.sin1[l], kx = B.mx[l], ky = B.my[l], kz = B.mz[l];
+    const double dot = kx * vx + ky * vy + kz * vz;
+    const double cx = ky * vz - kz * vy, cy = kz * vx - kx * vz, cz = kx * vy - ky * vx;
+    const double t = (1.0 - c) * dot;
+    vx = c * vx + s * cx + t * kx;
+    vy = c * vy + s * cy + t * ky;
+    vz = c * vz + s * cz + t * kz;
+  }
+  // 2. The old normal onto the new: axis k = n_old x n (unnormalised), cos c = n.n_old.
+  {
+    const double c = B.c2[l], kx = B.kx[l], ky = B.ky[l], kz = B.kz[l];
+    const double dot = kx * vx + ky * vy + kz * vz;
+    const double cx = ky * vz - kz * vy, cy = kz * vx - kx * vz, cz = kx * vy - ky * vx;
+    const double t = dot * B.inv1c[l];
+    vx = c * vx + cx + t * kx;
+    vy = c * vy + cy + t * ky;
+    vz = c * vz + cz + t * kz;
+  }
+}
+
+void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double* bodies,
+                    gravel::contact::ContactArrays& P, const std::uint32_t* touching, std::size_t begin,
+                    std::size_t end, const gravel::contact::detail::KernelOutput& out) {
+  // Everything the loops read, as local values and raw pointers: the vectoriser must see that no store
+  // can change them.
+  const double dt = law.dt, k_n = law.k_n, normal_damping = law.normal_damping;
+  const double k_t = law.k_t, tangential_damping = law.tangential_damping, mu_s = law.mu_s;
+  const bool cundall_strack = law.cundall_strack;
+  const double mu_r = law.mu_r, beta_r = law.beta_r, mu_t = law.mu_t, beta_t = law.beta_t;
+  // Cohesion F_c = c (2 beta R*)^2, as a coefficient of R*^2 (zero without cohesion).
+  const double cohesion = law.cohesion ? law.cohesion_c * 4.0 * law.beta_c * law.beta_c : 0.0;
+  const std::uint32_t* __restrict pa = P.a.data();
+  const std::uint32_t* __restrict pb = P.b.data();
+  double* __restrict shx = P.shear_x.data();
+  double* __restrict shy = P.shear_y.data();
+  double* __restrict shz = P.shear_z.data();
+  double* __restrict nox = P.normal_x.data();
+  double* __restrict noy = P.normal_y.data();
+  double* __restrict noz = P.normal_z.data();
+  double* __restrict rox = P.roll_x.data();
+  double* __restrict roy = P.roll_y.data();
+  double* __restrict roz = P.roll_z.data();
+  double* __restrict twist = P.twist.data();
+  double* __restrict energy = P.energy.data();
+  double* __restrict o_fx = out.fx;
+  double* __restrict o_fy = out.fy;
+  double* __restrict o_fz = out.fz;
+  double* __restrict o_tax = out.tax;
+  double* __restrict o_tay = out.tay;
+  double* __restrict o_taz = out.taz;
+  double* __restrict o_tbx = out.tbx;
+  double* __restrict o_tby = out.tby;
+  double* __restrict o_tbz = out.tbz;
+  double* __restrict o_dissipated = out.dissipated;
+  double* __restrict o_stored = out.stored;
+  double* __restrict o_overlap = out.overlap_ratio;
+  Block B;
+  for (std::size_t first = begin; first < end; first += kBlock) {
+    const int count = static_cast<int>(std::min<std::size_t>(kBlock, end - first));
+    const std::uint32_t* idx = touching + first;
+
+    // Gather the two bodies of every lane.
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const int a = 14 * pa[idx[l]], b = 14 * pb[idx[l]];
+      B.xa[l] = bodies[a], B.ya[l] = bodies[a + 1], B.za[l] = bodies[a + 2], B.ra[l] = bodies[a + 3];
+      B.vxa[l] = bodies[a + 4], B.vya[l] = bodies[a + 5], B.vza[l] = bodies[a + 6], B.ma[l] = bodies[a + 7];
+      B.wxa[l] = bodies[a + 8], B.wya[l] = bodies[a + 9], B.wza[l] = bodies[a + 10];
+      B.hxa[l] = bodies[a + 11], B.hya[l] = bodies[a + 12], B.hza[l] = bodies[a + 13];
+      B.xb[l] = bodies[b], B.yb[l] = bodies[b + 1], B.zb[l] = bodies[b + 2], B.rb[l] = bodies[b + 3];
+      B.vxb[l] = bodies[b + 4], B.vyb[l] = bodies[b + 5], B.vzb[l] = bodies[b + 6], B.mb[l] = bodies[b + 7];
+      B.wxb[l] = bodies[b + 8], B.wyb[l] = bodies[b + 9], B.wzb[l] = bodies[b + 10];
+      B.hxb[l] = bodies[b + 11], B.hyb[l] = bodies[b + 12], B.hzb[l] = bodies[b + 13];
+    }
+
+    for (int l = 0; l < count; ++l) {
+      const std::uint32_t k = idx[l];
+      B.shx[l] = shx[k], B.shy[l] = shy[k], B.shz[l] = shz[k];
+      B.nox[l] = nox[k], B.noy[l] = noy[k], B.noz[l] = noz[k];
+      B.rox[l] = rox[k], B.roy[l] = roy[k], B.roz[l] = roz[k];
+      B.twist[l] = twist[k], B.energy[l] = energy[k];
+    }
+
+    // Geometry, surface velocity, normal force and cohesion (§2.1, 2.2, 2.6).
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const double dx = B.xb[l] - B.xa[l], dy = B.yb[l] - B.ya[l], dz = B.zb[l] - B.za[l];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const double d = std::sqrt(d2), inv = 1.0 / d;
+      const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+      const double sum = B.ra[l] + B.rb[l];
+      const double ov = sum - d;
+      const double la = (B.ra[l] * B.ra[l] - B.rb[l] * B.rb[l] + d2) * (0.5 * inv);
+      const double lb = d - la;
+      B.nx[l] = nx, B.ny[l] = ny, B.nz[l] = nz, B.overlap[l] = ov, B.la[l] = la, B.lb[l] = lb;
+      B.rstar[l] = B.ra[l] * B.rb[l] / sum;
+      const double mu = B.ma[l] * B.mb[l] / (B.ma[l] + B.mb[l]);
+      B.sqrt_mu[l] = std::sqrt(mu);
+      // u = (v_b - v_a) - l_b (w_b x n) - l_a (w_a x n)
+      const double wbx = B.wyb[l] * nz - B.wzb[l] * ny, wby = B.wzb[l] * nx - B.wxb[l] * nz, wbz = B.wxb[l] * ny - B.wyb[l] * nx;
+      const double wax = B.wya[l] * nz - B.wza[l] * ny, way = B.wza[l] * nx - B.wxa[l] * nz, waz = B.wxa[l] * ny - B.wya[l] * nx;
+      const double ux = (B.vxb[l] - B.vxa[l]) - lb * wbx - la * wax;
+      const double uy = (B.vyb[l] - B.vya[l]) - lb * wby - la * way;
+      const double uz = (B.vzb[l] - B.vza[l]) - lb * wbz - la * waz;
+      const double un = ux * nx + uy * ny + uz * nz;
+      B.ux[l] = ux, B.uy[l] = uy, B.uz[l] = uz;
+      B.utx[l] = ux - un * nx, B.uty[l] = uy - un * ny, B.utz[l] = uz - un * nz;
+      const double fn = -k_n * ov + normal_damping * B.sqrt_mu[l] * un;  // along n, unclipped
+      B.fn_size[l] = std::abs(fn);
+      const double fc = cohesion * B.rstar[l] * B.rstar[l];  // attractive: towards b
+      const double stored = 0.5 * k_n * ov * ov - fc * ov;
+      const double f_along = fn + fc;
+      B.fx[l] = f_along * nx, B.fy[l] = f_along * ny, B.fz[l] = f_along * nz;
+      B.tax[l] = B.tay[l] = B.taz[l] = 0.0;
+      B.tbx[l] = B.tby[l] = B.tbz[l] = 0.0;
+      B.spin_power[l] = 0.0;
+      B.stored[l] = stored;
+    }
+
+    // The transport rotations, shared by the tangential and the rolling spring (§2.3 steps 1-2).
+    if (law.tangential || law.rolling) {
+#pragma omp simd
+      for (int l = 0; l < count; ++l) {
+        const double ox = B.nox[l], oy = B.noy[l], oz = B.noz[l];
+        const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
+        double mx = ox + nx, my = oy + ny, mz = oz + nz;
+        const double mn2 = mx * mx + my * my + mz * mz;
+        const double inv_m = mn2 > 0.0 ? 1.0 / std::sqrt(mn2) : 0.0;
+        mx *= inv_m, my *= inv_m, mz *= inv_m;
+        const double angle = 0.5 * dt * ((B.hxa[l] + B.hxb[l]) * mx + (B.hya[l] + B.hyb[l]) * my + (B.hza[l] + B.hzb[l]) * mz);
+        double c, s;
+        cos_sin(angle, c, s);
+        B.mx[l] = mx, B.my[l] = my, B.mz[l] = mz, B.cos1[l] = c, B.sin1[l] = s;
+        const bool fresh = ox == 0.0 && oy == 0.0 && oz == 0.0;  // a new contact: nothing to carry
+        B.kx[l] = oy * nz - oz * ny, B.ky[l] = oz * nx - ox * nz, B.kz[l] = ox * ny - oy * nx;
+        const double c2 = ox * nx + oy * ny + oz * nz;
+        B.c2[l] = fresh ? 1.0 : c2;
+        const double one_plus = 1.0 + c2;
+        B.inv1c[l] = one_plus > 1e-12 ? 1.0 / one_plus : 0.0;
+      }
+    }
+
+    // Tangential spring, dashpot and Coulomb limit (§2.3), its torques (§2.5).
+    if (law.tangential) {
+#pragma omp simd
+      for (int l = 0; l < count; ++l) {
+        double sx = B.shx[l], sy = B.shy[l], sz = B.shz[l];
+        transport(B, l, sx, sy, sz);
+        const double utx = B.utx[l], uty = B.uty[l], utz = B.utz[l];
+        sx += dt * utx, sy += dt * uty, sz += dt * utz;
+        const double c_t = tangential_damping * B.sqrt_mu[l];
+        double ftx = k_t * sx + c_t * utx, fty = k_t * sy + c_t * uty, ftz = k_t * sz + c_t * utz;
+        const double limit = mu_s * B.fn_size[l];
+        const double size = std::sqrt(ftx * ftx + fty * fty + ftz * ftz);
+        const bool slip = size > limit;
+        // Cundall-Strack: the force rescaled to the limit, the spring to match.
+        const double scale = slip ? limit / size : 1.0;
+        const double cs_fx = ftx * scale, cs_fy = fty * scale, cs_fz = ftz * scale;
+        const double inv_kt = k_t > 0.0 ? 1.0 / k_t : 0.0;
+        const double cs_sx = (cs_fx - c_t * utx) * inv_kt, cs_sy = (cs_fy - c_t * uty) * inv_kt, cs_sz = (cs_fz - c_t * utz) * inv_kt;
+        // pkdgrav: the spring lets go; the dashpot alone, capped at the limit.
+        const double ut_size = std::sqrt(utx * utx + uty * uty + utz * utz);
+        const double dash = c_t * ut_size;
+        const double pk_scale = ut_size > 0.0 ? (dash < limit ? dash : limit) / ut_size : 0.0;
+        const bool cs = cundall_strack;
+        ftx = slip ? (cs ? cs_fx : pk_scale * utx) : ftx;
+        fty = slip ? (cs ? cs_fy : pk_scale * uty) : fty;
+        ftz = slip ? (cs ? cs_fz : pk_scale * utz) : ftz;
+        sx = slip ? (cs ? cs_sx : 0.0) : sx;
+        sy = slip ? (cs ? cs_sy : 0.0) : sy;
+        sz = slip ? (cs ? cs_sz : 0.0) : sz;
+        B.shx[l] = sx, B.shy[l] = sy, B.shz[l] = sz;
+        B.stored[l] += 0.5 * k_t * (sx * sx + sy * sy + sz * sz);
+        B.fx[l] += ftx, B.fy[l] += fty, B.fz[l] += ftz;
+        const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
+        const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;  // n x F_t
+        B.tax[l] += B.la[l] * cx, B.tay[l] += B.la[l] * cy, B.taz[l] += B.la[l] * cz;
+        B.tbx[l] += B.lb[l] * cx, B.tby[l] += B.lb[l] * cy, B.tbz[l] += B.lb[l] * cz;
+      }
+    }
+
+    // Rolling resistance: spring-dashpot-slider on the rolling rate (§2.4).
+    if (law.rolling) {
+#pragma omp simd
+      for (int l = 0; l < count; ++l) {
+        const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
+        const double wrx = B.wxb[l] - B.wxa[l], wry = B.wyb[l] - B.wya[l], wrz = B.wzb[l] - B.wza[l];
+        const double twist_rate = wrx * nx + wry * ny + wrz * nz;
+        const double br = beta_r * B.rstar[l];
+        const double k_r = k_n * br * br;
+        const double c_r = normal_damping * B.sqrt_mu[l] * br * br;
+        const double corr = (B.lb[l] - B.la[l]) / (2.0 * B.la[l] * B.lb[l]);
+        const double ncx = ny * B.uz[l] - nz * B.uy[l], ncy = nz * B.ux[l] - nx * B.uz[l], ncz = nx * B.uy[l] - ny * B.ux[l];
+        const double rx = wrx - twist_rate * nx + corr * ncx;
+        const double ry = wry - twist_rate * ny + corr * ncy;
+        const double rz = wrz - twist_rate * nz + corr * ncz;
+        double thx = B.rox[l], thy = B.roy[l], thz = B.roz[l];
+        transport(B, l, thx, thy, thz);
+        thx += dt * rx, thy += dt * ry, thz += dt * rz;
+        double Mx = k_r * thx, My = k_r * thy, Mz = k_r * thz;
+        const double limit = mu_r * br * B.fn_size[l];
+        const double size = std::sqrt(Mx * Mx + My * My + Mz * Mz);
+        const bool slip = size > limit;
+        const double scale = slip ? limit / size : 1.0;
+        Mx = slip ? Mx * scale : Mx + c_r * rx;
+        My = slip ? My * scale : My + c_r * ry;
+        Mz = slip ? Mz * scale : Mz + c_r * rz;
+        thx = slip ? thx - dt * rx : thx;
+        thy = slip ? thy - dt * ry : thy;
+        thz = slip ? thz - dt * rz : thz;
+        B.rox[l] = thx, B.roy[l] = thy, B.roz[l] = thz;
+        B.stored[l] += 0.5 * k_r * (thx * thx + thy * thy + thz * thz);
+        B.spin_power[l] -= Mx * wrx + My * wry + Mz * wrz;
+        B.tax[l] += Mx, B.tay[l] += My, B.taz[l] += Mz;
+        B.tbx[l] -= Mx, B.tby[l] -= My, B.tbz[l] -= Mz;
+      }
+    }
+
+    // Twisting resistance; its limit carries pkdgrav's extra mu_s (§2.4).
+    if (law.twisting) {
+#pragma omp simd
+      for (int l = 0; l < count; ++l) {
+        const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
+        const double twist_rate = (B.wxb[l] - B.wxa[l]) * nx + (B.wyb[l] - B.wya[l]) * ny + (B.wzb[l] - B.wza[l]) * nz;
+        const double bt = beta_t * B.rstar[l];
+        const double k_q = 2.0 * k_t * bt * bt;
+        const double c_q = 2.0 * tangential_damping * B.sqrt_mu[l] * bt * bt;
+        double theta = B.twist[l] + dt * twist_rate;
+        double torque = k_q * theta;
+        const double limit = mu_t * mu_s * bt * B.fn_size[l];
+        const bool slip = std::abs(torque) > limit;
+        torque = slip ? std::copysign(limit, theta) : torque + c_q * twist_rate;
+        theta = slip ? theta - dt * twist_rate : theta;
+        B.twist[l] = theta;
+        B.stored[l] += 0.5 * k_q * theta * theta;
+        B.spin_power[l] -= torque * twist_rate;
+        B.tax[l] += torque * nx, B.tay[l] += torque * ny, B.taz[l] += torque * nz;
+        B.tbx[l] -= torque * nx, B.tby[l] -= torque * ny, B.tbz[l] -= torque * nz;
+      }
+    }
+
+    // Energy bookkeeping and results.
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const std::size_t o = first + static_cast<std::size_t>(l);
+      const double power = -(B.fx[l] * B.ux[l] + B.fy[l] * B.uy[l] + B.fz[l] * B.uz[l]) + B.spin_power[l];
+      o_dissipated[o] = dt > 0.0 ? -power * dt - (B.stored[l] - B.energy[l]) : 0.0;
+      o_stored[o] = B.stored[l];
+      o_overlap[o] = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
+      o_fx[o] = B.fx[l], o_fy[o] = B.fy[l], o_fz[o] = B.fz[l];
+      o_tax[o] = B.tax[l], o_tay[o] = B.tay[l], o_taz[o] = B.taz[l];
+      o_tbx[o] = B.tbx[l], o_tby[o] = B.tby[l], o_tbz[o] = B.tbz[l];
+    }
+    // The histories back to their pairs.
+    for (int l = 0; l < count; ++l) {
+      const std::uint32_t k = idx[l];
+      shx[k] = B.shx[l], shy[k] = B.shy[l], shz[k] = B.shz[l];
+      nox[k] = B.nx[l], noy[k] = B.ny[l], noz[k] = B.nz[l];
+      rox[k] = B.rox[l], roy[k] = B.roy[l], roz[k] = B.roz[l];
+      twist[k] = B.twist[l], energy[k] = B.stored[l];
+    }
+  }
+}
+
+}  // namespace
