@@ -166,12 +166,13 @@ ForceErrors errors_against(const ReferenceSample& ref, const particles::Particle
 int accuracy_command(Arguments& args, const parallel::Communicator& comm) {
   const auto what = args.positional_first();
   if (what == "gravity") return accuracy_gravity(args, comm);
+  if (what == "contacts") return accuracy_contacts(args, comm);
   if (args.wants_help() || what.empty()) {
     if (comm.is_root())
-      std::puts("usage: gravel accuracy gravity [options]   (gravel accuracy gravity --help for the options)");
+      std::puts("usage: gravel accuracy gravity|contacts [options]   (gravel accuracy gravity --help for the options)");
     return what.empty() && !args.wants_help() ? 2 : 0;
   }
-  throw UsageError("gravel accuracy: unknown table \"" + what + "\" (available: gravity).");
+  throw UsageError("gravel accuracy: unknown table \"" + what + "\" (available: gravity, contacts).");
 }
 
 }  // namespace gravel::app

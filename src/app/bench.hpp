@@ -71,9 +71,29 @@ struct ReferenceSample {
 /// The errors of p's accelerations (any order; particles found by id) against the reference.
 [[nodiscard]] ForceErrors errors_against(const ReferenceSample& reference, const particles::ParticleSet& p);
 
+/// The dense-cluster contact scene of `gravel bench contacts`, stepped and timed.
+struct DenseClusterRun {
+  std::int64_t n = 100000;
+  std::int64_t steps = 500, warmup = 50;
+  int threads = 1;
+  bool gravity = false;
+  double steps_per_contact = 30.0;
+};
+struct DenseClusterResult {
+  std::uint64_t n = 0;
+  double dt = 0.0, k_n = 0.0, s_per_step = 0.0, particle_steps_per_s = 0.0;
+  double contacts_per_particle = 0.0, candidates_per_particle = 0.0, ns_per_contact_step = 0.0;
+  double broad_phase_fraction = 0.0, pair_loop_fraction = 0.0, exchange_fraction = 0.0;
+  std::uint64_t rebuilds = 0;
+  double max_overlap = 0.0;
+};
+/// Collective.
+[[nodiscard]] DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel::Communicator& comm);
+
 int bench_gravity(Arguments& args, const parallel::Communicator& comm);
 int bench_kernels(Arguments& args, const parallel::Communicator& comm);
 int bench_contacts(Arguments& args, const parallel::Communicator& comm);
 int accuracy_gravity(Arguments& args, const parallel::Communicator& comm);
+int accuracy_contacts(Arguments& args, const parallel::Communicator& comm);
 
 }  // namespace gravel::app

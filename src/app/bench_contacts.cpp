@@ -36,27 +36,10 @@ scene (ORB domains, ghosts). With --json, prints one JSON object:
 
 }  // namespace
 
-int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
-  if (args.wants_help()) {
-    if (comm.is_root()) std::fputs(kHelp, stdout);
-    return 0;
-  }
-  BenchOptions o(args);
-  const std::string scene = args.option("--scene").value_or("dense-cluster");
+DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel::Communicator& comm) {
   ic::DenseCluster cluster;
-  cluster.n = o.integer("--n", 100000);
-  const std::int64_t steps = o.integer("--steps", 500);
-  const std::int64_t warmup = o.integer("--warmup", 50);
-  const int threads = static_cast<int>(o.integer("--threads", omp_get_max_threads()));
-  const bool with_gravity = args.flag("--gravity");
-  const bool json = args.flag("--json");
-  o.finish();
-  if (scene != "dense-cluster")
-    throw UsageError("gravel bench contacts: --scene must be dense-cluster, got \"" + scene + "\".");
-  if (cluster.n < 10 || steps < 1 || warmup < 0 || threads < 1)
-    throw UsageError("gravel bench contacts: need n >= 10, steps >= 1, warmup >= 0, threads >= 1.");
-  omp_set_num_threads(threads);
-
+  cluster.n = run.n;
+  omp_set_num_threads(run.threads);
   particles::ParticleSet p =
       ic::dense_cluster(cluster, 2024, ic::block_range(static_cast<std::uint64_t>(cluster.n), comm.rank(), comm.size()));
   const std::uint64_t n = comm.sum<std::uint64_t>(p.size());
@@ -64,6 +47,7 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   c.max_overlap = 0.01;
   c.max_speed = std::sqrt(2.0) * cluster.max_speed;
   c.eps_n = 0.5, c.eps_t = 0.5, c.mu_s = 0.5, c.mu_r = 0.1, c.mu_t = 0.1, c.beta = 0.5;
+  c.steps_per_contact = run.steps_per_contact;
   const contact::ContactTiming timing = contact::contact_timing(c, p, comm);
   // Cohesion at a few per cent of the normal force at 1 % overlap: present, not dominant.
   c.cohesion = 0.02 * timing.k_n * 0.01 * cluster.radius / std::pow(2.0 * c.beta * 0.5 * cluster.radius, 2);
@@ -71,7 +55,7 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
 
   config::GravityTree tree;
   tree.theta = 0.7, tree.order = 4;
-  sim::Forces forces(with_gravity ? gravity::Solver(gravity::TreeGravity(tree)) : gravity::Solver(gravity::NoGravity{}));
+  sim::Forces forces(run.gravity ? gravity::Solver(gravity::TreeGravity(tree)) : gravity::Solver(gravity::NoGravity{}));
   forces.enable_contacts(contact::Ssdem(c, timing));
   forces.require_fields(p);
   if (comm.size() > 1) p.require(particles::Field::work);
@@ -85,8 +69,8 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   double touching = 0.0, max_overlap = 0.0;
   contact::ContactStats start;
   Stopwatch clock;
-  for (std::int64_t s = 0; s < warmup + steps; ++s) {
-    if (s == warmup) {
+  for (std::int64_t s = 0; s < run.warmup + run.steps; ++s) {
+    if (s == run.warmup) {
       comm.barrier();
       start = contacts.stats();
       clock.reset();
@@ -98,7 +82,7 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
     forces.compute(p, comm, false, dt);
     integrate::kick(p, 0.5 * dt);
     contacts.check_guards(step, static_cast<double>(step) * dt);
-    if (s >= warmup) {
+    if (s >= run.warmup) {
       touching += static_cast<double>(contacts.stats().touching);
       max_overlap = std::max(max_overlap, contacts.stats().overlap.value);
     }
@@ -106,21 +90,59 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   comm.barrier();
   const double wall = clock.seconds();
   const contact::ContactStats& end = contacts.stats();
-  const double pair_core_seconds = comm.sum((end.pair_seconds - start.pair_seconds) * threads);
+  const double steps = static_cast<double>(run.steps);
   auto fraction = [&](double mine) { return comm.max(mine) / wall; };
 
+  DenseClusterResult r;
+  r.n = n;
+  r.dt = dt;
+  r.k_n = timing.k_n;
+  r.s_per_step = wall / steps;
+  r.particle_steps_per_s = double(n) * steps / wall;
+  r.contacts_per_particle = touching / steps / double(n);
+  r.candidates_per_particle = double(end.candidates) / double(n);
+  r.ns_per_contact_step = 1e9 * comm.sum((end.pair_seconds - start.pair_seconds) * run.threads) / touching;
+  r.broad_phase_fraction = fraction(end.broad_seconds - start.broad_seconds);
+  r.pair_loop_fraction = fraction(end.pair_seconds - start.pair_seconds);
+  r.exchange_fraction = fraction(end.exchange_seconds - start.exchange_seconds);
+  r.rebuilds = end.rebuilds - start.rebuilds;
+  r.max_overlap = max_overlap;
+  return r;
+}
+
+int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
+  if (args.wants_help()) {
+    if (comm.is_root()) std::fputs(kHelp, stdout);
+    return 0;
+  }
+  BenchOptions o(args);
+  const std::string scene = args.option("--scene").value_or("dense-cluster");
+  DenseClusterRun run;
+  run.n = o.integer("--n", 100000);
+  run.steps = o.integer("--steps", 500);
+  run.warmup = o.integer("--warmup", 50);
+  run.threads = static_cast<int>(o.integer("--threads", omp_get_max_threads()));
+  run.gravity = args.flag("--gravity");
+  const bool json = args.flag("--json");
+  o.finish();
+  if (scene != "dense-cluster")
+    throw UsageError("gravel bench contacts: --scene must be dense-cluster, got \"" + scene + "\".");
+  if (run.n < 10 || run.steps < 1 || run.warmup < 0 || run.threads < 1)
+    throw UsageError("gravel bench contacts: need n >= 10, steps >= 1, warmup >= 0, threads >= 1.");
+  const DenseClusterResult r = run_dense_cluster(run, comm);
+
   BenchReport report;
-  report.add("scene", scene).add("n", n).add("ranks", comm.size()).add("threads", threads).add("steps", steps);
-  report.add("gravity", with_gravity ? std::string("tree") : std::string("none"));
-  report.add("dt_s", dt).add("k_n", timing.k_n).add("s_per_step", wall / double(steps));
-  report.add("particle_steps_per_s", double(n) * double(steps) / wall);
-  report.add("contacts_per_particle", touching / double(steps) / double(n));
-  report.add("candidates_per_particle", double(end.candidates) / double(n));
-  report.add("ns_per_contact_step", 1e9 * pair_core_seconds / touching);
-  report.add("broad_phase_fraction", fraction(end.broad_seconds - start.broad_seconds));
-  report.add("pair_loop_fraction", fraction(end.pair_seconds - start.pair_seconds));
-  report.add("exchange_fraction", fraction(end.exchange_seconds - start.exchange_seconds));
-  report.add("rebuilds", end.rebuilds - start.rebuilds).add("max_overlap", max_overlap);
+  report.add("scene", scene).add("n", r.n).add("ranks", comm.size()).add("threads", run.threads).add("steps", run.steps);
+  report.add("gravity", run.gravity ? std::string("tree") : std::string("none"));
+  report.add("dt_s", r.dt).add("k_n", r.k_n).add("s_per_step", r.s_per_step);
+  report.add("particle_steps_per_s", r.particle_steps_per_s);
+  report.add("contacts_per_particle", r.contacts_per_particle);
+  report.add("candidates_per_particle", r.candidates_per_particle);
+  report.add("ns_per_contact_step", r.ns_per_contact_step);
+  report.add("broad_phase_fraction", r.broad_phase_fraction);
+  report.add("pair_loop_fraction", r.pair_loop_fraction);
+  report.add("exchange_fraction", r.exchange_fraction);
+  report.add("rebuilds", r.rebuilds).add("max_overlap", r.max_overlap);
   report.add("peak_rss_bytes", comm.max(peak_rss_bytes()));
   if (comm.is_root()) report.print(json);
   return 0;

@@ -29,6 +29,7 @@ commands:
   bench contacts  time SSDEM steps of a dense cluster: particle-steps/s, ns per contact (JSON)
   bench kernels   the tree kernels alone, per instruction set (JSON)
   accuracy gravity  the error-against-run-time table of tree gravity over theta and order
+  accuracy contacts the error-against-run-time table of SSDEM over steps per contact
   help            this text;  gravel <command> --help for a command's options
   --version       print the version
 

@@ -1,0 +1,313 @@
+// handoff: the alpha shape / alpha wrap of the SPH core (PHYSICS.md §6). The only CGAL translation unit of
+// the shape; everything CGAL stays in this file behind Shape::Impl.
+//
+// Choice of surface (measured here, Debian 12, CGAL 5.5.1, 1 thread; numbers in the handoff report and in
+// tests/unit/handoff/alpha_shape_test.cpp):
+//  * The regularized alpha shape passes through the outermost particles, which sit about half a spacing
+//    inside the body's real surface (each SPH particle stands for a cell of volume d^3 around it). Its
+//    volume is therefore short by about (surface area) * d / 2: 7-10 % for the 2e4-5e4-particle test bodies,
+//    3 % for a 4e5-particle 50-km sphere. Its boundary is also not always a 2-manifold (edges shared by
+//    four REGULAR facets where two parts touch along an edge), so Side_of_triangle_mesh cannot be trusted
+//    on it without repair; point location in the alpha complex is exact instead.
+//  * CGAL::alpha_wrap_3 of the points with the same alpha and offset = d / 2 is watertight, 2-manifold and
+//    self-intersection free by construction and sits where the body's surface is: volumes within about
+//    1 % of the exact solid in the tests. So alpha_wrap is the default; the alpha shape is still built to
+//    find the optimal alpha and count the solid components.
+#include <CGAL/Alpha_shape_3.h>
+#include <CGAL/Alpha_shape_cell_base_3.h>
+#include <CGAL/Alpha_shape_vertex_base_3.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/alpha_wrap_3.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+
+#include "gravel/core/error.hpp"
+#include "gravel/core/timer.hpp"
+#include "gravel/handoff/shape.hpp"
+#include "gravel/io/atomic_file.hpp"
+
+namespace gravel::handoff {
+
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Vb = CGAL::Alpha_shape_vertex_base_3<K>;
+using Cb = CGAL::Alpha_shape_cell_base_3<K>;
+using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
+using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
+using AlphaShape = CGAL::Alpha_shape_3<Delaunay>;
+using Mesh = CGAL::Surface_mesh<Point>;
+using SideOfMesh = CGAL::Side_of_triangle_mesh<Mesh, K>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+[[nodiscard]] Point to_point(const Vec3& v) { return Point(v.x(), v.y(), v.z()); }
+
+[[nodiscard]] double tetra_volume(const Point& a, const Point& b, const Point& c, const Point& d) {
+  const double ax = b.x() - a.x(), ay = b.y() - a.y(), az = b.z() - a.z();
+  const double bx = c.x() - a.x(), by = c.y() - a.y(), bz = c.z() - a.z();
+  const double cx = d.x() - a.x(), cy = d.y() - a.y(), cz = d.z() - a.z();
+  return (ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx)) / 6.0;
+}
+
+/// Spreads the low 21 bits of x to every third bit (for a Morton key).
+[[nodiscard]] std::uint64_t spread_bits(std::uint64_t x) {
+  x &= 0x1fffffULL;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+/// Query order along a Morton curve, so consecutive point locations start next to each other.
+[[nodiscard]] std::vector<std::size_t> morton_order(std::span<const Vec3> q) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+  for (const Vec3& p : q) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double extent = std::max((hi - lo).maxCoeff(), std::numeric_limits<double>::min());
+  const double scale = 2097151.0 / extent;
+  std::vector<std::uint64_t> key(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const Vec3 s = ((q[i] - lo) * scale).cwiseMax(0.0).cwiseMin(2097151.0);
+    key[i] = spread_bits(static_cast<std::uint64_t>(s.x())) | spread_bits(static_cast<std::uint64_t>(s.y())) << 1 |
+             spread_bits(static_cast<std::uint64_t>(s.z())) << 2;
+  }
+  std::vector<std::size_t> order(q.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  return order;
+}
+
+}  // namespace
+
+struct Shape::Impl {
+  ShapeSurface surface = ShapeSurface::alpha_wrap;
+  std::unique_ptr<AlphaShape> alpha_shape;  // kept only when it answers the inside test
+  Mesh mesh;
+  std::unique_ptr<SideOfMesh> side;  // point-in-mesh (AABB tree), for the alpha wrap
+  double volume = 0.0;
+  double alpha_shape_volume = 0.0;
+  int n_components = 0;
+  double alpha_radius = 0.0;
+  double optimal_alpha_radius = 0.0;
+  bool closed_manifold = false;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+  double alpha_seconds = 0.0;
+  double surface_seconds = 0.0;
+  mutable AlphaShape::Cell_handle hint;  // last located cell: the next query usually lies next to it
+
+  [[nodiscard]] bool inside_alpha(const Point& q) const {
+    hint = alpha_shape->locate(q, hint);
+    return !alpha_shape->is_infinite(hint) && alpha_shape->classify(hint) == AlphaShape::INTERIOR;
+  }
+  [[nodiscard]] bool inside(const Vec3& q) const {
+    const Point p = to_point(q);
+    if (surface == ShapeSurface::alpha_shape) return inside_alpha(p);
+    return (*side)(p) != CGAL::ON_UNBOUNDED_SIDE;
+  }
+};
+
+namespace {
+
+/// The REGULAR facets of the alpha shape, oriented outwards, as a polygon soup turned into a mesh.
+/// Returns whether the soup could be oriented as a 2-manifold (PMP::orient_polygon_soup).
+bool boundary_mesh(const AlphaShape& as, Mesh& mesh) {
+  std::vector<AlphaShape::Facet> facets;
+  as.get_alpha_shape_facets(std::back_inserter(facets), AlphaShape::REGULAR);
+  std::unordered_map<AlphaShape::Vertex_handle, std::size_t> index;
+  std::vector<Point> points;
+  std::vector<std::array<std::size_t, 3>> triangles;
+  triangles.reserve(facets.size());
+  for (AlphaShape::Facet f : facets) {
+    // vertex_triple_index(i, k) lists facet i with its normal pointing into cell f.first (PHYSICS.md
+    // §6.2): outward from the solid when that cell is the EXTERIOR one.
+    if (as.classify(f.first) != AlphaShape::EXTERIOR) f = as.mirror_facet(f);
+    std::array<std::size_t, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      const auto v = f.first->vertex(Delaunay::vertex_triple_index(f.second, k));
+      const auto [it, added] = index.try_emplace(v, points.size());
+      if (added) points.push_back(v->point());
+      tri[static_cast<std::size_t>(k)] = it->second;
+    }
+    triangles.push_back(tri);
+  }
+  const bool manifold = PMP::orient_polygon_soup(points, triangles);
+  PMP::polygon_soup_to_polygon_mesh(points, triangles, mesh);
+  return manifold;
+}
+
+void write_off(const Mesh& mesh, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw IoError("cannot open " + path + " for writing");
+  out.precision(17);
+  out << "OFF\n" << mesh.number_of_vertices() << ' ' << mesh.number_of_faces() << " 0\n";
+  for (const auto v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  }
+  for (const auto f : mesh.faces()) {
+    out << 3;
+    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) out << ' ' << static_cast<std::uint32_t>(v);
+    out << '\n';
+  }
+  if (!out.flush()) throw IoError("cannot write " + path);
+}
+
+void write_ply(const Mesh& mesh, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw IoError("cannot open " + path + " for writing");
+  out << "ply\nformat binary_little_endian 1.0\ncomment gravel handoff shape\nelement vertex "
+      << mesh.number_of_vertices() << "\nproperty double x\nproperty double y\nproperty double z\nelement face "
+      << mesh.number_of_faces() << "\nproperty list uchar int vertex_indices\nend_header\n";
+  static_assert(std::endian::native == std::endian::little, "PLY writer assumes a little-endian machine");
+  for (const auto v : mesh.vertices()) {
+    const Point& p = mesh.point(v);
+    const double xyz[3] = {p.x(), p.y(), p.z()};
+    out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  }
+  for (const auto f : mesh.faces()) {
+    const unsigned char n = 3;
+    out.write(reinterpret_cast<const char*>(&n), 1);
+    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      const auto i = static_cast<std::int32_t>(static_cast<std::uint32_t>(v));
+      out.write(reinterpret_cast<const char*>(&i), sizeof i);
+    }
+  }
+  if (!out.flush()) throw IoError("cannot write " + path);
+}
+
+}  // namespace
+
+Shape::Shape(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Shape::Shape(Shape&&) noexcept = default;
+Shape& Shape::operator=(Shape&&) noexcept = default;
+Shape::~Shape() = default;
+
+Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
+  if (!(params.spacing > 0.0 && std::isfinite(params.spacing)))
+    throw ConfigError("handoff.spacing must be > 0, got " + std::to_string(params.spacing));
+  if (!(params.alpha_multiple > 0.0 && std::isfinite(params.alpha_multiple)))
+    throw ConfigError("handoff.alpha must be > 0 (a multiple of the SPH spacing), got " +
+                      std::to_string(params.alpha_multiple));
+  if (params.surface == ShapeSurface::alpha_wrap && !(params.surface_offset > 0.0 && std::isfinite(params.surface_offset)))
+    throw ConfigError("handoff.surface_offset must be > 0 (in SPH spacings), got " +
+                      std::to_string(params.surface_offset));
+  if (points.size() < 4)
+    throw PhysicsError("the alpha shape needs at least 4 core particles, got " + std::to_string(points.size()));
+
+  auto impl = std::make_unique<Impl>();
+  impl->surface = params.surface;
+  Stopwatch clock;
+  std::vector<Point> cgal_points;
+  cgal_points.reserve(points.size());
+  for (const Vec3& p : points) cgal_points.push_back(to_point(p));
+
+  auto as = std::make_unique<AlphaShape>(cgal_points.begin(), cgal_points.end(), 0.0, AlphaShape::REGULARIZED);
+  if (as->dimension() < 3)
+    throw PhysicsError("the " + std::to_string(points.size()) +
+                       " core particles are coplanar (or collinear); they bound no volume");
+  const auto optimal = as->find_optimal_alpha(1);
+  const double optimal_alpha = optimal == as->alpha_end() ? std::numeric_limits<double>::infinity() : *optimal;
+  const double requested = params.alpha_multiple * params.spacing;
+  double alpha = std::max(requested * requested, optimal_alpha);
+  if (!std::isfinite(alpha)) alpha = as->get_nth_alpha(static_cast<int>(as->number_of_alphas()));  // largest
+  as->set_alpha(alpha);
+  impl->alpha_radius = std::sqrt(alpha);
+  impl->optimal_alpha_radius = std::sqrt(optimal_alpha);
+  impl->n_components = static_cast<int>(as->number_of_solid_components());
+  for (auto c = as->finite_cells_begin(); c != as->finite_cells_end(); ++c)
+    if (as->classify(c) == AlphaShape::INTERIOR)
+      impl->alpha_shape_volume += tetra_volume(c->vertex(0)->point(), c->vertex(1)->point(),
+                                               c->vertex(2)->point(), c->vertex(3)->point());
+  impl->alpha_seconds = clock.seconds();
+
+  clock.reset();
+  if (params.surface == ShapeSurface::alpha_shape) {
+    const bool manifold = boundary_mesh(*as, impl->mesh);
+    impl->closed_manifold = manifold && CGAL::is_closed(impl->mesh);
+    impl->volume = impl->alpha_shape_volume;
+    impl->alpha_shape = std::move(as);
+    impl->hint = impl->alpha_shape->infinite_cell();
+  } else {
+    as.reset();  // the Delaunay triangulation is the big memory item; the wrap does not need it
+    CGAL::alpha_wrap_3(cgal_points, impl->alpha_radius, params.surface_offset * params.spacing, impl->mesh);
+    impl->mesh.collect_garbage();
+    impl->closed_manifold = CGAL::is_closed(impl->mesh) && PMP::does_bound_a_volume(impl->mesh);
+    if (!impl->closed_manifold)
+      throw PhysicsError("CGAL::alpha_wrap_3 returned a mesh that does not bound a volume (" +
+                         std::to_string(impl->mesh.number_of_faces()) + " faces)");
+    impl->volume = PMP::volume(impl->mesh);
+    impl->side = std::make_unique<SideOfMesh>(impl->mesh);
+  }
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+  for (const auto v : impl->mesh.vertices()) {
+    const Point& p = impl->mesh.point(v);
+    const Vec3 x(p.x(), p.y(), p.z());
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  impl->lo = lo;
+  impl->hi = hi;
+  impl->surface_seconds = clock.seconds();
+  return Shape(std::move(impl));
+}
+
+double Shape::volume() const { return impl_->volume; }
+double Shape::alpha_shape_volume() const { return impl_->alpha_shape_volume; }
+int Shape::n_components() const { return impl_->n_components; }
+double Shape::alpha_radius() const { return impl_->alpha_radius; }
+double Shape::optimal_alpha_radius() const { return impl_->optimal_alpha_radius; }
+bool Shape::closed_manifold() const { return impl_->closed_manifold; }
+std::size_t Shape::n_vertices() const { return impl_->mesh.number_of_vertices(); }
+std::size_t Shape::n_faces() const { return impl_->mesh.number_of_faces(); }
+Vec3 Shape::lo() const { return impl_->lo; }
+Vec3 Shape::hi() const { return impl_->hi; }
+double Shape::alpha_seconds() const { return impl_->alpha_seconds; }
+double Shape::surface_seconds() const { return impl_->surface_seconds; }
+
+bool Shape::contains(const Vec3& q) const {
+  if ((q.array() < impl_->lo.array()).any() || (q.array() > impl_->hi.array()).any()) return false;
+  return impl_->inside(q);
+}
+
+void Shape::contains(std::span<const Vec3> queries, std::span<std::uint8_t> inside) const {
+  if (inside.size() != queries.size())
+    throw std::invalid_argument("Shape::contains: " + std::to_string(queries.size()) + " queries but " +
+                                std::to_string(inside.size()) + " results");
+  for (const std::size_t i : morton_order(queries)) inside[i] = contains(queries[i]) ? 1 : 0;
+}
+
+void Shape::write_shape(const std::string& path) const {
+  const auto dot = path.rfind('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
+  if (ext != ".off" && ext != ".ply")
+    throw IoError("cannot write the shape to " + path + ": the name must end in .off or .ply");
+  io::write_atomically(path, [&](const std::string& temp) {
+    if (ext == ".off")
+      write_off(impl_->mesh, temp);
+    else
+      write_ply(impl_->mesh, temp);
+  });
+}
+
+}  // namespace gravel::handoff

@@ -1,0 +1,173 @@
+// merge: every overlap of a sphere set removed by merging, the spheres added one by one (PHYSICS.md §5.3.6).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "gravel/core/timer.hpp"
+#include "gravel/merge/merge.hpp"
+#include "sphere_grid.hpp"
+
+namespace gravel::merge {
+
+namespace {
+
+using particles::Field;
+using particles::ParticleSet;
+
+void validate(const ParticleSet& set, std::size_t n_core, const MergeParams& params) {
+  if (n_core > set.size())
+    throw std::invalid_argument("resolve_overlaps: n_core = " + std::to_string(n_core) + " exceeds the " +
+                                std::to_string(set.size()) + " particles");
+  if (set.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument("resolve_overlaps: too many particles for one rank");
+  if (!(params.density >= 0.0 && std::isfinite(params.density)))
+    throw std::invalid_argument("resolve_overlaps: density must be >= 0, got " + std::to_string(params.density));
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    if (!(set.mass[i] > 0.0 && std::isfinite(set.mass[i])))
+      throw std::invalid_argument("resolve_overlaps: particle id " + std::to_string(set.id[i]) +
+                                  " has mass " + std::to_string(set.mass[i]) + " (must be > 0)");
+    if (!(set.radius[i] >= 0.0 && std::isfinite(set.radius[i])) || !set.position[i].allFinite())
+      throw std::invalid_argument("resolve_overlaps: particle id " + std::to_string(set.id[i]) +
+                                  " has a non-finite position or an invalid radius");
+  }
+  std::vector<std::uint64_t> ids = set.id;
+  std::sort(ids.begin(), ids.end());
+  const auto dup = std::adjacent_find(ids.begin(), ids.end());
+  if (dup != ids.end())
+    throw std::invalid_argument("resolve_overlaps: particle id " + std::to_string(*dup) + " appears twice");
+}
+
+/// Core first (ascending id), then the others in the order asked for.
+std::vector<std::uint32_t> insertion_order(const ParticleSet& set, std::size_t n_core, InsertionOrder order) {
+  std::vector<std::uint32_t> idx(set.size());
+  std::iota(idx.begin(), idx.end(), 0u);
+  const auto by_id = [&](std::uint32_t a, std::uint32_t b) { return set.id[a] < set.id[b]; };
+  std::sort(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(n_core), by_id);
+  if (order == InsertionOrder::id)
+    std::sort(idx.begin() + static_cast<std::ptrdiff_t>(n_core), idx.end(), by_id);
+  else
+    std::sort(idx.begin() + static_cast<std::ptrdiff_t>(n_core), idx.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return set.mass[a] != set.mass[b] ? set.mass[a] > set.mass[b] : set.id[a] < set.id[b];
+    });
+  return idx;
+}
+
+class Resolver {
+ public:
+  Resolver(ParticleSet& set, std::size_t n_core, const MergeParams& params)
+      : set_(set), params_(params), core_(set.size(), 0), alive_(set.size(), 1),
+        grid_(set.size(), base_cell(set), lowest_corner(set)) {
+    std::fill(core_.begin(), core_.begin() + static_cast<std::ptrdiff_t>(n_core), 1);
+  }
+
+  /// Adds sphere i to the placed spheres, merging until it overlaps none of them.
+  void place(std::uint32_t i) {
+    for (;;) {
+      candidates_.clear();
+      grid_.for_each_candidate(set_.position[i], set_.radius[i], [&](std::uint32_t j) {
+        if (overlap(i, j)) candidates_.push_back(j);
+      });
+      if (candidates_.empty()) {
+        grid_.insert(i, set_.position[i], set_.radius[i]);
+        return;
+      }
+      const bool prefer_core = params_.core_overlap == CoreOverlap::absorb && !core_[i];
+      std::sort(candidates_.begin(), candidates_.end(), [&](std::uint32_t a, std::uint32_t b) {
+        if (prefer_core && core_[a] != core_[b]) return core_[a] > core_[b];
+        return set_.id[a] < set_.id[b];
+      });
+      candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+      // Merge with the first listed sphere i still overlaps; the product has grown and moved, so scan the
+      // list again from its start, and query the grid again once nothing listed overlaps.
+      for (std::size_t k = 0; k < candidates_.size(); ++k) {
+        const std::uint32_t j = candidates_[k];
+        if (!grid_.contains(j) || !overlap(i, j)) continue;
+        if (prefer_core && core_[j] && !core_[i]) {
+          set_body(set_, j, absorb(body_of(set_, j), body_of(set_, i)));
+          alive_[i] = 0;
+          ++report_.n_absorbed;
+          return;  // j keeps its place in the grid: its position and radius did not change
+        }
+        grid_.remove(j);
+        const bool i_survives = set_.id[i] < set_.id[j];
+        const std::uint32_t survivor = i_survives ? i : j, other = i_survives ? j : i;
+        set_body(set_, survivor, merge_pair(body_of(set_, i), body_of(set_, j), params_.density));
+        core_[survivor] = static_cast<std::uint8_t>(core_[i] | core_[j]);
+        alive_[other] = 0;
+        ++report_.n_merges;
+        i = survivor;
+        k = static_cast<std::size_t>(-1);  // rescan from the start
+      }
+    }
+  }
+
+  /// Drops the merged-away spheres, core first; returns the report.
+  MergeReport finish() {
+    std::vector<std::size_t> keep;
+    keep.reserve(set_.size());
+    for (int pass = 1; pass >= 0; --pass)
+      for (std::size_t i = 0; i < set_.size(); ++i)
+        if (alive_[i] && core_[i] == pass) keep.push_back(i);
+    report_.n_core = static_cast<std::size_t>(
+        std::count_if(keep.begin(), keep.end(), [&](std::size_t i) { return core_[i] != 0; }));
+    report_.n_final = keep.size();
+    set_.permute(std::span<const std::size_t>(keep));
+    return report_;
+  }
+
+ private:
+  [[nodiscard]] bool overlap(std::uint32_t i, std::uint32_t j) const {
+    const double reach = set_.radius[i] + set_.radius[j];
+    return (set_.position[i] - set_.position[j]).squaredNorm() < reach * reach;
+  }
+  static double base_cell(const ParticleSet& set) {
+    std::vector<double> r = set.radius;
+    if (r.empty()) return 1.0;
+    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+    const double median = r[r.size() / 2];
+    if (median > 0.0) return 2.0 * median;
+    const double largest = *std::max_element(r.begin(), r.end());
+    return largest > 0.0 ? 2.0 * largest : 1.0;
+  }
+  static Vec3 lowest_corner(const ParticleSet& set) {
+    Vec3 lo = Vec3::Zero();
+    if (!set.empty()) lo = set.position[0];
+    for (const Vec3& p : set.position) lo = lo.cwiseMin(p);
+    return lo;
+  }
+
+  ParticleSet& set_;
+  const MergeParams& params_;
+  std::vector<std::uint8_t> core_, alive_;
+  detail::SphereGrid grid_;
+  std::vector<std::uint32_t> candidates_;
+  MergeReport report_;
+};
+
+}  // namespace
+
+MergeReport resolve_overlaps(ParticleSet& set, std::size_t n_core, const MergeParams& params) {
+  Stopwatch clock;
+  validate(set, n_core, params);
+  set.require(Field::spin);
+  Resolver resolver(set, n_core, params);
+  for (const std::uint32_t i : insertion_order(set, n_core, params.order)) resolver.place(i);
+  MergeReport report = resolver.finish();
+  report.seconds = clock.seconds();
+  return report;
+}
+
+MergeReport add_ejecta(ParticleSet& set, const ParticleSet& ejecta, const MergeParams& params) {
+  const std::size_t n_core = set.size();
+  ParticleSet extra = ejecta;
+  for (const Field f : set.fields()) extra.require(f);
+  for (const Field f : extra.fields()) set.require(f);
+  set.reserve(n_core + extra.size());
+  for (std::size_t k = 0; k < extra.size(); ++k) set.append(extra, k);
+  return resolve_overlaps(set, n_core, params);
+}
+
+}  // namespace gravel::merge

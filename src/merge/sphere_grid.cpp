@@ -1,0 +1,65 @@
+#include "sphere_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gravel::merge::detail {
+
+SphereGrid::SphereGrid(std::size_t n, double base_cell, const Vec3& origin)
+    : base_cell_(base_cell), origin_(origin), levels_(n_levels), level_of_(n, not_in_grid), key_of_(n, 0),
+      slot_of_(n, 0) {
+  for (int l = 0; l < n_levels; ++l)
+    levels_[static_cast<std::size_t>(l)].cell = std::ldexp(base_cell, l - level_offset);
+}
+
+int SphereGrid::level_index(double radius, double base_cell) {
+  const double ratio = 2.0 * radius / base_cell;  // cell of level l holds diameters <= base_cell 2^l
+  if (!(ratio > 0.0)) return 0;
+  int exponent = 0;
+  const double mantissa = std::frexp(ratio, &exponent);  // ratio = mantissa 2^exponent, mantissa in [0.5, 1)
+  const int l = mantissa == 0.5 ? exponent - 1 : exponent;
+  return std::clamp(l + level_offset, 0, n_levels - 1);
+}
+
+std::int64_t SphereGrid::cell_coordinate(double x, double cell) {
+  const double c = std::floor(x / cell);
+  constexpr double limit = 4.0e18;  // far beyond any useful grid, and safely inside int64
+  return static_cast<std::int64_t>(std::clamp(c, -limit, limit));
+}
+
+void SphereGrid::insert(std::uint32_t i, const Vec3& centre, double radius) {
+  const int l = level_index(radius, base_cell_);
+  Level& level = levels_[static_cast<std::size_t>(l)];
+  const Vec3 rel = centre - origin_;
+  const std::uint64_t k = key(cell_coordinate(rel.x(), level.cell), cell_coordinate(rel.y(), level.cell),
+                              cell_coordinate(rel.z(), level.cell));
+  level.cells[k].push_back(i);
+  if (level.members.empty()) active_.push_back(l);
+  slot_of_[i] = static_cast<std::uint32_t>(level.members.size());
+  level.members.push_back(i);
+  level.max_radius = std::max(level.max_radius, radius);
+  level_of_[i] = static_cast<std::uint8_t>(l);
+  key_of_[i] = k;
+}
+
+void SphereGrid::remove(std::uint32_t i) {
+  const int l = level_of_[i];
+  Level& level = levels_[static_cast<std::size_t>(l)];
+  auto cell = level.cells.find(key_of_[i]);
+  auto& in_cell = cell->second;
+  *std::find(in_cell.begin(), in_cell.end(), i) = in_cell.back();
+  in_cell.pop_back();
+  if (in_cell.empty()) level.cells.erase(cell);
+  const std::uint32_t slot = slot_of_[i];
+  const std::uint32_t last = level.members.back();
+  level.members[slot] = last;
+  slot_of_[last] = slot;
+  level.members.pop_back();
+  if (level.members.empty()) {
+    active_.erase(std::find(active_.begin(), active_.end(), l));
+    level.max_radius = 0.0;
+  }
+  level_of_[i] = not_in_grid;
+}
+
+}  // namespace gravel::merge::detail
