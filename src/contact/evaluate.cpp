@@ -109,9 +109,12 @@ void Ssdem::pair_pass(double dt) {
   for (std::size_t first = 0; first < n_touching; first += kChunk)
     kernel(law, flat, P, touching_.data(), first, std::min(n_touching, first + kChunk), out);
 
-  // 4. Sums per body in pair order: the same bits for any thread count.
+  // 4. Sums per body in pair order: the same bits for any thread count. And the deepest overlap (ties:
+  // the first in pair order, which is fixed).
   std::fill(loads_.begin(), loads_.end(), Load{});
   Load* loads = loads_.data();
+  std::size_t deepest = n_touching;
+  double ratio = 0.0;
   for (std::size_t t = 0; t < n_touching; ++t) {
     const std::uint32_t k = touching_[t];
     Load& a = loads[pa[k]];
@@ -122,12 +125,8 @@ void Ssdem::pair_pass(double dt) {
     b.torque.x() += out.tbx[t], b.torque.y() += out.tby[t], b.torque.z() += out.tbz[t];
     dissipated += out.dissipated[t];
     stored += out.stored[t];
-  }
-  // The deepest overlap (ties: the first in pair order, which is fixed).
-  std::size_t deepest = n_touching;
-  double ratio = 0.0;
-  for (std::size_t t = 0; t < n_touching; ++t)
     if (out.overlap_ratio[t] > ratio) ratio = out.overlap_ratio[t], deepest = t;
+  }
   if (deepest < n_touching) {
     const std::uint32_t k = touching_[deepest];
     overlap.offer(ratio, id[pa[k]], id[pb[k]], ratio * std::min(state[pa[k]].radius, state[pb[k]].radius));

@@ -30,7 +30,7 @@ using namespace gravel;
 namespace {
 
 constexpr std::uint64_t kSeed = 31;
-constexpr int kSteps = 10;
+constexpr int kSteps = 30;  // one contact duration: contacts begin and end
 constexpr double kCompression = 0.99;  // positions scaled by this: neighbours overlap by up to ~2 % of R
 
 /// The scene, identical on every rank: ~3000 unit spheres of a random close packing, pressed together,
@@ -67,8 +67,8 @@ config::Ssdem law() {
 
 /// A run on one communicator, stepped as sim::kdk_step steps it (the integrator written out here: this
 /// suite links the contact module only). At every rebuild the decomposition is recomputed from a work
-/// column that changes with the rebuild count, so that particles, and with them pairs and their
-/// histories, change rank.
+/// that changes with the rebuild count, so that particles, and with them pairs and their histories,
+/// change rank.
 class Run {
  public:
   Run(const parallel::Communicator& comm, const particles::ParticleSet& all) : comm_(comm) {
@@ -96,6 +96,7 @@ class Run {
   std::unique_ptr<contact::Ssdem> ssdem;
   double dt = 0.0, k_n = 0.0;
   int rebuilds = 0;
+  std::uint64_t moved = 0;  // particles that changed rank at rebuilds after the first
 
  private:
   void kick(double h) {
@@ -105,9 +106,11 @@ class Run {
     if (!ssdem->rebuild_due(p, dt, comm_)) return;
     std::vector<contact::Entry> histories = ssdem->histories();
     std::vector<double> work(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) work[i] = 1.0 + static_cast<double>((p.id[i] * 7 + rebuilds * 3) % 5);
+    // One side of the cluster four times as costly as the other, the sides swapping at every rebuild.
+    for (std::size_t i = 0; i < p.size(); ++i) work[i] = (p.position[i].x() > 0.0) == (rebuilds % 2 == 0) ? 4.0 : 1.0;
     const domain::Decomposition d = domain::Decomposition::balance(p, work, comm_);
-    domain::migrate(p, d, comm_);
+    const std::uint64_t left = domain::migrate(p, d, comm_);
+    if (rebuilds > 0) moved += comm_.sum(left);
     ssdem->rebuild(p, dt, std::move(histories), comm_);
     ++rebuilds;
   }
@@ -202,6 +205,7 @@ struct Results {
   std::uint64_t touching_many = 0, touching_one = 0, touching_initial = 0;
   std::vector<std::uint64_t> touching_steps_many, touching_steps_one;
   int rebuilds_many = 0, rebuilds_one = 0;
+  std::uint64_t moved = 0;
   double dt_many = 0.0, dt_one = 0.0, k_n = 0.0;
   std::size_t n = 0;
 };
@@ -220,7 +224,7 @@ const Results& results() {
     out.initial_one = gather(one.p, self);
     out.touching_initial = many.ssdem->stats().touching;
     for (int s = 0; s < kSteps; ++s) {
-      if (s == 3 || s == 6) many.ssdem->request_rebuild(), one.ssdem->request_rebuild();
+      if (s == 5 || s == 12 || s == 20) many.ssdem->request_rebuild(), one.ssdem->request_rebuild();
       many.step();
       one.step();
       out.totals.push_back(totals(many.p, world));
@@ -235,6 +239,7 @@ const Results& results() {
     out.touching_one = one.ssdem->stats().touching;
     out.rebuilds_many = world.max(many.rebuilds);
     out.rebuilds_one = one.rebuilds;
+    out.moved = many.moved;
     return out;
   }();
   return r;
@@ -248,12 +253,17 @@ TEST(SsdemRanks, SceneHasManyContacts) {
   const Results& r = results();
   if (root())
     std::printf("  %zu spheres on %d rank(s), dt %.3e s, k_n %.3e N/m: %llu contacts at the start, %llu after %d "
-                "steps; %d rebuilds\n", r.n, parallel::Communicator().size(), r.dt_one, r.k_n,
-                static_cast<unsigned long long>(r.touching_initial), static_cast<unsigned long long>(r.touching_one),
-                kSteps, r.rebuilds_one);
+                "steps; %d rebuilds (decomposed run: %d), %llu particles changed rank at them\n", r.n,
+                parallel::Communicator().size(), r.dt_one, r.k_n, static_cast<unsigned long long>(r.touching_initial),
+                static_cast<unsigned long long>(r.touching_one), kSteps, r.rebuilds_one, r.rebuilds_many,
+                static_cast<unsigned long long>(r.moved));
   EXPECT_EQ(r.dt_many, r.dt_one);
   EXPECT_GT(r.touching_initial, 2 * r.n);  // several contacts per sphere
-  EXPECT_GE(r.rebuilds_one, 3);            // the first, and the two forced ones
+  EXPECT_GE(r.rebuilds_one, 4);            // the first, and the three forced ones
+  // The rebuilds moved particles between ranks, so histories were routed to new owners.
+  if (parallel::Communicator().size() > 1) {
+    EXPECT_GT(r.moved, r.n / 10);
+  }
 }
 
 // (a) Every pair once, with its reaction: the total force and the total torque about the origin vanish.
@@ -268,8 +278,8 @@ TEST(SsdemRanks, TotalForceAndAngularMomentumRateVanish) {
   if (root())
     std::printf("  |sum m a| / sum |m a|: %.2e;  |sum (r x m a + I dw/dt)| / sum of sizes: %.2e (over %zu "
                 "evaluations)\n", worst_force, worst_torque, r.totals.size());
-  EXPECT_LE(worst_force, 1e-13);
-  EXPECT_LE(worst_torque, 1e-13);
+  EXPECT_LE(worst_force, 1e-14);
+  EXPECT_LE(worst_torque, 1e-14);
 }
 
 // (b) The decomposed evaluation gives every particle what the one-rank evaluation gives it.
@@ -283,10 +293,12 @@ TEST(SsdemRanks, AccelerationsAndSpinRatesEqualOneRank) {
                 start.acceleration, start.spin_rate, kSteps, end.acceleration, end.spin_rate);
   EXPECT_EQ(start.missing, 0u);
   EXPECT_EQ(end.missing, 0u);
-  EXPECT_LE(start.acceleration, 1e-12);
-  EXPECT_LE(start.spin_rate, 1e-12);
-  EXPECT_LE(end.acceleration, 1e-10);
-  EXPECT_LE(end.spin_rate, 1e-10);
+  // The same pairs with the same inputs, summed per body in another order: round-off only.
+  EXPECT_LE(start.acceleration, 1e-13);
+  EXPECT_LE(start.spin_rate, 1e-13);
+  // After 30 steps of a dense granular flow, that round-off has grown (by ~100).
+  EXPECT_LE(end.acceleration, 1e-11);
+  EXPECT_LE(end.spin_rate, 1e-11);
 }
 
 // (c) After steps, rebuilds and migrations, the histories are those of the one-rank run.
@@ -329,9 +341,9 @@ TEST(SsdemRanks, HistoriesEqualOneRankAfterSteps) {
                 d_twist, d_energy);
   EXPECT_EQ(wrong_keys, 0u);
   EXPECT_EQ(wrong_age, 0u);
-  EXPECT_LE(d_shear, 1e-10);
-  EXPECT_LE(d_normal, 1e-10);
-  EXPECT_LE(d_roll, 1e-10);
-  EXPECT_LE(d_twist, 1e-10);
-  EXPECT_LE(d_energy, 1e-10);
+  EXPECT_LE(d_shear, 1e-12);
+  EXPECT_LE(d_normal, 1e-12);
+  EXPECT_LE(d_roll, 1e-12);
+  EXPECT_LE(d_twist, 1e-12);
+  EXPECT_LE(d_energy, 1e-12);
 }

@@ -14,6 +14,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "gravel/contact/bodies.hpp"
@@ -25,6 +26,7 @@
 namespace test_copy {
 #include "pair_kernel.inc"
 }  // namespace test_copy
+static_assert(std::is_same_v<decltype(&test_copy::evaluate_pairs), gravel::contact::detail::PairKernel>);
 
 using namespace gravel;
 using contact::BodyState;
@@ -38,8 +40,9 @@ namespace {
 constexpr double kDensity = 2000.0;  // kg/m^3
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-// The tolerances the kernel meets (max relative errors seen over all ISAs and laws are printed by the
-// tests and are a few 1e-15 at most; these leave a margin for other compilers and seeds).
+// The tolerances the kernel meets: the largest relative errors (printed by the tests) are 2e-14 over all
+// ISAs and laws (a Cundall-Strack spring rebuilt from the force, f - c u over k, at dt = 0), most are below
+// 5e-15; these leave a margin of 5 for other compilers. libm's cos and sin are within an ulp.
 constexpr double kTolerance = 1e-13;
 constexpr double kCosSinTolerance = 4e-16;  // absolute, |angle| up to 100 rad
 
@@ -72,8 +75,10 @@ struct Variant {
   double dt;
 };
 
+constexpr double kDt = 2e-5;  // s
+
 std::vector<Variant> variants() {
-  const double dt = 1e-4;
+  const double dt = kDt;
   std::vector<Variant> v;
   v.push_back({"all slots, pkdgrav slip", all_slots(false), dt});
   v.push_back({"all slots, Cundall-Strack", all_slots(true), dt});
@@ -86,11 +91,11 @@ std::vector<Variant> variants() {
   t.tangential = tangential(false, 1.0);
   v.push_back({"tangential without dashpot, pkdgrav slip", t, dt});
   dem::Law c = all_slots(false);
-  c.cohesion = dem::CohesionZhang{1e5, 0.45};
+  c.cohesion = dem::CohesionZhang{1e6, 0.45};
   v.push_back({"all slots and cohesion", c, dt});
   v.push_back({"all slots, dt = 0", all_slots(false), 0.0});
   dem::Law c0 = all_slots(true);
-  c0.cohesion = dem::CohesionZhang{1e5, 0.5};
+  c0.cohesion = dem::CohesionZhang{1e6, 0.5};
   v.push_back({"all slots, Cundall-Strack, cohesion, dt = 0", c0, 0.0});
   return v;
 }
@@ -123,12 +128,12 @@ Vec3 random_perpendicular(Rng& rng, const Vec3& n) {
   return t.normalized();
 }
 
-/// n_pairs touching pairs. Radii 0.05..0.15 m for a, b up to 100 times larger or smaller; overlaps up to
-/// 5 % of the smaller radius; velocities up to 1 m/s, spins up to 1 m/s / R (one pair in ten 300 times
+/// n_pairs touching pairs. Radii 5..15 mm for a, b up to 100 times larger or smaller; overlaps up to
+/// 5 % of the smaller radius; velocities up to 1 m/s, spins up to 1 m/s / R (one pair in ten 1000 times
 /// more: the transport angle then spans several quadrants). A quarter of the histories are new; the others
 /// have an old normal up to 0.3 rad from the current one (or exactly it) and springs from zero to twice the
 /// slip limit of the full law (tangential, rolling and twisting), so that both branches are taken.
-Pairs random_pairs(std::size_t n_pairs, std::uint64_t seed) {
+Pairs random_pairs(std::size_t n_pairs, std::uint64_t seed, bool grid = true) {
   Rng rng(seed);
   Pairs s;
   s.bodies.resize(2 * n_pairs);
@@ -144,22 +149,31 @@ Pairs random_pairs(std::size_t n_pairs, std::uint64_t seed) {
   const auto& q = std::get<dem::TwistingSds>(law.twisting);
   for (std::size_t k = 0; k < n_pairs; ++k) {
     BodyState A, B;
-    A.radius = rng.uniform(0.05, 0.15);
+    A.radius = rng.uniform(0.005, 0.015);
     B.radius = A.radius * std::pow(10.0, rng.uniform(-2.0, 2.0));
     if (k % 50 == 0) B.radius = A.radius;  // equal radii: l_a = l_b, no rolling correction
     if (k % 50 == 1) B.radius = 100.0 * A.radius;
     if (k % 50 == 2) B.radius = 0.01 * A.radius;
-    A.mass = kDensity * 4.0 / 3.0 * std::numbers::pi * std::pow(A.radius, 3);
-    B.mass = kDensity * 4.0 / 3.0 * std::numbers::pi * std::pow(B.radius, 3);
     const double r_min = std::min(A.radius, B.radius);
     double fraction = rng.uniform(0.0, 0.05);
     if (k % 20 == 3) fraction = 1e-6 * rng.uniform(0.5, 1.0);  // barely touching
     const double overlap = std::max(fraction, 1e-7) * r_min;
     const Vec3 n = random_unit(rng);
-    A.position = random_vector(rng, 10.0);
+    A.position = random_vector(rng, 0.25);
     B.position = A.position + (A.radius + B.radius - overlap) * n;
+    if (grid) {
+      // Centres on a grid of 2^-24 m within 2 m of each other: the components of x_b - x_a have at most
+      // 25 bits, so d^2 is exact with or without fused multiply-adds, and the overlap R_a + R_b - d is the
+      // same double in every ISA and in the reference. (Off the grid it differs by a few ulps of d, which
+      // is a relative error eps (R_a + R_b) / x of the overlap: large for a barely touching pair.)
+      auto snap = [](const Vec3& x) { return Vec3((x / 0x1p-24).array().round() * 0x1p-24); };
+      A.position = snap(A.position), B.position = snap(B.position);
+      B.radius = (B.position - A.position).norm() - A.radius + overlap;
+    }
+    A.mass = kDensity * 4.0 / 3.0 * std::numbers::pi * std::pow(A.radius, 3);
+    B.mass = kDensity * 4.0 / 3.0 * std::numbers::pi * std::pow(B.radius, 3);
     A.velocity = random_vector(rng, 1.0), B.velocity = random_vector(rng, 1.0);
-    const double fast = k % 10 == 4 ? 300.0 : 1.0;
+    const double fast = k % 10 == 4 ? 1000.0 : 1.0;
     A.spin = random_vector(rng, fast / A.radius), B.spin = random_vector(rng, fast / B.radius);
     A.half_spin = A.spin + random_vector(rng, 0.1 * A.spin.norm());
     B.half_spin = B.spin + random_vector(rng, 0.1 * B.spin.norm());
@@ -375,15 +389,6 @@ void compare(const dem::Law& law, double dt, const Pairs& s, const std::vector<d
     const dem::History h = after.history(p);
     const auto& r = ref.response;
     e.force = std::max(e.force, rel(Vec3(out.fx[t], out.fy[t], out.fz[t]), r.force, sc.force));
-    if (std::getenv("DEBUG_PAIR") && rel(Vec3(out.fx[t], out.fy[t], out.fz[t]), r.force, sc.force) > 1e-13) {
-      const dem::History& h0 = before[p];
-      std::printf("DBG pair %u: Ra %.17g Rb %.17g ov/rmin %.3e |va| %.3g |vb| %.3g |wa| %.3g |wb| %.3g fresh %d\n"
-                  "    kern F %.17g %.17g %.17g\n    ref  F %.17g %.17g %.17g scale %.3e\n    S_old %.3e "
-                  "S_new kern %.17g ref %.17g\n", p, A.radius, B.radius, ref.overlap_ratio, A.velocity.norm(),
-                  B.velocity.norm(), A.spin.norm(), B.spin.norm(), h0.normal_old.squaredNorm() == 0.0, out.fx[t], out.fy[t],
-                  out.fz[t], r.force.x(), r.force.y(), r.force.z(), sc.force, h0.shear.norm(), h.shear.norm(),
-                  ref.history.shear.norm());
-    }
     e.torque_a = std::max(e.torque_a, rel(Vec3(out.tax[t], out.tay[t], out.taz[t]), r.torque_i, sc.torque));
     e.torque_b = std::max(e.torque_b, rel(Vec3(out.tbx[t], out.tby[t], out.tbz[t]), r.torque_j, sc.torque));
     e.shear = std::max(e.shear, rel(h.shear, ref.history.shear, sc.shear));
@@ -475,17 +480,22 @@ void check_isa(const std::string& isa) {
 TEST(PairKernel, RandomPairsTakeEveryBranch) {
   const Pairs s = random_pairs(4000, 20240611);
   const dem::Law law = all_slots(false);
-  std::size_t old = 0, slip[3] = {0, 0, 0};
+  std::size_t old = 0, slip[3] = {0, 0, 0}, wide = 0;
   for (const std::uint32_t p : s.touching) {
     const dem::History h = s.pairs.history(p);
     if (h.normal_old.squaredNorm() == 0.0) continue;
     ++old;
-    const Branches b = branches(law, 1e-4, s.bodies[s.pairs.a[p]], s.bodies[s.pairs.b[p]], h);
+    const BodyState& A = s.bodies[s.pairs.a[p]];
+    const BodyState& B = s.bodies[s.pairs.b[p]];
+    const Vec3 n = (B.position - A.position).normalized();
+    wide += std::abs(0.5 * kDt * (A.half_spin + B.half_spin).dot((h.normal_old + n).normalized())) > std::numbers::pi / 4;
+    const Branches b = branches(law, kDt, s.bodies[s.pairs.a[p]], s.bodies[s.pairs.b[p]], h);
     slip[0] += b.tangential_slip, slip[1] += b.rolling_slip, slip[2] += b.twisting_slip;
   }
-  std::printf("  %zu touching pairs, %zu new, %zu old; slipping: tangential %zu, rolling %zu, twisting %zu\n",
-              s.touching.size(), s.n_fresh, old, slip[0], slip[1], slip[2]);
+  std::printf("  %zu touching pairs, %zu new, %zu old; slipping: tangential %zu, rolling %zu, twisting %zu; "
+              "transport angle beyond pi/4: %zu\n", s.touching.size(), s.n_fresh, old, slip[0], slip[1], slip[2], wide);
   EXPECT_GT(s.n_fresh, s.touching.size() / 8);
+  EXPECT_GT(wide, old / 100);  // the polynomial's range reduction is used
   for (const std::size_t n : slip) {
     EXPECT_GT(n, old / 10);      // slipping
     EXPECT_LT(n, old * 9 / 10);  // sticking
@@ -500,7 +510,7 @@ TEST(PairKernel, Avx512MatchesReference) { check_isa("avx512"); }
 // they agree with the reference; the same pairs evaluated as part of the whole list give the same results.
 TEST(PairKernel, RangeInTheMiddleTouchesOnlyItself) {
   const dem::Law law = all_slots(true);
-  const double dt = 1e-4;
+  const double dt = kDt;
   const KernelLaw k = contact::detail::flatten(law, dt);
   for (const std::string isa : {"sse2", "avx2", "avx512"}) {
     if (!supported(isa)) continue;
@@ -544,6 +554,25 @@ TEST(PairKernel, RangeInTheMiddleTouchesOnlyItself) {
   }
 }
 
+// Centres off the grid: the overlap R_a + R_b - d then differs between ISAs by the round-off of d (fused
+// multiply-adds in d^2), which is small against R_a + R_b, its natural scale — but not against a tiny
+// overlap. (Why the comparisons above put the centres on a grid.)
+TEST(PairKernel, OffGridOverlapAgreesToTheRoundOffOfTheDistance) {
+  const dem::Law law = normal_only();
+  for (const std::string isa : {"sse2", "avx2", "avx512"}) {
+    if (!supported(isa)) continue;
+    Pairs s = random_pairs(4000, 7, /*grid=*/false);
+    const std::vector<dem::History> before = histories(s.pairs);
+    Outputs out(s.touching.size());
+    kernels(isa).evaluate(contact::detail::flatten(law, kDt), reinterpret_cast<const double*>(s.bodies.data()),
+                          s.pairs, s.touching.data(), 0, s.touching.size(), out.view());
+    Errors e;
+    compare(law, kDt, s, before, s.pairs, out, 0, s.touching.size(), e);
+    e.print(isa.c_str(), "off the grid (only the overlap is asserted)");
+    EXPECT_LE(e.overlap_ratio, kTolerance) << isa;
+  }
+}
+
 TEST(PairKernel, BestIsTheWidestThisCpuRuns) {
   if (std::getenv("GRAVEL_SIMD")) GTEST_SKIP() << "GRAVEL_SIMD chooses the kernel";
   const std::string expected = supported("avx512") ? "avx512" : supported("avx2") ? "avx2" : "sse2";
@@ -553,20 +582,23 @@ TEST(PairKernel, BestIsTheWidestThisCpuRuns) {
 // The transport's polynomial cos and sin against libm, over many quadrants and at tiny angles.
 TEST(PairKernel, PolynomialCosSinMatchesLibm) {
   Rng rng(5);
-  double worst = 0.0, worst_angle = 0.0;
+  double worst = 0.0, worst_angle = 0.0, worst_small = 0.0;
   auto check = [&](double angle) {
     double c, s;
     test_copy::cos_sin(angle, c, s);
-    const double e = std::max(std::abs(c - std::cos(angle)), std::abs(s - std::sin(angle)));
+    // In units of the angle's own ulp beyond pi/4: the reduction subtracts q pi/2 in two doubles, and
+    // q * (pi/2)_hi rounds for q > 2, which is the error of an angle known to one ulp.
+    const double e = std::max(std::abs(c - std::cos(angle)), std::abs(s - std::sin(angle))) / std::max(1.0, std::abs(angle));
     if (!(e <= worst)) worst = e, worst_angle = angle;
+    if (std::abs(angle) <= std::numbers::pi / 4 && !(e <= worst_small)) worst_small = e;
   };
   for (int i = 0; i < 200000; ++i) check(rng.uniform(-100.0, 100.0));
   for (int i = 0; i < 20000; ++i) check(rng.uniform(-1.0, 1.0) * std::pow(10.0, rng.uniform(-12.0, 0.0)));
   for (int q = -64; q <= 64; ++q)  // quadrant boundaries and their neighbours
     for (const double d : {-1e-9, 0.0, 1e-9}) check(q * std::numbers::pi / 4 + d);
   check(0.0);
-  std::printf("  cos_sin: max |error| %.2e (at angle %.6g)\n", worst, worst_angle);
+  std::printf("  cos_sin: max |error| %.2e for |angle| <= pi/4; max |error| / max(1, |angle|) %.2e (at %.6g)\n",
+              worst_small, worst, worst_angle);
+  EXPECT_LE(worst_small, kCosSinTolerance);
   EXPECT_LE(worst, kCosSinTolerance);
-  // Sanity: the copy compiled here is the kernel's code, so its evaluate_pairs exists.
-  EXPECT_NE(&test_copy::evaluate_pairs, nullptr);
 }
