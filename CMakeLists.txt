@@ -103,7 +103,8 @@ gravel_module(analysis  DEPENDS gravel_particles gravel_parallel)
 gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis gravel_io gravel_ic)
 gravel_module(app       DEPENDS gravel_sim)
 # `gravel accuracy --plot` runs scripts/plot_accuracy.py from the source tree.
-target_compile_definitions(gravel_app PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `gravel bench contacts --ranks R` started on one rank runs itself under this mpirun.
+target_compile_definitions(gravel_app PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAVEL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 
 # libgravel: everything but main()
 add_library(libgravel INTERFACE)

@@ -71,6 +71,10 @@ struct ReferenceSample {
 /// The errors of p's accelerations (any order; particles found by id) against the reference.
 [[nodiscard]] ForceErrors errors_against(const ReferenceSample& reference, const particles::ParticleSet& p);
 
+/// The start of a shell command that runs this gravel binary under mpirun with `ranks` ranks
+/// (oversubscribed, and allowed as root when we are root).
+[[nodiscard]] std::string relaunch_under_mpirun(std::int64_t ranks);
+
 /// The dense-cluster contact scene of `gravel bench contacts`, stepped and timed.
 struct DenseClusterRun {
   std::int64_t n = 100000;

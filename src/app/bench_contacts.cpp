@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "bench.hpp"
 #include "commands.hpp"
@@ -18,15 +20,15 @@ namespace gravel::app {
 namespace {
 
 constexpr const char* kHelp = R"(usage: gravel bench contacts [--scene dense-cluster] [--n N] [--steps S] [--warmup W]
-                            [--threads K] [--gravity] [--json]
+                            [--threads K] [--ranks R] [--gravity] [--json]
 
 Steps an SSDEM scene with every contact slot on (Hooke + dashpot eps_n 0.5, tangential spring mu_s 0.5,
 rolling mu_r 0.1, twisting mu_t 0.1, beta 0.5, cohesion) and dt = contact duration / 30:
   dense-cluster: N equal spheres (R = 1 m, 2000 kg/m^3) of a random close packing (jammed, phi ~0.637) filling a
   ball, speeds uniform in [0, 0.1 m/s]; k_n from max_overlap = 1 % and max_speed = 0.14 m/s (so that the
   fastest head-on pair overlaps about 1 % of a radius); no gravity unless --gravity (tree, theta 0.7, order 4).
-Defaults: N = 100000, S = 500 measured steps after W = 50, all threads. Under mpirun, R ranks share the
-scene (ORB domains, ghosts). With --json, prints one JSON object:
+Defaults: N = 100000, S = 500 measured steps after W = 50, all threads. Under mpirun, the ranks share the
+scene (ORB domains, ghosts); --ranks R started on one rank runs itself under mpirun -np R. With --json, prints one JSON object:
   n, ranks, threads, steps, dt_s, k_n, s_per_step, particle_steps_per_s, contacts_per_particle (mean
   touching pairs per particle over the measured steps), candidates_per_particle, ns_per_contact_step (the
   pair loop's core-seconds per contact per step, all ranks), broad_phase_fraction, pair_loop_fraction,
@@ -124,7 +126,19 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   run.threads = static_cast<int>(o.integer("--threads", omp_get_max_threads()));
   run.gravity = args.flag("--gravity");
   const bool json = args.flag("--json");
+  const std::int64_t ranks = o.integer("--ranks", comm.size());
   o.finish();
+  if (ranks != comm.size()) {
+    if (comm.size() != 1 || ranks < 1)
+      throw UsageError("gravel bench contacts: --ranks " + std::to_string(ranks) + " under mpirun -np " +
+                       std::to_string(comm.size()) + " (give one or the other).");
+    // Started on one rank and asked for more: the same benchmark under mpirun.
+    const std::string command = relaunch_under_mpirun(ranks) + " bench contacts --scene " + scene + " --n " +
+                                std::to_string(run.n) + " --steps " + std::to_string(run.steps) + " --warmup " +
+                                std::to_string(run.warmup) + " --threads " + std::to_string(run.threads) +
+                                (run.gravity ? " --gravity" : "") + (json ? " --json" : "");
+    return std::system(command.c_str()) == 0 ? 0 : 1;
+  }
   if (scene != "dense-cluster")
     throw UsageError("gravel bench contacts: --scene must be dense-cluster, got \"" + scene + "\".");
   if (run.n < 10 || run.steps < 1 || run.warmup < 0 || run.threads < 1)
