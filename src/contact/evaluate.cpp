@@ -78,7 +78,8 @@ void Ssdem::pair_pass(double dt) {
     }
   }
 
-  // 2. The touching list; contacts that ended lose their history (what the springs held is dissipated).
+  // 2. The touching list; contacts that ended lose their history (what their friction springs held is
+  // dissipated: the limits vanish with the normal force).
   double dissipated = 0.0, stored = 0.0;
   touching_.resize(n_pairs);
   std::uint32_t* list = touching_.data();
@@ -145,9 +146,8 @@ void Ssdem::pair_pass(double dt) {
           c.history = dem::History{};
           continue;
         }
-        const double before = c.history.energy;
         const dem::Response r = dem::contact_response(law_.normal, tangential, rolling, twisting, cohesion, g, m, c.history, dt);
-        if (dt > 0.0) dissipated += -r.power * dt - (r.stored - before);
+        dissipated += r.dissipated;
         stored += r.stored;
         loads_[c.body].force += r.force;
         loads_[c.body].torque += r.torque_i;

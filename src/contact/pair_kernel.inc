@@ -50,7 +50,7 @@ struct Block {
   alignas(64) double ra[kBlock], rb[kBlock], ma[kBlock], mb[kBlock];
   // The pairs' histories, gathered here and scattered back, so that the stages touch only the block.
   alignas(64) double shx[kBlock], shy[kBlock], shz[kBlock], nox[kBlock], noy[kBlock], noz[kBlock];
-  alignas(64) double rox[kBlock], roy[kBlock], roz[kBlock], twist[kBlock], energy[kBlock];
+  alignas(64) double rox[kBlock], roy[kBlock], roz[kBlock], twist[kBlock];
   // Geometry and motion.
   alignas(64) double nx[kBlock], ny[kBlock], nz[kBlock], overlap[kBlock], la[kBlock], lb[kBlock];
   alignas(64) double rstar[kBlock], sqrt_mu[kBlock];
@@ -62,7 +62,8 @@ struct Block {
   // Results.
   alignas(64) double fx[kBlock], fy[kBlock], fz[kBlock];
   alignas(64) double tax[kBlock], tay[kBlock], taz[kBlock], tbx[kBlock], tby[kBlock], tbz[kBlock];
-  alignas(64) double spin_power[kBlock], stored[kBlock];
+  alignas(64) double dissipated[kBlock], stored[kBlock];  // as dem::Response
+  alignas(64) double held[kBlock];  // as dem::History::energy
 };
 
 /// v <- the two transport rotations of lane l (v a spring vector).
@@ -149,7 +150,7 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
       B.shx[l] = shx[k], B.shy[l] = shy[k], B.shz[l] = shz[k];
       B.nox[l] = nox[k], B.noy[l] = noy[k], B.noz[l] = noz[k];
       B.rox[l] = rox[k], B.roy[l] = roy[k], B.roz[l] = roz[k];
-      B.twist[l] = twist[k], B.energy[l] = energy[k];
+      B.twist[l] = twist[k];
     }
 
     // Geometry, surface velocity, normal force and cohesion (§2.1, 2.2, 2.6).
@@ -184,8 +185,9 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
       B.fx[l] = f_along * nx, B.fy[l] = f_along * ny, B.fz[l] = f_along * nz;
       B.tax[l] = B.tay[l] = B.taz[l] = 0.0;
       B.tbx[l] = B.tby[l] = B.tbz[l] = 0.0;
-      B.spin_power[l] = 0.0;
+      B.dissipated[l] = normal_damping * B.sqrt_mu[l] * un * un * dt;  // the dashpot's work
       B.stored[l] = stored;
+      B.held[l] = 0.0;
     }
 
     // The transport rotations, shared by the tangential and the rolling spring (§2.3 steps 1-2).
@@ -216,6 +218,7 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
 #pragma omp simd
       for (int l = 0; l < count; ++l) {
         double sx = B.shx[l], sy = B.shy[l], sz = B.shz[l];
+        const double old2 = sx * sx + sy * sy + sz * sz;  // kept by the transport (a rotation)
         transport(B, l, sx, sy, sz);
         const double utx = B.utx[l], uty = B.uty[l], utz = B.utz[l];
         sx += dt * utx, sy += dt * uty, sz += dt * utz;
@@ -241,7 +244,10 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
         sy = slip ? (cs ? cs_sy : 0.0) : sy;
         sz = slip ? (cs ? cs_sz : 0.0) : sz;
         B.shx[l] = sx, B.shy[l] = sy, B.shz[l] = sz;
-        B.stored[l] += 0.5 * k_t * (sx * sx + sy * sy + sz * sz);
+        const double new2 = sx * sx + sy * sy + sz * sz;
+        B.held[l] += 0.5 * k_t * new2;
+        const double slip_loss = (ftx * B.ux[l] + fty * B.uy[l] + ftz * B.uz[l]) * dt + 0.5 * k_t * (old2 - new2);
+        B.dissipated[l] += slip ? slip_loss : c_t * (utx * utx + uty * uty + utz * utz) * dt;
         B.fx[l] += ftx, B.fy[l] += fty, B.fz[l] += ftz;
         const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
         const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;  // n x F_t
@@ -266,6 +272,7 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
         const double ry = wry - twist_rate * ny + corr * ncy;
         const double rz = wrz - twist_rate * nz + corr * ncz;
         double thx = B.rox[l], thy = B.roy[l], thz = B.roz[l];
+        const double old2 = thx * thx + thy * thy + thz * thz;
         transport(B, l, thx, thy, thz);
         thx += dt * rx, thy += dt * ry, thz += dt * rz;
         double Mx = k_r * thx, My = k_r * thy, Mz = k_r * thz;
@@ -280,8 +287,10 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
         thy = slip ? thy - dt * ry : thy;
         thz = slip ? thz - dt * rz : thz;
         B.rox[l] = thx, B.roy[l] = thy, B.roz[l] = thz;
-        B.stored[l] += 0.5 * k_r * (thx * thx + thy * thy + thz * thz);
-        B.spin_power[l] -= Mx * wrx + My * wry + Mz * wrz;
+        const double new2 = thx * thx + thy * thy + thz * thz;
+        B.held[l] += 0.5 * k_r * new2;
+        const double slip_loss = (Mx * wrx + My * wry + Mz * wrz) * dt + 0.5 * k_r * (old2 - new2);
+        B.dissipated[l] += slip ? slip_loss : c_r * (rx * wrx + ry * wry + rz * wrz) * dt;
         B.tax[l] += Mx, B.tay[l] += My, B.taz[l] += Mz;
         B.tbx[l] -= Mx, B.tby[l] -= My, B.tbz[l] -= Mz;
       }
@@ -296,15 +305,17 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
         const double bt = beta_t * B.rstar[l];
         const double k_q = 2.0 * k_t * bt * bt;
         const double c_q = 2.0 * tangential_damping * B.sqrt_mu[l] * bt * bt;
-        double theta = B.twist[l] + dt * twist_rate;
+        const double theta_old = B.twist[l];
+        double theta = theta_old + dt * twist_rate;
         double torque = k_q * theta;
         const double limit = mu_t * mu_s * bt * B.fn_size[l];
         const bool slip = std::abs(torque) > limit;
         torque = slip ? std::copysign(limit, theta) : torque + c_q * twist_rate;
         theta = slip ? theta - dt * twist_rate : theta;
         B.twist[l] = theta;
-        B.stored[l] += 0.5 * k_q * theta * theta;
-        B.spin_power[l] -= torque * twist_rate;
+        B.held[l] += 0.5 * k_q * theta * theta;
+        const double slip_loss = torque * twist_rate * dt + 0.5 * k_q * (theta_old * theta_old - theta * theta);
+        B.dissipated[l] += slip ? slip_loss : c_q * twist_rate * twist_rate * dt;
         B.tax[l] += torque * nx, B.tay[l] += torque * ny, B.taz[l] += torque * nz;
         B.tbx[l] -= torque * nx, B.tby[l] -= torque * ny, B.tbz[l] -= torque * nz;
       }
@@ -314,9 +325,8 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
 #pragma omp simd
     for (int l = 0; l < count; ++l) {
       const std::size_t o = first + static_cast<std::size_t>(l);
-      const double power = -(B.fx[l] * B.ux[l] + B.fy[l] * B.uy[l] + B.fz[l] * B.uz[l]) + B.spin_power[l];
-      o_dissipated[o] = dt > 0.0 ? -power * dt - (B.stored[l] - B.energy[l]) : 0.0;
-      o_stored[o] = B.stored[l];
+      o_dissipated[o] = dt > 0.0 ? B.dissipated[l] : 0.0;
+      o_stored[o] = B.stored[l] + B.held[l];
       o_overlap[o] = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
       o_fx[o] = B.fx[l], o_fy[o] = B.fy[l], o_fz[o] = B.fz[l];
       o_tax[o] = B.tax[l], o_tay[o] = B.tay[l], o_taz[o] = B.taz[l];
@@ -328,7 +338,7 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
       shx[k] = B.shx[l], shy[k] = B.shy[l], shz[k] = B.shz[l];
       nox[k] = B.nx[l], noy[k] = B.ny[l], noz[k] = B.nz[l];
       rox[k] = B.rox[l], roy[k] = B.roy[l], roz[k] = B.roz[l];
-      twist[k] = B.twist[l], energy[k] = B.stored[l];
+      twist[k] = B.twist[l], energy[k] = B.held[l];
     }
   }
 }

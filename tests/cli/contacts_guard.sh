@@ -8,6 +8,15 @@ source "$(dirname "$0")/lib.sh"
 
 # The pile: equal spheres of radius 5 cm and density 2000 kg/m^3, no gravity.
 radius=0.05 density=2000 k_n=2e5 eps_n=0.4 steps=40
+default_initial="kind = \"sphere_cloud\"
+n = 64
+radius = \"$radius m\"
+density = \"$density kg/m^3\"
+packing_fraction = 0.3
+velocity_dispersion = \"0.1 m/s\""
+default_contacts="k_n = \"$k_n N/m\"
+eps_n = $eps_n
+steps_per_contact = $steps"
 write_config() {  # write_config FILE NAME DT [CONTACT_KEYS] [INITIAL]
   cat > "$1" <<TOML
 [run]
@@ -16,12 +25,7 @@ n_steps = ${N_STEPS:-20}
 dt = $3
 
 [initial]
-${5:-kind = "sphere_cloud"
-n = 64
-radius = "$radius m"
-density = "$density kg/m^3"
-packing_fraction = 0.3
-velocity_dispersion = "0.1 m/s"}
+${5:-$default_initial}
 
 [gravity]
 solver = "none"
@@ -30,15 +34,13 @@ solver = "none"
 model = "ssdem"
 
 [contacts.ssdem]
-${4:-k_n = "$k_n N/m"
-eps_n = $eps_n
-steps_per_contact = $steps}
+${4:-$default_contacts}
 
 [diagnostics]
 every = 5
 
 [output]
-dir = "out"
+dir = "${OUT:-out}"
 TOML
 }
 
@@ -74,7 +76,7 @@ if [ -e out ] && [ -n "$(ls -A out)" ]; then fail "the refused run left files in
 # 2. The same config with dt = "auto" runs, with dt = t_c / steps_per_contact.
 write_config auto.toml guard '"auto"'
 if "$GRAVEL" run auto.toml > auto.log 2> auto.err; then
-  $PY - out/guard/diagnostics.csv "$max_dt" <<'PY' || fail "auto: the step is not t_c / steps_per_contact"
+  $PY - out/diagnostics.csv "$max_dt" <<'PY' || fail "auto: the step is not t_c / steps_per_contact"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 expected = float(sys.argv[2])
@@ -106,10 +108,11 @@ with h5py.File(sys.argv[1], "r+") as f:
     print(int(f["id"][k]))
 PY
 )
-N_STEPS=200 write_config shot.toml shot '"auto"' 'max_speed = "1 m/s"
+OUT=shot N_STEPS=200 write_config shot.toml shot '"auto"' 'max_speed = "1 m/s"
 eps_n = 0.5' 'kind = "snapshot"
 file = "pile.h5"'
 expect_error projectile-guard "particle $projectile" "$GRAVEL" run shot.toml
+if [ ! -s shot/log.txt ]; then fail "projectile-guard: the run did not start (no shot/log.txt)"; fi
 if [ -s projectile-guard.err ] && ! grep -qE "particle [0-9]+ and particle [0-9]+ approach each other" projectile-guard.err; then
   fail "projectile-guard: the message does not name a pair that approaches: $(cat projectile-guard.err)"
 fi

@@ -19,7 +19,8 @@ struct History {
   Vec3 normal_old = Vec3::Zero();  // normal of the last step (zero: none yet)
   Vec3 roll = Vec3::Zero();        // rolling spring theta_r [rad]
   double twist = 0.0;              // twisting angle theta_t [rad]
-  double energy = 0.0;             // energy stored in the springs after the last step [J]
+  double energy = 0.0;             // held by the tangential, rolling and twisting springs after the last
+                                   // step [J]: lost when the contact ends (its friction limits vanish)
   std::uint32_t age = 0;           // steps in contact
 };
 
@@ -42,15 +43,20 @@ struct Motion {
   double reduced_mass;               // m_i m_j / (m_i + m_j); m_i for an immovable partner
 };
 
-/// Force on i (j receives the opposite) and the torques on i and j; and, for the energy budget, the rate
-/// at which the contact does work on the two bodies (with the predicted motion) and the energy its springs
-/// hold afterwards: over a step, dissipated = -power dt - (stored - history.energy before).
+/// Force on i (j receives the opposite) and the torques on i and j; and, for the energy budget, the energy
+/// the contact dissipated this step and the energy its springs hold afterwards.
+///
+/// Dissipated: the work of the dashpots (c u^2 dt) while a slot sticks; while it slips, the work of the
+/// force it applies (F.u dt, with the predicted motion) plus what its spring lost (1/2 k (s_old^2 -
+/// s_new^2): the reset or rescaled spring). The springs' own work is not counted, so an elastic contact
+/// dissipates exactly nothing: estimating it as F.u dt from the end-of-step force disagrees with the exact
+/// change of the stored energy by O(dt) and books per cent of the energy as lost at 30 steps per contact.
 struct Response {
   Vec3 force = Vec3::Zero();
   Vec3 torque_i = Vec3::Zero();
   Vec3 torque_j = Vec3::Zero();
-  double power = 0.0;   // W
-  double stored = 0.0;  // J
+  double dissipated = 0.0;  // J, this step (0 at dt = 0)
+  double stored = 0.0;      // J
 };
 
 /// Rotates v about the unit axis k by the angle with this cosine and sine (Rodrigues).
@@ -98,11 +104,14 @@ template <class Tan, class Roll, class Twist, class Coh>
     f_n += (cohesion.c * side * side) * n;  // attractive: towards j
   }
   r.force = f_n;
-  double stored = 0.5 * normal.k_n * g.overlap * g.overlap;
+  double dissipated = normal.damping * sqrt_mu * un * un * dt;
+  double stored = 0.5 * normal.k_n * g.overlap * g.overlap;  // normal spring and cohesion: elastic
   if constexpr (std::is_same_v<Coh, CohesionZhang>) {
     const double side = 2.0 * cohesion.beta * g.reduced_radius;
     stored -= cohesion.c * side * side * g.overlap;  // a constant attraction: potential -F_c x
   }
+
+  double held = 0.0;  // by the springs that have a friction limit
 
   // Tangential: the spring is transported with the contact, then stretched by the tangential motion.
   if constexpr (std::is_same_v<Tan, TangentialSpring>) {
@@ -111,6 +120,7 @@ template <class Tan, class Roll, class Twist, class Coh>
     Vec3 f_t = tangential.k_t * s + c_t * ut;
     const double limit = tangential.mu_s * f_n_size;
     const double size = f_t.norm();
+    const double old_size2 = h.shear.squaredNorm();  // the transport rotates: |s| is kept
     if (size > limit) {
       if (tangential.cundall_strack) {
         // Rescale the spring so the spring force sits at the limit, along the trial force.
@@ -122,9 +132,12 @@ template <class Tan, class Roll, class Twist, class Coh>
         const double ut_size = ut.norm();
         f_t = ut_size > 0.0 ? Vec3(std::min(limit, c_t * ut_size) / ut_size * ut) : Vec3::Zero();
       }
+      dissipated += f_t.dot(u) * dt + 0.5 * tangential.k_t * (old_size2 - s.squaredNorm());
+    } else {
+      dissipated += c_t * ut.squaredNorm() * dt;
     }
     h.shear = s;
-    stored += 0.5 * tangential.k_t * s.squaredNorm();
+    held += 0.5 * tangential.k_t * s.squaredNorm();
     r.force += f_t;
     // Torques of the tangential force about each centre: f_t at l_i n on i; -f_t at -l_j n on j (§2.5).
     const Vec3 n_cross_f = n.cross(f_t);
@@ -135,7 +148,6 @@ template <class Tan, class Roll, class Twist, class Coh>
   // Rolling and twisting: spring-dashpot-sliders on the relative spin (predicted spins).
   const Vec3 w_rel = m.spin_j - m.spin_i;
   const double twist_rate = w_rel.dot(n);
-  double spin_power = 0.0;  // of the rolling and twisting torques: +M on i, -M on j
   if constexpr (std::is_same_v<Roll, RollingSds>) {
     const double br = rolling.beta * g.reduced_radius;
     const double k_r = normal.k_n * br * br;
@@ -145,15 +157,17 @@ template <class Tan, class Roll, class Twist, class Coh>
     Vec3 torque = k_r * theta;
     const double limit = rolling.mu_r * br * f_n_size;  // mu_r beta R* |F_N|
     const double size = torque.norm();
+    const double old_size2 = h.roll.squaredNorm();
     if (size > limit) {
       torque = size > 0.0 ? Vec3(torque * (limit / size)) : Vec3::Zero();
       theta -= dt * w_roll;  // slipping: no damping, and the spring does not stretch further
+      dissipated += torque.dot(w_rel) * dt + 0.5 * k_r * (old_size2 - theta.squaredNorm());
     } else {
       torque += c_r * w_roll;
+      dissipated += c_r * w_roll.dot(w_rel) * dt;
     }
     h.roll = theta;
-    stored += 0.5 * k_r * theta.squaredNorm();
-    spin_power -= torque.dot(w_rel);
+    held += 0.5 * k_r * theta.squaredNorm();
     r.torque_i += torque;
     r.torque_j -= torque;
   }
@@ -165,26 +179,29 @@ template <class Tan, class Roll, class Twist, class Coh>
     }
     const double k_q = 2.0 * k_t * bt * bt;
     const double c_q = 2.0 * c_t * bt * bt;
-    double theta = h.twist + dt * twist_rate;
+    const double theta_old = h.twist;
+    double theta = theta_old + dt * twist_rate;
     double torque = k_q * theta;
     const double limit = twisting.mu_t * mu_s * bt * f_n_size;  // mu_t mu_s beta R* |F_N|
     if (std::abs(torque) > limit) {
       torque = std::copysign(limit, theta);
       theta -= dt * twist_rate;
+      dissipated += torque * twist_rate * dt + 0.5 * k_q * (theta_old * theta_old - theta * theta);
     } else {
       torque += c_q * twist_rate;
+      dissipated += c_q * twist_rate * twist_rate * dt;
     }
     h.twist = theta;
-    stored += 0.5 * k_q * theta * theta;
-    spin_power -= torque * twist_rate;
+    held += 0.5 * k_q * theta * theta;
     r.torque_i += torque * n;
     r.torque_j -= torque * n;
   }
-  // The force acts on i at the contact point and its opposite on j: power -F.u (u includes the spins).
-  r.power = -r.force.dot(u) + spin_power;
-  r.stored = stored;
+  // (The force acts on i at the contact point and its opposite on j, so it does work -F.u on the pair;
+  // the torques +M on i and -M on j do -M.w_rel.)
+  r.dissipated = dt > 0.0 ? dissipated : 0.0;
+  r.stored = stored + held;
   h.normal_old = n;
-  h.energy = stored;
+  h.energy = held;
   ++h.age;
   return r;
 }

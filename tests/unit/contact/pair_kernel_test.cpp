@@ -240,12 +240,11 @@ Reference reference(const dem::Law& law, double dt, const BodyState& A, const Bo
   dem::Motion m;
   geometry_and_motion(A, B, g, m);
   Reference out;
-  const double before = h.energy;
   std::visit([&](const auto& t, const auto& r, const auto& q, const auto& c) {
     out.response = dem::contact_response(law.normal, t, r, q, c, g, m, h, dt);
   }, law.tangential, law.rolling, law.twisting, law.cohesion);
   out.history = h;
-  out.dissipated = dt > 0.0 ? -out.response.power * dt - (out.response.stored - before) : 0.0;
+  out.dissipated = out.response.dissipated;
   out.overlap_ratio = g.overlap / std::min(A.radius, B.radius);
   return out;
 }

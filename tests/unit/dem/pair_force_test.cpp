@@ -81,7 +81,9 @@ TEST(PairForce, HeadOnRestitutionMatchesTheLinearSpringDashpot) {
         EXPECT_NEAR(s.duration, a.duration, 0.02 * a.duration);
         // A contact that begins exactly at a step misses half a step of dashpot impulse: its largest
         // overlap is too deep by up to 4.9 % (eps 0.2, 30 steps); from mid-step it is within 0.5 %.
-        if (phase > 0) EXPECT_NEAR(s.max_overlap, a.max_overlap, 0.02 * a.max_overlap);
+        if (phase > 0) {
+          EXPECT_NEAR(s.max_overlap, a.max_overlap, 0.02 * a.max_overlap);
+        }
         EXPECT_LT(s.momentum_drift, 1e-15);  // equal and opposite forces: momentum to round-off
       }
     }
