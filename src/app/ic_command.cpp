@@ -1,11 +1,16 @@
 #include <cstdio>
+#include <optional>
+#include <stdexcept>
+#include <string>
 
 #include "commands.hpp"
 #include "gravel/config/load.hpp"
 #include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/ic/generate.hpp"
+#include "gravel/ic/sph_impact.hpp"
 #include "gravel/io/snapshot.hpp"
+#include "gravel/io/sph_output.hpp"
 #include "gravel/io/ss.hpp"
 #include "gravel/parallel/agree.hpp"
 
@@ -14,6 +19,7 @@ namespace gravel::app {
 namespace {
 
 constexpr const char* kHelp = R"(usage: gravel ic KIND key=value ... -o FILE [--seed N]
+       gravel ic sph-impact [--n N] [--seed N] [--format miluphcuda|swift|text] -o FILE
 
 Generates initial conditions and writes them as a gravel HDF5 snapshot (FILE.h5, with an XDMF
 sidecar for ParaView) or a pkdgrav .ss file (FILE.ss). The keys are those of the [initial] section:
@@ -24,10 +30,64 @@ sidecar for ParaView) or a pkdgrav .ss file (FILE.ss). The keys are those of the
 
 Values may carry units: gravel ic plummer n=10000 total_mass="1e18 kg" scale_radius="5 km" -o p.h5
 The particles are in the centre-of-mass frame and identical for any number of MPI ranks.
+
+sph-impact writes a synthetic SPH end state (a cratered, rotating 25 km core of basalt with ejecta jets
+up to 1 km/s; N particles, default 400000) for the handoff, in miluphcuda or SWIFT HDF5 (SI; SWIFT in
+cgs) or as a text table (gzip-compressed if FILE ends in .gz). The default format is text for names
+ending in .txt, .dat, .csv or .gz, else miluphcuda.
 )";
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// gravel ic sph-impact: generated and written on rank 0 (the writers are serial).
+int sph_impact_command(const std::string& output, const std::optional<std::string>& n_text,
+                       const std::optional<std::string>& seed_text,
+                       const std::optional<std::string>& format_text, const parallel::Communicator& comm) {
+  const auto number = [](const std::optional<std::string>& text, const char* option, std::uint64_t fallback) {
+    if (!text) return fallback;
+    std::size_t used = 0;
+    unsigned long long value = 0;
+    try {
+      value = std::stoull(*text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text->size() || text->front() == '-')
+      throw UsageError(std::string("gravel ic sph-impact: ") + option + " needs a whole number, got \"" +
+                       *text + "\".");
+    return static_cast<std::uint64_t>(value);
+  };
+  ic::SphImpact parameters;
+  parameters.n = number(n_text, "--n", parameters.n);
+  const std::uint64_t seed = number(seed_text, "--seed", 1);
+  bool text_name = false;
+  for (const char* suffix : {".txt", ".dat", ".csv", ".gz"})
+    text_name = text_name || ends_with(output, suffix);
+  const std::string format = format_text.value_or(text_name ? "text" : "miluphcuda");
+  if (format != "miluphcuda" && format != "swift" && format != "text")
+    throw UsageError("gravel ic sph-impact: --format must be miluphcuda, swift or text, got \"" + format +
+                     "\".");
+  std::uint64_t n_core = 0;
+  std::uint64_t n_ejecta = 0;
+  parallel::agree(comm, [&] {
+    if (!comm.is_root()) return;
+    const ic::SphImpactState impact = ic::sph_impact(parameters, seed);
+    n_core = impact.n_core;
+    n_ejecta = impact.n_ejecta;
+    if (format == "miluphcuda")
+      io::write_miluphcuda(output, impact.state);
+    else if (format == "swift")
+      io::write_swift(output, impact.state);
+    else
+      io::write_sph_text(output, impact.state);
+  });
+  if (comm.is_root())
+    std::printf("wrote %llu SPH particles (%llu core, %llu ejecta) to %s\n",
+                static_cast<unsigned long long>(n_core + n_ejecta), static_cast<unsigned long long>(n_core),
+                static_cast<unsigned long long>(n_ejecta), output.c_str());
+  return 0;
 }
 
 }  // namespace
@@ -39,12 +99,20 @@ int ic_command(Arguments& args, const parallel::Communicator& comm) {
   }
   const auto output = args.option("-o");
   const auto seed_text = args.option("--seed");
+  const auto n_text = args.option("--n");
+  const auto format_text = args.option("--format");
   auto words = args.positional();
   if (words.empty()) throw UsageError("gravel ic needs a KIND (see gravel ic --help).");
   if (!output) throw UsageError("gravel ic needs an output file: -o FILE.h5 or -o FILE.ss.");
   std::string kind = words[0];
   for (char& c : kind)
     if (c == '-') c = '_';
+  if (kind == "sph_impact") {
+    if (words.size() > 1)
+      throw UsageError("gravel ic sph-impact takes no key=value words (see gravel ic --help).");
+    return sph_impact_command(*output, n_text, seed_text, format_text, comm);
+  }
+  if (n_text || format_text) throw UsageError("gravel ic: --n and --format are options of sph-impact only.");
 
   // The generator parameters go through the config reader, so they get the same units and checks.
   std::vector<std::string> overrides;

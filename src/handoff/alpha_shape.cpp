@@ -1,18 +1,23 @@
 // handoff: the alpha shape / alpha wrap of the SPH core (PHYSICS.md §6). The only CGAL translation unit of
 // the shape; everything CGAL stays in this file behind Shape::Impl.
 //
-// Choice of surface (measured here, Debian 12, CGAL 5.5.1, 1 thread; numbers in the handoff report and in
-// tests/unit/handoff/alpha_shape_test.cpp):
-//  * The regularized alpha shape passes through the outermost particles, which sit about half a spacing
-//    inside the body's real surface (each SPH particle stands for a cell of volume d^3 around it). Its
-//    volume is therefore short by about (surface area) * d / 2: 7-10 % for the 2e4-5e4-particle test bodies,
-//    3 % for a 4e5-particle 50-km sphere. Its boundary is also not always a 2-manifold (edges shared by
-//    four REGULAR facets where two parts touch along an edge), so Side_of_triangle_mesh cannot be trusted
-//    on it without repair; point location in the alpha complex is exact instead.
-//  * CGAL::alpha_wrap_3 of the points with the same alpha and offset = d / 2 is watertight, 2-manifold and
-//    self-intersection free by construction and sits where the body's surface is: volumes within about
-//    1 % of the exact solid in the tests. So alpha_wrap is the default; the alpha shape is still built to
-//    find the optimal alpha and count the solid components.
+// Choice of surface (measured with tests/unit/handoff/alpha_shape_test.cpp, Debian 12, CGAL 5.5.1, 1 thread;
+// points = a cubic lattice of spacing d jittered by +-0.15 d, filling the solid; alpha radius 2 d):
+//  * The regularized alpha shape passes through the outermost particles, which sit inside the body's real
+//    surface (each SPH particle stands for a cell of volume ~d^3 around it). Its volume is short by about
+//    the area times the depth of that layer: -11.3 % for a 25-d cube (it is the (L - d)^3 hull to +0.2 %),
+//    -5.2 % for an 18-d sphere with a 9-d bite (2.3e4 points), -1.9 % for a 47-d one (4.1e5 points). On these
+//    lattice-like inputs its boundary happened to be a closed 2-manifold, but nothing guarantees that for
+//    noisy SPH data (two parts touching along an edge give an edge of four REGULAR facets), so its inside
+//    test is point location in the alpha complex (exact), not Side_of_triangle_mesh.
+//  * CGAL::alpha_wrap_3 of the points with the same alpha is watertight, 2-manifold and self-intersection
+//    free by construction, and its offset puts the surface back where the body's is: offset d/2 gives
+//    -1.5 % (cube) and +3.1 % (bitten sphere: on a curved surface the outermost particles lie nearer the
+//    surface); the offset fitted to the known SPH volume (sum m / rho) gives -0.4 %, +0.1 % and, at 4.1e5
+//    points, +0.2 %. Cost at 4.1e5 points: alpha shape ~12 s CPU (Delaunay ~5 s of it), wrap 3.5 s (two
+//    wraps), 2e5 point-in-mesh tests (AABB tree) 0.1 s; ~0.9 GB peak. So alpha_wrap is the default surface;
+//    the alpha shape is still built, for the optimal alpha, the number of solid components, and the first
+//    guess of the offset (then freed before the wrap).
 #include <CGAL/Alpha_shape_3.h>
 #include <CGAL/Alpha_shape_cell_base_3.h>
 #include <CGAL/Alpha_shape_vertex_base_3.h>
@@ -24,6 +29,7 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
 #include <CGAL/alpha_wrap_3.h>
 
 #include <algorithm>
@@ -49,7 +55,9 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 using Vb = CGAL::Alpha_shape_vertex_base_3<K>;
-using Cb = CGAL::Alpha_shape_cell_base_3<K>;
+// Cells carry an index (for the union-find of one_component_alpha below).
+using Cb = CGAL::Alpha_shape_cell_base_3<
+    K, CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, K, CGAL::Delaunay_triangulation_cell_base_3<K>>>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
 using AlphaShape = CGAL::Alpha_shape_3<Delaunay>;
@@ -109,6 +117,7 @@ struct Shape::Impl {
   double alpha_shape_volume = 0.0;
   int n_components = 0;
   double alpha_radius = 0.0;
+  double offset = 0.0;  // of the wrap [m]
   double optimal_alpha_radius = 0.0;
   bool closed_manifold = false;
   Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
@@ -153,7 +162,105 @@ bool boundary_mesh(const AlphaShape& as, Mesh& mesh) {
   }
   const bool manifold = PMP::orient_polygon_soup(points, triangles);
   PMP::polygon_soup_to_polygon_mesh(points, triangles, mesh);
+  // orient_polygon_soup may flip components to make them consistent; outward is what volume() expects.
+  if (CGAL::is_closed(mesh) && PMP::volume(mesh) < 0.0) PMP::reverse_face_orientations(mesh);
   return manifold;
+}
+
+/// CGAL's find_optimal_alpha(1), same answer, ~20x faster: CGAL binary-searches the alpha spectrum for
+/// the smallest alpha >= find_alpha_solid() (every point on the shape) with at most one solid component,
+/// and each probe counts the components by a full traversal of the cells through a hash set (56 of the
+/// 80 s of a 4e5-point alpha shape, measured). Here one union-find pass over the cells sorted by alpha
+/// gives the number of components after every prefix, and the same binary search (the same probes, in
+/// the same order: the count is not monotone in alpha for ragged point sets, so only the same search gives
+/// the same answer) looks the counts up. REGULARIZED mode: the spectrum is the cells' alphas, and a finite
+/// cell is INTERIOR iff its alpha <= alpha. Returns +infinity if no alpha gives one component.
+double one_component_alpha(AlphaShape& as) {
+  std::vector<AlphaShape::Cell_handle> cells;
+  cells.reserve(as.number_of_finite_cells());
+  for (auto c = as.finite_cells_begin(); c != as.finite_cells_end(); ++c) {
+    c->info() = static_cast<std::uint32_t>(cells.size());
+    cells.push_back(c);
+  }
+  std::vector<std::uint32_t> order(cells.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return cells[a]->get_alpha() < cells[b]->get_alpha(); });
+  std::vector<std::uint32_t> parent(cells.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<std::uint8_t> added(cells.size(), 0);
+  std::vector<double> sorted_alpha(cells.size());
+  std::vector<std::uint32_t> components_after(cells.size());  // after adding order[0..k]
+  std::uint32_t components = 0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const std::uint32_t c = order[k];
+    added[c] = 1;
+    ++components;
+    for (int i = 0; i < 4; ++i) {
+      const auto neighbour = cells[c]->neighbor(i);
+      if (as.is_infinite(neighbour)) continue;
+      const std::uint32_t n = neighbour->info();
+      if (!added[n]) continue;
+      const std::uint32_t a = find(c), b = find(n);
+      if (a != b) {
+        parent[a] = b;
+        --components;
+      }
+    }
+    sorted_alpha[k] = cells[c]->get_alpha();
+    components_after[k] = components;
+  }
+  const auto n_components = [&](double alpha) -> std::uint32_t {  // = as.number_of_solid_components(alpha)
+    const auto k = std::upper_bound(sorted_alpha.begin(), sorted_alpha.end(), alpha) - sorted_alpha.begin();
+    return k == 0 ? 0u : components_after[static_cast<std::size_t>(k - 1)];
+  };
+  // The search of CGAL 5.5.1's Alpha_shape_3::find_optimal_alpha, with n_components for the probes.
+  const double alpha_solid = as.find_alpha_solid();
+  auto first = as.alpha_lower_bound(alpha_solid);
+  const auto last = as.alpha_end();
+  if (first == last) return std::numeric_limits<double>::infinity();
+  if (n_components(alpha_solid) == 1) return *first;
+  std::ptrdiff_t len = last - first - 1;
+  while (len > 0) {
+    const std::ptrdiff_t half = len / 2;
+    const auto middle = first + half;
+    if (n_components(*middle) > 1) {
+      first = middle + 1;
+      len = len - half - 1;
+    } else {
+      len = half;
+    }
+  }
+  if (n_components(*first) <= 1) return *first;
+  return first + 1 == last ? std::numeric_limits<double>::infinity() : *(first + 1);
+}
+
+/// Total area of the REGULAR facets (the alpha shape's boundary).
+double boundary_area(const AlphaShape& as) {
+  std::vector<AlphaShape::Facet> facets;
+  as.get_alpha_shape_facets(std::back_inserter(facets), AlphaShape::REGULAR);
+  double area = 0.0;
+  for (const AlphaShape::Facet& f : facets) {
+    const Point& a = f.first->vertex((f.second + 1) % 4)->point();
+    const Point& b = f.first->vertex((f.second + 2) % 4)->point();
+    const Point& c = f.first->vertex((f.second + 3) % 4)->point();
+    area += std::sqrt(CGAL::squared_area(a, b, c));
+  }
+  return area;
+}
+
+/// CGAL::alpha_wrap_3 of the points into `mesh` (replaced), checked to bound a volume.
+void wrap(const std::vector<Point>& points, double alpha, double offset, Mesh& mesh) {
+  mesh.clear();
+  CGAL::alpha_wrap_3(points, alpha, offset, mesh);
+  mesh.collect_garbage();
+  if (!CGAL::is_closed(mesh) || !PMP::does_bound_a_volume(mesh))
+    throw PhysicsError("CGAL::alpha_wrap_3 returned a mesh that does not bound a volume (" +
+                       std::to_string(mesh.number_of_faces()) + " faces)");
 }
 
 void write_off(const Mesh& mesh, const std::string& path) {
@@ -212,6 +319,8 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
   if (params.surface == ShapeSurface::alpha_wrap && !(params.surface_offset > 0.0 && std::isfinite(params.surface_offset)))
     throw ConfigError("handoff.surface_offset must be > 0 (in SPH spacings), got " +
                       std::to_string(params.surface_offset));
+  if (!(params.volume >= 0.0 && std::isfinite(params.volume)))
+    throw ConfigError("handoff.volume must be >= 0 (0: unknown), got " + std::to_string(params.volume));
   if (points.size() < 4)
     throw PhysicsError("the alpha shape needs at least 4 core particles, got " + std::to_string(points.size()));
 
@@ -226,15 +335,25 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
   if (as->dimension() < 3)
     throw PhysicsError("the " + std::to_string(points.size()) +
                        " core particles are coplanar (or collinear); they bound no volume");
-  const auto optimal = as->find_optimal_alpha(1);
-  const double optimal_alpha = optimal == as->alpha_end() ? std::numeric_limits<double>::infinity() : *optimal;
+  const auto cgal_optimum = [&] {
+    const auto optimal = as->find_optimal_alpha(1);
+    return optimal == as->alpha_end() ? std::numeric_limits<double>::infinity() : *optimal;
+  };
   const double requested = params.alpha_multiple * params.spacing;
-  double alpha = std::max(requested * requested, optimal_alpha);
-  if (!std::isfinite(alpha)) alpha = as->get_nth_alpha(static_cast<int>(as->number_of_alphas()));  // largest
-  as->set_alpha(alpha);
-  impl->alpha_radius = std::sqrt(alpha);
+  double optimal_alpha = params.cgal_optimal_alpha ? cgal_optimum() : one_component_alpha(*as);
+  const auto choose = [&] {
+    double alpha = std::max(requested * requested, optimal_alpha);
+    if (!std::isfinite(alpha)) alpha = as->get_nth_alpha(static_cast<int>(as->number_of_alphas()));  // largest
+    as->set_alpha(alpha);
+    impl->alpha_radius = std::sqrt(alpha);
+    impl->n_components = static_cast<int>(as->number_of_solid_components());
+  };
+  choose();
+  if (impl->n_components != 1 && !params.cgal_optimal_alpha && std::isfinite(optimal_alpha)) {
+    optimal_alpha = cgal_optimum();  // cannot happen unless the counts above disagree with CGAL's: ask it
+    choose();
+  }
   impl->optimal_alpha_radius = std::sqrt(optimal_alpha);
-  impl->n_components = static_cast<int>(as->number_of_solid_components());
   for (auto c = as->finite_cells_begin(); c != as->finite_cells_end(); ++c)
     if (as->classify(c) == AlphaShape::INTERIOR)
       impl->alpha_shape_volume += tetra_volume(c->vertex(0)->point(), c->vertex(1)->point(),
@@ -249,14 +368,28 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
     impl->alpha_shape = std::move(as);
     impl->hint = impl->alpha_shape->infinite_cell();
   } else {
+    // Offset: fixed, or from the known volume, V(t) ~ V_alpha + A_alpha t to first order, then one secant
+    // step on the wrap's own volume and area if that was not within 0.2 %.
+    double offset = params.surface_offset * params.spacing;
+    const double min_offset = 0.02 * params.spacing, max_offset = 2.0 * params.spacing;
+    if (params.volume > 0.0) {
+      const double area = boundary_area(*as);
+      if (area > 0.0) offset = std::clamp((params.volume - impl->alpha_shape_volume) / area, min_offset, max_offset);
+    }
     as.reset();  // the Delaunay triangulation is the big memory item; the wrap does not need it
-    CGAL::alpha_wrap_3(cgal_points, impl->alpha_radius, params.surface_offset * params.spacing, impl->mesh);
-    impl->mesh.collect_garbage();
-    impl->closed_manifold = CGAL::is_closed(impl->mesh) && PMP::does_bound_a_volume(impl->mesh);
-    if (!impl->closed_manifold)
-      throw PhysicsError("CGAL::alpha_wrap_3 returned a mesh that does not bound a volume (" +
-                         std::to_string(impl->mesh.number_of_faces()) + " faces)");
+    wrap(cgal_points, impl->alpha_radius, offset, impl->mesh);
     impl->volume = PMP::volume(impl->mesh);
+    if (params.volume > 0.0 && std::fabs(impl->volume / params.volume - 1.0) > 0.002) {
+      const double area = PMP::area(impl->mesh);
+      const double next = std::clamp(offset + (params.volume - impl->volume) / area, min_offset, max_offset);
+      if (next != offset) {
+        offset = next;
+        wrap(cgal_points, impl->alpha_radius, offset, impl->mesh);
+        impl->volume = PMP::volume(impl->mesh);
+      }
+    }
+    impl->offset = offset;
+    impl->closed_manifold = true;
     impl->side = std::make_unique<SideOfMesh>(impl->mesh);
   }
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
@@ -277,6 +410,7 @@ double Shape::alpha_shape_volume() const { return impl_->alpha_shape_volume; }
 int Shape::n_components() const { return impl_->n_components; }
 double Shape::alpha_radius() const { return impl_->alpha_radius; }
 double Shape::optimal_alpha_radius() const { return impl_->optimal_alpha_radius; }
+double Shape::surface_offset() const { return impl_->offset; }
 bool Shape::closed_manifold() const { return impl_->closed_manifold; }
 std::size_t Shape::n_vertices() const { return impl_->mesh.number_of_vertices(); }
 std::size_t Shape::n_faces() const { return impl_->mesh.number_of_faces(); }

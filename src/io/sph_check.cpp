@@ -18,11 +18,15 @@ std::string vector_text(const Vec3& v) {
   throw IoError(file + ": " + field + " of " + where + " is " + value + "; " + rule + ".");
 }
 
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+bool positive(double x) {
+  return std::isfinite(x) && x > 0.0;
+}
 
 }  // namespace
 
-std::string particle_at(std::size_t i) { return "particle " + std::to_string(i); }
+std::string particle_at(std::size_t i) {
+  return "particle " + std::to_string(i);
+}
 
 void check_lengths(const SphState& state, const std::string& file) {
   const std::size_t n = state.size();

@@ -13,8 +13,8 @@ void require_dataset(hid_t group, const std::string& name, const std::string& fi
     throw IoError(file + ": dataset " + label + " (" + meaning + ") is missing.");
 }
 
-std::size_t dataset_rows(hid_t group, const std::string& name, std::size_t components, const std::string& file,
-                         const std::string& label) {
+std::size_t dataset_rows(hid_t group, const std::string& name, std::size_t components,
+                         const std::string& file, const std::string& label) {
   const H5T_class_t kind = h5::dataset_class(group, name, file);
   if (kind != H5T_INTEGER && kind != H5T_FLOAT)
     throw IoError(file + ": dataset " + label + " is " + h5::dataset_type_name(group, name, file) +
@@ -54,20 +54,21 @@ void write_whole(hid_t group, const std::string& name, hid_t file_type, hid_t me
                  std::size_t components, const void* data, const std::string& file) {
   const std::string what = "write dataset " + name;
   const hsize_t dims[2] = {rows, components};
-  h5::Handle space =
-      h5::own(H5Screate_simple(components == 1 ? 1 : 2, dims, nullptr), H5Sclose, file, what);
-  h5::Handle dataset = h5::own(
-      H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, file,
-      what);
+  h5::Handle space = h5::own(H5Screate_simple(components == 1 ? 1 : 2, dims, nullptr), H5Sclose, file, what);
+  h5::Handle dataset =
+      h5::own(H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              H5Dclose, file, what);
   if (rows == 0) return;  // no storage to write to
   h5::check(H5Dwrite(dataset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file, what);
 }
 
 h5::Handle create_serial(const std::string& path, const std::string& name) {
-  h5::Handle fcpl = h5::own(H5Pcreate(H5P_FILE_CREATE), H5Pclose, name, "create a file creation property list");
+  h5::Handle fcpl =
+      h5::own(H5Pcreate(H5P_FILE_CREATE), H5Pclose, name, "create a file creation property list");
   h5::check(H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), name,
             "track creation order");
-  return h5::own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose, name, "create the file");
+  return h5::own(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose, name,
+                 "create the file");
 }
 
 }  // namespace gravel::io::sph

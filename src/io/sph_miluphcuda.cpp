@@ -32,8 +32,9 @@ SphState read_miluphcuda(const std::string& path, const SphUnits& units) {
   }
   const bool with_damage = h5::has_dataset(file, "DIM_root_of_damage_tensile");
   if (with_damage)
-    sph::expect_rows(sph::dataset_rows(file, "DIM_root_of_damage_tensile", 1, path, "/DIM_root_of_damage_tensile"),
-                     n, path, "/DIM_root_of_damage_tensile", "/x");
+    sph::expect_rows(
+        sph::dataset_rows(file, "DIM_root_of_damage_tensile", 1, path, "/DIM_root_of_damage_tensile"), n,
+        path, "/DIM_root_of_damage_tensile", "/x");
 
   SphState state;
   state.source = path;
@@ -51,7 +52,8 @@ SphState read_miluphcuda(const std::string& path, const SphUnits& units) {
   }
   if (h5::has_dataset(file, "time")) {
     const auto rows = sph::dataset_rows(file, "time", 1, path, "/time");
-    if (rows != 1) throw IoError(path + ": dataset /time holds " + std::to_string(rows) + " values, expected 1.");
+    if (rows != 1)
+      throw IoError(path + ": dataset /time holds " + std::to_string(rows) + " values, expected 1.");
     sph::read_whole(file, "time", H5T_NATIVE_DOUBLE, &state.time, path, "/time");
     if (!std::isfinite(state.time)) throw IoError(path + ": dataset /time is not finite.");
   }

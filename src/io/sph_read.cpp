@@ -22,7 +22,8 @@ bool has_hdf5_signature(const std::string& path) {
   if (!in) return false;
   in.seekg(0, std::ios::end);
   const auto size = static_cast<std::uint64_t>(in.tellg());
-  for (std::uint64_t offset = 0; offset + kSignature.size() <= size; offset = offset == 0 ? 512 : 2 * offset) {
+  for (std::uint64_t offset = 0; offset + kSignature.size() <= size;
+       offset = offset == 0 ? 512 : 2 * offset) {
     std::array<char, 8> bytes{};
     in.seekg(static_cast<std::streamoff>(offset));
     if (!in.read(bytes.data(), bytes.size())) return false;
@@ -47,10 +48,14 @@ std::optional<SphFormat> sph_format_from_name(std::string_view name) noexcept {
 
 std::string_view sph_format_name(SphFormat format) noexcept {
   switch (format) {
-    case SphFormat::automatic: return "auto";
-    case SphFormat::miluphcuda: return "miluphcuda";
-    case SphFormat::swift: return "swift";
-    case SphFormat::text: return "text";
+    case SphFormat::automatic:
+      return "auto";
+    case SphFormat::miluphcuda:
+      return "miluphcuda";
+    case SphFormat::swift:
+      return "swift";
+    case SphFormat::text:
+      return "text";
   }
   return "?";
 }
@@ -61,16 +66,18 @@ SphFormat detect_sph_format(const std::string& path) {
   if (!has_hdf5_signature(path)) {
     for (std::string_view suffix : {".h5", ".hdf5", ".hdf"})
       if (ends_with(path, suffix))
-        throw IoError(path + ": the name says HDF5 but the file is not HDF5 (no HDF5 signature); it may be "
-                             "truncated.");
+        throw IoError(path +
+                      ": the name says HDF5 but the file is not HDF5 (no HDF5 signature); it may be "
+                      "truncated.");
     return SphFormat::text;
   }
   h5::QuietErrors quiet;
   h5::Handle file = h5::open_serial(path);
   if (H5Lexists(file, "PartType0", H5P_DEFAULT) > 0) return SphFormat::swift;
   if (h5::has_dataset(file, "x")) return SphFormat::miluphcuda;
-  throw IoError(path + ": an HDF5 file with neither /PartType0 (SWIFT, Gadget) nor /x (miluphcuda), so not an "
-                       "SPH state gravel can read.");
+  throw IoError(path +
+                ": an HDF5 file with neither /PartType0 (SWIFT, Gadget) nor /x (miluphcuda), so not an "
+                "SPH state gravel can read.");
 }
 
 SphState read_sph(const std::string& path, const SphReadOptions& options) {
@@ -80,10 +87,13 @@ SphState read_sph(const std::string& path, const SphReadOptions& options) {
     if (!std::filesystem::is_regular_file(path, ec)) throw IoError(path + ": no such SPH file.");
   }
   switch (format) {
-    case SphFormat::miluphcuda: return read_miluphcuda(path, options.units);
-    case SphFormat::swift: return read_swift(path, options.units);
+    case SphFormat::miluphcuda:
+      return read_miluphcuda(path, options.units);
+    case SphFormat::swift:
+      return read_swift(path, options.units);
     case SphFormat::text:
-    case SphFormat::automatic: break;
+    case SphFormat::automatic:
+      break;
   }
   return read_sph_text(path, options.columns, options.units);
 }

@@ -55,7 +55,9 @@ std::optional<std::string> first_present(hid_t group, std::initializer_list<cons
   return std::nullopt;
 }
 
-std::string label(const std::string& name) { return std::string(kGas) + "/" + name; }
+std::string label(const std::string& name) {
+  return std::string(kGas) + "/" + name;
+}
 
 }  // namespace
 
@@ -67,6 +69,7 @@ SphState read_swift(const std::string& path, const SphUnits& fallback_units) {
   SphState state;
   state.source = path;
   std::optional<double> table_mass;
+  std::optional<double> header_count;  // /Header NumPart_ThisFile[0]
   if (has_group(file, "/Header")) {
     h5::Handle header = h5::own(H5Gopen2(file, "/Header", H5P_DEFAULT), H5Gclose, path, "open group /Header");
     if (h5::has_attribute(header, "NumFilesPerSnapshot")) {
@@ -76,6 +79,10 @@ SphState read_swift(const std::string& path, const SphUnits& fallback_units) {
                       " files (/Header NumFilesPerSnapshot); only single-file snapshots can be read.");
     }
     if (h5::has_attribute(header, "Time")) state.time = single_number(header, "/Header", "Time", path);
+    if (h5::has_attribute(header, "NumPart_ThisFile")) {
+      const auto counts = h5::read_double_array_attribute(header, "NumPart_ThisFile", path);
+      if (!counts.empty()) header_count = counts[0];
+    }
     if (h5::has_attribute(header, "MassTable")) {
       const auto table = h5::read_double_array_attribute(header, "MassTable", path);
       if (!table.empty() && table[0] != 0.0) table_mass = table[0];
@@ -88,23 +95,30 @@ SphState read_swift(const std::string& path, const SphUnits& fallback_units) {
   const std::size_t n = sph::dataset_rows(gas, "Coordinates", 3, path, label("Coordinates"));
   if (n == 0) throw IoError(path + ": dataset /PartType0/Coordinates holds no particles.");
   const std::string reference = label("Coordinates");
+  if (header_count && *header_count != static_cast<double>(n))
+    throw IoError(path + ": /Header NumPart_ThisFile[0] says " + format_double(*header_count) +
+                  " gas particles but " + reference + " holds " + std::to_string(n) + " rows.");
 
   sph::require_dataset(gas, "Velocities", path, label("Velocities"), "velocities");
   const auto masses = first_present(gas, {"Masses"});
   if (!masses && !table_mass)
     throw IoError(path + ": dataset /PartType0/Masses (masses) is missing and /Header MassTable[0] is 0.");
   const auto density = first_present(gas, {"Densities", "Density"});
-  if (!density) throw IoError(path + ": dataset /PartType0/Densities or /PartType0/Density (densities) is missing.");
+  if (!density)
+    throw IoError(path + ": dataset /PartType0/Densities or /PartType0/Density (densities) is missing.");
   const auto sml = first_present(gas, {"SmoothingLengths", "SmoothingLength"});
   if (!sml)
-    throw IoError(path + ": dataset /PartType0/SmoothingLengths or /PartType0/SmoothingLength (smoothing "
+    throw IoError(path +
+                  ": dataset /PartType0/SmoothingLengths or /PartType0/SmoothingLength (smoothing "
                   "lengths) is missing.");
   const auto material = first_present(gas, {"MaterialIDs"});
 
   sph::expect_rows(sph::dataset_rows(gas, "Velocities", 3, path, label("Velocities")), n, path,
                    label("Velocities"), reference);
   for (const auto& name : {masses, density, sml, material})
-    if (name) sph::expect_rows(sph::dataset_rows(gas, *name, 1, path, label(*name)), n, path, label(*name), reference);
+    if (name)
+      sph::expect_rows(sph::dataset_rows(gas, *name, 1, path, label(*name)), n, path, label(*name),
+                       reference);
 
   state.resize(n, false);
   sph::read_whole(gas, "Coordinates", H5T_NATIVE_DOUBLE, state.position.data(), path, reference);
@@ -115,7 +129,8 @@ SphState read_swift(const std::string& path, const SphUnits& fallback_units) {
     state.mass.assign(n, *table_mass);
   sph::read_whole(gas, *density, H5T_NATIVE_DOUBLE, state.density.data(), path, label(*density));
   sph::read_whole(gas, *sml, H5T_NATIVE_DOUBLE, state.smoothing_length.data(), path, label(*sml));
-  if (material) sph::read_whole(gas, *material, H5T_NATIVE_INT32, state.material.data(), path, label(*material));
+  if (material)
+    sph::read_whole(gas, *material, H5T_NATIVE_INT32, state.material.data(), path, label(*material));
   if (!std::isfinite(state.time)) throw IoError(path + ": attribute \"Time\" of /Header is not finite.");
 
   sph::check_values(state, path,

@@ -32,8 +32,8 @@ class LineReader {
     errno = 0;
     file_ = gzopen(path.c_str(), "rb");
     if (!file_)
-      throw IoError(path + ": cannot open the SPH table (" + std::string(errno ? std::strerror(errno) : "zlib") +
-                    ").");
+      throw IoError(path + ": cannot open the SPH table (" +
+                    std::string(errno ? std::strerror(errno) : "zlib") + ").");
     gzbuffer(file_, 1 << 18);
   }
   ~LineReader() { gzclose(file_); }
@@ -50,7 +50,8 @@ class LineReader {
         int status = Z_OK;
         const char* message = gzerror(file_, &status);
         if (status != Z_OK && status != Z_STREAM_END)
-          throw IoError(path_ + ": cannot read line " + std::to_string(number_ + 1) + " (zlib: " + message + ").");
+          throw IoError(path_ + ": cannot read line " + std::to_string(number_ + 1) + " (zlib: " + message +
+                        ").");
         break;
       }
       any = true;
@@ -83,7 +84,9 @@ class LineReader {
   std::size_t number_ = 0;
 };
 
-bool separator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\v' || c == '\f'; }
+bool separator(char c) {
+  return c == ' ' || c == '\t' || c == ',' || c == '\r' || c == '\v' || c == '\f';
+}
 
 void split(std::string_view line, std::vector<std::string_view>& tokens) {
   tokens.clear();
@@ -120,7 +123,12 @@ enum Slot : std::size_t { kX, kY, kZ, kVx, kVy, kVz, kMass, kDensity, kSml, kMat
 /// Accepted header names per slot, lower case; the first is the one used in messages.
 const std::array<std::vector<std::string_view>, kSlots>& aliases() {
   static const std::array<std::vector<std::string_view>, kSlots> table = {{
-      {"x"}, {"y"}, {"z"}, {"vx"}, {"vy"}, {"vz"},
+      {"x"},
+      {"y"},
+      {"z"},
+      {"vx"},
+      {"vy"},
+      {"vz"},
       {"m", "mass"},
       {"rho", "density"},
       {"h", "sml", "hsml", "smoothing_length"},
@@ -130,7 +138,8 @@ const std::array<std::vector<std::string_view>, kSlots>& aliases() {
   return table;
 }
 
-constexpr std::array<bool, kSlots> kRequired = {true, true, true, true, true, true, true, true, true, false, false};
+constexpr std::array<bool, kSlots> kRequired = {true, true, true, true,  true, true,
+                                                true, true, true, false, false};
 
 struct Layout {
   std::array<std::optional<std::size_t>, kSlots> index;
@@ -139,7 +148,8 @@ struct Layout {
 
 Layout layout_from_numbers(const SphColumnNumbers& c) {
   Layout layout;
-  layout.index = {c.x, c.y, c.z, c.vx, c.vy, c.vz, c.mass, c.density, c.smoothing_length, c.material, c.damage};
+  layout.index = {c.x,        c.y,     c.z, c.vx, c.vy, c.vz, c.mass, c.density, c.smoothing_length,
+                  c.material, c.damage};
   for (std::size_t s = 0; s < kSlots; ++s)
     if (layout.index[s]) layout.label[s] = "column " + std::to_string(*layout.index[s]);
   return layout;
@@ -160,9 +170,10 @@ Layout layout_from_names(const std::vector<std::string_view>& names, const std::
     if (!layout.index[s] && kRequired[s]) {
       std::vector<std::string> accepted(aliases()[s].begin(), aliases()[s].end());
       throw IoError(path + ": " +
-                    (header_line ? "the header on line " + std::to_string(header_line) + " names no column " +
-                                       join(accepted, " or ")
-                                 : "no header line names the columns (looked for " + join(accepted, " or ") + ")") +
+                    (header_line
+                         ? "the header on line " + std::to_string(header_line) + " names no column " +
+                               join(accepted, " or ")
+                         : "no header line names the columns (looked for " + join(accepted, " or ") + ")") +
                     "; name it or give the column numbers.");
     }
   }
@@ -181,7 +192,7 @@ SphState read_sph_text(const std::string& path, const std::optional<SphColumnNum
   state.source = path;
   std::vector<std::size_t> line_of;  // line number of each particle, for messages
   std::vector<std::string_view> tokens;
-  std::string last_comment;          // the candidate header when columns go by name
+  std::string last_comment;  // the candidate header when columns go by name
   std::size_t last_comment_line = 0;
   bool with_damage = false;
   std::size_t needed = 0;  // columns a data row must have
@@ -222,8 +233,9 @@ SphState read_sph_text(const std::string& path, const std::optional<SphColumnNum
           break;
         }
       throw IoError(path + ": line " + std::to_string(reader.number()) + " (particle " + std::to_string(i) +
-                    ") has " + std::to_string(tokens.size()) + " values, too few for " + layout->label[missing] +
-                    " (column " + std::to_string(*layout->index[missing]) + ", counting from 0).");
+                    ") has " + std::to_string(tokens.size()) + " values, too few for " +
+                    layout->label[missing] + " (column " + std::to_string(*layout->index[missing]) +
+                    ", counting from 0).");
     }
     std::array<double, kSlots> value{};
     for (std::size_t s = 0; s < kSlots; ++s) {
@@ -238,8 +250,8 @@ SphState read_sph_text(const std::string& path, const std::optional<SphColumnNum
     if (layout->index[kMaterial]) {
       const double m = value[kMaterial];
       if (!(m == std::floor(m) && std::abs(m) <= std::numeric_limits<std::int32_t>::max()))
-        throw IoError(path + ": " + layout->label[kMaterial] + " of particle " + std::to_string(i) + " (line " +
-                      std::to_string(reader.number()) + ") is " + format_double(m) +
+        throw IoError(path + ": " + layout->label[kMaterial] + " of particle " + std::to_string(i) +
+                      " (line " + std::to_string(reader.number()) + ") is " + format_double(m) +
                       "; material ids must be integers.");
     }
     state.position.emplace_back(value[kX], value[kY], value[kZ]);
@@ -262,9 +274,12 @@ SphState read_sph_text(const std::string& path, const std::optional<SphColumnNum
   const auto single = [&](Slot s, const char* what) {
     return layout->label[s] + (columns ? std::string(" (") + what + ")" : "");
   };
-  const sph::FieldNames names{triple(kX, "position"),           triple(kVx, "velocity"),
-                              single(kMass, "mass"),            single(kDensity, "density"),
-                              single(kSml, "smoothing length"), with_damage ? single(kDamage, "damage") : ""};
+  const sph::FieldNames names{triple(kX, "position"),
+                              triple(kVx, "velocity"),
+                              single(kMass, "mass"),
+                              single(kDensity, "density"),
+                              single(kSml, "smoothing length"),
+                              with_damage ? single(kDamage, "damage") : ""};
   sph::check_values(state, path, names, [&](std::size_t i) {
     return "particle " + std::to_string(i) + " (line " + std::to_string(line_of[i]) + ")";
   });

@@ -83,8 +83,10 @@ void write_swift(const std::string& path, const SphState& state, const SwiftUnit
     write_doubles("Coordinates", 3, scaled(state.position, length).data());
     write_doubles("Velocities", 3, scaled(state.velocity, length / time).data());
     write_doubles("Masses", 1, scaled(state.mass, mass).data());
-    write_doubles(snapshot ? "Densities" : "Density", 1, scaled(state.density, mass / (length * length * length)).data());
-    write_doubles(snapshot ? "SmoothingLengths" : "SmoothingLength", 1, scaled(state.smoothing_length, length).data());
+    write_doubles(snapshot ? "Densities" : "Density", 1,
+                  scaled(state.density, mass / (length * length * length)).data());
+    write_doubles(snapshot ? "SmoothingLengths" : "SmoothingLength", 1,
+                  scaled(state.smoothing_length, length).data());
     sph::write_whole(gas, "MaterialIDs", H5T_STD_I32LE, H5T_NATIVE_INT32, n, 1, state.material.data(), path);
     std::vector<std::uint64_t> ids(n);
     for (std::size_t i = 0; i < n; ++i) ids[i] = i + 1;

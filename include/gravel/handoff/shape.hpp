@@ -16,10 +16,11 @@ namespace gravel::handoff {
 
 /// How the closed surface used for volume, point-in-shape and output is made (PHYSICS.md §6).
 enum class ShapeSurface : std::uint8_t {
-  /// CGAL::alpha_wrap_3 of the points, alpha = the alpha radius, offset = surface_offset: watertight,
-  /// 2-manifold and self-intersection free by construction, and at the offset distance outside the
-  /// outermost points, i.e. where the body's surface is when each particle stands for a cell of the
-  /// spacing. The default (see alpha_shape.cpp for the measurements behind the choice).
+  /// CGAL::alpha_wrap_3 of the points, alpha = the alpha radius, at an offset outside the outermost points:
+  /// watertight, 2-manifold and self-intersection free by construction. The outermost particles sit inside
+  /// the body's surface (each stands for a cell of volume ~ spacing^3), so the offset puts the surface back
+  /// where the body's is: half a spacing, or the offset that gives the body's known volume. The default
+  /// (see alpha_shape.cpp for the measurements behind the choice).
   alpha_wrap,
   /// The boundary (REGULAR facets) of CGAL's regularized alpha shape itself: passes through the outermost
   /// points, so the solid is about half a spacing too thin all round (surface_offset is not applied).
@@ -32,7 +33,12 @@ struct ShapeParams {
   double alpha_multiple = 2.0;   // alpha radius = alpha_multiple * spacing (CGAL's alpha is its square);
                                  // raised to CGAL's optimal alpha for one solid component if smaller
   double surface_offset = 0.5;   // alpha_wrap only: surface distance outside the points, in spacings (> 0)
+  double volume = 0.0;           // m^3, alpha_wrap only: the body's volume if known (SPH: sum of m / rho).
+                                 // > 0: the offset is chosen so that the surface encloses this volume
+                                 // (within 0.2 %, at most two wraps); 0: the fixed surface_offset
   ShapeSurface surface = ShapeSurface::alpha_wrap;
+  bool cgal_optimal_alpha = false;  // CGAL's find_optimal_alpha(1) (binary search, ~3x slower overall at
+                                    // 4e5 points) instead of the equivalent one-pass union-find
 };
 
 /// A closed solid built from a point set. Opaque (CGAL inside); movable, not copyable.
@@ -59,6 +65,8 @@ class Shape {
   /// Alpha radius [m] used, and the optimal one (smallest radius with one solid component).
   [[nodiscard]] double alpha_radius() const;
   [[nodiscard]] double optimal_alpha_radius() const;
+  /// Distance [m] of the alpha wrap outside the points (0 for ShapeSurface::alpha_shape).
+  [[nodiscard]] double surface_offset() const;
   /// True if the surface mesh is closed, 2-manifold and bounds a volume (always for alpha_wrap).
   [[nodiscard]] bool closed_manifold() const;
   [[nodiscard]] std::size_t n_vertices() const;

@@ -55,12 +55,12 @@ struct CoreShape {
 };
 
 struct SphImpactState {
-  SphState state;             // rows [0, n_core) the core, then the ejecta
+  SphState state;  // rows [0, n_core) the core, then the ejecta
   std::uint64_t n_core = 0;
-  std::uint64_t n_ejecta = 0; // n_fast + n_slow
-  std::uint64_t n_slow = 0;   // the slow near-surface ejecta, rows [n - n_slow, n)
-  double spacing = 0.0;       // m: lattice spacing d; every particle has mass density * d^3
-  double escape_speed = 0.0;  // m/s: sqrt(2 G M_core / R_eq), R_eq the core's equal-volume radius
+  std::uint64_t n_ejecta = 0;  // n_fast + n_slow
+  std::uint64_t n_slow = 0;    // the slow near-surface ejecta, rows [n - n_slow, n)
+  double spacing = 0.0;        // m: lattice spacing d; every particle has mass density * d^3
+  double escape_speed = 0.0;   // m/s: sqrt(2 G M_core / R_eq), R_eq the core's equal-volume radius
   CoreShape shape;
 };
 

@@ -15,15 +15,15 @@ namespace gravel::ic {
 /// `damage` has size() rows or none. Readers guarantee finite values, mass, density and smoothing length
 /// > 0 and damage in [0, 1].
 struct SphState {
-  std::vector<Vec3> position;             // m
-  std::vector<Vec3> velocity;             // m/s
-  std::vector<double> mass;               // kg
-  std::vector<double> density;            // kg/m^3
-  std::vector<double> smoothing_length;   // m, as the SPH code defines it (no kernel convention applied)
-  std::vector<std::int32_t> material;     // material id (0 where the file has none)
-  std::vector<double> damage;             // scalar damage D in [0, 1] (1 = fully damaged); empty if unknown
-  double time = 0.0;                      // s: simulation time of the snapshot (0 if the file has none)
-  std::string source;                     // the file it was read from ("" for a synthetic state)
+  std::vector<Vec3> position;            // m
+  std::vector<Vec3> velocity;            // m/s
+  std::vector<double> mass;              // kg
+  std::vector<double> density;           // kg/m^3
+  std::vector<double> smoothing_length;  // m, as the SPH code defines it (no kernel convention applied)
+  std::vector<std::int32_t> material;    // material id (0 where the file has none)
+  std::vector<double> damage;            // scalar damage D in [0, 1] (1 = fully damaged); empty if unknown
+  double time = 0.0;                     // s: simulation time of the snapshot (0 if the file has none)
+  std::string source;                    // the file it was read from ("" for a synthetic state)
 
   [[nodiscard]] std::size_t size() const noexcept { return position.size(); }
   [[nodiscard]] bool has_damage() const noexcept { return !damage.empty(); }

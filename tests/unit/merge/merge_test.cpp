@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <numeric>
 #include <vector>
 
@@ -170,7 +171,7 @@ TEST(Absorb, HandDerived) {
   EXPECT_NEAR((m.spin - Vec3(0, 0, 1.875)).norm(), 0.0, 1e-15);
 }
 
-TEST(ResolveOverlaps, ChainOfTenBecomesOneBodyWithMomentaConserved) {
+TEST(ResolveOverlaps, ChainOfTenBecomesNonOverlappingWithMomentaConserved) {
   // Ten spheres of radius 1 on a line 1.5 apart: every neighbour pair overlaps. Far from the origin, with
   // random masses, velocities and spins, and ids not in spatial order.
   Rng rng(11);
@@ -218,8 +219,9 @@ TEST(ResolveOverlaps, ChainAtFixedDensityConservesMomenta) {
   resolve_overlaps(p, 0, params);
   EXPECT_EQ(brute_force_overlaps(p), 0u);
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.mass[i] > 4.0 / 3.0 * pi * 2000.0 * 1.5)  // a product: radius from the density
+    if (p.mass[i] > 4.0 / 3.0 * pi * 2000.0 * 1.5) {  // a product: radius from the density
       EXPECT_NEAR(p.radius[i], std::cbrt(3.0 * p.mass[i] / (4.0 * pi * 3000.0)), 1e-14 * p.radius[i]);
+    }
   const Drift d = drift(before, totals(p));
   EXPECT_LT(d.mass, 1e-15);
   EXPECT_LT(d.momentum, 1e-14);
@@ -267,11 +269,13 @@ TEST(ResolveOverlaps, RandomCloudOfTenThousand) {
 TEST(ResolveOverlaps, FiftyThousandInWellUnderASecond) {
   ParticleSet p = random_cloud(50000, 0.2, 22);
   const Totals before = totals(p);
+  const std::clock_t cpu = std::clock();
   const MergeReport report = resolve_overlaps(p, 0);
+  const double cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
   const Drift d = drift(before, totals(p));
-  std::printf("random cloud 5e4: %zu left after %zu merges in %.3f s; drift M %.2e P %.2e L %.2e\n", p.size(),
-              report.n_merges, report.seconds, d.mass, d.momentum, d.angular);
-  EXPECT_LT(report.seconds, 2.0);  // typically ~0.1 s; generous for a shared machine
+  std::printf("random cloud 5e4: %zu left after %zu merges in %.3f s wall, %.3f s cpu; drift M %.2e P %.2e L %.2e\n",
+              p.size(), report.n_merges, report.seconds, cpu_seconds, d.mass, d.momentum, d.angular);
+  EXPECT_LT(cpu_seconds, 1.0);  // CPU time: the wall clock of a shared machine says little
   EXPECT_LT(d.angular, 1e-13);
 }
 
@@ -299,6 +303,19 @@ TEST(ResolveOverlaps, ResultDependsOnIdsNotOnStorageOrder) {
     EXPECT_EQ(a.position[ia[k]], b.position[ib[k]]);
     EXPECT_EQ(a.spin[ia[k]], b.spin[ib[k]]);
   }
+}
+
+TEST(ResolveOverlaps, HeaviestFirstOrderAlsoRemovesEveryOverlap) {
+  ParticleSet p = random_cloud(3000, 0.3, 32);
+  const Totals before = totals(p);
+  MergeParams params;
+  params.order = InsertionOrder::mass_descending;
+  resolve_overlaps(p, 0, params);
+  EXPECT_EQ(brute_force_overlaps(p), 0u);
+  const Drift d = drift(before, totals(p));
+  EXPECT_LT(d.mass, 1e-14);
+  EXPECT_LT(d.momentum, 1e-14);
+  EXPECT_LT(d.angular, 1e-14);
 }
 
 /// A simple-cubic block of touching-but-separate spheres of radius 1 (gaps 2e-6), ids 0..n-1.
