@@ -27,6 +27,8 @@ sidecar for ParaView) or a pkdgrav .ss file (FILE.ss). The keys are those of the
   uniform_sphere  n, total_mass, radius, [particle_radius], [spin_period]
   plummer         n, total_mass, scale_radius, [particle_radius], [cutoff]
   kepler          primary_mass, secondary_mass, semi_major_axis, [eccentricity], [start], [particle_radius]
+  sphere_cloud    n, radius, density, [packing_fraction], [velocity_dispersion], [spin_period]
+                  (equal spheres that do not overlap, at random in a ball: settling and collision scenes)
 
 Values may carry units: gravel ic plummer n=10000 total_mass="1e18 kg" scale_radius="5 km" -o p.h5
 The particles are in the centre-of-mass frame and identical for any number of MPI ranks.

@@ -23,7 +23,7 @@ usage: gravel <command> [options]        (under MPI: mpirun -np N gravel <comman
 commands:
   run CONFIG      run a simulation (TOML config); checkpoints, restarts, snapshots
   check CONFIG    validate a config; print it fully resolved and the modules it builds
-  ic KIND ...     generate initial conditions (uniform_sphere, plummer, kepler)
+  ic KIND ...     generate initial conditions (uniform_sphere, plummer, kepler, sphere_cloud, sph-impact)
   compare A B     compare two snapshots particle by particle (e.g. a restart against a full run)
   bench gravity   time tree gravity and measure its force error against direct summation (JSON)
   bench contacts  time SSDEM steps of a dense cluster: particle-steps/s, ns per contact (JSON)
