@@ -1,0 +1,110 @@
+// handoff: the fresh aggregate that replaces the SPH core (PHYSICS.md §5.3 steps 3-4): a sphere packing
+// sized so that about n_core centres fall inside the core's Shape, carved by centre, with masses from the
+// bulk-density rule. Uses only Shape's public interface (no CGAL); knows nothing of SPH particles,
+// velocities or ejecta (the momentum remap is step 5, elsewhere).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "gravel/core/vec3.hpp"
+#include "gravel/handoff/shape.hpp"
+#include "gravel/ic/random_packing.hpp"
+#include "gravel/particles/particle_set.hpp"
+
+namespace gravel::handoff {
+
+/// How the spheres of the aggregate are packed before carving (PHYSICS.md §7.2).
+enum class AggregateKind : std::uint8_t {
+  hcp,     // the HCP lattice (equal spheres, phi = pi / (3 sqrt 2) / (1 + separation)^3)
+  random,  // a random close packing of a periodic cube (ic::random_close_packing), tiled over the shape's box
+  settled,  // an SSDEM-settled aggregate (friction-dependent phi 0.55-0.64). Not built yet: ConfigError
+};
+
+/// Which density is held fixed (PHYSICS.md §5.3 step 4).
+enum class BulkDensityRule : std::uint8_t {
+  /// (a) mass-consistent with the SPH body: rho_bulk = M_core / V_shape, rho_particle = rho_bulk / phi_eff;
+  /// the aggregate keeps the shape's size.
+  mass_consistent,
+  /// (b) the grains have density grain_density: rho_bulk = phi_eff grain_density, and the aggregate
+  /// (positions about its centre of mass, and radii) is scaled by (M_core / (rho_bulk V_shape))^(1/3).
+  grain_density,
+};
+
+struct AggregateParams {
+  AggregateKind kind = AggregateKind::hcp;
+  std::int64_t n_core = 0;  // spheres wanted inside the shape (the carve gives this within ~1 %); > 0
+  double core_mass = 0.0;   // kg: M_core, the SPH core's mass; > 0. The aggregate's mass is this to round-off
+  BulkDensityRule density_rule = BulkDensityRule::mass_consistent;
+  double grain_density = 0.0;  // kg/m^3, grain_density rule only; > 0 there
+
+  // hcp
+  double hcp_separation = 1e-6;  // relative lattice stretch (ic::HcpLattice::separation), >= 0
+
+  // random
+  double packing_fraction = 0.6;  // target of the random packing, in (0, 0.7); equal spheres jam at ~0.637
+                                  // (then the jammed packing is used and its phi reported)
+  ic::RadiusDistribution radii = ic::RadiiEqual{};  // relative sizes only: the packing is scaled as a whole
+  std::int64_t packing_cell = 20000;  // at most this many spheres in the periodic cube that is tiled
+
+  // sizing: after the first carve, one more with the length scale times (n_carved / n_core)^(1/3) if the
+  // count is off by more than count_tolerance (relative)
+  bool correct_count = true;
+  double count_tolerance = 0.005;
+};
+
+struct AggregateReport {
+  std::int64_t n_requested = 0;
+  std::int64_t n_first_carve = 0;      // carved count with the first, analytic, sizing
+  std::int64_t n_carved = 0;           // final count (= particles.size())
+  int n_corrections = 0;               // 0 or 1
+  double bulk_packing_fraction = 0.0;  // phi of the packing carved from (lattice value, or the periodic
+                                       // packing's exact one)
+  double effective_packing_fraction =
+      0.0;                           // phi_eff = sum of sphere volumes / shape volume (scale-invariant)
+  bool reached_target = true;        // random: the packing reached params.packing_fraction
+  double shape_volume = 0.0;         // m^3: Shape::volume()
+  double volume = 0.0;               // m^3: volume of the aggregate's shape, scale^3 shape_volume
+  double scale = 1.0;                // grain_density rule: length factor applied; 1 otherwise
+  Vec3 scale_centre = Vec3::Zero();  // m: fixed point of that scaling (the carve's centre of mass);
+                                     // a point x of the aggregate was scale_centre + (x - c) / scale
+  double radius_min = 0.0, radius_max = 0.0;                 // m, after scaling
+  double min_gap = std::numeric_limits<double>::infinity();  // m: smallest surface gap between spheres whose
+                                                             // centres are within 3 radius_max of each other
+  double bulk_density = 0.0;                                 // kg/m^3: M_core / volume
+  double particle_density = 0.0;     // kg/m^3: of every sphere, bulk_density / phi_eff
+  double mass_relative_error = 0.0;  // |exact sum of masses - M_core| / M_core (checked <= 1e-12)
+  double packing_seconds = 0.0;      // building the periodic packing (random) or nothing (hcp)
+  double carve_seconds = 0.0;        // tiling / lattice and the inside tests, all carves
+  double check_seconds = 0.0;        // the overlap check
+};
+
+struct Aggregate {
+  /// Ids 0..n-1 in carve order: hcp (layer k, row j, column i) of the lattice; random (tile z, y, x, index
+  /// in the periodic packing). Mass, radius, position set; velocity and acceleration zero; no optional field.
+  particles::ParticleSet particles;
+  AggregateReport report;
+};
+
+/// PHYSICS.md §5.3 steps 3-4. The packing is anchored at the centre of the shape's box with an offset in
+/// [0, 1) lattice cells (hcp) or tiles (random) drawn from `seed`, sized so that its number density times
+/// the shape's volume is n_core (equal spheres: r = (phi V / (n_core 4/3 pi))^(1/3)), and the spheres whose
+/// centre the shape contains are kept (Containment::centre: the skin's missing and protruding parts cancel
+/// on average, so phi_eff ~ phi_bulk). Masses m_k = rho_particle 4/3 pi r_k^3, then all times
+/// M_core / sum m (exact sum), so the total is M_core to round-off.
+/// After: no two spheres overlap (checked on a cell grid, O(n); PhysicsError otherwise). Deterministic:
+/// the same shape, params and seed give the same bits. Throws ConfigError (naming the handoff.aggregate key)
+/// for invalid params and for AggregateKind::settled; PhysicsError if nothing is carved.
+[[nodiscard]] Aggregate build_aggregate(const Shape& shape, const AggregateParams& params,
+                                        std::uint64_t seed);
+
+/// Radius [m] of n equal spheres whose volume is packing_fraction times `volume`: (phi V / (n 4/3 pi))^(1/3).
+[[nodiscard]] double sizing_radius(double packing_fraction, double volume, std::int64_t n);
+
+/// The smallest surface gap |x_i - x_j| - (r_i + r_j) over the pairs whose centres are closer than
+/// 3 max radius (negative: an overlap); +infinity if there is no such pair. Cell grid of edge 3 max radius
+/// (coarsened to at most ~8 cells per sphere), each pair tested once: O(n) for spheres of similar size.
+[[nodiscard]] double min_gap(std::span<const Vec3> positions, std::span<const double> radii);
+
+}  // namespace gravel::handoff
