@@ -74,6 +74,11 @@ gravel_suite(sim       LIBS libgravel NP 1 2 3 4)
 # Physics against analytic answers (serial; a few seconds to a minute each).
 file(GLOB validation_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
 gravel_test(validation SOURCES ${validation_sources} LIBS libgravel LABELS validation TIMEOUT 900)
+# The 5000-sphere rubble pile (minutes): a DISABLED_ case of the validation binary, run only with -L long.
+add_test(NAME validation_ssdem_rubble_pile_5000
+         COMMAND $<TARGET_FILE:validation> --gtest_also_run_disabled_tests
+                 --gtest_filter=SsdemRubblePile.DISABLED_FiveThousandSpheresSettleFromALooseCloud)
+set_tests_properties(validation_ssdem_rubble_pile_5000 PROPERTIES LABELS "validation;long" TIMEOUT 5400)
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
 foreach(script errors restart output contacts_guard contacts_ranks)
