@@ -88,7 +88,7 @@ void Ssdem::pair_pass(double dt) {
   for (std::size_t k = 0; k < n_pairs; ++k) {
     const std::uint32_t touch = touches[k];
     if (!touch && age[k] > 0) {
-      if (dt > 0.0) dissipated += P.energy[k];
+      if (dt > 0.0) dissipated += P.energy(k);
       P.set_history(k, dem::History{});
     }
     list[n_touching] = static_cast<std::uint32_t>(k);  // kept only if it touches

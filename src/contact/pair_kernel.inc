@@ -103,17 +103,8 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
   const double cohesion = law.cohesion ? law.cohesion_c * 4.0 * law.beta_c * law.beta_c : 0.0;
   const std::uint32_t* __restrict pa = P.a.data();
   const std::uint32_t* __restrict pb = P.b.data();
-  double* __restrict shx = P.shear_x.data();
-  double* __restrict shy = P.shear_y.data();
-  double* __restrict shz = P.shear_z.data();
-  double* __restrict nox = P.normal_x.data();
-  double* __restrict noy = P.normal_y.data();
-  double* __restrict noz = P.normal_z.data();
-  double* __restrict rox = P.roll_x.data();
-  double* __restrict roy = P.roll_y.data();
-  double* __restrict roz = P.roll_z.data();
-  double* __restrict twist = P.twist.data();
-  double* __restrict energy = P.energy.data();
+  using namespace gravel::contact;
+  double* __restrict records = P.records.data();
   double* __restrict o_fx = out.fx;
   double* __restrict o_fy = out.fy;
   double* __restrict o_fz = out.fz;
@@ -146,11 +137,11 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
     }
 
     for (int l = 0; l < count; ++l) {
-      const std::uint32_t k = idx[l];
-      B.shx[l] = shx[k], B.shy[l] = shy[k], B.shz[l] = shz[k];
-      B.nox[l] = nox[k], B.noy[l] = noy[k], B.noz[l] = noz[k];
-      B.rox[l] = rox[k], B.roy[l] = roy[k], B.roz[l] = roz[k];
-      B.twist[l] = twist[k];
+      const double* h = records + static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
+      B.shx[l] = h[kShearX], B.shy[l] = h[kShearY], B.shz[l] = h[kShearZ];
+      B.nox[l] = h[kNormalX], B.noy[l] = h[kNormalY], B.noz[l] = h[kNormalZ];
+      B.rox[l] = h[kRollX], B.roy[l] = h[kRollY], B.roz[l] = h[kRollZ];
+      B.twist[l] = h[kTwist];
     }
 
     // Geometry, surface velocity, normal force and cohesion (§2.1, 2.2, 2.6).
@@ -334,11 +325,11 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
     }
     // The histories back to their pairs.
     for (int l = 0; l < count; ++l) {
-      const std::uint32_t k = idx[l];
-      shx[k] = B.shx[l], shy[k] = B.shy[l], shz[k] = B.shz[l];
-      nox[k] = B.nx[l], noy[k] = B.ny[l], noz[k] = B.nz[l];
-      rox[k] = B.rox[l], roy[k] = B.roy[l], roz[k] = B.roz[l];
-      twist[k] = B.twist[l], energy[k] = B.held[l];
+      double* h = records + static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
+      h[kShearX] = B.shx[l], h[kShearY] = B.shy[l], h[kShearZ] = B.shz[l];
+      h[kNormalX] = B.nx[l], h[kNormalY] = B.ny[l], h[kNormalZ] = B.nz[l];
+      h[kRollX] = B.rox[l], h[kRollY] = B.roy[l], h[kRollZ] = B.roz[l];
+      h[kTwist] = B.twist[l], h[kEnergy] = B.held[l];
     }
   }
 }

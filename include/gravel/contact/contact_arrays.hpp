@@ -1,5 +1,7 @@
-// contact: the candidate pairs and their histories as structure-of-arrays — one array per field, indexed
-// by pair — so that the pair kernel loads eight pairs' worth of a field in one vector operation.
+// contact: the candidate pairs and their histories. The pair indices are arrays of their own (the narrow
+// phase streams through them); a pair's history is one record of consecutive doubles, because the pair
+// loop reaches the touching pairs by index: one or two cache lines per pair instead of one per field
+// (measured at 10^5 spheres, where the histories no longer fit in the cache).
 #pragma once
 
 #include <cstdint>
@@ -9,39 +11,45 @@
 
 namespace gravel::contact {
 
+/// The doubles of dem::History (all but its age) in a record, in this order.
+enum HistoryField : int {
+  kShearX, kShearY, kShearZ, kNormalX, kNormalY, kNormalZ, kRollX, kRollY, kRollZ, kTwist, kEnergy,
+  kHistoryDoubles
+};
+
 struct ContactArrays {
   std::vector<std::uint32_t> a, b;  // body indices: a local, b local or a ghost; id_a < id_b
-  // dem::History, field by field.
-  std::vector<double> shear_x, shear_y, shear_z;
-  std::vector<double> normal_x, normal_y, normal_z;  // the previous normal (0: a new contact)
-  std::vector<double> roll_x, roll_y, roll_z;
-  std::vector<double> twist, energy;
-  std::vector<std::uint32_t> age;
+  std::vector<double> records;      // kHistoryDoubles per pair
+  std::vector<std::uint32_t> age;   // steps in contact (0: not touching)
 
   [[nodiscard]] std::size_t size() const { return a.size(); }
   void clear() { resize(0); }
   void resize(std::size_t n) {
-    a.resize(n), b.resize(n);
-    for (auto* v : {&shear_x, &shear_y, &shear_z, &normal_x, &normal_y, &normal_z, &roll_x, &roll_y, &roll_z,
-                    &twist, &energy})
-      v->resize(n);
-    age.resize(n);
+    a.resize(n), b.resize(n), age.resize(n);
+    records.resize(n * kHistoryDoubles);
   }
+  [[nodiscard]] double* record(std::size_t k) { return records.data() + k * kHistoryDoubles; }
+  [[nodiscard]] const double* record(std::size_t k) const { return records.data() + k * kHistoryDoubles; }
+  [[nodiscard]] double energy(std::size_t k) const { return record(k)[kEnergy]; }
+
   [[nodiscard]] dem::History history(std::size_t k) const {
+    const double* r = record(k);
     dem::History h;
-    h.shear = Vec3(shear_x[k], shear_y[k], shear_z[k]);
-    h.normal_old = Vec3(normal_x[k], normal_y[k], normal_z[k]);
-    h.roll = Vec3(roll_x[k], roll_y[k], roll_z[k]);
-    h.twist = twist[k];
-    h.energy = energy[k];
+    h.shear = Vec3(r[kShearX], r[kShearY], r[kShearZ]);
+    h.normal_old = Vec3(r[kNormalX], r[kNormalY], r[kNormalZ]);
+    h.roll = Vec3(r[kRollX], r[kRollY], r[kRollZ]);
+    h.twist = r[kTwist];
+    h.energy = r[kEnergy];
     h.age = age[k];
     return h;
   }
   void set_history(std::size_t k, const dem::History& h) {
-    shear_x[k] = h.shear.x(), shear_y[k] = h.shear.y(), shear_z[k] = h.shear.z();
-    normal_x[k] = h.normal_old.x(), normal_y[k] = h.normal_old.y(), normal_z[k] = h.normal_old.z();
-    roll_x[k] = h.roll.x(), roll_y[k] = h.roll.y(), roll_z[k] = h.roll.z();
-    twist[k] = h.twist, energy[k] = h.energy, age[k] = h.age;
+    double* r = record(k);
+    r[kShearX] = h.shear.x(), r[kShearY] = h.shear.y(), r[kShearZ] = h.shear.z();
+    r[kNormalX] = h.normal_old.x(), r[kNormalY] = h.normal_old.y(), r[kNormalZ] = h.normal_old.z();
+    r[kRollX] = h.roll.x(), r[kRollY] = h.roll.y(), r[kRollZ] = h.roll.z();
+    r[kTwist] = h.twist, r[kEnergy] = h.energy;
+    age[k] = h.age;
   }
 };
 
