@@ -2,7 +2,6 @@
 // tree::Tree), Shepard / linearly corrected interpolation, curl spins, exact P and L corrections.
 #include "gravel/handoff/remap.hpp"
 
-#include <nanoflann.hpp>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
@@ -14,25 +13,15 @@
 
 #include "gravel/core/compensated_sum.hpp"
 #include "gravel/core/error.hpp"
+#include "point_kdtree.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/handoff/ks.hpp"
 
 namespace gravel::handoff {
 namespace {
 
-struct PointCloud {
-  std::span<const Vec3> points;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return points.size(); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const {
-    return points[i][static_cast<int>(d)];
-  }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>,
-                                                   PointCloud, 3, std::uint32_t>;
+using detail::KdTree;
+using detail::PointCloud;
 
 struct Sum3 {
   CompensatedSum c[3];

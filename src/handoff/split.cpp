@@ -6,7 +6,6 @@
 // (libnanoflann-dev) that indexes the SPH arrays in place.
 #include "gravel/handoff/split.hpp"
 
-#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <array>
@@ -19,24 +18,14 @@
 #include "gravel/core/compensated_sum.hpp"
 #include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
+#include "point_kdtree.hpp"
 #include "gravel/core/timer.hpp"
 
 namespace gravel::handoff {
 namespace {
 
-struct PointCloud {
-  std::span<const Vec3> points;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return points.size(); }
-  [[nodiscard]] double kdtree_get_pt(std::size_t i, std::size_t d) const {
-    return points[i][static_cast<int>(d)];
-  }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>,
-                                                   PointCloud, 3, std::uint32_t>;
+using detail::KdTree;
+using detail::PointCloud;
 
 using Edge = std::array<std::uint32_t, 2>;
 
