@@ -116,7 +116,9 @@ void Ssdem::pair_pass(double dt) {
   Load* loads = loads_.data();
   std::size_t deepest = n_touching;
   double ratio = 0.0;
+  constexpr std::size_t kAhead = 16;  // the partner's load is often far in memory: ask for it early
   for (std::size_t t = 0; t < n_touching; ++t) {
+    if (t + kAhead < n_touching) __builtin_prefetch(&loads[pb[touching_[t + kAhead]]], 1);
     const std::uint32_t k = touching_[t];
     Load& a = loads[pa[k]];
     Load& b = loads[pb[k]];

@@ -121,6 +121,18 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
   for (std::size_t first = begin; first < end; first += kBlock) {
     const int count = static_cast<int>(std::min<std::size_t>(kBlock, end - first));
     const std::uint32_t* idx = touching + first;
+    // The next block's history records and bodies, asked for now: the pairs are reached by index, and
+    // waiting for each record's first cache line was the largest cost of the loop at 10^5 spheres.
+    const std::size_t next_end = std::min(end, first + 2 * static_cast<std::size_t>(kBlock));
+    for (std::size_t t = first + kBlock; t < next_end; ++t) {
+      const std::size_t k = touching[t];
+      const double* h = records + k * kHistoryDoubles;
+      __builtin_prefetch(h);
+      __builtin_prefetch(h + kHistoryDoubles - 1);
+      const double* A = bodies + 14 * static_cast<std::size_t>(pa[k]);
+      const double* Bb = bodies + 14 * static_cast<std::size_t>(pb[k]);
+      __builtin_prefetch(A), __builtin_prefetch(A + 13), __builtin_prefetch(Bb), __builtin_prefetch(Bb + 13);
+    }
 
     // Gather the two bodies of every lane.
 #pragma omp simd
