@@ -25,6 +25,7 @@ struct Extreme {
 
 // A pair closing by more than this fraction of R_a + R_b in one step could pass through its partner.
 constexpr double kTunnelFraction = 0.25;
+constexpr std::uint32_t kNoSlot = 0xffffffffu;
 
 }  // namespace
 
@@ -79,21 +80,50 @@ void Ssdem::pair_pass(double dt) {
   }
 
   // 2. The touching list; contacts that ended lose their history (what their friction springs held is
-  // dissipated: the limits vanish with the normal force).
+  // dissipated: the limits vanish with the normal force). In chunks of a fixed size, so that the list and
+  // the sum of what ended are the same for any thread count: count, place, then fill.
   double dissipated = 0.0, stored = 0.0;
   touching_.resize(n_pairs);
   std::uint32_t* list = touching_.data();
   std::uint32_t* age = P.age.data();
-  std::size_t n_touching = 0;
-  for (std::size_t k = 0; k < n_pairs; ++k) {
-    const std::uint32_t touch = touches[k];
-    if (!touch && age[k] > 0) {
-      if (dt > 0.0) dissipated += P.energy(k);
-      P.set_history(k, dem::History{});
+  slot_.resize(n_pairs);
+  std::uint32_t* slot = slot_.data();
+  constexpr std::size_t kChunkPairs = 8192;
+  const std::size_t n_chunks = (n_pairs + kChunkPairs - 1) / kChunkPairs;
+  chunk_start_.assign(n_chunks + 1, 0);
+  chunk_ended_.assign(n_chunks, 0.0);
+  const auto chunks = static_cast<std::ptrdiff_t>(n_chunks);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
+    std::size_t count = 0;
+    double ended = 0.0;
+    for (std::size_t k = begin; k < end; ++k) {
+      count += touches[k];
+      if (!touches[k] && age[k] > 0) {
+        ended += P.energy(k);
+        P.set_history(k, dem::History{});
+      }
     }
-    list[n_touching] = static_cast<std::uint32_t>(k);  // kept only if it touches
-    n_touching += touch;
-    age[k] += touch;
+    chunk_start_[c + 1] = count;
+    chunk_ended_[c] = ended;
+  }
+  for (std::size_t c = 0; c < n_chunks; ++c) {
+    chunk_start_[c + 1] += chunk_start_[c];
+    if (dt > 0.0) dissipated += chunk_ended_[c];
+  }
+  const std::size_t n_touching = chunk_start_[n_chunks];
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
+    std::size_t t = chunk_start_[c];
+    for (std::size_t k = begin; k < end; ++k) {
+      const std::uint32_t touch = touches[k];
+      slot[k] = touch ? static_cast<std::uint32_t>(t) : kNoSlot;
+      if (touch) list[t] = static_cast<std::uint32_t>(k);  // (a store past the chunk would race)
+      t += touch;
+      age[k] += touch;
+    }
   }
   touching_.resize(n_touching);
 
@@ -110,25 +140,53 @@ void Ssdem::pair_pass(double dt) {
   for (std::size_t first = 0; first < n_touching; first += kChunk)
     kernel(law, flat, P, touching_.data(), first, std::min(n_touching, first + kChunk), out);
 
-  // 4. Sums per body in pair order: the same bits for any thread count. And the deepest overlap (ties:
-  // the first in pair order, which is fixed).
-  std::fill(loads_.begin(), loads_.end(), Load{});
+  // 4. Sums per body, each in pair order: the same bits for any thread count (one thread scatters in
+  // pair order; several gather each body's pairs in the same order). And the deepest overlap (ties: the
+  // first in pair order, which is fixed).
   Load* loads = loads_.data();
   std::size_t deepest = n_touching;
   double ratio = 0.0;
-  constexpr std::size_t kAhead = 16;  // the partner's load is often far in memory: ask for it early
-  for (std::size_t t = 0; t < n_touching; ++t) {
-    if (t + kAhead < n_touching) __builtin_prefetch(&loads[pb[touching_[t + kAhead]]], 1);
-    const std::uint32_t k = touching_[t];
-    Load& a = loads[pa[k]];
-    Load& b = loads[pb[k]];
-    a.force.x() += out.fx[t], a.force.y() += out.fy[t], a.force.z() += out.fz[t];
-    b.force.x() -= out.fx[t], b.force.y() -= out.fy[t], b.force.z() -= out.fz[t];
-    a.torque.x() += out.tax[t], a.torque.y() += out.tay[t], a.torque.z() += out.taz[t];
-    b.torque.x() += out.tbx[t], b.torque.y() += out.tby[t], b.torque.z() += out.tbz[t];
-    dissipated += out.dissipated[t];
-    stored += out.stored[t];
-    if (out.overlap_ratio[t] > ratio) ratio = out.overlap_ratio[t], deepest = t;
+  if (omp_get_max_threads() > 1 && n_touching > 20000) {
+    const std::uint32_t* offset = incidence_offset_.data();
+    const std::uint32_t* incidence = incidence_.data();
+    const auto n_bodies = static_cast<std::ptrdiff_t>(loads_.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n_bodies; ++i) {
+      Load sum;
+      for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e) {
+        const std::uint32_t t = slot[incidence[e] >> 1];
+        if (t == kNoSlot) continue;
+        if (incidence[e] & 1u) {  // the pair's b
+          sum.force.x() -= out.fx[t], sum.force.y() -= out.fy[t], sum.force.z() -= out.fz[t];
+          sum.torque.x() += out.tbx[t], sum.torque.y() += out.tby[t], sum.torque.z() += out.tbz[t];
+        } else {
+          sum.force.x() += out.fx[t], sum.force.y() += out.fy[t], sum.force.z() += out.fz[t];
+          sum.torque.x() += out.tax[t], sum.torque.y() += out.tay[t], sum.torque.z() += out.taz[t];
+        }
+      }
+      loads[i] = sum;
+    }
+    for (std::size_t t = 0; t < n_touching; ++t) {
+      dissipated += out.dissipated[t];
+      stored += out.stored[t];
+      if (out.overlap_ratio[t] > ratio) ratio = out.overlap_ratio[t], deepest = t;
+    }
+  } else {
+    std::fill(loads_.begin(), loads_.end(), Load{});
+    constexpr std::size_t kAhead = 16;  // the partner's load is often far in memory: ask for it early
+    for (std::size_t t = 0; t < n_touching; ++t) {
+      if (t + kAhead < n_touching) __builtin_prefetch(&loads[pb[touching_[t + kAhead]]], 1);
+      const std::uint32_t k = touching_[t];
+      Load& a = loads[pa[k]];
+      Load& b = loads[pb[k]];
+      a.force.x() += out.fx[t], a.force.y() += out.fy[t], a.force.z() += out.fz[t];
+      b.force.x() -= out.fx[t], b.force.y() -= out.fy[t], b.force.z() -= out.fz[t];
+      a.torque.x() += out.tax[t], a.torque.y() += out.tay[t], a.torque.z() += out.taz[t];
+      b.torque.x() += out.tbx[t], b.torque.y() += out.tby[t], b.torque.z() += out.tbz[t];
+      dissipated += out.dissipated[t];
+      stored += out.stored[t];
+      if (out.overlap_ratio[t] > ratio) ratio = out.overlap_ratio[t], deepest = t;
+    }
   }
   if (deepest < n_touching) {
     const std::uint32_t k = touching_[deepest];
@@ -182,6 +240,7 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
     ghosts_.add_back(std::span<const Load>(loads_.data() + n, loads_.size() - n), std::span<Load>(loads_.data(), n), comm);
   }
   stats_.exchange_seconds += clock.seconds();
+#pragma omp parallel for schedule(static) if (n > 20000)
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t r = row(k);
     const BodyState& s = bodies_.state[k];

@@ -99,13 +99,17 @@ void Ssdem::require_fields(particles::ParticleSet& p) {
 
 bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {
   int due = rebuild_requested_ || !built_ || p.size() != bodies_.n_local;
-  for (std::size_t k = 0; k < bodies_.n_local && !due; ++k) {
-    const std::size_t r = row(k);
-    // Cheap first: both parts within half the margin need no square root.
-    const double half2 = 0.25 * margin_[k] * margin_[k];
-    const double moved2 = (p.position[r] - reference_[k]).squaredNorm(), ahead2 = p.velocity[r].squaredNorm() * dt * dt;
-    if (moved2 <= half2 && ahead2 <= half2) continue;
-    due = std::sqrt(moved2) + std::sqrt(ahead2) > margin_[k];
+  if (!due) {
+    const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
+#pragma omp parallel for schedule(static) reduction(| : due) if (n > 20000)
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const std::size_t r = row(static_cast<std::size_t>(k));
+      // Cheap first: both parts within half the margin need no square root.
+      const double half2 = 0.25 * margin_[k] * margin_[k];
+      const double moved2 = (p.position[r] - reference_[k]).squaredNorm(), ahead2 = p.velocity[r].squaredNorm() * dt * dt;
+      if (moved2 <= half2 && ahead2 <= half2) continue;
+      due |= std::sqrt(moved2) + std::sqrt(ahead2) > margin_[k];
+    }
   }
   return comm.max(due) != 0;
 }
@@ -156,15 +160,32 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());
+  build_incidence();
   built_ = true;
   rebuild_requested_ = false;
   ++stats_.rebuilds;
   stats_.broad_seconds += clock.seconds();
 }
 
+void Ssdem::build_incidence() {
+  const ContactArrays& P = pairs_.contacts();
+  incidence_offset_.assign(bodies_.size() + 1, 0);
+  for (std::size_t k = 0; k < P.size(); ++k) ++incidence_offset_[P.a[k] + 1], ++incidence_offset_[P.b[k] + 1];
+  for (std::size_t i = 0; i < bodies_.size(); ++i) incidence_offset_[i + 1] += incidence_offset_[i];
+  incidence_.resize(2 * P.size());
+  std::vector<std::uint32_t> next(incidence_offset_.begin(), incidence_offset_.end() - 1);
+  for (std::size_t k = 0; k < P.size(); ++k) {  // k ascending: each body's list is in pair order
+    const auto code = static_cast<std::uint32_t>(k << 1);
+    incidence_[next[P.a[k]]++] = code;
+    incidence_[next[P.b[k]]++] = code | 1u;
+  }
+}
+
 void Ssdem::predict(const particles::ParticleSet& p, double dt) {
   predict_dt_ = dt;
-  for (std::size_t k = 0; k < bodies_.n_local; ++k) bodies_.state[k] = state_of(p, row(k), dt);
+  const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n; ++k) bodies_.state[k] = state_of(p, row(k), dt);
 }
 
 void Ssdem::particles_reordered(std::span<const std::uint32_t> original) {

@@ -125,6 +125,8 @@ class Ssdem {
  private:
   /// The narrow phase, the law for every touching pair and the sums per body (evaluate.cpp).
   void pair_pass(double dt);
+  /// Each body's candidate pairs (after a rebuild).
+  void build_incidence();
   void collect_stats(const parallel::Communicator& comm);
   [[nodiscard]] std::size_t row(std::size_t body) const { return row_of_body_.empty() ? body : row_of_body_[body]; }
 
@@ -147,6 +149,11 @@ class Ssdem {
   std::vector<std::uint8_t> in_contact_;  // per candidate pair, this step
   std::vector<std::uint8_t> fast_;        // per body: could close a pair by a quarter of its radius in a step
   std::vector<std::uint32_t> touching_;   // the candidates in contact this step
+  // For the per-body sums on several threads: each body's candidate pairs in pair order (k << 1 | 1 when
+  // the body is the pair's b), and this step's touching slot of every candidate (kNoSlot: not touching).
+  std::vector<std::uint32_t> incidence_offset_, incidence_, slot_;
+  std::vector<std::size_t> chunk_start_;  // the touching list's chunks (evaluate.cpp)
+  std::vector<double> chunk_ended_;
   TouchingResults results_;               // per touching pair, this step
   std::vector<Entry> seeded_;
   struct StepRecord {

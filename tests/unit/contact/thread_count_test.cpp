@@ -1,0 +1,74 @@
+// The contact pass gives the same bits on any number of threads: one thread sums the forces per body by
+// scattering in pair order, several gather each body's pairs in the same order (evaluate.cpp).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "gravel/contact/ssdem.hpp"
+#include "gravel/core/rng.hpp"
+#include "gravel/ic/dense_cluster.hpp"
+
+namespace gravel::contact {
+namespace {
+
+struct Outcome {
+  std::vector<Vec3> acceleration, spin_rate;
+  std::vector<std::uint64_t> id;
+  std::uint64_t touching = 0;
+  double dissipated = 0.0;
+};
+
+/// Ten steps of a pressed dense cluster (more touching pairs than the threaded path's threshold).
+Outcome run(int threads) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  ic::DenseCluster c;
+  c.n = 12000;
+  c.cell = 6000;
+  c.max_speed = 1.0;
+  particles::ParticleSet p = ic::dense_cluster(c, 5, ic::whole(static_cast<std::uint64_t>(c.n)));
+  Ssdem::require_fields(p);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.position[i] *= 0.99;
+    Rng rng = Rng::stream(6, p.id[i]);
+    p.spin[i] = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+  }
+  parallel::Communicator self(MPI_COMM_SELF);
+  config::Ssdem law;
+  law.max_overlap = 0.02, law.max_speed = 1.0, law.eps_n = 0.5, law.eps_t = 0.5;
+  law.mu_s = 0.5, law.mu_r = 0.1, law.mu_t = 0.3, law.beta = 0.5, law.cohesion = 1e3;
+  Ssdem ssdem(law, contact_timing(law, p, self));
+  const double dt = ssdem.timing().max_dt;
+  Outcome out;
+  for (int step = 0; step < 10; ++step) {
+    for (std::size_t i = 0; i < p.size(); ++i) {  // drift with the half-step velocities (kick omitted)
+      p.position[i] += dt * p.velocity[i];
+    }
+    if (ssdem.rebuild_due(p, dt, self)) ssdem.rebuild(p, dt, ssdem.histories(), self);
+    ssdem.predict(p, dt);
+    for (auto& a : p.acceleration) a.setZero();
+    for (auto& w : p.spin_rate) w.setZero();
+    ssdem.evaluate(p, dt, self);
+    out.dissipated += ssdem.stats().dissipated;
+    for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += dt * p.acceleration[i], p.spin[i] += dt * p.spin_rate[i];
+  }
+  out.acceleration = p.acceleration, out.spin_rate = p.spin_rate, out.id = p.id;
+  out.touching = ssdem.stats().touching;
+  omp_set_num_threads(saved);
+  return out;
+}
+
+TEST(ThreadCount, OneAndTwoThreadsGiveTheSameBits) {
+  const Outcome one = run(1), two = run(2);
+  std::printf("%llu touching pairs after 10 steps\n", static_cast<unsigned long long>(one.touching));
+  ASSERT_GT(one.touching, 20000u) << "the scene must exercise the threaded per-body sums";
+  EXPECT_EQ(one.touching, two.touching);
+  EXPECT_EQ(one.dissipated, two.dissipated);
+  ASSERT_EQ(one.id, two.id);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < one.id.size(); ++i)
+    differ += one.acceleration[i] != two.acceleration[i] || one.spin_rate[i] != two.spin_rate[i];
+  EXPECT_EQ(differ, 0u);
+}
+
+}  // namespace
+}  // namespace gravel::contact
