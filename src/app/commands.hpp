@@ -12,6 +12,7 @@ inline constexpr int kExitStoppedBySignal = 75;  // EX_TEMPFAIL: stopped early, 
 int run_command(Arguments& args, const parallel::Communicator& comm);
 int check_command(Arguments& args, const parallel::Communicator& comm);
 int ic_command(Arguments& args, const parallel::Communicator& comm);
+int handoff_command(Arguments& args, const parallel::Communicator& comm);
 int compare_command(Arguments& args, const parallel::Communicator& comm);
 int bench_command(Arguments& args, const parallel::Communicator& comm);
 int accuracy_command(Arguments& args, const parallel::Communicator& comm);

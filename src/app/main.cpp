@@ -23,6 +23,7 @@ usage: gravel <command> [options]        (under MPI: mpirun -np N gravel <comman
 commands:
   run CONFIG      run a simulation (TOML config); checkpoints, restarts, snapshots
   check CONFIG    validate a config; print it fully resolved and the modules it builds
+  handoff CONFIG  turn an SPH end state into N-body initial conditions (-o IC.h5; the [handoff] section)
   ic KIND ...     generate initial conditions (uniform_sphere, plummer, kepler, sphere_cloud, sph-impact)
   compare A B     compare two snapshots particle by particle (e.g. a restart against a full run)
   bench gravity   time tree gravity and measure its force error against direct summation (JSON)
@@ -49,6 +50,7 @@ int dispatch(const std::vector<std::string>& words, const parallel::Communicator
   if (words[0] == "run") return run_command(args, comm);
   if (words[0] == "check") return check_command(args, comm);
   if (words[0] == "ic") return ic_command(args, comm);
+  if (words[0] == "handoff") return handoff_command(args, comm);
   if (words[0] == "compare") return compare_command(args, comm);
   if (words[0] == "bench") return bench_command(args, comm);
   if (words[0] == "accuracy") return accuracy_command(args, comm);

@@ -36,6 +36,10 @@ ConfigError syntax_error(const toml::exception& e, const std::string& file) {
   return ConfigError(one_line(location + ": TOML syntax error: " + first + "."));
 }
 
+// The top-level tables a config may have.
+constexpr const char* kSections[] = {"run",    "initial",     "gravity", "contacts", "output",
+                                     "checkpoint", "diagnostics", "domain",  "handoff"};
+
 toml::value parse_toml(const std::string& text, const std::string& name) {
   std::istringstream in(text);
   try {
@@ -114,7 +118,7 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
   c.overrides = overrides;
   Section top(&root, "", file_name, &c.resolved);
   // A misspelt section first: [initail] must be reported as a typo, not as "initial.kind is required".
-  for (const char* name : {"run", "initial", "gravity", "contacts", "output", "checkpoint", "diagnostics", "domain"})
+  for (const char* name : kSections)
     top.allow(name);
   top.reject_unknown_keys();
 
@@ -145,7 +149,29 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
   Section domain = top.sub("domain");
   read_domain(domain, c.domain);
   domain.reject_unknown_keys();
+  Section handoff = top.sub("handoff");
+  if (handoff.present()) {
+    c.handoff.emplace();
+    read_handoff(handoff, *c.handoff);
+    handoff.reject_unknown_keys();
+  }
   return c;
+}
+
+Handoff parse_handoff(const std::string& text, const std::string& file_name,
+                      const std::vector<std::string>& overrides, std::vector<ResolvedKey>* resolved) {
+  toml::value root = parse_toml(text, file_name);
+  for (const auto& o : overrides) apply_override(root, o);
+  Section top(&root, "", file_name, resolved);
+  for (const char* name : kSections) top.allow(name);
+  top.reject_unknown_keys();
+  Section section = top.sub("handoff");
+  if (!section.present())
+    section.fail("input", "is required: the config needs a [handoff] section naming the SPH file");
+  Handoff h;
+  read_handoff(section, h);
+  section.reject_unknown_keys();
+  return h;
 }
 
 std::string to_toml(const Config& config) {

@@ -14,6 +14,7 @@ void read_checkpoint(Section& section, Checkpoint& checkpoint);
 void read_diagnostics(Section& section, Diagnostics& diagnostics);
 void read_domain(Section& section, Domain& domain);
 void read_contacts(Section& section, const Run& run, Contacts& contacts);
+void read_handoff(Section& section, Handoff& handoff);
 
 /// "3600 s" style rendering of a value for messages.
 [[nodiscard]] std::string with_unit(double value, units::Dimension dimension);

@@ -13,11 +13,20 @@
 //  * CGAL::alpha_wrap_3 of the points with the same alpha is watertight, 2-manifold and self-intersection
 //    free by construction, and its offset puts the surface back where the body's is: offset d/2 gives
 //    -1.5 % (cube) and +3.1 % (bitten sphere: on a curved surface the outermost particles lie nearer the
-//    surface); the offset fitted to the known SPH volume (sum m / rho) gives -0.4 %, +0.1 % and, at 4.1e5
+//    surface); the offset fitted to the known SPH volume (sum m / rho) gives -0.9 %, +0.1 % and, at 4.1e5
 //    points, +0.2 %. Cost at 4.1e5 points: alpha shape ~12 s CPU (Delaunay ~5 s of it), wrap 3.5 s (two
 //    wraps), 2e5 point-in-mesh tests (AABB tree) 0.1 s; ~0.9 GB peak. So alpha_wrap is the default surface;
 //    the alpha shape is still built, for the optimal alpha, the number of solid components, and the first
 //    guess of the offset (then freed before the wrap).
+// Reproducibility: the result is a function of the point set (same bits for the same points in any order,
+// in any process; tests/unit/handoff/alpha_shape_test.cpp). Nothing here is random (CGAL's
+// get_default_random(), seeded from the clock, is not reached: spatial_sort and the triangulation's walk use
+// fixed-seed generators, Side_of_triangle_mesh a fixed seed), no TBB / Parallel_tag, and the one hash map
+// keyed on a handle here is only looked up. What did vary was ORDER by address: CGAL's
+// Finite_facets_iterator reports a facet from whichever of its cells lies lower in memory, and
+// alpha_wrap_3 extracts its mesh with it; so sums over facets (the alpha shape's area, hence the first offset; the wrap's volume and area, hence the
+// secant step) changed in the last bits with the heap layout, and the wrap, very sensitive to the offset,
+// turned that into volumes ~0.2 % apart. Hence regular_facets, canonicalize, and the sorted input.
 #include <CGAL/Alpha_shape_3.h>
 #include <CGAL/Alpha_shape_cell_base_3.h>
 #include <CGAL/Alpha_shape_vertex_base_3.h>
@@ -138,19 +147,34 @@ struct Shape::Impl {
 
 namespace {
 
+/// The REGULAR facets of the alpha shape, each given from its EXTERIOR side (so vertex_triple_index(i, k),
+/// which lists facet i with its normal pointing into cell f.first (PHYSICS.md §6.2), lists it outward from
+/// the solid), in an order that depends only on the triangulation's cell container. Not
+/// get_alpha_shape_facets: its Finite_facets_iterator reports a facet from whichever of its two cells has
+/// the LOWER ADDRESS, so the order of the facets (and the sums over them) changed from build to build with
+/// the heap layout. In REGULARIZED mode a facet is REGULAR iff exactly one of its cells is INTERIOR
+/// (infinite cells are EXTERIOR), so the INTERIOR cells, in container order, list each exactly once.
+std::vector<AlphaShape::Facet> regular_facets(const AlphaShape& as) {
+  std::vector<AlphaShape::Facet> facets;
+  for (auto c = as.finite_cells_begin(); c != as.finite_cells_end(); ++c) {
+    if (as.classify(c) != AlphaShape::INTERIOR) continue;
+    for (int i = 0; i < 4; ++i) {
+      const AlphaShape::Cell_handle n = c->neighbor(i);
+      if (as.is_infinite(n) || as.classify(n) != AlphaShape::INTERIOR) facets.emplace_back(n, n->index(c));
+    }
+  }
+  return facets;
+}
+
 /// The REGULAR facets of the alpha shape, oriented outwards, as a polygon soup turned into a mesh.
 /// Returns whether the soup could be oriented as a 2-manifold (PMP::orient_polygon_soup).
 bool boundary_mesh(const AlphaShape& as, Mesh& mesh) {
-  std::vector<AlphaShape::Facet> facets;
-  as.get_alpha_shape_facets(std::back_inserter(facets), AlphaShape::REGULAR);
-  std::unordered_map<AlphaShape::Vertex_handle, std::size_t> index;
+  const std::vector<AlphaShape::Facet> facets = regular_facets(as);
+  std::unordered_map<AlphaShape::Vertex_handle, std::size_t> index;  // lookups only, never iterated
   std::vector<Point> points;
   std::vector<std::array<std::size_t, 3>> triangles;
   triangles.reserve(facets.size());
-  for (AlphaShape::Facet f : facets) {
-    // vertex_triple_index(i, k) lists facet i with its normal pointing into cell f.first (PHYSICS.md
-    // §6.2): outward from the solid when that cell is the EXTERIOR one.
-    if (as.classify(f.first) != AlphaShape::EXTERIOR) f = as.mirror_facet(f);
+  for (const AlphaShape::Facet& f : facets) {
     std::array<std::size_t, 3> tri{};
     for (int k = 0; k < 3; ++k) {
       const auto v = f.first->vertex(Delaunay::vertex_triple_index(f.second, k));
@@ -241,10 +265,8 @@ double one_component_alpha(AlphaShape& as) {
 
 /// Total area of the REGULAR facets (the alpha shape's boundary).
 double boundary_area(const AlphaShape& as) {
-  std::vector<AlphaShape::Facet> facets;
-  as.get_alpha_shape_facets(std::back_inserter(facets), AlphaShape::REGULAR);
   double area = 0.0;
-  for (const AlphaShape::Facet& f : facets) {
+  for (const AlphaShape::Facet& f : regular_facets(as)) {
     const Point& a = f.first->vertex((f.second + 1) % 4)->point();
     const Point& b = f.first->vertex((f.second + 2) % 4)->point();
     const Point& c = f.first->vertex((f.second + 3) % 4)->point();
@@ -253,11 +275,56 @@ double boundary_area(const AlphaShape& as) {
   return area;
 }
 
-/// CGAL::alpha_wrap_3 of the points into `mesh` (replaced), checked to bound a volume.
+/// Rebuilds `mesh` with its vertices in lexicographic (x, y, z) order and its triangles, each started at
+/// its smallest vertex (orientation kept), in lexicographic order: a function of the surface alone. CGAL's
+/// alpha_wrap_3 extracts its mesh through a Finite_facets_iterator, whose order follows the addresses of
+/// the triangulation's cells, so the same wrap came out in a different vertex and face order from build to
+/// build, and its volume and area (sums over the faces) differed in the last bits; the offset secant step
+/// then amplified that into a different second wrap (volumes ~0.2 % apart).
+void canonicalize(Mesh& mesh) {
+  std::vector<Point> points;
+  std::vector<std::size_t> old_index(mesh.num_vertices(), 0);  // Surface_mesh index -> points
+  points.reserve(mesh.number_of_vertices());
+  for (const auto v : mesh.vertices()) {
+    old_index[static_cast<std::size_t>(static_cast<std::uint32_t>(v))] = points.size();
+    points.push_back(mesh.point(v));
+  }
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  // Equal coordinates (not expected in a wrap) fall back to the old order; stable_sort keeps it reproducible.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return CGAL::compare_xyz(points[a], points[b]) == CGAL::SMALLER;
+  });
+  std::vector<std::size_t> rank(points.size());
+  std::vector<Point> sorted(points.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    rank[order[r]] = r;
+    sorted[r] = points[order[r]];
+  }
+  std::vector<std::array<std::size_t, 3>> triangles;
+  triangles.reserve(mesh.number_of_faces());
+  for (const auto f : mesh.faces()) {
+    std::array<std::size_t, 3> tri{};
+    std::size_t k = 0;
+    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (k == 3) throw PhysicsError("CGAL::alpha_wrap_3 returned a face with more than 3 vertices");
+      tri[k++] = rank[old_index[static_cast<std::size_t>(static_cast<std::uint32_t>(v))]];
+    }
+    if (k != 3) throw PhysicsError("CGAL::alpha_wrap_3 returned a face with fewer than 3 vertices");
+    std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()), tri.end());  // a cyclic shift
+    triangles.push_back(tri);
+  }
+  std::sort(triangles.begin(), triangles.end());
+  mesh.clear();
+  PMP::polygon_soup_to_polygon_mesh(sorted, triangles, mesh);
+}
+
+/// CGAL::alpha_wrap_3 of the points into `mesh` (replaced, canonicalized), checked to bound a volume.
 void wrap(const std::vector<Point>& points, double alpha, double offset, Mesh& mesh) {
   mesh.clear();
   CGAL::alpha_wrap_3(points, alpha, offset, mesh);
   mesh.collect_garbage();
+  canonicalize(mesh);
   if (!CGAL::is_closed(mesh) || !PMP::does_bound_a_volume(mesh))
     throw PhysicsError("CGAL::alpha_wrap_3 returned a mesh that does not bound a volume (" +
                        std::to_string(mesh.number_of_faces()) + " faces)");
@@ -330,6 +397,13 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
   std::vector<Point> cgal_points;
   cgal_points.reserve(points.size());
   for (const Vec3& p : points) cgal_points.push_back(to_point(p));
+  // The result is a function of the point SET: the Delaunay triangulation's insertion order (spatial_sort
+  // of the given order), its cell container order (the order of every sum over cells) and alpha_wrap_3's
+  // AABB tree and gate queue all follow the input order, so sort it first (lexicographic x, y, z; exact
+  // duplicates are adjacent and interchangeable). Every other order in here is the cell container's or a
+  // sort by value, never an address (see regular_facets and canonicalize).
+  std::sort(cgal_points.begin(), cgal_points.end(),
+            [](const Point& a, const Point& b) { return CGAL::compare_xyz(a, b) == CGAL::SMALLER; });
 
   auto as = std::make_unique<AlphaShape>(cgal_points.begin(), cgal_points.end(), 0.0, AlphaShape::REGULARIZED);
   if (as->dimension() < 3)

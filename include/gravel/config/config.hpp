@@ -168,6 +168,50 @@ struct Domain {
   std::int64_t rebalance_every = 0;  // ... or every this many steps (0: only by the threshold)
 };
 
+// ---- [handoff]: SPH end state -> initial conditions (PHYSICS.md §5.3; README "Handoff") ---------------
+// Plain choices only (strings for the module's enums): src/handoff maps them onto its parameter structs.
+
+/// [handoff.columns]: text tables only, 0-based column numbers instead of the header names.
+struct HandoffColumns {
+  std::int64_t x = 0, y = 1, z = 2, vx = 3, vy = 4, vz = 5, mass = 6, density = 7, smoothing_length = 8;
+  std::optional<std::int64_t> material, damage;
+};
+
+struct Handoff {
+  std::string input;                 // the SPH end state
+  std::string format = "auto";       // auto | miluphcuda | swift | text
+  double length_unit = 1.0;          // m: SI value of one file unit of length ([handoff.units] length)
+  double mass_unit = 1.0;            // kg
+  double time_unit = 1.0;            // s
+  std::optional<HandoffColumns> columns;
+  std::uint64_t seed = 1;            // of the packing's placement
+  // [handoff.split]
+  std::string split_scale = "spacing";  // spacing | smoothing_length
+  double linking_factor = 1.5;
+  std::string split_rule = "add_remove";  // add_remove | add_only
+  bool connected_only = true;
+  double density_fraction = 0.0;        // 0 = off
+  double reference_density = 0.0;       // kg/m^3, 0 = the median SPH density
+  double max_damage = 1.0;              // >= 1 = off
+  // [handoff.shape]
+  double alpha_multiple = 2.0;
+  std::string shape_out;                // "" = not written
+  // [handoff.aggregate]: exactly one of n_core / n_out
+  std::string aggregate_kind = "hcp";   // hcp | random
+  std::optional<std::int64_t> n_core;
+  std::optional<std::int64_t> n_out;    // n_core = n_out - (ejecta SPH particles)
+  double packing_fraction = 0.6;        // random only
+  std::string density_rule = "mass_consistent";  // mass_consistent | grain_density
+  double grain_density = 0.0;           // kg/m^3, grain_density rule only
+  // [handoff.remap]
+  std::string interpolation = "shepard";  // nearest | shepard | linear
+  std::int64_t neighbours = 32;
+  double kernel_support = 2.0;          // in smoothing lengths
+  std::string spins = "none";           // none | curl
+  // [handoff.ejecta]
+  std::optional<double> ejecta_density;  // kg/m^3; absent: each SPH particle's own density
+};
+
 /// One key as it was resolved, for `gravel check` (value in TOML syntax, SI).
 struct ResolvedKey {
   std::string section;
@@ -190,6 +234,7 @@ struct Config {
   Checkpoint checkpoint;
   Diagnostics diagnostics;
   Domain domain;
+  std::optional<Handoff> handoff;  // [handoff], if the file has one
   std::vector<ResolvedKey> resolved;
 };
 

@@ -16,6 +16,12 @@ namespace gravel::config {
 [[nodiscard]] Config parse(const std::string& text, const std::string& file_name,
                            const std::vector<std::string>& overrides = {});
 
+/// The [handoff] section alone (`gravel handoff`): other sections may be present and are not read (their
+/// names are still checked, so a misspelt [handof] is an error). Its keys are appended to `resolved`.
+[[nodiscard]] Handoff parse_handoff(const std::string& text, const std::string& file_name,
+                                    const std::vector<std::string>& overrides = {},
+                                    std::vector<ResolvedKey>* resolved = nullptr);
+
 /// Reads a whole file into a string; IoError naming the file if it cannot.
 [[nodiscard]] std::string read_text_file(const std::string& path);
 

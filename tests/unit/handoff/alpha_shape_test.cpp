@@ -5,11 +5,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -345,6 +348,77 @@ TEST(Shape, OptimalAlphaIsCgalsForARandomCloud) {
   EXPECT_EQ(fast.alpha_radius(), fast.optimal_alpha_radius());
   EXPECT_EQ(fast.n_components(), 1);
   EXPECT_EQ(fast.volume(), cgal.volume());
+}
+
+/// The bits of a double, for exact comparisons that also tell +0 from -0 and print in hex.
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// gravel promises the same result for the same input. Shape::build promises more: the result depends on
+// the point SET only (it sorts the points first), so a permuted copy (e.g. the same SPH core gathered
+// from a different number of ranks) gives the same bits too. Built twice in one process, with the heap in
+// a different state the second time: the alpha shape's facet iterator and alpha_wrap_3's mesh extraction
+// follow cell ADDRESSES, which once made the offset (and the volume) of the SPH-volume wrap differ by
+// ~0.2 % from build to build. Run the binary several times and compare the printed bits across processes.
+TEST(Shape, BuildIsReproducibleAndIndependentOfThePointOrder) {
+  const Solid solid = cube(25 * d);
+  const auto points = fill(solid, d, 1);
+  std::vector<Vec3> permuted = points;
+  Rng rng(5);
+  for (std::size_t i = permuted.size() - 1; i > 0; --i)  // Fisher-Yates
+    std::swap(permuted[i], permuted[static_cast<std::size_t>(rng.uniform() * static_cast<double>(i + 1)) % (i + 1)]);
+  ASSERT_NE(permuted, points);
+  const Probe p = probe(solid, 20000, 2 * d, 0.0, 6);  // also right at the surface: the exact answer is unused
+  const auto dir = std::filesystem::temp_directory_path() / ("gravel_repro_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  for (const ShapeSurface surface : {ShapeSurface::alpha_wrap, ShapeSurface::alpha_shape}) {
+    ShapeParams params;
+    params.spacing = d;
+    params.surface = surface;
+    // The wrap fitted to the SPH volume: the secant step on the wrap's own volume and area amplifies any
+    // last-bit difference into a different second wrap, so it is the sensitive case.
+    if (surface == ShapeSurface::alpha_wrap) params.volume = static_cast<double>(points.size()) * d * d * d;
+    const char* name = surface == ShapeSurface::alpha_wrap ? "alpha_wrap" : "alpha_shape";
+    const Shape first = Shape::build(points, params);
+    std::vector<std::vector<char>> ballast;  // move the second build's allocations elsewhere in the heap
+    for (std::size_t i = 0; i < 3000; ++i) ballast.emplace_back(16 + 40 * (i % 97));
+    const Shape again = Shape::build(points, params);
+    const Shape shuffled = Shape::build(permuted, params);
+    std::vector<std::uint8_t> in_first(p.points.size()), in_again(p.points.size()), in_shuffled(p.points.size());
+    first.contains(p.points, in_first);
+    again.contains(p.points, in_again);
+    shuffled.contains(p.points, in_shuffled);
+    std::printf("reproducibility, cube, %s: volume %a = %.17g m^3 (%+.4f %%), alpha-shape volume %a, offset %a, "
+                "%zu faces, %zu of %zu probes inside\n",
+                name, first.volume(), first.volume(), 100 * (first.volume() / solid.volume - 1),
+                first.alpha_shape_volume(), first.surface_offset(), first.n_faces(),
+                static_cast<std::size_t>(std::count(in_first.begin(), in_first.end(), 1)), in_first.size());
+    for (const Shape* other : {&again, &shuffled}) {
+      const char* what = other == &again ? "again" : "shuffled";
+      EXPECT_EQ(bits(other->volume()), bits(first.volume())) << name << ' ' << what;
+      EXPECT_EQ(bits(other->alpha_shape_volume()), bits(first.alpha_shape_volume())) << name << ' ' << what;
+      EXPECT_EQ(bits(other->surface_offset()), bits(first.surface_offset())) << name << ' ' << what;
+      EXPECT_EQ(bits(other->alpha_radius()), bits(first.alpha_radius())) << name << ' ' << what;
+      EXPECT_EQ(bits(other->optimal_alpha_radius()), bits(first.optimal_alpha_radius())) << name << ' ' << what;
+      EXPECT_EQ(other->n_vertices(), first.n_vertices()) << name << ' ' << what;
+      EXPECT_EQ(other->n_faces(), first.n_faces()) << name << ' ' << what;
+      EXPECT_EQ(other->lo(), first.lo()) << name << ' ' << what;
+      EXPECT_EQ(other->hi(), first.hi()) << name << ' ' << what;
+    }
+    EXPECT_TRUE(in_again == in_first) << name;
+    EXPECT_TRUE(in_shuffled == in_first) << name;
+    // The written mesh is the same file, byte for byte.
+    const std::string a = (dir / (std::string(name) + "_first.off")).string();
+    const std::string b = (dir / (std::string(name) + "_shuffled.off")).string();
+    first.write_shape(a);
+    shuffled.write_shape(b);
+    EXPECT_TRUE(read_file(a) == read_file(b)) << name;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 // Manual: ./handoff_unit --gtest_also_run_disabled_tests --gtest_filter='*Large*'

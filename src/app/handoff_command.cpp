@@ -1,0 +1,162 @@
+// app: `gravel handoff CONFIG -o IC.h5` — the SPH end state of [handoff] turned into N-body initial
+// conditions (handoff/pipeline.hpp), written as a gravel snapshot with the report as its attributes.
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench.hpp"
+#include "commands.hpp"
+#include "gravel/config/load.hpp"
+#include "gravel/core/error.hpp"
+#include "gravel/core/timer.hpp"
+#include "gravel/handoff/pipeline.hpp"
+#include "gravel/io/snapshot.hpp"
+#include "gravel/io/sph_input.hpp"
+#include "gravel/parallel/agree.hpp"
+
+namespace gravel::app {
+
+namespace {
+
+constexpr const char* kHelp = R"(usage: gravel handoff CONFIG -o IC.h5 [--json] [--shape-out FILE.off|FILE.ply] [--set key=value ...]
+
+Turns the SPH end state named in CONFIG's [handoff] section into N-body initial conditions
+(PHYSICS.md §5.3): core/ejecta split, alpha shape of the core, a fresh non-overlapping aggregate carved
+from it, the SPH velocity field remapped onto it with momentum and angular momentum kept exactly, and
+every ejecta SPH particle added as a sphere, overlaps merged. Writes IC.h5 (a gravel snapshot, with an
+XDMF sidecar; ids 0..n_core-1 are the core) and prints the report: counts, overlaps, conservation errors
+against the SPH input, the KS distance of the speed distributions, timings. The report values are also
+root attributes of IC.h5, named handoff_<key>. Only [handoff] is read (README, section "Handoff").
+
+  --json           print the report as one JSON object
+  --shape-out F    write the core's surface mesh (overrides handoff.shape.out)
+  --set k=v        override a config key, e.g. --set handoff.aggregate.n_out=20000
+
+The stages run on rank 0 (the others wait); the snapshot is written by every rank.
+)";
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+BenchReport report_of(const handoff::PipelineReport& r, const std::string& input, const std::string& output) {
+  BenchReport out;
+  out.add("input", input).add("output", output);
+  out.add("n_sph", r.n_sph).add("n_core_sph", r.n_core_sph).add("n_ejecta_sph", r.n_ejecta_sph);
+  out.add("n_core", r.n_core).add("n_ejecta", r.n_ejecta).add("n_out", r.n_out);
+  out.add("n_merges", r.n_merges).add("n_absorbed", r.n_absorbed);
+  out.add("n_overlaps", r.n_overlaps).add("min_gap", r.min_gap);
+  out.add("min_radius", r.min_radius).add("max_radius", r.max_radius);
+  out.add("mass_rel_error", r.mass_rel_error).add("momentum_rel_error", r.momentum_rel_error);
+  out.add("angular_momentum_rel_error", r.angular_momentum_rel_error);
+  out.add("ks_speed", r.ks_speed).add("ks_speed_core", r.ks_speed_core);
+  out.add("spacing", r.spacing).add("alpha_radius", r.alpha_radius);
+  out.add("shape_volume", r.shape_volume).add("sph_core_volume", r.sph_core_volume);
+  out.add("packing_fraction", r.packing_fraction).add("particle_density", r.particle_density);
+  out.add("split_iterations", r.split_iterations).add("split_converged", r.split_converged ? 1 : 0);
+  out.add("remap_fallbacks", r.remap_fallbacks);
+  out.add("read_s", r.read_s).add("split_s", r.split_s).add("shape_s", r.shape_s);
+  out.add("aggregate_s", r.aggregate_s).add("remap_s", r.remap_s).add("ejecta_s", r.ejecta_s);
+  out.add("verify_s", r.verify_s).add("write_s", r.write_s).add("total_s", r.total_s);
+  return out;
+}
+
+/// The numeric report values as snapshot attributes handoff_<key> (float64).
+std::vector<std::pair<std::string, double>> attributes_of(const handoff::PipelineReport& r) {
+  const auto d = [](auto v) { return static_cast<double>(v); };
+  return {{"handoff_n_sph", d(r.n_sph)},
+          {"handoff_n_core_sph", d(r.n_core_sph)},
+          {"handoff_n_ejecta_sph", d(r.n_ejecta_sph)},
+          {"handoff_n_core", d(r.n_core)},
+          {"handoff_n_ejecta", d(r.n_ejecta)},
+          {"handoff_n_out", d(r.n_out)},
+          {"handoff_n_merges", d(r.n_merges)},
+          {"handoff_n_absorbed", d(r.n_absorbed)},
+          {"handoff_n_overlaps", d(r.n_overlaps)},
+          {"handoff_min_gap", r.min_gap},
+          {"handoff_mass_rel_error", r.mass_rel_error},
+          {"handoff_momentum_rel_error", r.momentum_rel_error},
+          {"handoff_angular_momentum_rel_error", r.angular_momentum_rel_error},
+          {"handoff_ks_speed", r.ks_speed},
+          {"handoff_ks_speed_core", r.ks_speed_core},
+          {"handoff_spacing", r.spacing},
+          {"handoff_alpha_radius", r.alpha_radius},
+          {"handoff_shape_volume", r.shape_volume},
+          {"handoff_packing_fraction", r.packing_fraction},
+          {"handoff_particle_density", r.particle_density},
+          {"handoff_total_s", r.total_s}};
+}
+
+}  // namespace
+
+int handoff_command(Arguments& args, const parallel::Communicator& comm) {
+  if (args.wants_help()) {
+    if (comm.is_root()) std::fputs(kHelp, stdout);
+    return 0;
+  }
+  Stopwatch total;
+  const bool json = args.flag("--json");
+  const auto output = args.option("-o");
+  const auto shape_option = args.option("--shape-out");
+  const auto overrides = args.options("--set");
+  const auto words = args.positional();
+  if (words.size() != 1) throw UsageError("gravel handoff needs one CONFIG file (see gravel handoff --help).");
+  if (!output) throw UsageError("gravel handoff needs an output file: -o IC.h5.");
+  if (ends_with(*output, ".ss")) throw UsageError("gravel handoff writes HDF5 snapshots only: -o IC.h5.");
+  if (shape_option && !ends_with(*shape_option, ".off") && !ends_with(*shape_option, ".ply"))
+    throw UsageError("gravel handoff: --shape-out must end in .off or .ply, got \"" + *shape_option + "\".");
+  const std::string& path = words[0];
+
+  std::string text;
+  parallel::agree(comm, [&] {
+    if (comm.is_root()) text = config::read_text_file(path);
+  });
+  comm.broadcast(text);
+  config::Handoff h;
+  parallel::agree(comm, [&] { h = config::parse_handoff(text, path, overrides); });
+  const std::string shape_out = shape_option.value_or(h.shape_out);
+
+  Stopwatch clock;
+  const io::SphState sph = io::read_sph(h.input, handoff::sph_read_options(h), comm);
+  const double read_s = clock.seconds();
+
+  handoff::PipelineResult result;
+  parallel::agree(comm, [&] {
+    if (comm.is_root()) result = handoff::run_pipeline(sph, handoff::pipeline_params(h));
+  });
+  handoff::PipelineReport& report = result.report;
+  report.read_s = read_s;
+
+  clock.reset();
+  if (!shape_out.empty())
+    parallel::agree(comm, [&] {
+      if (comm.is_root()) result.shape->write_shape(shape_out);
+    });
+  io::SnapshotMeta meta;
+  meta.run_name = "handoff " + path;
+  meta.config_text = text;
+  meta.scalars = attributes_of(report);
+  meta.scalars.emplace_back("handoff_sph_time", sph.time);
+  particles::ParticleSet& local = result.particles;
+  if (!comm.is_root()) local.require(particles::Field::spin);
+  try {
+    io::write_snapshot(*output, local, meta, comm);
+  } catch (...) {
+    if (comm.is_root() && !shape_out.empty()) {
+      std::error_code ignored;
+      std::filesystem::remove(shape_out, ignored);
+    }
+    throw;
+  }
+  report.write_s = clock.seconds();
+  report.total_s = total.seconds();
+  if (comm.is_root()) {
+    if (!json) std::printf("gravel handoff: wrote %zu particles to %s\n", report.n_out, output->c_str());
+    report_of(report, h.input, *output).print(json);
+  }
+  return 0;
+}
+
+}  // namespace gravel::app

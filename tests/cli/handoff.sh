@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# gravel handoff end to end: a synthetic SPH impact -> a snapshot with no overlaps, the JSON report's keys,
+# the report as snapshot attributes, and bad input refused with one sentence and no output file.
+GRAVEL=$1
+source "$(dirname "$0")/lib.sh"
+"$GRAVEL" ic sph-impact --n 20000 --seed 5 -o sph.h5 > ic.log
+cat > handoff.toml <<'TOML'
+[handoff]
+input = "sph.h5"
+[handoff.aggregate]
+n_out = 3000
+[handoff.remap]
+interpolation = "linear"
+spins = "curl"
+TOML
+"$GRAVEL" handoff handoff.toml -o ic.h5 --json --shape-out core.off > report.json || fail "gravel handoff failed"
+$PY - report.json ic.h5 <<'PY' || fail "report / snapshot check"
+import json, sys
+import h5py, numpy as np
+r = json.load(open(sys.argv[1]))
+keys = ["n_sph", "n_core_sph", "n_ejecta_sph", "n_core", "n_ejecta", "n_out", "n_overlaps", "min_gap",
+        "mass_rel_error", "momentum_rel_error", "angular_momentum_rel_error", "ks_speed", "split_s",
+        "shape_s", "aggregate_s", "remap_s", "ejecta_s", "total_s"]
+missing = [k for k in keys if k not in r]
+assert not missing, missing
+assert r["n_overlaps"] == 0, r["n_overlaps"]
+assert r["n_sph"] == 20000 and r["n_core_sph"] + r["n_ejecta_sph"] == 20000, r
+assert r["n_core"] + r["n_ejecta"] == r["n_out"], r
+assert r["mass_rel_error"] < 1e-12 and r["momentum_rel_error"] < 1e-10 and r["angular_momentum_rel_error"] < 1e-10, r
+with h5py.File(sys.argv[2], "r") as f:
+    n = f["id"].shape[0]
+    assert n == r["n_out"], (n, r["n_out"])
+    assert sorted(f["id"][()]) == list(range(n))
+    assert f.attrs["handoff_n_overlaps"] == 0 and f.attrs["handoff_n_out"] == n
+    m, x, v = f["mass"][()], f["position"][()], f["velocity"][()]
+with h5py.File("sph.h5", "r") as s:  # the miluphcuda layout: /m, /x, /v
+    M, X, V = s["m"][()], s["x"][()], s["v"][()]
+assert abs(m.sum() - M.sum()) < 1e-11 * M.sum()
+P, p = (M[:, None] * V).sum(0), (m[:, None] * v).sum(0)
+assert np.linalg.norm(p - P) < 1e-9 * np.linalg.norm(P), (p, P)
+print("report + snapshot ok:", {k: r[k] for k in ("n_out", "n_overlaps", "ks_speed", "total_s")})
+PY
+[ -s core.off ] || fail "no shape file"
+head -1 core.off | grep -q OFF || fail "core.off is not an OFF file"
+# The text report has the same values, aligned.
+"$GRAVEL" handoff handoff.toml -o text.h5 > report.txt || fail "text report"
+grep -q "n_overlaps *0" report.txt || fail "text report lacks n_overlaps 0"
+
+# Bad input: one sentence naming the key or file, exit status non-zero, nothing written.
+sed 's/^n_out = 3000/n_outt = 3000/' handoff.toml > typo.toml
+expect_error typo_key "handoff.aggregate" "$GRAVEL" handoff typo.toml -o bad.h5
+sed 's/^input = "sph.h5"/input = "missing.h5"/' handoff.toml > missing.toml
+expect_error missing_input "missing.h5" "$GRAVEL" handoff missing.toml -o bad.h5
+sed 's/^n_out = 3000/n_out = 1/' handoff.toml > few.toml
+expect_error n_out_too_small "handoff.aggregate.n_out" "$GRAVEL" handoff few.toml -o bad.h5 --shape-out bad.off
+expect_error no_output "-o" "$GRAVEL" handoff handoff.toml
+for f in bad.h5 bad.xmf .bad.h5.tmp bad.off; do [ ! -e "$f" ] || fail "$f was written for bad input"; done
+"$GRAVEL" handoff --help | grep -q "usage: gravel handoff" || fail "--help"
+finish
