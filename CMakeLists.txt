@@ -100,7 +100,7 @@ gravel_module(integrate DEPENDS gravel_particles)
 # handoff: SPH end state -> initial conditions. The only module that includes CGAL.
 gravel_module(handoff   DEPENDS gravel_merge gravel_tree gravel_io gravel_ic gravel_particles gravel_config EXTRA CGAL::CGAL)
 gravel_module(analysis  DEPENDS gravel_particles gravel_parallel)
-gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis gravel_io gravel_ic)
+gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis gravel_io gravel_ic gravel_handoff)
 gravel_module(app       DEPENDS gravel_sim gravel_handoff)
 # `gravel accuracy --plot` runs scripts/plot_accuracy.py from the source tree.
 # `gravel bench contacts --ranks R` started on one rank runs itself under this mpirun.

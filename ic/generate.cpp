@@ -39,8 +39,10 @@ std::uint64_t particle_count(const config::Initial& initial) {
           return 2;
         else if constexpr (std::is_same_v<Kind, config::SnapshotFile>)
           not_generated("snapshot", p.path);
-        else
+        else if constexpr (std::is_same_v<Kind, config::SsFile>)
           not_generated("ss", p.path);
+        else
+          throw ConfigError("Initial conditions of kind 'handoff' come from the handoff stage, not generated.");
       },
       initial);
 }
@@ -59,8 +61,10 @@ particles::ParticleSet generate(const config::Initial& initial, double G, std::u
           return sphere_cloud(p, seed, range);
         else if constexpr (std::is_same_v<Kind, config::SnapshotFile>)
           not_generated("snapshot", p.path);
-        else
+        else if constexpr (std::is_same_v<Kind, config::SsFile>)
           not_generated("ss", p.path);
+        else
+          throw ConfigError("Initial conditions of kind 'handoff' come from the handoff stage, not generated.");
       },
       initial);
 }

@@ -155,6 +155,8 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
     read_handoff(handoff, *c.handoff);
     handoff.reject_unknown_keys();
   }
+  if (std::holds_alternative<FromHandoff>(c.initial) && !c.handoff)
+    initial.fail("kind", "= \"handoff\" needs a [handoff] section naming the SPH end state (see README, Handoff)");
   return c;
 }
 

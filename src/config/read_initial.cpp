@@ -38,6 +38,7 @@ const std::vector<KindKeys>& kind_keys() {
       {"sphere_cloud", {"n", "radius", "density", "packing_fraction", "velocity_dispersion", "spin_period"}},
       {"snapshot", {"file"}},
       {"ss", {"file"}},
+      {"handoff", {}},
   };
   return table;
 }
@@ -126,6 +127,8 @@ void read_initial(Section& s, Initial& initial) {
     initial = p;
   } else if (kind == "snapshot") {
     initial = SnapshotFile{s.text("file", std::nullopt)};
+  } else if (kind == "handoff") {
+    initial = FromHandoff{};  // load.cpp checks that [handoff] is there
   } else {
     initial = SsFile{s.text("file", std::nullopt)};
   }

@@ -21,7 +21,8 @@ std::string describe_initial(const config::Initial& initial) {
         else if constexpr (std::is_same_v<C, config::SphereCloud>)
           return "cloud of " + std::to_string(c.n) + " equal spheres, packing fraction " + format_double(c.packing_fraction);
         else if constexpr (std::is_same_v<C, config::SnapshotFile>) return "gravel snapshot " + c.path;
-        else return "pkdgrav .ss file " + c.path;
+        else if constexpr (std::is_same_v<C, config::SsFile>) return "pkdgrav .ss file " + c.path;
+        else return "the handoff stage (SPH end state -> initial conditions, before step 0)";
       },
       initial);
 }

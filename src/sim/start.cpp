@@ -4,7 +4,10 @@
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/core/units.hpp"
+#include "gravel/handoff/pipeline.hpp"
 #include "gravel/ic/generate.hpp"
+#include "gravel/io/sph_input.hpp"
+#include "gravel/parallel/agree.hpp"
 #include "gravel/io/checkpoint.hpp"
 #include "gravel/io/snapshot.hpp"
 #include "gravel/io/ss.hpp"
@@ -15,10 +18,28 @@
 namespace gravel::sim {
 namespace {
 
-/// Initial particles from [initial], each rank its share.
+/// The handoff stage before step 0: the SPH end state of [handoff] turned into spheres on rank 0 (the
+/// stages are serial); the first domain sync shares them out. `summary`: a line for the log.
+particles::ParticleSet from_handoff(const config::Handoff& h, const parallel::Communicator& comm,
+                                    std::string& summary) {
+  const io::SphState sph = io::read_sph(h.input, handoff::sph_read_options(h), comm);
+  handoff::PipelineResult result;
+  parallel::agree(comm, [&] {
+    if (comm.is_root()) result = handoff::run_pipeline(sph, handoff::pipeline_params(h));
+  });
+  const handoff::PipelineReport& r = result.report;
+  summary = "handoff " + h.input + ": " + std::to_string(r.n_sph) + " SPH particles -> " +
+            std::to_string(r.n_out) + " (" + std::to_string(r.n_core) + " core, " + std::to_string(r.n_ejecta) +
+            " ejecta), " + std::to_string(r.n_overlaps) + " overlaps, KS distance of the speeds " +
+            format_double(r.ks_speed) + ", " + format_double(r.total_s) + " s";
+  return std::move(result.particles);
+}
+
+/// Initial particles from [initial], each rank its share (the handoff's all on rank 0).
 particles::ParticleSet initial_particles(const config::Config& c, const parallel::Communicator& comm,
-                                         double& time) {
+                                         double& time, std::string& summary) {
   time = 0.0;
+  if (std::holds_alternative<config::FromHandoff>(c.initial)) return from_handoff(*c.handoff, comm, summary);
   if (const auto* f = std::get_if<config::SnapshotFile>(&c.initial)) {
     auto snapshot = io::read_snapshot(f->path, comm);
     time = snapshot.meta.time;
@@ -50,7 +71,8 @@ void Simulation::start(const StartOptions& options) {
 
 void Simulation::start_fresh(bool overwrite) {
   output_.check_fresh(overwrite);
-  particles_ = initial_particles(config_, comm_, clock_.time);
+  std::string handoff_summary;
+  particles_ = initial_particles(config_, comm_, clock_.time, handoff_summary);
   clock_.step = 0;
   clock_.dt = config_.run.dt;
   setup_contacts(std::nullopt);  // may refuse the step: before anything is written
@@ -62,6 +84,7 @@ void Simulation::start_fresh(bool overwrite) {
   log_.info("gravel run " + config_.file + ": " + std::to_string(n_total) + " particles on " +
             std::to_string(comm_.size()) + " rank(s)");
   for (const auto& line : describe_modules(config_)) log_.info("  " + line);
+  if (!handoff_summary.empty()) log_.info("  " + handoff_summary);
   if (const contact::Ssdem* contacts = forces_.contacts()) {
     const auto& t = contacts->timing();
     log_.info("  contacts: k_n = " + format_double(t.k_n) + " N/m, contact duration " + units::format_time(t.duration) +

@@ -56,4 +56,42 @@ expect_error n_out_too_small "handoff.aggregate.n_out" "$GRAVEL" handoff few.tom
 expect_error no_output "-o" "$GRAVEL" handoff handoff.toml
 for f in bad.h5 bad.xmf .bad.h5.tmp bad.off; do [ ! -e "$f" ] || fail "$f was written for bad input"; done
 "$GRAVEL" handoff --help | grep -q "usage: gravel handoff" || fail "--help"
+
+# gravel run with [initial] kind = "handoff": the stage runs before step 0 (on rank 0 of 2), and step 0's
+# snapshot is the particles gravel handoff wrote for the same [handoff] section.
+cat > run.toml <<'TOML'
+[run]
+name = "from_handoff"
+n_steps = 5
+dt = "auto"
+[initial]
+kind = "handoff"
+[gravity]
+solver = "tree"
+[contacts]
+model = "ssdem"
+[contacts.ssdem]
+max_speed = "2 m/s"
+eps_n = 0.5
+mu_s = 0.5
+[output]
+dir = "run_out"
+snapshot_every = 5
+TOML
+sed -n '/^\[handoff\]/,$p' handoff.toml >> run.toml
+"${MPIRUN[@]}" -np 2 "$GRAVEL" run run.toml > run.log 2>&1 || { cat run.log; fail "gravel run with kind = handoff"; }
+grep -q "handoff sph.h5: 20000 SPH particles -> " run.log || fail "the log does not report the handoff"
+$PY - ic.h5 run_out/snapshot_000000000.h5 <<'PY' || fail "step 0 differs from gravel handoff's output"
+import sys
+import h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as a, h5py.File(sys.argv[2], "r") as b:
+    ia, ib = np.argsort(a["id"][()]), np.argsort(b["id"][()])
+    assert len(ia) == len(ib), (len(ia), len(ib))
+    for field in ("mass", "radius", "position", "velocity"):
+        assert np.array_equal(a[field][()][ia], b[field][()][ib]), field
+print("gravel run from the handoff: step 0 equals gravel handoff's", len(ia), "particles")
+PY
+[ -s run_out/snapshot_000000005.h5 ] || fail "no snapshot after 5 steps"
+sed '/^\[handoff\]/,$d' run.toml > nohandoff.toml
+expect_error run_without_handoff "needs a [handoff] section" "$GRAVEL" run nohandoff.toml
 finish

@@ -73,7 +73,11 @@ struct SsFile {
   std::string path;
 };
 
-using Initial = std::variant<UniformSphere, Plummer, Kepler, SphereCloud, SnapshotFile, SsFile>;
+/// The particles come from the handoff stage: the [handoff] section's SPH end state, turned into initial
+/// conditions before step 0 (gravel handoff alone writes them to a file instead).
+struct FromHandoff {};
+
+using Initial = std::variant<UniformSphere, Plummer, Kepler, SphereCloud, SnapshotFile, SsFile, FromHandoff>;
 
 // ---- [gravity] -------------------------------------------------------------------------------------------
 
