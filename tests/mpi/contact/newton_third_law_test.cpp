@@ -18,6 +18,7 @@
 #include <tuple>
 #include <vector>
 
+#include "contact_scenes.hpp"
 #include "gravel/contact/history_routing.hpp"
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/rng.hpp"
@@ -35,35 +36,9 @@ constexpr double kCompression = 0.99;  // positions scaled by this: neighbours o
 
 /// The scene, identical on every rank: ~3000 unit spheres of a random close packing, pressed together,
 /// with speeds up to 1 m/s and spins up to 1 rad/s (from per-id streams).
-particles::ParticleSet scene() {
-  ic::DenseCluster c;
-  c.n = 3000;
-  c.cell = 3000;
-  c.max_speed = 1.0;
-  particles::ParticleSet p = ic::dense_cluster(c, kSeed, ic::whole(static_cast<std::uint64_t>(c.n)));
-  contact::Ssdem::require_fields(p);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.position[i] *= kCompression;
-    Rng rng = Rng::stream(kSeed + 1, p.id[i]);
-    p.spin[i] = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-  }
-  return p;
-}
+particles::ParticleSet scene() { return test::pressed_cluster(3000, 3000, kSeed, kCompression); }
 
-/// The full law: tangential (pkdgrav slip), rolling, twisting and cohesion; k_n from a 2 % overlap at 1 m/s.
-config::Ssdem law() {
-  config::Ssdem c;
-  c.max_overlap = 0.02;
-  c.max_speed = 1.0;
-  c.eps_n = 0.5;
-  c.eps_t = 0.5;
-  c.mu_s = 0.5;
-  c.mu_r = 0.1;
-  c.mu_t = 0.3;
-  c.beta = 0.5;
-  c.cohesion = 1e3;
-  return c;
-}
+config::Ssdem law() { return test::all_slots_law(); }
 
 /// A run on one communicator, stepped as sim::kdk_step steps it (the integrator written out here: this
 /// suite links the contact module only). At every rebuild the decomposition is recomputed from a work

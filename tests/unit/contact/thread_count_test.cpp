@@ -3,9 +3,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include "contact_scenes.hpp"
 #include "gravel/contact/ssdem.hpp"
-#include "gravel/core/rng.hpp"
-#include "gravel/ic/dense_cluster.hpp"
 
 namespace gravel::contact {
 namespace {
@@ -21,21 +20,9 @@ struct Outcome {
 Outcome run(int threads) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
-  ic::DenseCluster c;
-  c.n = 12000;
-  c.cell = 6000;
-  c.max_speed = 1.0;
-  particles::ParticleSet p = ic::dense_cluster(c, 5, ic::whole(static_cast<std::uint64_t>(c.n)));
-  Ssdem::require_fields(p);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    p.position[i] *= 0.99;
-    Rng rng = Rng::stream(6, p.id[i]);
-    p.spin[i] = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-  }
+  particles::ParticleSet p = test::pressed_cluster(12000, 6000, 5);
   parallel::Communicator self(MPI_COMM_SELF);
-  config::Ssdem law;
-  law.max_overlap = 0.02, law.max_speed = 1.0, law.eps_n = 0.5, law.eps_t = 0.5;
-  law.mu_s = 0.5, law.mu_r = 0.1, law.mu_t = 0.3, law.beta = 0.5, law.cohesion = 1e3;
+  const config::Ssdem law = test::all_slots_law();
   Ssdem ssdem(law, contact_timing(law, p, self));
   const double dt = ssdem.timing().max_dt;
   Outcome out;
