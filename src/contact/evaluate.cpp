@@ -2,6 +2,7 @@
 // for ghosts, and the guards.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <omp.h>
 
 #include "gravel/contact/ssdem.hpp"
@@ -23,8 +24,6 @@ struct Extreme {
   void merge(const Extreme& o) { offer(o.value, o.id_a, o.id_b, o.detail); }
 };
 
-// A pair closing by more than this fraction of R_a + R_b in one step could pass through its partner.
-constexpr double kTunnelFraction = 0.25;
 constexpr std::uint32_t kNoSlot = 0xffffffffu;
 
 }  // namespace
@@ -34,119 +33,107 @@ void Ssdem::pair_pass(double dt) {
   const auto& id = bodies_.id;
   ContactArrays& P = pairs_.contacts();
   const std::size_t n_pairs = P.size();
-  in_contact_.resize(n_pairs);
   Extreme overlap, tunnel;
 
-  // 1. Which candidates touch; and whether any pair closes so fast that it could pass through. That needs
-  // |v_a - v_b| dt > f (R_a + R_b), so at least one body with |v| dt > f R: without one, no pair is checked.
-  fast_.resize(state.size());
-  int any_fast = 0;
-  for (std::size_t k = 0; k < state.size(); ++k) {
-    const double reach = kTunnelFraction * state[k].radius;
-    fast_[k] = state[k].velocity.squaredNorm() * dt * dt > reach * reach;
-    any_fast |= fast_[k];
-  }
+  // A pair could pass through its partner if it closes by more than a fraction f of R_a + R_b in one
+  // step; that needs |v_a - v_b| dt > f (R_a + R_b), so at least one body with |v| dt > f R: without one,
+  // no pair is checked. predict() flagged the local bodies; the ghosts are flagged here.
+  if (dt != predict_dt_) flag_fast(0, bodies_.n_local, dt);
+  const bool any_fast = dt > 0.0 && (flag_fast(bodies_.n_local, state.size(), dt) || any_local_fast_);
+
+  // 1. One pass over the candidates, in chunks of a fixed size so that the touching list and the sum of
+  // what ended are the same for any thread count: which pairs touch (listed from the chunk's own start,
+  // the chunks then moved together); contacts that ended lose their history (what their friction springs
+  // held is dissipated: the limits vanish with the normal force); pairs closing too fast.
   const double* flat = reinterpret_cast<const double*>(state.data());
   const std::uint32_t* pa = P.a.data();
   const std::uint32_t* pb = P.b.data();
-  std::uint8_t* touches = in_contact_.data();
-#pragma omp parallel
-  {
-#pragma omp for schedule(static) nowait
-    for (std::size_t k = 0; k < n_pairs; ++k) {
-      const double* A = flat + 14 * static_cast<std::size_t>(pa[k]);
-      const double* B = flat + 14 * static_cast<std::size_t>(pb[k]);
-      const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
-      touches[k] = dx * dx + dy * dy + dz * dz < sum * sum;
-    }
-    if (any_fast) {
-      Extreme my_tunnel;
-#pragma omp for schedule(static) nowait
-      for (std::size_t k = 0; k < n_pairs; ++k) {
-        if (!fast_[pa[k]] && !fast_[pb[k]]) continue;
-        const BodyState& A = state[pa[k]];
-        const BodyState& B = state[pb[k]];
-        const Vec3 dx = B.position - A.position;
-        const double d2 = dx.squaredNorm(), sum = A.radius + B.radius;
-        const double approach = -(B.velocity - A.velocity).dot(dx) * dt;  // closing distance * d
-        if (approach > 0.0 && approach * approach > kTunnelFraction * kTunnelFraction * sum * sum * d2) {
-          const double d = std::sqrt(d2), closing = approach / d;
-          if (closing > d - sum) my_tunnel.offer(closing / sum, id[pa[k]], id[pb[k]], closing);
-        }
-      }
-#pragma omp critical
-      tunnel.merge(my_tunnel);
-    }
-  }
-
-  // 2. The touching list; contacts that ended lose their history (what their friction springs held is
-  // dissipated: the limits vanish with the normal force). In chunks of a fixed size, so that the list and
-  // the sum of what ended are the same for any thread count: count, place, then fill.
-  double dissipated = 0.0, stored = 0.0;
+  const std::uint8_t* fast = fast_.data();
   touching_.resize(n_pairs);
   std::uint32_t* list = touching_.data();
   std::uint32_t* age = P.age.data();
-  slot_.resize(n_pairs);
-  std::uint32_t* slot = slot_.data();
   constexpr std::size_t kChunkPairs = 8192;
   const std::size_t n_chunks = (n_pairs + kChunkPairs - 1) / kChunkPairs;
   chunk_start_.assign(n_chunks + 1, 0);
   chunk_ended_.assign(n_chunks, 0.0);
   const auto chunks = static_cast<std::ptrdiff_t>(n_chunks);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-    const std::size_t begin = static_cast<std::size_t>(c) * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
-    std::size_t count = 0;
-    double ended = 0.0;
-    for (std::size_t k = begin; k < end; ++k) {
-      count += touches[k];
-      if (!touches[k] && age[k] > 0) {
-        ended += P.energy(k);
-        P.set_history(k, dem::History{});
+#pragma omp parallel
+  {
+    Extreme my_tunnel;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+      const std::size_t begin = static_cast<std::size_t>(c) * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
+      std::uint32_t* chunk_list = list + begin;
+      std::size_t count = 0;
+      double ended = 0.0;
+      for (std::size_t k = begin; k < end; ++k) {
+        const double* A = flat + 14 * static_cast<std::size_t>(pa[k]);
+        const double* B = flat + 14 * static_cast<std::size_t>(pb[k]);
+        const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < sum * sum) {
+          chunk_list[count++] = static_cast<std::uint32_t>(k);
+          ++age[k];
+        } else if (age[k] > 0) {
+          ended += P.energy(k);
+          P.set_history(k, dem::History{});
+        }
+        if (any_fast && (fast[pa[k]] | fast[pb[k]])) {
+          const double approach = -((B[4] - A[4]) * dx + (B[5] - A[5]) * dy + (B[6] - A[6]) * dz) * dt;  // closing * d
+          if (approach > 0.0 && approach * approach > kTunnelFraction * kTunnelFraction * sum * sum * d2) {
+            const double d = std::sqrt(d2), closing = approach / d;
+            if (closing > d - sum) my_tunnel.offer(closing / sum, id[pa[k]], id[pb[k]], closing);
+          }
+        }
       }
+      chunk_start_[c + 1] = count;
+      chunk_ended_[c] = ended;
     }
-    chunk_start_[c + 1] = count;
-    chunk_ended_[c] = ended;
+#pragma omp critical
+    tunnel.merge(my_tunnel);
   }
+  double dissipated = 0.0, stored = 0.0;
   for (std::size_t c = 0; c < n_chunks; ++c) {
+    const std::size_t count = chunk_start_[c + 1];
     chunk_start_[c + 1] += chunk_start_[c];
+    if (c > 0 && count > 0) std::memmove(list + chunk_start_[c], list + c * kChunkPairs, count * sizeof(std::uint32_t));
     if (dt > 0.0) dissipated += chunk_ended_[c];
   }
   const std::size_t n_touching = chunk_start_[n_chunks];
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-    const std::size_t begin = static_cast<std::size_t>(c) * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
-    std::size_t t = chunk_start_[c];
-    for (std::size_t k = begin; k < end; ++k) {
-      const std::uint32_t touch = touches[k];
-      slot[k] = touch ? static_cast<std::uint32_t>(t) : kNoSlot;
-      if (touch) list[t] = static_cast<std::uint32_t>(k);  // (a store past the chunk would race)
-      t += touch;
-      age[k] += touch;
-    }
-  }
   touching_.resize(n_touching);
 
-  // 3. The law, vectorised over blocks of touching pairs.
-  results_.resize(n_touching);
-  TouchingResults& r = results_;
-  const detail::KernelOutput out{r.fx.data(), r.fy.data(), r.fz.data(), r.tax.data(), r.tay.data(), r.taz.data(),
-                                 r.tbx.data(), r.tby.data(), r.tbz.data(), r.dissipated.data(), r.stored.data(),
-                                 r.overlap_ratio.data()};
+  // 2. The law, vectorised over blocks of touching pairs, in calls of kCall pairs whose sums are added in
+  // order. The forces are summed per body in pair order: the same bits for any thread count (one thread
+  // adds them as the kernel goes; several write them per pair, then gather each body's pairs in order).
+  constexpr std::size_t kCall = 512;
+  const std::size_t n_calls = (n_touching + kCall - 1) / kCall;
+  call_totals_.resize(n_calls);
   const detail::KernelLaw law = detail::flatten(law_, dt);
   const detail::PairKernel kernel = detail::best_pair_kernels().evaluate;
-  constexpr std::size_t kChunk = 512;
-#pragma omp parallel for schedule(static)
-  for (std::size_t first = 0; first < n_touching; first += kChunk)
-    kernel(law, flat, P, touching_.data(), first, std::min(n_touching, first + kChunk), out);
-
-  // 4. Sums per body, each in pair order: the same bits for any thread count (one thread scatters in
-  // pair order; several gather each body's pairs in the same order). And the deepest overlap (ties: the
-  // first in pair order, which is fixed).
+  const auto calls = static_cast<std::ptrdiff_t>(n_calls);
   Load* loads = loads_.data();
-  std::size_t deepest = n_touching;
-  double ratio = 0.0;
   if (omp_get_max_threads() > 1 && n_touching > 20000) {
+    results_.resize(n_touching);
+    TouchingResults& r = results_;
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < calls; ++i) {
+      const std::size_t first = static_cast<std::size_t>(i) * kCall;
+      detail::KernelOutput out{r.fx.data(), r.fy.data(), r.fz.data(), r.tax.data(), r.tay.data(), r.taz.data(),
+                               r.tbx.data(), r.tby.data(), r.tbz.data(), nullptr, nullptr, nullptr};
+      out.totals = &call_totals_[static_cast<std::size_t>(i)];
+      kernel(law, flat, P, touching_.data(), first, std::min(n_touching, first + kCall), out);
+    }
+    // Each candidate's touching slot (kNoSlot: not touching), then each body's pairs in pair order.
+    slot_.resize(n_pairs);
+    std::uint32_t* slot = slot_.data();
+    const std::uint32_t* touching = touching_.data();
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < n_pairs; ++k) slot[k] = kNoSlot;
+#pragma omp for schedule(static)
+      for (std::size_t t = 0; t < n_touching; ++t) slot[touching[t]] = static_cast<std::uint32_t>(t);
+    }
     const std::uint32_t* offset = incidence_offset_.data();
     const std::uint32_t* incidence = incidence_.data();
     const auto n_bodies = static_cast<std::ptrdiff_t>(loads_.size());
@@ -157,36 +144,33 @@ void Ssdem::pair_pass(double dt) {
         const std::uint32_t t = slot[incidence[e] >> 1];
         if (t == kNoSlot) continue;
         if (incidence[e] & 1u) {  // the pair's b
-          sum.force.x() -= out.fx[t], sum.force.y() -= out.fy[t], sum.force.z() -= out.fz[t];
-          sum.torque.x() += out.tbx[t], sum.torque.y() += out.tby[t], sum.torque.z() += out.tbz[t];
+          sum.force.x() -= r.fx[t], sum.force.y() -= r.fy[t], sum.force.z() -= r.fz[t];
+          sum.torque.x() += r.tbx[t], sum.torque.y() += r.tby[t], sum.torque.z() += r.tbz[t];
         } else {
-          sum.force.x() += out.fx[t], sum.force.y() += out.fy[t], sum.force.z() += out.fz[t];
-          sum.torque.x() += out.tax[t], sum.torque.y() += out.tay[t], sum.torque.z() += out.taz[t];
+          sum.force.x() += r.fx[t], sum.force.y() += r.fy[t], sum.force.z() += r.fz[t];
+          sum.torque.x() += r.tax[t], sum.torque.y() += r.tay[t], sum.torque.z() += r.taz[t];
         }
       }
       loads[i] = sum;
     }
-    for (std::size_t t = 0; t < n_touching; ++t) {
-      dissipated += out.dissipated[t];
-      stored += out.stored[t];
-      if (out.overlap_ratio[t] > ratio) ratio = out.overlap_ratio[t], deepest = t;
-    }
   } else {
     std::fill(loads_.begin(), loads_.end(), Load{});
-    constexpr std::size_t kAhead = 16;  // the partner's load is often far in memory: ask for it early
-    for (std::size_t t = 0; t < n_touching; ++t) {
-      if (t + kAhead < n_touching) __builtin_prefetch(&loads[pb[touching_[t + kAhead]]], 1);
-      const std::uint32_t k = touching_[t];
-      Load& a = loads[pa[k]];
-      Load& b = loads[pb[k]];
-      a.force.x() += out.fx[t], a.force.y() += out.fy[t], a.force.z() += out.fz[t];
-      b.force.x() -= out.fx[t], b.force.y() -= out.fy[t], b.force.z() -= out.fz[t];
-      a.torque.x() += out.tax[t], a.torque.y() += out.tay[t], a.torque.z() += out.taz[t];
-      b.torque.x() += out.tbx[t], b.torque.y() += out.tby[t], b.torque.z() += out.tbz[t];
-      dissipated += out.dissipated[t];
-      stored += out.stored[t];
-      if (out.overlap_ratio[t] > ratio) ratio = out.overlap_ratio[t], deepest = t;
+    for (std::ptrdiff_t i = 0; i < calls; ++i) {
+      const std::size_t first = static_cast<std::size_t>(i) * kCall;
+      detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
+                               nullptr, nullptr, nullptr};
+      out.loads = loads;
+      out.totals = &call_totals_[static_cast<std::size_t>(i)];
+      kernel(law, flat, P, touching_.data(), first, std::min(n_touching, first + kCall), out);
     }
+  }
+  // The deepest overlap: the first in pair order of the largest.
+  std::size_t deepest = n_touching;
+  double ratio = 0.0;
+  for (const PairTotals& t : call_totals_) {
+    dissipated += t.dissipated;
+    stored += t.stored;
+    if (t.ratio > ratio) ratio = t.ratio, deepest = t.deepest;
   }
   if (deepest < n_touching) {
     const std::uint32_t k = touching_[deepest];

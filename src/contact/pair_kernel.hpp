@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "gravel/contact/bodies.hpp"
 #include "gravel/contact/contact_arrays.hpp"
 #include "gravel/dem/law.hpp"
 
@@ -26,7 +27,7 @@ struct KernelLaw {
 };
 [[nodiscard]] KernelLaw flatten(const dem::Law& law, double dt);
 
-/// Per touching pair results (arrays of the touching count).
+/// Per touching pair results (arrays of the touching count), or their sums.
 struct KernelOutput {
   double *fx, *fy, *fz;        // force on a
   double *tax, *tay, *taz;     // torque on a
@@ -34,6 +35,13 @@ struct KernelOutput {
   double* dissipated;          // J this step (0 at dt = 0)
   double* stored;              // J in the springs afterwards
   double* overlap_ratio;       // overlap / smaller radius
+  /// Set: each pair's force and torques are added to loads[a] and loads[b] in pair order (one thread),
+  /// and fx..tbz are not written. The force and torque arrays written, then summed per body in the same
+  /// order, give the same bits.
+  Load* loads = nullptr;
+  /// Set: the call's sums of dissipated, stored and the deepest overlap go here, and the three per-pair
+  /// arrays are not written.
+  PairTotals* totals = nullptr;
 };
 
 /// Evaluates touching pairs [begin, end) of `touching` (pair indices into `pairs`): reads the bodies

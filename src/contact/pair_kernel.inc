@@ -117,6 +117,9 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
   double* __restrict o_dissipated = out.dissipated;
   double* __restrict o_stored = out.stored;
   double* __restrict o_overlap = out.overlap_ratio;
+  gravel::contact::Load* const loads = out.loads;
+  gravel::contact::PairTotals* const totals = out.totals;
+  if (totals != nullptr) *totals = {0.0, 0.0, 0.0, end};
   Block B;
   for (std::size_t first = begin; first < end; first += kBlock) {
     const int count = static_cast<int>(std::min<std::size_t>(kBlock, end - first));
@@ -132,6 +135,7 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
       const double* A = bodies + 14 * static_cast<std::size_t>(pa[k]);
       const double* Bb = bodies + 14 * static_cast<std::size_t>(pb[k]);
       __builtin_prefetch(A), __builtin_prefetch(A + 13), __builtin_prefetch(Bb), __builtin_prefetch(Bb + 13);
+      if (loads != nullptr) __builtin_prefetch(&loads[pb[k]], 1);
     }
 
     // Gather the two bodies of every lane.
@@ -325,15 +329,39 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double*
     }
 
     // Energy bookkeeping and results.
+    if (totals != nullptr) {
+      for (int l = 0; l < count; ++l) {
+        totals->dissipated += dt > 0.0 ? B.dissipated[l] : 0.0;
+        totals->stored += B.stored[l] + B.held[l];
+        const double ratio = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
+        if (ratio > totals->ratio) totals->ratio = ratio, totals->deepest = first + static_cast<std::size_t>(l);
+      }
+    } else {
 #pragma omp simd
-    for (int l = 0; l < count; ++l) {
-      const std::size_t o = first + static_cast<std::size_t>(l);
-      o_dissipated[o] = dt > 0.0 ? B.dissipated[l] : 0.0;
-      o_stored[o] = B.stored[l] + B.held[l];
-      o_overlap[o] = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
-      o_fx[o] = B.fx[l], o_fy[o] = B.fy[l], o_fz[o] = B.fz[l];
-      o_tax[o] = B.tax[l], o_tay[o] = B.tay[l], o_taz[o] = B.taz[l];
-      o_tbx[o] = B.tbx[l], o_tby[o] = B.tby[l], o_tbz[o] = B.tbz[l];
+      for (int l = 0; l < count; ++l) {
+        const std::size_t o = first + static_cast<std::size_t>(l);
+        o_dissipated[o] = dt > 0.0 ? B.dissipated[l] : 0.0;
+        o_stored[o] = B.stored[l] + B.held[l];
+        o_overlap[o] = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
+      }
+    }
+    if (loads != nullptr) {
+      for (int l = 0; l < count; ++l) {
+        gravel::contact::Load& a = loads[pa[idx[l]]];
+        gravel::contact::Load& b = loads[pb[idx[l]]];
+        a.force.x() += B.fx[l], a.force.y() += B.fy[l], a.force.z() += B.fz[l];
+        b.force.x() -= B.fx[l], b.force.y() -= B.fy[l], b.force.z() -= B.fz[l];
+        a.torque.x() += B.tax[l], a.torque.y() += B.tay[l], a.torque.z() += B.taz[l];
+        b.torque.x() += B.tbx[l], b.torque.y() += B.tby[l], b.torque.z() += B.tbz[l];
+      }
+    } else {
+#pragma omp simd
+      for (int l = 0; l < count; ++l) {
+        const std::size_t o = first + static_cast<std::size_t>(l);
+        o_fx[o] = B.fx[l], o_fy[o] = B.fy[l], o_fz[o] = B.fz[l];
+        o_tax[o] = B.tax[l], o_tay[o] = B.tay[l], o_taz[o] = B.taz[l];
+        o_tbx[o] = B.tbx[l], o_tby[o] = B.tby[l], o_tbz[o] = B.tbz[l];
+      }
     }
     // The histories back to their pairs.
     for (int l = 0; l < count; ++l) {

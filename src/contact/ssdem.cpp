@@ -30,6 +30,13 @@ BodyState state_of(const particles::ParticleSet& p, std::size_t r, double dt) {
   return s;
 }
 
+/// Whether the body could close a pair by kTunnelFraction of its radius in one step of dt (then its
+/// pairs are checked for tunnelling).
+bool is_fast(const BodyState& s, double dt) {
+  const double reach = kTunnelFraction * s.radius;
+  return s.velocity.squaredNorm() * dt * dt > reach * reach;
+}
+
 /// A minimal copy of some bodies (positions, radii) for a tree of their own.
 particles::ParticleSet positions_of(std::span<const BodyState> states, std::span<const std::uint64_t> ids) {
   particles::ParticleSet q;
@@ -183,9 +190,28 @@ void Ssdem::build_incidence() {
 
 void Ssdem::predict(const particles::ParticleSet& p, double dt) {
   predict_dt_ = dt;
+  fast_.resize(bodies_.state.size());
   const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
-#pragma omp parallel for schedule(static) if (n > 20000)
-  for (std::ptrdiff_t k = 0; k < n; ++k) bodies_.state[k] = state_of(p, row(k), dt);
+  int any = 0;
+#pragma omp parallel for schedule(static) reduction(| : any) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const BodyState s = state_of(p, row(k), dt);
+    bodies_.state[k] = s;
+    fast_[k] = is_fast(s, dt);
+    any |= fast_[k];
+  }
+  any_local_fast_ = any != 0;
+}
+
+bool Ssdem::flag_fast(std::size_t begin, std::size_t end, double dt) {
+  fast_.resize(bodies_.state.size());
+  int any = 0;
+  for (std::size_t k = begin; k < end; ++k) {
+    fast_[k] = is_fast(bodies_.state[k], dt);
+    any |= fast_[k];
+  }
+  if (begin == 0 && end == bodies_.n_local) any_local_fast_ = any != 0, predict_dt_ = dt;
+  return any != 0;
 }
 
 void Ssdem::particles_reordered(std::span<const std::uint32_t> original) {

@@ -33,6 +33,15 @@ struct Load {
   }
 };
 
+/// Sums over a run of touching pairs (one call of the pair kernel), each in pair order.
+struct PairTotals {
+  double dissipated = 0.0;  // J this step
+  double stored = 0.0;      // J in the springs afterwards
+  double ratio = 0.0;       // the largest overlap / smaller radius
+  std::size_t deepest = 0;  // its position in the touching list (the first of equals); the run's end if
+                            // no overlap is > 0
+};
+
 struct Bodies {
   std::size_t n_local = 0;         // [0, n_local): this rank's particles; the rest are ghosts
   std::vector<std::uint64_t> id;

@@ -46,6 +46,8 @@ struct ContactStats {
 /// Overlap guard rails (PHYSICS.md §2.7, pkdgrav's dMinorFrac and dErrorFrac).
 inline constexpr double kOverlapWarning = 0.03;
 inline constexpr double kOverlapError = 0.5;
+/// A pair closing by more than this fraction of R_a + R_b in one step could pass through its partner.
+inline constexpr double kTunnelFraction = 0.25;
 
 /// The contact duration and the step limits that follow from it (PHYSICS.md §2.8).
 struct ContactTiming {
@@ -127,6 +129,8 @@ class Ssdem {
   void pair_pass(double dt);
   /// Each body's candidate pairs (after a rebuild).
   void build_incidence();
+  /// fast_ for bodies [begin, end) with the step dt; whether any is fast.
+  bool flag_fast(std::size_t begin, std::size_t end, double dt);
   void collect_stats(const parallel::Communicator& comm);
   [[nodiscard]] std::size_t row(std::size_t body) const { return row_of_body_.empty() ? body : row_of_body_[body]; }
 
@@ -146,15 +150,16 @@ class Ssdem {
   std::vector<Vec3> reference_;           // per local body: position at the rebuild
   std::vector<std::uint32_t> row_of_body_;  // local body -> particle row (empty: the identity)
   std::vector<Load> loads_;               // per body (ghosts too), this step
-  std::vector<std::uint8_t> in_contact_;  // per candidate pair, this step
   std::vector<std::uint8_t> fast_;        // per body: could close a pair by a quarter of its radius in a step
+  bool any_local_fast_ = false;           // some local body is (predict())
   std::vector<std::uint32_t> touching_;   // the candidates in contact this step
   // For the per-body sums on several threads: each body's candidate pairs in pair order (k << 1 | 1 when
   // the body is the pair's b), and this step's touching slot of every candidate (kNoSlot: not touching).
   std::vector<std::uint32_t> incidence_offset_, incidence_, slot_;
   std::vector<std::size_t> chunk_start_;  // the touching list's chunks (evaluate.cpp)
   std::vector<double> chunk_ended_;
-  TouchingResults results_;               // per touching pair, this step
+  TouchingResults results_;               // per touching pair, this step (several threads)
+  std::vector<PairTotals> call_totals_;  // per kernel call, this step
   std::vector<Entry> seeded_;
   struct StepRecord {
     std::uint64_t touching = 0;
