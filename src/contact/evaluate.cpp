@@ -2,7 +2,6 @@
 // for ghosts, and the guards.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <omp.h>
 
 #include "gravel/contact/ssdem.hpp"
@@ -24,7 +23,9 @@ struct Extreme {
   void merge(const Extreme& o) { offer(o.value, o.id_a, o.id_b, o.detail); }
 };
 
-constexpr std::uint32_t kNoSlot = 0xffffffffu;
+
+// Above this many candidate pairs, several threads share the sweep (each body's forces then gathered).
+constexpr std::size_t kThreadedPairs = 50000;
 
 }  // namespace
 
@@ -41,140 +42,97 @@ void Ssdem::pair_pass(double dt) {
   if (dt != predict_dt_) flag_fast(0, bodies_.n_local, dt);
   const bool any_fast = dt > 0.0 && (flag_fast(bodies_.n_local, state.size(), dt) || any_local_fast_);
 
-  // 1. One pass over the candidates, in chunks of a fixed size so that the touching list and the sum of
-  // what ended are the same for any thread count: which pairs touch (listed from the chunk's own start,
-  // the chunks then moved together); contacts that ended lose their history (what their friction springs
-  // held is dissipated: the limits vanish with the normal force); pairs closing too fast.
-  const double* flat = reinterpret_cast<const double*>(state.data());
-  const std::uint32_t* pa = P.a.data();
-  const std::uint32_t* pb = P.b.data();
-  const std::uint8_t* fast = fast_.data();
-  touching_.resize(n_pairs);
-  std::uint32_t* list = touching_.data();
-  std::uint32_t* age = P.age.data();
+  // 1. One sweep over the candidates: which touch, the law for those (vectorised over blocks of touching
+  // pairs), the histories of contacts that ended. In chunks of a fixed size whose sums are added in
+  // order, and each body's forces summed in pair order, so that the bits are the same for any thread
+  // count: one thread adds the forces per body as it goes; several write them per pair, then gather each
+  // body's pairs.
   constexpr std::size_t kChunkPairs = 8192;
   const std::size_t n_chunks = (n_pairs + kChunkPairs - 1) / kChunkPairs;
-  chunk_start_.assign(n_chunks + 1, 0);
-  chunk_ended_.assign(n_chunks, 0.0);
-  const auto chunks = static_cast<std::ptrdiff_t>(n_chunks);
-#pragma omp parallel
-  {
-    Extreme my_tunnel;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-      const std::size_t begin = static_cast<std::size_t>(c) * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
-      std::uint32_t* chunk_list = list + begin;
-      std::size_t count = 0;
-      double ended = 0.0;
-      for (std::size_t k = begin; k < end; ++k) {
-        const double* A = flat + 14 * static_cast<std::size_t>(pa[k]);
-        const double* B = flat + 14 * static_cast<std::size_t>(pb[k]);
-        const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 < sum * sum) {
-          chunk_list[count++] = static_cast<std::uint32_t>(k);
-          ++age[k];
-        } else if (age[k] > 0) {
-          ended += P.energy(k);
-          P.set_history(k, dem::History{});
-        }
-        if (any_fast && (fast[pa[k]] | fast[pb[k]])) {
-          const double approach = -((B[4] - A[4]) * dx + (B[5] - A[5]) * dy + (B[6] - A[6]) * dz) * dt;  // closing * d
-          if (approach > 0.0 && approach * approach > kTunnelFraction * kTunnelFraction * sum * sum * d2) {
-            const double d = std::sqrt(d2), closing = approach / d;
-            if (closing > d - sum) my_tunnel.offer(closing / sum, id[pa[k]], id[pb[k]], closing);
-          }
-        }
-      }
-      chunk_start_[c + 1] = count;
-      chunk_ended_[c] = ended;
-    }
-#pragma omp critical
-    tunnel.merge(my_tunnel);
-  }
-  double dissipated = 0.0, stored = 0.0;
-  for (std::size_t c = 0; c < n_chunks; ++c) {
-    const std::size_t count = chunk_start_[c + 1];
-    chunk_start_[c + 1] += chunk_start_[c];
-    if (c > 0 && count > 0) std::memmove(list + chunk_start_[c], list + c * kChunkPairs, count * sizeof(std::uint32_t));
-    if (dt > 0.0) dissipated += chunk_ended_[c];
-  }
-  const std::size_t n_touching = chunk_start_[n_chunks];
-  touching_.resize(n_touching);
-
-  // 2. The law, vectorised over blocks of touching pairs, in calls of kCall pairs whose sums are added in
-  // order. The forces are summed per body in pair order: the same bits for any thread count (one thread
-  // adds them as the kernel goes; several write them per pair, then gather each body's pairs in order).
-  constexpr std::size_t kCall = 512;
-  const std::size_t n_calls = (n_touching + kCall - 1) / kCall;
-  call_totals_.resize(n_calls);
+  chunk_totals_.assign(n_chunks, PairTotals{});
+  chunk_sweeps_.assign(n_chunks, SweepResult{});
+  fast_pairs_.resize(n_chunks);
+  for (auto& list : fast_pairs_) list.clear();
+  const double* flat = reinterpret_cast<const double*>(state.data());
   const detail::KernelLaw law = detail::flatten(law_, dt);
-  const detail::PairKernel kernel = detail::best_pair_kernels().evaluate;
-  const auto calls = static_cast<std::ptrdiff_t>(n_calls);
-  Load* loads = loads_.data();
-  if (omp_get_max_threads() > 1 && n_touching > 20000) {
-    results_.resize(n_touching);
-    TouchingResults& r = results_;
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < calls; ++i) {
-      const std::size_t first = static_cast<std::size_t>(i) * kCall;
-      detail::KernelOutput out{r.fx.data(), r.fy.data(), r.fz.data(), r.tax.data(), r.tay.data(), r.taz.data(),
-                               r.tbx.data(), r.tby.data(), r.tbz.data(), nullptr, nullptr, nullptr};
-      out.totals = &call_totals_[static_cast<std::size_t>(i)];
-      kernel(law, flat, P, touching_.data(), first, std::min(n_touching, first + kCall), out);
-    }
-    // Each candidate's touching slot (kNoSlot: not touching), then each body's pairs in pair order.
-    slot_.resize(n_pairs);
-    std::uint32_t* slot = slot_.data();
-    const std::uint32_t* touching = touching_.data();
-#pragma omp parallel
-    {
-#pragma omp for schedule(static)
-      for (std::size_t k = 0; k < n_pairs; ++k) slot[k] = kNoSlot;
-#pragma omp for schedule(static)
-      for (std::size_t t = 0; t < n_touching; ++t) slot[touching[t]] = static_cast<std::uint32_t>(t);
-    }
+  const detail::PairSweep sweep = detail::best_pair_kernels().sweep;
+  const std::uint8_t* fast = any_fast ? fast_.data() : nullptr;
+  const bool gather = omp_get_max_threads() > 1 && n_pairs > kThreadedPairs;
+  PairResults& r = results_;
+  detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
+                           nullptr, nullptr, nullptr};
+  if (gather) {
+    r.resize(n_pairs);
+    out = {r.fx.data(), r.fy.data(), r.fz.data(), r.tax.data(), r.tay.data(), r.taz.data(),
+           r.tbx.data(), r.tby.data(), r.tbz.data(), nullptr, nullptr, nullptr};
+  } else {
+    std::fill(loads_.begin(), loads_.end(), Load{});
+    out.loads = loads_.data();
+  }
+  const auto chunks = static_cast<std::ptrdiff_t>(n_chunks);
+#pragma omp parallel for schedule(static) if (gather)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = static_cast<std::size_t>(c) * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
+    detail::KernelOutput mine = out;
+    mine.totals = &chunk_totals_[c];
+    chunk_sweeps_[c] = sweep(law, flat, P, begin, end, fast, &fast_pairs_[c], mine);
+  }
+  if (gather) {
+    // Each body's pairs in pair order; a pair touches this step if its age is > 0.
     const std::uint32_t* offset = incidence_offset_.data();
     const std::uint32_t* incidence = incidence_.data();
+    const std::uint32_t* age = P.age.data();
+    Load* loads = loads_.data();
     const auto n_bodies = static_cast<std::ptrdiff_t>(loads_.size());
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < n_bodies; ++i) {
       Load sum;
       for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e) {
-        const std::uint32_t t = slot[incidence[e] >> 1];
-        if (t == kNoSlot) continue;
+        const std::uint32_t k = incidence[e] >> 1;
+        if (age[k] == 0) continue;
         if (incidence[e] & 1u) {  // the pair's b
-          sum.force.x() -= r.fx[t], sum.force.y() -= r.fy[t], sum.force.z() -= r.fz[t];
-          sum.torque.x() += r.tbx[t], sum.torque.y() += r.tby[t], sum.torque.z() += r.tbz[t];
+          sum.force.x() -= r.fx[k], sum.force.y() -= r.fy[k], sum.force.z() -= r.fz[k];
+          sum.torque.x() += r.tbx[k], sum.torque.y() += r.tby[k], sum.torque.z() += r.tbz[k];
         } else {
-          sum.force.x() += r.fx[t], sum.force.y() += r.fy[t], sum.force.z() += r.fz[t];
-          sum.torque.x() += r.tax[t], sum.torque.y() += r.tay[t], sum.torque.z() += r.taz[t];
+          sum.force.x() += r.fx[k], sum.force.y() += r.fy[k], sum.force.z() += r.fz[k];
+          sum.torque.x() += r.tax[k], sum.torque.y() += r.tay[k], sum.torque.z() += r.taz[k];
         }
       }
       loads[i] = sum;
     }
-  } else {
-    std::fill(loads_.begin(), loads_.end(), Load{});
-    for (std::ptrdiff_t i = 0; i < calls; ++i) {
-      const std::size_t first = static_cast<std::size_t>(i) * kCall;
-      detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
-                               nullptr, nullptr, nullptr};
-      out.loads = loads;
-      out.totals = &call_totals_[static_cast<std::size_t>(i)];
-      kernel(law, flat, P, touching_.data(), first, std::min(n_touching, first + kCall), out);
-    }
   }
-  // The deepest overlap: the first in pair order of the largest.
-  std::size_t deepest = n_touching;
-  double ratio = 0.0;
-  for (const PairTotals& t : call_totals_) {
+
+  // 2. The sums in chunk order; the deepest overlap is the first in pair order of the largest.
+  double dissipated = 0.0, stored = 0.0, ratio = 0.0;
+  std::size_t deepest = n_pairs, n_touching = 0;
+  for (std::size_t c = 0; c < n_chunks; ++c) {
+    const PairTotals& t = chunk_totals_[c];
+    n_touching += chunk_sweeps_[c].touching;
+    if (dt > 0.0) dissipated += chunk_sweeps_[c].ended;
     dissipated += t.dissipated;
     stored += t.stored;
     if (t.ratio > ratio) ratio = t.ratio, deepest = t.deepest;
   }
-  if (deepest < n_touching) {
-    const std::uint32_t k = touching_[deepest];
-    overlap.offer(ratio, id[pa[k]], id[pb[k]], ratio * std::min(state[pa[k]].radius, state[pb[k]].radius));
+  const std::uint32_t* pa = P.a.data();
+  const std::uint32_t* pb = P.b.data();
+  if (deepest < n_pairs) {
+    overlap.offer(ratio, id[pa[deepest]], id[pb[deepest]],
+                  ratio * std::min(state[pa[deepest]].radius, state[pb[deepest]].radius));
+  }
+
+  // 3. Pairs closing so fast that they could pass through each other (rare: only fast bodies' pairs).
+  for (const auto& list : fast_pairs_) {
+    for (const std::uint32_t k : list) {
+      const BodyState& A = state[pa[k]];
+      const BodyState& B = state[pb[k]];
+      const Vec3 dx = B.position - A.position;
+      const double d2 = dx.squaredNorm(), sum = A.radius + B.radius;
+      const double approach = -(B.velocity - A.velocity).dot(dx) * dt;  // closing distance * d
+      if (approach > 0.0 && approach * approach > kTunnelFraction * kTunnelFraction * sum * sum * d2) {
+        const double d = std::sqrt(d2), closing = approach / d;
+        if (closing > d - sum) tunnel.offer(closing / sum, id[pa[k]], id[pb[k]], closing);
+      }
+    }
   }
   std::uint64_t touching = n_touching;
 
@@ -226,10 +184,10 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
   stats_.exchange_seconds += clock.seconds();
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t r = row(k);
-    const BodyState& s = bodies_.state[k];
-    p.acceleration[r] += loads_[k].force / s.mass;
-    p.spin_rate[r] += loads_[k].torque / (0.4 * s.mass * s.radius * s.radius);
+    const std::size_t r = row(k);  // (mass and radius from the rows: the body records span two cache lines)
+    const double m = p.mass[r], radius = p.radius[r];
+    p.acceleration[r] += loads_[k].force / m;
+    p.spin_rate[r] += loads_[k].torque / (0.4 * m * radius * radius);
   }
   collect_stats(comm);
 }

@@ -90,288 +90,363 @@ inline void transport(const Block& B, int l, double& vx, double& vy, double& vz)
   }
 }
 
-void evaluate_pairs(const gravel::contact::detail::KernelLaw& law, const double* bodies,
-                    gravel::contact::ContactArrays& P, const std::uint32_t* touching, std::size_t begin,
-                    std::size_t end, const gravel::contact::detail::KernelOutput& out) {
-  // Everything the loops read, as local values and raw pointers: the vectoriser must see that no store
-  // can change them.
+/// The law's numbers as plain values: the vectoriser must see that no store into the block changes them.
+struct Constants {
+  double dt, k_n, normal_damping, k_t, tangential_damping, mu_s, mu_r, beta_r, mu_t, beta_t;
+  double cohesion;  // F_c = c (2 beta R*)^2 as a coefficient of R*^2 (zero without cohesion)
+  bool tangential, cundall_strack, rolling, twisting;
+};
+
+Constants constants_of(const gravel::contact::detail::KernelLaw& law) {
+  return {law.dt, law.k_n, law.normal_damping, law.k_t, law.tangential_damping, law.mu_s, law.mu_r, law.beta_r,
+          law.mu_t, law.beta_t, law.cohesion ? law.cohesion_c * 4.0 * law.beta_c * law.beta_c : 0.0,
+          law.tangential, law.cundall_strack, law.rolling, law.twisting};
+}
+
+/// Asks for what the pair's block will read: its history record and both bodies' records.
+inline void prefetch_pair(const double* bodies, const double* records, std::uint32_t a, std::uint32_t b, std::size_t k) {
+  const double* h = records + k * gravel::contact::kHistoryDoubles;
+  __builtin_prefetch(h);
+  __builtin_prefetch(h + gravel::contact::kHistoryDoubles - 1);
+  const double* A = bodies + 14 * static_cast<std::size_t>(a);
+  const double* B = bodies + 14 * static_cast<std::size_t>(b);
+  __builtin_prefetch(A), __builtin_prefetch(A + 13), __builtin_prefetch(B), __builtin_prefetch(B + 13);
+}
+
+/// Lanes [0, count) of the block: the bodies and histories of pairs idx[0..count).
+inline void gather(Block& B, const double* __restrict bodies, const double* __restrict records,
+                   const std::uint32_t* __restrict pa, const std::uint32_t* __restrict pb,
+                   const std::uint32_t* idx, int count) {
+  using namespace gravel::contact;
+#pragma omp simd
+  for (int l = 0; l < count; ++l) {
+    const int a = 14 * pa[idx[l]], b = 14 * pb[idx[l]];
+    B.xa[l] = bodies[a], B.ya[l] = bodies[a + 1], B.za[l] = bodies[a + 2], B.ra[l] = bodies[a + 3];
+    B.vxa[l] = bodies[a + 4], B.vya[l] = bodies[a + 5], B.vza[l] = bodies[a + 6], B.ma[l] = bodies[a + 7];
+    B.wxa[l] = bodies[a + 8], B.wya[l] = bodies[a + 9], B.wza[l] = bodies[a + 10];
+    B.hxa[l] = bodies[a + 11], B.hya[l] = bodies[a + 12], B.hza[l] = bodies[a + 13];
+    B.xb[l] = bodies[b], B.yb[l] = bodies[b + 1], B.zb[l] = bodies[b + 2], B.rb[l] = bodies[b + 3];
+    B.vxb[l] = bodies[b + 4], B.vyb[l] = bodies[b + 5], B.vzb[l] = bodies[b + 6], B.mb[l] = bodies[b + 7];
+    B.wxb[l] = bodies[b + 8], B.wyb[l] = bodies[b + 9], B.wzb[l] = bodies[b + 10];
+    B.hxb[l] = bodies[b + 11], B.hyb[l] = bodies[b + 12], B.hzb[l] = bodies[b + 13];
+  }
+  for (int l = 0; l < count; ++l) {
+    const double* h = records + static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
+    B.shx[l] = h[kShearX], B.shy[l] = h[kShearY], B.shz[l] = h[kShearZ];
+    B.nox[l] = h[kNormalX], B.noy[l] = h[kNormalY], B.noz[l] = h[kNormalZ];
+    B.rox[l] = h[kRollX], B.roy[l] = h[kRollY], B.roz[l] = h[kRollZ];
+    B.twist[l] = h[kTwist];
+  }
+}
+
+/// The law for lanes [0, count): forces, torques, energies and the new springs, all in the block.
+inline void apply_law(const Constants& law, Block& B, int count) {
   const double dt = law.dt, k_n = law.k_n, normal_damping = law.normal_damping;
   const double k_t = law.k_t, tangential_damping = law.tangential_damping, mu_s = law.mu_s;
   const bool cundall_strack = law.cundall_strack;
   const double mu_r = law.mu_r, beta_r = law.beta_r, mu_t = law.mu_t, beta_t = law.beta_t;
-  // Cohesion F_c = c (2 beta R*)^2, as a coefficient of R*^2 (zero without cohesion).
-  const double cohesion = law.cohesion ? law.cohesion_c * 4.0 * law.beta_c * law.beta_c : 0.0;
-  const std::uint32_t* __restrict pa = P.a.data();
-  const std::uint32_t* __restrict pb = P.b.data();
+  const double cohesion = law.cohesion;
+  // Geometry, surface velocity, normal force and cohesion (§2.1, 2.2, 2.6).
+#pragma omp simd
+  for (int l = 0; l < count; ++l) {
+    const double dx = B.xb[l] - B.xa[l], dy = B.yb[l] - B.ya[l], dz = B.zb[l] - B.za[l];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double d = std::sqrt(d2), inv = 1.0 / d;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const double sum = B.ra[l] + B.rb[l];
+    const double ov = sum - d;
+    const double la = (B.ra[l] * B.ra[l] - B.rb[l] * B.rb[l] + d2) * (0.5 * inv);
+    const double lb = d - la;
+    B.nx[l] = nx, B.ny[l] = ny, B.nz[l] = nz, B.overlap[l] = ov, B.la[l] = la, B.lb[l] = lb;
+    B.rstar[l] = B.ra[l] * B.rb[l] / sum;
+    const double mu = B.ma[l] * B.mb[l] / (B.ma[l] + B.mb[l]);
+    B.sqrt_mu[l] = std::sqrt(mu);
+    // u = (v_b - v_a) - l_b (w_b x n) - l_a (w_a x n)
+    const double wbx = B.wyb[l] * nz - B.wzb[l] * ny, wby = B.wzb[l] * nx - B.wxb[l] * nz, wbz = B.wxb[l] * ny - B.wyb[l] * nx;
+    const double wax = B.wya[l] * nz - B.wza[l] * ny, way = B.wza[l] * nx - B.wxa[l] * nz, waz = B.wxa[l] * ny - B.wya[l] * nx;
+    const double ux = (B.vxb[l] - B.vxa[l]) - lb * wbx - la * wax;
+    const double uy = (B.vyb[l] - B.vya[l]) - lb * wby - la * way;
+    const double uz = (B.vzb[l] - B.vza[l]) - lb * wbz - la * waz;
+    const double un = ux * nx + uy * ny + uz * nz;
+    B.ux[l] = ux, B.uy[l] = uy, B.uz[l] = uz;
+    B.utx[l] = ux - un * nx, B.uty[l] = uy - un * ny, B.utz[l] = uz - un * nz;
+    const double fn = -k_n * ov + normal_damping * B.sqrt_mu[l] * un;  // along n, unclipped
+    B.fn_size[l] = std::abs(fn);
+    const double fc = cohesion * B.rstar[l] * B.rstar[l];  // attractive: towards b
+    const double stored = 0.5 * k_n * ov * ov - fc * ov;
+    const double f_along = fn + fc;
+    B.fx[l] = f_along * nx, B.fy[l] = f_along * ny, B.fz[l] = f_along * nz;
+    B.tax[l] = B.tay[l] = B.taz[l] = 0.0;
+    B.tbx[l] = B.tby[l] = B.tbz[l] = 0.0;
+    B.dissipated[l] = normal_damping * B.sqrt_mu[l] * un * un * dt;  // the dashpot's work
+    B.stored[l] = stored;
+    B.held[l] = 0.0;
+  }
+
+  // The transport rotations, shared by the tangential and the rolling spring (§2.3 steps 1-2).
+  if (law.tangential || law.rolling) {
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const double ox = B.nox[l], oy = B.noy[l], oz = B.noz[l];
+      const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
+      double mx = ox + nx, my = oy + ny, mz = oz + nz;
+      const double mn2 = mx * mx + my * my + mz * mz;
+      const double inv_m = mn2 > 0.0 ? 1.0 / std::sqrt(mn2) : 0.0;
+      mx *= inv_m, my *= inv_m, mz *= inv_m;
+      const double angle = 0.5 * dt * ((B.hxa[l] + B.hxb[l]) * mx + (B.hya[l] + B.hyb[l]) * my + (B.hza[l] + B.hzb[l]) * mz);
+      double c, s;
+      cos_sin(angle, c, s);
+      B.mx[l] = mx, B.my[l] = my, B.mz[l] = mz, B.cos1[l] = c, B.sin1[l] = s;
+      const bool fresh = ox == 0.0 && oy == 0.0 && oz == 0.0;  // a new contact: nothing to carry
+      B.kx[l] = oy * nz - oz * ny, B.ky[l] = oz * nx - ox * nz, B.kz[l] = ox * ny - oy * nx;
+      const double c2 = ox * nx + oy * ny + oz * nz;
+      B.c2[l] = fresh ? 1.0 : c2;
+      const double one_plus = 1.0 + c2;
+      B.inv1c[l] = one_plus > 1e-12 ? 1.0 / one_plus : 0.0;
+    }
+  }
+
+  // Tangential spring, dashpot and Coulomb limit (§2.3), its torques (§2.5).
+  if (law.tangential) {
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      double sx = B.shx[l], sy = B.shy[l], sz = B.shz[l];
+      const double old2 = sx * sx + sy * sy + sz * sz;  // kept by the transport (a rotation)
+      transport(B, l, sx, sy, sz);
+      const double utx = B.utx[l], uty = B.uty[l], utz = B.utz[l];
+      sx += dt * utx, sy += dt * uty, sz += dt * utz;
+      const double c_t = tangential_damping * B.sqrt_mu[l];
+      double ftx = k_t * sx + c_t * utx, fty = k_t * sy + c_t * uty, ftz = k_t * sz + c_t * utz;
+      const double limit = mu_s * B.fn_size[l];
+      const double size = std::sqrt(ftx * ftx + fty * fty + ftz * ftz);
+      const bool slip = size > limit;
+      // Cundall-Strack: the force rescaled to the limit, the spring to match.
+      const double scale = slip ? limit / size : 1.0;
+      const double cs_fx = ftx * scale, cs_fy = fty * scale, cs_fz = ftz * scale;
+      const double inv_kt = k_t > 0.0 ? 1.0 / k_t : 0.0;
+      const double cs_sx = (cs_fx - c_t * utx) * inv_kt, cs_sy = (cs_fy - c_t * uty) * inv_kt, cs_sz = (cs_fz - c_t * utz) * inv_kt;
+      // pkdgrav: the spring lets go; the dashpot alone, capped at the limit.
+      const double ut_size = std::sqrt(utx * utx + uty * uty + utz * utz);
+      const double dash = c_t * ut_size;
+      const double pk_scale = ut_size > 0.0 ? (dash < limit ? dash : limit) / ut_size : 0.0;
+      const bool cs = cundall_strack;
+      ftx = slip ? (cs ? cs_fx : pk_scale * utx) : ftx;
+      fty = slip ? (cs ? cs_fy : pk_scale * uty) : fty;
+      ftz = slip ? (cs ? cs_fz : pk_scale * utz) : ftz;
+      sx = slip ? (cs ? cs_sx : 0.0) : sx;
+      sy = slip ? (cs ? cs_sy : 0.0) : sy;
+      sz = slip ? (cs ? cs_sz : 0.0) : sz;
+      B.shx[l] = sx, B.shy[l] = sy, B.shz[l] = sz;
+      const double new2 = sx * sx + sy * sy + sz * sz;
+      B.held[l] += 0.5 * k_t * new2;
+      const double slip_loss = (ftx * B.ux[l] + fty * B.uy[l] + ftz * B.uz[l]) * dt + 0.5 * k_t * (old2 - new2);
+      B.dissipated[l] += slip ? slip_loss : c_t * (utx * utx + uty * uty + utz * utz) * dt;
+      B.fx[l] += ftx, B.fy[l] += fty, B.fz[l] += ftz;
+      const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
+      const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;  // n x F_t
+      B.tax[l] += B.la[l] * cx, B.tay[l] += B.la[l] * cy, B.taz[l] += B.la[l] * cz;
+      B.tbx[l] += B.lb[l] * cx, B.tby[l] += B.lb[l] * cy, B.tbz[l] += B.lb[l] * cz;
+    }
+  }
+
+  // Rolling resistance: spring-dashpot-slider on the rolling rate (§2.4).
+  if (law.rolling) {
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
+      const double wrx = B.wxb[l] - B.wxa[l], wry = B.wyb[l] - B.wya[l], wrz = B.wzb[l] - B.wza[l];
+      const double twist_rate = wrx * nx + wry * ny + wrz * nz;
+      const double br = beta_r * B.rstar[l];
+      const double k_r = k_n * br * br;
+      const double c_r = normal_damping * B.sqrt_mu[l] * br * br;
+      const double corr = (B.lb[l] - B.la[l]) / (2.0 * B.la[l] * B.lb[l]);
+      const double ncx = ny * B.uz[l] - nz * B.uy[l], ncy = nz * B.ux[l] - nx * B.uz[l], ncz = nx * B.uy[l] - ny * B.ux[l];
+      const double rx = wrx - twist_rate * nx + corr * ncx;
+      const double ry = wry - twist_rate * ny + corr * ncy;
+      const double rz = wrz - twist_rate * nz + corr * ncz;
+      double thx = B.rox[l], thy = B.roy[l], thz = B.roz[l];
+      const double old2 = thx * thx + thy * thy + thz * thz;
+      transport(B, l, thx, thy, thz);
+      thx += dt * rx, thy += dt * ry, thz += dt * rz;
+      double Mx = k_r * thx, My = k_r * thy, Mz = k_r * thz;
+      const double limit = mu_r * br * B.fn_size[l];
+      const double size = std::sqrt(Mx * Mx + My * My + Mz * Mz);
+      const bool slip = size > limit;
+      const double scale = slip ? limit / size : 1.0;
+      Mx = slip ? Mx * scale : Mx + c_r * rx;
+      My = slip ? My * scale : My + c_r * ry;
+      Mz = slip ? Mz * scale : Mz + c_r * rz;
+      thx = slip ? thx - dt * rx : thx;
+      thy = slip ? thy - dt * ry : thy;
+      thz = slip ? thz - dt * rz : thz;
+      B.rox[l] = thx, B.roy[l] = thy, B.roz[l] = thz;
+      const double new2 = thx * thx + thy * thy + thz * thz;
+      B.held[l] += 0.5 * k_r * new2;
+      const double slip_loss = (Mx * wrx + My * wry + Mz * wrz) * dt + 0.5 * k_r * (old2 - new2);
+      B.dissipated[l] += slip ? slip_loss : c_r * (rx * wrx + ry * wry + rz * wrz) * dt;
+      B.tax[l] += Mx, B.tay[l] += My, B.taz[l] += Mz;
+      B.tbx[l] -= Mx, B.tby[l] -= My, B.tbz[l] -= Mz;
+    }
+  }
+
+  // Twisting resistance; its limit carries pkdgrav's extra mu_s (§2.4).
+  if (law.twisting) {
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
+      const double twist_rate = (B.wxb[l] - B.wxa[l]) * nx + (B.wyb[l] - B.wya[l]) * ny + (B.wzb[l] - B.wza[l]) * nz;
+      const double bt = beta_t * B.rstar[l];
+      const double k_q = 2.0 * k_t * bt * bt;
+      const double c_q = 2.0 * tangential_damping * B.sqrt_mu[l] * bt * bt;
+      const double theta_old = B.twist[l];
+      double theta = theta_old + dt * twist_rate;
+      double torque = k_q * theta;
+      const double limit = mu_t * mu_s * bt * B.fn_size[l];
+      const bool slip = std::abs(torque) > limit;
+      torque = slip ? std::copysign(limit, theta) : torque + c_q * twist_rate;
+      theta = slip ? theta - dt * twist_rate : theta;
+      B.twist[l] = theta;
+      B.held[l] += 0.5 * k_q * theta * theta;
+      const double slip_loss = torque * twist_rate * dt + 0.5 * k_q * (theta_old * theta_old - theta * theta);
+      B.dissipated[l] += slip ? slip_loss : c_q * twist_rate * twist_rate * dt;
+      B.tax[l] += torque * nx, B.tay[l] += torque * ny, B.taz[l] += torque * nz;
+      B.tbx[l] -= torque * nx, B.tby[l] -= torque * ny, B.tbz[l] -= torque * nz;
+    }
+  }
+
+}
+
+/// Where the block's results go: out_at[l] (or first + l without out_at) in the per-pair arrays, or added
+/// to the loads; the sums into totals; the springs back to their records.
+inline void finish(const Constants& law, const Block& B, int count, const std::uint32_t* __restrict pa,
+                   const std::uint32_t* __restrict pb, const std::uint32_t* idx, std::size_t first,
+                   const std::uint32_t* out_at, double* __restrict records,
+                   const gravel::contact::detail::KernelOutput& out) {
   using namespace gravel::contact;
-  double* __restrict records = P.records.data();
-  double* __restrict o_fx = out.fx;
-  double* __restrict o_fy = out.fy;
-  double* __restrict o_fz = out.fz;
-  double* __restrict o_tax = out.tax;
-  double* __restrict o_tay = out.tay;
-  double* __restrict o_taz = out.taz;
-  double* __restrict o_tbx = out.tbx;
-  double* __restrict o_tby = out.tby;
-  double* __restrict o_tbz = out.tbz;
-  double* __restrict o_dissipated = out.dissipated;
-  double* __restrict o_stored = out.stored;
-  double* __restrict o_overlap = out.overlap_ratio;
-  gravel::contact::Load* const loads = out.loads;
-  gravel::contact::PairTotals* const totals = out.totals;
-  if (totals != nullptr) *totals = {0.0, 0.0, 0.0, end};
+  const double dt = law.dt;
+  const auto at = [&](int l) { return out_at != nullptr ? static_cast<std::size_t>(out_at[l]) : first + static_cast<std::size_t>(l); };
+  if (PairTotals* totals = out.totals) {
+    for (int l = 0; l < count; ++l) {
+      totals->dissipated += dt > 0.0 ? B.dissipated[l] : 0.0;
+      totals->stored += B.stored[l] + B.held[l];
+      const double ratio = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
+      if (ratio > totals->ratio) totals->ratio = ratio, totals->deepest = at(l);
+    }
+  } else {
+    for (int l = 0; l < count; ++l) {
+      const std::size_t o = at(l);
+      out.dissipated[o] = dt > 0.0 ? B.dissipated[l] : 0.0;
+      out.stored[o] = B.stored[l] + B.held[l];
+      out.overlap_ratio[o] = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
+    }
+  }
+  if (Load* loads = out.loads) {
+    for (int l = 0; l < count; ++l) {
+      Load& a = loads[pa[idx[l]]];
+      Load& b = loads[pb[idx[l]]];
+      a.force.x() += B.fx[l], a.force.y() += B.fy[l], a.force.z() += B.fz[l];
+      b.force.x() -= B.fx[l], b.force.y() -= B.fy[l], b.force.z() -= B.fz[l];
+      a.torque.x() += B.tax[l], a.torque.y() += B.tay[l], a.torque.z() += B.taz[l];
+      b.torque.x() += B.tbx[l], b.torque.y() += B.tby[l], b.torque.z() += B.tbz[l];
+    }
+  } else {
+    for (int l = 0; l < count; ++l) {
+      const std::size_t o = at(l);
+      out.fx[o] = B.fx[l], out.fy[o] = B.fy[l], out.fz[o] = B.fz[l];
+      out.tax[o] = B.tax[l], out.tay[o] = B.tay[l], out.taz[o] = B.taz[l];
+      out.tbx[o] = B.tbx[l], out.tby[o] = B.tby[l], out.tbz[o] = B.tbz[l];
+    }
+  }
+  for (int l = 0; l < count; ++l) {
+    double* h = records + static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
+    h[kShearX] = B.shx[l], h[kShearY] = B.shy[l], h[kShearZ] = B.shz[l];
+    h[kNormalX] = B.nx[l], h[kNormalY] = B.ny[l], h[kNormalZ] = B.nz[l];
+    h[kRollX] = B.rox[l], h[kRollY] = B.roy[l], h[kRollZ] = B.roz[l];
+    h[kTwist] = B.twist[l], h[kEnergy] = B.held[l];
+  }
+}
+
+void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const double* bodies,
+                    gravel::contact::ContactArrays& P, const std::uint32_t* touching, std::size_t begin,
+                    std::size_t end, const gravel::contact::detail::KernelOutput& out) {
+  const Constants law = constants_of(kernel_law);
+  const std::uint32_t* pa = P.a.data();
+  const std::uint32_t* pb = P.b.data();
+  double* records = P.records.data();
+  if (out.totals != nullptr) *out.totals = {0.0, 0.0, 0.0, end};
   Block B;
   for (std::size_t first = begin; first < end; first += kBlock) {
     const int count = static_cast<int>(std::min<std::size_t>(kBlock, end - first));
     const std::uint32_t* idx = touching + first;
-    // The next block's history records and bodies, asked for now: the pairs are reached by index, and
-    // waiting for each record's first cache line was the largest cost of the loop at 10^5 spheres.
+    // The next block's records and bodies, asked for now: the pairs are reached by index, and waiting for
+    // each record's first cache line was the largest cost of the loop at 10^5 spheres.
     const std::size_t next_end = std::min(end, first + 2 * static_cast<std::size_t>(kBlock));
     for (std::size_t t = first + kBlock; t < next_end; ++t) {
       const std::size_t k = touching[t];
-      const double* h = records + k * kHistoryDoubles;
-      __builtin_prefetch(h);
-      __builtin_prefetch(h + kHistoryDoubles - 1);
-      const double* A = bodies + 14 * static_cast<std::size_t>(pa[k]);
-      const double* Bb = bodies + 14 * static_cast<std::size_t>(pb[k]);
-      __builtin_prefetch(A), __builtin_prefetch(A + 13), __builtin_prefetch(Bb), __builtin_prefetch(Bb + 13);
-      if (loads != nullptr) __builtin_prefetch(&loads[pb[k]], 1);
+      prefetch_pair(bodies, records, pa[k], pb[k], k);
+      if (out.loads != nullptr) __builtin_prefetch(&out.loads[pb[k]], 1);
     }
+    gather(B, bodies, records, pa, pb, idx, count);
+    apply_law(law, B, count);
+    finish(law, B, count, pa, pb, idx, first, nullptr, records, out);
+  }
+}
 
-    // Gather the two bodies of every lane.
-#pragma omp simd
-    for (int l = 0; l < count; ++l) {
-      const int a = 14 * pa[idx[l]], b = 14 * pb[idx[l]];
-      B.xa[l] = bodies[a], B.ya[l] = bodies[a + 1], B.za[l] = bodies[a + 2], B.ra[l] = bodies[a + 3];
-      B.vxa[l] = bodies[a + 4], B.vya[l] = bodies[a + 5], B.vza[l] = bodies[a + 6], B.ma[l] = bodies[a + 7];
-      B.wxa[l] = bodies[a + 8], B.wya[l] = bodies[a + 9], B.wza[l] = bodies[a + 10];
-      B.hxa[l] = bodies[a + 11], B.hya[l] = bodies[a + 12], B.hza[l] = bodies[a + 13];
-      B.xb[l] = bodies[b], B.yb[l] = bodies[b + 1], B.zb[l] = bodies[b + 2], B.rb[l] = bodies[b + 3];
-      B.vxb[l] = bodies[b + 4], B.vyb[l] = bodies[b + 5], B.vzb[l] = bodies[b + 6], B.mb[l] = bodies[b + 7];
-      B.wxb[l] = bodies[b + 8], B.wyb[l] = bodies[b + 9], B.wzb[l] = bodies[b + 10];
-      B.hxb[l] = bodies[b + 11], B.hyb[l] = bodies[b + 12], B.hzb[l] = bodies[b + 13];
-    }
-
-    for (int l = 0; l < count; ++l) {
-      const double* h = records + static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
-      B.shx[l] = h[kShearX], B.shy[l] = h[kShearY], B.shz[l] = h[kShearZ];
-      B.nox[l] = h[kNormalX], B.noy[l] = h[kNormalY], B.noz[l] = h[kNormalZ];
-      B.rox[l] = h[kRollX], B.roy[l] = h[kRollY], B.roz[l] = h[kRollZ];
-      B.twist[l] = h[kTwist];
-    }
-
-    // Geometry, surface velocity, normal force and cohesion (§2.1, 2.2, 2.6).
-#pragma omp simd
-    for (int l = 0; l < count; ++l) {
-      const double dx = B.xb[l] - B.xa[l], dy = B.yb[l] - B.ya[l], dz = B.zb[l] - B.za[l];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const double d = std::sqrt(d2), inv = 1.0 / d;
-      const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-      const double sum = B.ra[l] + B.rb[l];
-      const double ov = sum - d;
-      const double la = (B.ra[l] * B.ra[l] - B.rb[l] * B.rb[l] + d2) * (0.5 * inv);
-      const double lb = d - la;
-      B.nx[l] = nx, B.ny[l] = ny, B.nz[l] = nz, B.overlap[l] = ov, B.la[l] = la, B.lb[l] = lb;
-      B.rstar[l] = B.ra[l] * B.rb[l] / sum;
-      const double mu = B.ma[l] * B.mb[l] / (B.ma[l] + B.mb[l]);
-      B.sqrt_mu[l] = std::sqrt(mu);
-      // u = (v_b - v_a) - l_b (w_b x n) - l_a (w_a x n)
-      const double wbx = B.wyb[l] * nz - B.wzb[l] * ny, wby = B.wzb[l] * nx - B.wxb[l] * nz, wbz = B.wxb[l] * ny - B.wyb[l] * nx;
-      const double wax = B.wya[l] * nz - B.wza[l] * ny, way = B.wza[l] * nx - B.wxa[l] * nz, waz = B.wxa[l] * ny - B.wya[l] * nx;
-      const double ux = (B.vxb[l] - B.vxa[l]) - lb * wbx - la * wax;
-      const double uy = (B.vyb[l] - B.vya[l]) - lb * wby - la * way;
-      const double uz = (B.vzb[l] - B.vza[l]) - lb * wbz - la * waz;
-      const double un = ux * nx + uy * ny + uz * nz;
-      B.ux[l] = ux, B.uy[l] = uy, B.uz[l] = uz;
-      B.utx[l] = ux - un * nx, B.uty[l] = uy - un * ny, B.utz[l] = uz - un * nz;
-      const double fn = -k_n * ov + normal_damping * B.sqrt_mu[l] * un;  // along n, unclipped
-      B.fn_size[l] = std::abs(fn);
-      const double fc = cohesion * B.rstar[l] * B.rstar[l];  // attractive: towards b
-      const double stored = 0.5 * k_n * ov * ov - fc * ov;
-      const double f_along = fn + fc;
-      B.fx[l] = f_along * nx, B.fy[l] = f_along * ny, B.fz[l] = f_along * nz;
-      B.tax[l] = B.tay[l] = B.taz[l] = 0.0;
-      B.tbx[l] = B.tby[l] = B.tbz[l] = 0.0;
-      B.dissipated[l] = normal_damping * B.sqrt_mu[l] * un * un * dt;  // the dashpot's work
-      B.stored[l] = stored;
-      B.held[l] = 0.0;
-    }
-
-    // The transport rotations, shared by the tangential and the rolling spring (§2.3 steps 1-2).
-    if (law.tangential || law.rolling) {
-#pragma omp simd
-      for (int l = 0; l < count; ++l) {
-        const double ox = B.nox[l], oy = B.noy[l], oz = B.noz[l];
-        const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
-        double mx = ox + nx, my = oy + ny, mz = oz + nz;
-        const double mn2 = mx * mx + my * my + mz * mz;
-        const double inv_m = mn2 > 0.0 ? 1.0 / std::sqrt(mn2) : 0.0;
-        mx *= inv_m, my *= inv_m, mz *= inv_m;
-        const double angle = 0.5 * dt * ((B.hxa[l] + B.hxb[l]) * mx + (B.hya[l] + B.hyb[l]) * my + (B.hza[l] + B.hzb[l]) * mz);
-        double c, s;
-        cos_sin(angle, c, s);
-        B.mx[l] = mx, B.my[l] = my, B.mz[l] = mz, B.cos1[l] = c, B.sin1[l] = s;
-        const bool fresh = ox == 0.0 && oy == 0.0 && oz == 0.0;  // a new contact: nothing to carry
-        B.kx[l] = oy * nz - oz * ny, B.ky[l] = oz * nx - ox * nz, B.kz[l] = ox * ny - oy * nx;
-        const double c2 = ox * nx + oy * ny + oz * nz;
-        B.c2[l] = fresh ? 1.0 : c2;
-        const double one_plus = 1.0 + c2;
-        B.inv1c[l] = one_plus > 1e-12 ? 1.0 / one_plus : 0.0;
+gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLaw& kernel_law,
+                                                 const double* bodies, gravel::contact::ContactArrays& P,
+                                                 std::size_t begin, std::size_t end, const std::uint8_t* fast,
+                                                 std::vector<std::uint32_t>* fast_pairs,
+                                                 const gravel::contact::detail::KernelOutput& out) {
+  using namespace gravel::contact;
+  const Constants law = constants_of(kernel_law);
+  const std::uint32_t* __restrict pa = P.a.data();
+  const std::uint32_t* __restrict pb = P.b.data();
+  std::uint32_t* __restrict age = P.age.data();
+  double* records = P.records.data();
+  const std::size_t n_pairs = P.size();
+  SweepResult result;
+  if (out.totals != nullptr) *out.totals = {0.0, 0.0, 0.0, n_pairs};
+  Block B;
+  alignas(64) std::uint32_t pending[kBlock];
+  int count = 0;
+  if (fast != nullptr) {  // a loop of its own: a call in the main loop costs it its registers
+    for (std::size_t k = begin; k < end; ++k)
+      if (fast[pa[k]] | fast[pb[k]]) fast_pairs->push_back(static_cast<std::uint32_t>(k));
+  }
+  constexpr std::size_t kAhead = 16;  // the partner is often far in memory: ask for it early
+  for (std::size_t k = begin; k < end; ++k) {
+    if (k + kAhead < n_pairs) __builtin_prefetch(bodies + 14 * static_cast<std::size_t>(pb[k + kAhead]));
+    const double* A = bodies + 14 * static_cast<std::size_t>(pa[k]);
+    const double* Bb = bodies + 14 * static_cast<std::size_t>(pb[k]);
+    const double dx = Bb[0] - A[0], dy = Bb[1] - A[1], dz = Bb[2] - A[2], sum = A[3] + Bb[3];
+    if (dx * dx + dy * dy + dz * dz < sum * sum) {
+      ++age[k];
+      // The block runs about kBlock / (touching fraction) candidates later: the rest of the pair's data
+      // arrives meanwhile.
+      prefetch_pair(bodies, records, pa[k], pb[k], k);
+      if (out.loads != nullptr) __builtin_prefetch(&out.loads[pb[k]], 1);
+      pending[count++] = static_cast<std::uint32_t>(k);
+      if (count == kBlock) {
+        gather(B, bodies, records, pa, pb, pending, count);
+        apply_law(law, B, count);
+        finish(law, B, count, pa, pb, pending, 0, pending, records, out);
+        result.touching += count;
+        count = 0;
       }
-    }
-
-    // Tangential spring, dashpot and Coulomb limit (§2.3), its torques (§2.5).
-    if (law.tangential) {
-#pragma omp simd
-      for (int l = 0; l < count; ++l) {
-        double sx = B.shx[l], sy = B.shy[l], sz = B.shz[l];
-        const double old2 = sx * sx + sy * sy + sz * sz;  // kept by the transport (a rotation)
-        transport(B, l, sx, sy, sz);
-        const double utx = B.utx[l], uty = B.uty[l], utz = B.utz[l];
-        sx += dt * utx, sy += dt * uty, sz += dt * utz;
-        const double c_t = tangential_damping * B.sqrt_mu[l];
-        double ftx = k_t * sx + c_t * utx, fty = k_t * sy + c_t * uty, ftz = k_t * sz + c_t * utz;
-        const double limit = mu_s * B.fn_size[l];
-        const double size = std::sqrt(ftx * ftx + fty * fty + ftz * ftz);
-        const bool slip = size > limit;
-        // Cundall-Strack: the force rescaled to the limit, the spring to match.
-        const double scale = slip ? limit / size : 1.0;
-        const double cs_fx = ftx * scale, cs_fy = fty * scale, cs_fz = ftz * scale;
-        const double inv_kt = k_t > 0.0 ? 1.0 / k_t : 0.0;
-        const double cs_sx = (cs_fx - c_t * utx) * inv_kt, cs_sy = (cs_fy - c_t * uty) * inv_kt, cs_sz = (cs_fz - c_t * utz) * inv_kt;
-        // pkdgrav: the spring lets go; the dashpot alone, capped at the limit.
-        const double ut_size = std::sqrt(utx * utx + uty * uty + utz * utz);
-        const double dash = c_t * ut_size;
-        const double pk_scale = ut_size > 0.0 ? (dash < limit ? dash : limit) / ut_size : 0.0;
-        const bool cs = cundall_strack;
-        ftx = slip ? (cs ? cs_fx : pk_scale * utx) : ftx;
-        fty = slip ? (cs ? cs_fy : pk_scale * uty) : fty;
-        ftz = slip ? (cs ? cs_fz : pk_scale * utz) : ftz;
-        sx = slip ? (cs ? cs_sx : 0.0) : sx;
-        sy = slip ? (cs ? cs_sy : 0.0) : sy;
-        sz = slip ? (cs ? cs_sz : 0.0) : sz;
-        B.shx[l] = sx, B.shy[l] = sy, B.shz[l] = sz;
-        const double new2 = sx * sx + sy * sy + sz * sz;
-        B.held[l] += 0.5 * k_t * new2;
-        const double slip_loss = (ftx * B.ux[l] + fty * B.uy[l] + ftz * B.uz[l]) * dt + 0.5 * k_t * (old2 - new2);
-        B.dissipated[l] += slip ? slip_loss : c_t * (utx * utx + uty * uty + utz * utz) * dt;
-        B.fx[l] += ftx, B.fy[l] += fty, B.fz[l] += ftz;
-        const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
-        const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;  // n x F_t
-        B.tax[l] += B.la[l] * cx, B.tay[l] += B.la[l] * cy, B.taz[l] += B.la[l] * cz;
-        B.tbx[l] += B.lb[l] * cx, B.tby[l] += B.lb[l] * cy, B.tbz[l] += B.lb[l] * cz;
-      }
-    }
-
-    // Rolling resistance: spring-dashpot-slider on the rolling rate (§2.4).
-    if (law.rolling) {
-#pragma omp simd
-      for (int l = 0; l < count; ++l) {
-        const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
-        const double wrx = B.wxb[l] - B.wxa[l], wry = B.wyb[l] - B.wya[l], wrz = B.wzb[l] - B.wza[l];
-        const double twist_rate = wrx * nx + wry * ny + wrz * nz;
-        const double br = beta_r * B.rstar[l];
-        const double k_r = k_n * br * br;
-        const double c_r = normal_damping * B.sqrt_mu[l] * br * br;
-        const double corr = (B.lb[l] - B.la[l]) / (2.0 * B.la[l] * B.lb[l]);
-        const double ncx = ny * B.uz[l] - nz * B.uy[l], ncy = nz * B.ux[l] - nx * B.uz[l], ncz = nx * B.uy[l] - ny * B.ux[l];
-        const double rx = wrx - twist_rate * nx + corr * ncx;
-        const double ry = wry - twist_rate * ny + corr * ncy;
-        const double rz = wrz - twist_rate * nz + corr * ncz;
-        double thx = B.rox[l], thy = B.roy[l], thz = B.roz[l];
-        const double old2 = thx * thx + thy * thy + thz * thz;
-        transport(B, l, thx, thy, thz);
-        thx += dt * rx, thy += dt * ry, thz += dt * rz;
-        double Mx = k_r * thx, My = k_r * thy, Mz = k_r * thz;
-        const double limit = mu_r * br * B.fn_size[l];
-        const double size = std::sqrt(Mx * Mx + My * My + Mz * Mz);
-        const bool slip = size > limit;
-        const double scale = slip ? limit / size : 1.0;
-        Mx = slip ? Mx * scale : Mx + c_r * rx;
-        My = slip ? My * scale : My + c_r * ry;
-        Mz = slip ? Mz * scale : Mz + c_r * rz;
-        thx = slip ? thx - dt * rx : thx;
-        thy = slip ? thy - dt * ry : thy;
-        thz = slip ? thz - dt * rz : thz;
-        B.rox[l] = thx, B.roy[l] = thy, B.roz[l] = thz;
-        const double new2 = thx * thx + thy * thy + thz * thz;
-        B.held[l] += 0.5 * k_r * new2;
-        const double slip_loss = (Mx * wrx + My * wry + Mz * wrz) * dt + 0.5 * k_r * (old2 - new2);
-        B.dissipated[l] += slip ? slip_loss : c_r * (rx * wrx + ry * wry + rz * wrz) * dt;
-        B.tax[l] += Mx, B.tay[l] += My, B.taz[l] += Mz;
-        B.tbx[l] -= Mx, B.tby[l] -= My, B.tbz[l] -= Mz;
-      }
-    }
-
-    // Twisting resistance; its limit carries pkdgrav's extra mu_s (§2.4).
-    if (law.twisting) {
-#pragma omp simd
-      for (int l = 0; l < count; ++l) {
-        const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
-        const double twist_rate = (B.wxb[l] - B.wxa[l]) * nx + (B.wyb[l] - B.wya[l]) * ny + (B.wzb[l] - B.wza[l]) * nz;
-        const double bt = beta_t * B.rstar[l];
-        const double k_q = 2.0 * k_t * bt * bt;
-        const double c_q = 2.0 * tangential_damping * B.sqrt_mu[l] * bt * bt;
-        const double theta_old = B.twist[l];
-        double theta = theta_old + dt * twist_rate;
-        double torque = k_q * theta;
-        const double limit = mu_t * mu_s * bt * B.fn_size[l];
-        const bool slip = std::abs(torque) > limit;
-        torque = slip ? std::copysign(limit, theta) : torque + c_q * twist_rate;
-        theta = slip ? theta - dt * twist_rate : theta;
-        B.twist[l] = theta;
-        B.held[l] += 0.5 * k_q * theta * theta;
-        const double slip_loss = torque * twist_rate * dt + 0.5 * k_q * (theta_old * theta_old - theta * theta);
-        B.dissipated[l] += slip ? slip_loss : c_q * twist_rate * twist_rate * dt;
-        B.tax[l] += torque * nx, B.tay[l] += torque * ny, B.taz[l] += torque * nz;
-        B.tbx[l] -= torque * nx, B.tby[l] -= torque * ny, B.tbz[l] -= torque * nz;
-      }
-    }
-
-    // Energy bookkeeping and results.
-    if (totals != nullptr) {
-      for (int l = 0; l < count; ++l) {
-        totals->dissipated += dt > 0.0 ? B.dissipated[l] : 0.0;
-        totals->stored += B.stored[l] + B.held[l];
-        const double ratio = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
-        if (ratio > totals->ratio) totals->ratio = ratio, totals->deepest = first + static_cast<std::size_t>(l);
-      }
-    } else {
-#pragma omp simd
-      for (int l = 0; l < count; ++l) {
-        const std::size_t o = first + static_cast<std::size_t>(l);
-        o_dissipated[o] = dt > 0.0 ? B.dissipated[l] : 0.0;
-        o_stored[o] = B.stored[l] + B.held[l];
-        o_overlap[o] = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
-      }
-    }
-    if (loads != nullptr) {
-      for (int l = 0; l < count; ++l) {
-        gravel::contact::Load& a = loads[pa[idx[l]]];
-        gravel::contact::Load& b = loads[pb[idx[l]]];
-        a.force.x() += B.fx[l], a.force.y() += B.fy[l], a.force.z() += B.fz[l];
-        b.force.x() -= B.fx[l], b.force.y() -= B.fy[l], b.force.z() -= B.fz[l];
-        a.torque.x() += B.tax[l], a.torque.y() += B.tay[l], a.torque.z() += B.taz[l];
-        b.torque.x() += B.tbx[l], b.torque.y() += B.tby[l], b.torque.z() += B.tbz[l];
-      }
-    } else {
-#pragma omp simd
-      for (int l = 0; l < count; ++l) {
-        const std::size_t o = first + static_cast<std::size_t>(l);
-        o_fx[o] = B.fx[l], o_fy[o] = B.fy[l], o_fz[o] = B.fz[l];
-        o_tax[o] = B.tax[l], o_tay[o] = B.tay[l], o_taz[o] = B.taz[l];
-        o_tbx[o] = B.tbx[l], o_tby[o] = B.tby[l], o_tbz[o] = B.tbz[l];
-      }
-    }
-    // The histories back to their pairs.
-    for (int l = 0; l < count; ++l) {
-      double* h = records + static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
-      h[kShearX] = B.shx[l], h[kShearY] = B.shy[l], h[kShearZ] = B.shz[l];
-      h[kNormalX] = B.nx[l], h[kNormalY] = B.ny[l], h[kNormalZ] = B.nz[l];
-      h[kRollX] = B.rox[l], h[kRollY] = B.roy[l], h[kRollZ] = B.roz[l];
-      h[kTwist] = B.twist[l], h[kEnergy] = B.held[l];
+    } else if (age[k] > 0) {
+      // The contact ended: what its friction springs held is dissipated (the limits vanish with the
+      // normal force), and the pair starts afresh.
+      result.ended += P.energy(k);
+      P.set_history(k, gravel::dem::History{});
     }
   }
+  if (count > 0) {
+    gather(B, bodies, records, pa, pb, pending, count);
+    apply_law(law, B, count);
+    finish(law, B, count, pa, pb, pending, 0, pending, records, out);
+    result.touching += count;
+  }
+  return result;
 }
 
 }  // namespace

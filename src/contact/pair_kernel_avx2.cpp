@@ -9,7 +9,7 @@ namespace avx2 {
 }  // namespace avx2
 
 const PairKernels& pair_kernels_avx2() {
-  static const PairKernels k{&avx2::evaluate_pairs, "avx2"};
+  static const PairKernels k{&avx2::evaluate_pairs, &avx2::sweep_pairs, "avx2"};
   return k;
 }
 

@@ -9,7 +9,7 @@ namespace avx512 {
 }  // namespace avx512
 
 const PairKernels& pair_kernels_avx512() {
-  static const PairKernels k{&avx512::evaluate_pairs, "avx512"};
+  static const PairKernels k{&avx512::evaluate_pairs, &avx512::sweep_pairs, "avx512"};
   return k;
 }
 

@@ -9,7 +9,7 @@ namespace sse2 {
 }  // namespace sse2
 
 const PairKernels& pair_kernels_sse2() {
-  static const PairKernels k{&sse2::evaluate_pairs, "sse2"};
+  static const PairKernels k{&sse2::evaluate_pairs, &sse2::sweep_pairs, "sse2"};
   return k;
 }
 

@@ -42,6 +42,12 @@ struct PairTotals {
                             // no overlap is > 0
 };
 
+/// What a sweep over candidate pairs found besides its forces and sums.
+struct SweepResult {
+  std::size_t touching = 0;  // candidates in contact
+  double ended = 0.0;        // J: what the springs of the contacts that ended held
+};
+
 struct Bodies {
   std::size_t n_local = 0;         // [0, n_local): this rank's particles; the rest are ghosts
   std::vector<std::uint64_t> id;

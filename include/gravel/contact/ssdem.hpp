@@ -66,11 +66,12 @@ struct ContactTiming {
 /// The contact law for these parameters (k_t defaults to 2/7 k_n).
 [[nodiscard]] dem::Law make_law(const config::Ssdem& c, double k_n);
 
-/// The pair kernel's results for the touching pairs of one step, one array per quantity.
-struct TouchingResults {
-  std::vector<double> fx, fy, fz, tax, tay, taz, tbx, tby, tbz, dissipated, stored, overlap_ratio;
+/// The pair kernel's results per candidate pair of one step (written for the touching ones), one array per
+/// quantity.
+struct PairResults {
+  std::vector<double> fx, fy, fz, tax, tay, taz, tbx, tby, tbz;  // force on a, torques on a and b
   void resize(std::size_t n) {
-    for (auto* v : {&fx, &fy, &fz, &tax, &tay, &taz, &tbx, &tby, &tbz, &dissipated, &stored, &overlap_ratio}) v->resize(n);
+    for (auto* v : {&fx, &fy, &fz, &tax, &tay, &taz, &tbx, &tby, &tbz}) v->resize(n);
   }
 };
 
@@ -152,14 +153,13 @@ class Ssdem {
   std::vector<Load> loads_;               // per body (ghosts too), this step
   std::vector<std::uint8_t> fast_;        // per body: could close a pair by a quarter of its radius in a step
   bool any_local_fast_ = false;           // some local body is (predict())
-  std::vector<std::uint32_t> touching_;   // the candidates in contact this step
   // For the per-body sums on several threads: each body's candidate pairs in pair order (k << 1 | 1 when
-  // the body is the pair's b), and this step's touching slot of every candidate (kNoSlot: not touching).
-  std::vector<std::uint32_t> incidence_offset_, incidence_, slot_;
-  std::vector<std::size_t> chunk_start_;  // the touching list's chunks (evaluate.cpp)
-  std::vector<double> chunk_ended_;
-  TouchingResults results_;               // per touching pair, this step (several threads)
-  std::vector<PairTotals> call_totals_;  // per kernel call, this step
+  // the body is the pair's b).
+  std::vector<std::uint32_t> incidence_offset_, incidence_;
+  PairResults results_;                         // per candidate pair, this step (several threads)
+  std::vector<PairTotals> chunk_totals_;            // per chunk of candidates, this step (evaluate.cpp)
+  std::vector<SweepResult> chunk_sweeps_;
+  std::vector<std::vector<std::uint32_t>> fast_pairs_;  // per chunk: the candidates with a fast body
   std::vector<Entry> seeded_;
   struct StepRecord {
     std::uint64_t touching = 0;

@@ -1,5 +1,5 @@
-// The contact pass gives the same bits on any number of threads: one thread sums the forces per body by
-// scattering in pair order, several gather each body's pairs in the same order (evaluate.cpp).
+// The contact pass gives the same bits on any number of threads: one thread sums the forces per body in
+// pair order as the sweep goes, several gather each body's pairs in the same order (evaluate.cpp).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -13,10 +13,11 @@ struct Outcome {
   std::vector<Vec3> acceleration, spin_rate;
   std::vector<std::uint64_t> id;
   std::uint64_t touching = 0;
+  std::size_t candidates = 0;
   double dissipated = 0.0;
 };
 
-/// Ten steps of a pressed dense cluster (more touching pairs than the threaded path's threshold).
+/// Ten steps of a pressed dense cluster (more candidate pairs than the threaded path's threshold).
 Outcome run(int threads) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
@@ -40,6 +41,7 @@ Outcome run(int threads) {
   }
   out.acceleration = p.acceleration, out.spin_rate = p.spin_rate, out.id = p.id;
   out.touching = ssdem.stats().touching;
+  out.candidates = ssdem.pairs().contacts().size();
   omp_set_num_threads(saved);
   return out;
 }
@@ -47,7 +49,7 @@ Outcome run(int threads) {
 TEST(ThreadCount, OneAndTwoThreadsGiveTheSameBits) {
   const Outcome one = run(1), two = run(2);
   std::printf("%llu touching pairs after 10 steps\n", static_cast<unsigned long long>(one.touching));
-  ASSERT_GT(one.touching, 20000u) << "the scene must exercise the threaded per-body sums";
+  ASSERT_GT(one.candidates, 50000u) << "the scene must exercise the threaded sweep and per-body sums";
   EXPECT_EQ(one.touching, two.touching);
   EXPECT_EQ(one.dissipated, two.dissipated);
   ASSERT_EQ(one.id, two.id);
