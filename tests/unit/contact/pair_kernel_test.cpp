@@ -27,6 +27,7 @@ namespace test_copy {
 #include "pair_kernel.inc"
 }  // namespace test_copy
 static_assert(std::is_same_v<decltype(&test_copy::evaluate_pairs), gravel::contact::detail::PairKernel>);
+static_assert(std::is_same_v<decltype(&test_copy::sweep_pairs), gravel::contact::detail::PairSweep>);
 
 using namespace gravel;
 using contact::BodyState;
@@ -569,6 +570,73 @@ TEST(PairKernel, OffGridOverlapAgreesToTheRoundOffOfTheDistance) {
     compare(law, kDt, s, before, s.pairs, out, 0, s.touching.size(), e);
     e.print(isa.c_str(), "off the grid (only the overlap is asserted)");
     EXPECT_LE(e.overlap_ratio, kTolerance) << isa;
+  }
+}
+
+// The sweep over candidates (what the pair pass runs): the pairs left out of the touching list are moved
+// apart, so the sweep must find the touching ones itself, count their ages up, give the reference's
+// results at their candidate index, end the others' contacts (history cleared, the springs' energy
+// reported as ended) and list the candidates with a fast body.
+TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
+  const dem::Law law = all_slots(false);
+  const KernelLaw k = contact::detail::flatten(law, kDt);
+  for (const std::string isa : {"sse2", "avx2", "avx512"}) {
+    if (!supported(isa)) continue;
+    SCOPED_TRACE(isa);
+    Pairs s = random_pairs(3000, 4242);
+    std::vector<std::uint8_t> is_listed(s.pairs.size(), 0);
+    for (const std::uint32_t p : s.touching) is_listed[p] = 1;
+    double ended_expected = 0.0;
+    std::size_t ended_count = 0;
+    std::vector<std::uint8_t> fast(s.bodies.size(), 0);
+    std::vector<std::uint32_t> fast_expected;
+    for (std::uint32_t p = 0; p < s.pairs.size(); ++p) {
+      BodyState& A = s.bodies[s.pairs.a[p]];
+      BodyState& B = s.bodies[s.pairs.b[p]];
+      if (!is_listed[p]) {  // apart by a tenth of the radii (each body belongs to one pair only)
+        B.position = A.position + 1.1 * (A.radius + B.radius) * (B.position - A.position).normalized();
+        const dem::History h = s.pairs.history(p);
+        if (h.age > 0) ended_expected += h.energy, ++ended_count;
+      }
+      if (p % 97 == 3) fast[s.pairs.b[p]] = 1, fast_expected.push_back(p);
+    }
+    ASSERT_GT(ended_count, 100u);
+    const std::vector<dem::History> before = histories(s.pairs);
+    Outputs by_pair(s.pairs.size());
+    const std::size_t split = 1111;  // two sweeps, as two chunks of the pair pass
+    std::vector<std::uint32_t> fast_found;
+    const auto* bodies = reinterpret_cast<const double*>(s.bodies.data());
+    const contact::SweepResult first = kernels(isa).sweep(k, bodies, s.pairs, 0, split, fast.data(), &fast_found, by_pair.view());
+    const contact::SweepResult second =
+        kernels(isa).sweep(k, bodies, s.pairs, split, s.pairs.size(), fast.data(), &fast_found, by_pair.view());
+    EXPECT_EQ(first.touching + second.touching, s.touching.size());
+    EXPECT_EQ(fast_found, fast_expected);
+    EXPECT_NEAR(first.ended + second.ended, ended_expected, 1e-14 * ended_expected);
+
+    std::size_t counted = 0, cleared = 0;
+    for (std::uint32_t p = 0; p < s.pairs.size(); ++p) {
+      const dem::History h = s.pairs.history(p);
+      if (is_listed[p]) {
+        counted += h.age == before[p].age + 1;
+      } else {
+        cleared += same_bits(h, dem::History{});
+      }
+    }
+    EXPECT_EQ(counted, s.touching.size());
+    EXPECT_EQ(cleared, s.pairs.size() - s.touching.size());
+
+    // The touching pairs against the reference: their results moved to touching positions, and their
+    // ages as the list kernel leaves them (compare's convention).
+    Outputs by_position(s.touching.size());
+    for (std::size_t t = 0; t < s.touching.size(); ++t)
+      for (std::size_t f = 0; f < by_position.all().size(); ++f) (*by_position.all()[f])[t] = (*by_pair.all()[f])[s.touching[t]];
+    ContactArrays after = s.pairs;
+    for (const std::uint32_t p : s.touching) --after.age[p];
+    Errors e;
+    compare(law, kDt, s, before, after, by_position, 0, s.touching.size(), e);
+    e.print(isa.c_str(), "sweep over candidates");
+    EXPECT_EQ(e.compared, s.touching.size());
+    EXPECT_LE(e.worst(), kTolerance);
   }
 }
 
