@@ -70,6 +70,10 @@ gravel_module(particles DEPENDS gravel_core)
 gravel_module(config    DEPENDS gravel_core toml11::toml11)
 gravel_module(ic        DEPENDS gravel_particles gravel_parallel gravel_config DIR ic)
 gravel_module(io        DEPENDS gravel_particles gravel_parallel EXTRA gravel_hdf5 ZLIB::ZLIB)
+# `gravel handoff --plot` and handoff.plot_dir run scripts/plot_handoff.py from here (GRAVEL_SCRIPTS_DIR in
+# the environment overrides it at run time).
+set_source_files_properties(src/io/handoff_plot_script.cpp PROPERTIES
+  COMPILE_DEFINITIONS "GRAVEL_SCRIPTS_DIR=\"${PROJECT_SOURCE_DIR}/scripts\"")
 gravel_module(domain    DEPENDS gravel_particles gravel_parallel gravel_config)
 gravel_module(tree      DEPENDS gravel_particles OpenMP::OpenMP_CXX)
 gravel_module(gravity   DEPENDS gravel_tree gravel_domain gravel_particles gravel_parallel gravel_config)
@@ -97,8 +101,9 @@ set_source_files_properties(src/contact/pair_kernel_sse2.cpp PROPERTIES COMPILE_
 # perfect-merging collision mode).
 gravel_module(merge     DEPENDS gravel_particles)
 gravel_module(integrate DEPENDS gravel_particles)
-# handoff: SPH end state -> initial conditions. The only module that includes CGAL.
-gravel_module(handoff   DEPENDS gravel_merge gravel_tree gravel_io gravel_ic gravel_particles gravel_config EXTRA CGAL::CGAL)
+# handoff: SPH end state -> initial conditions. The only module that includes CGAL. The settled aggregate
+# (settle.cpp) runs our own SSDEM and tree gravity.
+gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate gravel_merge gravel_tree gravel_io gravel_ic gravel_particles gravel_config EXTRA CGAL::CGAL)
 gravel_module(analysis  DEPENDS gravel_particles gravel_parallel)
 gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis gravel_io gravel_ic gravel_handoff)
 gravel_module(app       DEPENDS gravel_sim gravel_handoff)

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
 #include <string>
+#include <tuple>
+#include <unordered_map>
+#include <vector>
 
 #include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
@@ -56,6 +60,73 @@ Vec3 in_cone(const Vec3& axis, double half_angle, Rng& rng) {
   const double s = std::sqrt(std::max(0.0, 1.0 - c * c));
   const double phi = rng.uniform(0.0, 2.0 * constants::pi);
   return c * axis + s * (std::cos(phi) * t1 + std::sin(phi) * t2);
+}
+
+/// Ejecta placement (see sph_impact()): in lattice spacings d.
+constexpr double kEjectaSeparation = 1.3;  // > 2 x 0.62: their equal-volume spheres at rho0 do not touch
+constexpr double kEjectaClearance = 2.5;   // from the core's surface: beyond a 1.5-2 d linking length
+constexpr double kMaxSmoothing = 2.0;      // h cap, below the clearance so no ejecta's h reaches the core
+constexpr int kMaxEjectaAttempts = 100000; // redraws per ejecta particle before giving up
+
+/// Cell of edge `cell` holding x, as one hash key (21 bits per axis; a wrapped key only costs a
+/// distance test).
+std::uint64_t cell_key(const Vec3& x, double cell, int dx = 0, int dy = 0, int dz = 0) {
+  const auto c = [&](double v, int shift) {
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) + shift) & ((1ULL << 21) - 1);
+  };
+  return c(x.x(), dx) << 42 | c(x.y(), dy) << 21 | c(x.z(), dz);
+}
+
+/// Points accepted only when no accepted point is closer than `separation`: a hash grid of that cell
+/// size, so a candidate meets the points of its 27 neighbouring cells.
+class SeparatedPoints {
+ public:
+  explicit SeparatedPoints(double separation) : separation_(separation) {}
+  bool try_add(const Vec3& x) {
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(cell_key(x, separation_, dx, dy, dz));
+          if (it == cells_.end()) continue;
+          for (const Vec3& y : it->second)
+            if ((x - y).squaredNorm() < separation_ * separation_) return false;
+        }
+    cells_[cell_key(x, separation_)].push_back(x);
+    return true;
+  }
+
+ private:
+  double separation_;
+  std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
+};
+
+/// SPH summation density rho(x) = sum_j m W(|x - x_j|, h) at each of `at`, over all `points` (each of
+/// mass m), with the cubic spline kernel of support 2 h (Monaghan 1992), W(0) = 1 / (pi h^3).
+std::vector<double> summation_density(std::span<const Vec3> points, double m, double h, std::span<const Vec3> at) {
+  const double support = 2.0 * h;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+  for (std::size_t j = 0; j < points.size(); ++j)
+    cells[cell_key(points[j], support)].push_back(static_cast<std::uint32_t>(j));
+  const double norm = m / (constants::pi * h * h * h);
+  std::vector<double> rho(at.size(), 0.0);
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    double sum = 0.0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find(cell_key(at[i], support, dx, dy, dz));
+          if (it == cells.end()) continue;
+          for (const std::uint32_t j : it->second) {
+            const double q = (at[i] - points[j]).norm() / h;
+            if (q < 1.0)
+              sum += 1.0 - 1.5 * q * q + 0.75 * q * q * q;
+            else if (q < 2.0)
+              sum += 0.25 * (2.0 - q) * (2.0 - q) * (2.0 - q);
+          }
+        }
+    rho[i] = norm * sum;
+  }
+  return rho;
 }
 
 CoreShape draw_shape(double radius, Rng& rng) {
@@ -225,7 +296,9 @@ SphImpactState sph_impact(const SphImpact& p, std::uint64_t seed) {
     s.damage.push_back(damage);
   }
 
-  // Ejecta: from the impact crater's bowl, in jets (fast) or a wide cone (slow).
+  // Ejecta: from the impact crater's bowl, in jets (fast) or a conical curtain (slow), every particle at
+  // least kEjectaSeparation d from every other and kEjectaClearance d from the core's surface: an SPH
+  // code keeps its particles about a spacing apart, and expanding ejecta only spread further.
   const Vec3 normal = crater.centre.normalized();
   const auto [t1, t2] = perpendiculars(normal);
   const double depth_of_centre = crater.centre.norm() - shape.surface_radius(normal);
@@ -247,43 +320,63 @@ SphImpactState sph_impact(const SphImpact& p, std::uint64_t seed) {
   const double v_lo = 1.5 * v_esc;
   const double k_exponent = 1.2;
   const double tail = std::pow(p.max_ejecta_speed / v_lo, -k_exponent);
-  const auto launch_point = [&](Rng& rng) -> Vec3 {
-    const double r = 0.5 * rim * std::sqrt(rng.uniform());
+  // A point of the bowl within `reach` of the crater's axis, and the outward unit vector across the axis.
+  const auto launch_point = [&](Rng& rng, double reach) -> std::pair<Vec3, Vec3> {
+    const double r = reach * std::sqrt(rng.uniform());
     const double phi = rng.uniform(0.0, 2.0 * constants::pi);
-    const Vec3 q = crater.centre - crater.radius * normal + r * (std::cos(phi) * t1 + std::sin(phi) * t2);
-    return crater.centre + crater.radius * (q - crater.centre).normalized();
+    const Vec3 outward = std::cos(phi) * t1 + std::sin(phi) * t2;
+    const Vec3 q = crater.centre - crater.radius * normal + r * outward;
+    return {crater.centre + crater.radius * (q - crater.centre).normalized(), outward};
   };
 
+  SeparatedPoints placed(kEjectaSeparation * d);
   const std::uint64_t n_fast = out.n_ejecta - out.n_slow;
+  const std::size_t first_ejecta = s.position.size();
   for (std::uint64_t e = 0; e < out.n_ejecta; ++e) {
     const bool slow = e >= n_fast;
-    const double speed = slow ? ejecta_rng.uniform(0.3, 1.2) * v_esc
-                              : v_lo * std::pow(1.0 - ejecta_rng.uniform() * (1.0 - tail), -1.0 / k_exponent);
     Vec3 launch, direction, x;
+    double speed = 0.0;
     for (int attempt = 0;; ++attempt) {
-      launch = launch_point(ejecta_rng);
-      direction = slow ? in_cone(normal, 45.0 * kDegree, ejecta_rng) : [&] {
-        const Jet& jet = jets[std::min<std::size_t>(jets.size() - 1,
-                                                    static_cast<std::size_t>(ejecta_rng.uniform() * 4.0))];
-        return in_cone(jet.axis, jet.half_angle, ejecta_rng);
-      }();
-      const double flight = p.age - ejecta_rng.uniform(0.0, 0.5 * p.age);
-      const double lift = slow ? ejecta_rng.uniform(3.0, 6.0) * d : 3.0 * d;
-      x = launch + (lift + speed * flight) * direction;
-      if (shape.level(x) >= 2.5 * d) break;
-      if (attempt >= 1000) {  // cannot happen for sane shapes: straight up the crater axis clears the bowl
-        direction = normal;
-        x = launch + (6.0 * d + speed * flight) * direction;
-        break;
+      if (attempt >= kMaxEjectaAttempts)
+        throw ConfigError("sph_impact: the ejecta do not fit " + format_double(kEjectaSeparation) +
+                          " spacings apart near the crater (ejecta_fraction " + format_double(p.ejecta_fraction) +
+                          ", age " + format_double(p.age) + " s); lower ejecta_fraction or raise age.");
+      Vec3 outward;
+      if (slow) {
+        // The curtain: a cone opening 25-50 degrees from the crater normal, leaning away from the axis.
+        std::tie(launch, outward) = launch_point(ejecta_rng, 0.9 * rim);
+        const double lean = ejecta_rng.uniform(25.0, 50.0) * kDegree;
+        direction = in_cone(std::cos(lean) * normal + std::sin(lean) * outward, 8.0 * kDegree, ejecta_rng);
+        speed = ejecta_rng.uniform(0.3, 1.2) * v_esc;
+      } else {
+        std::tie(launch, outward) = launch_point(ejecta_rng, 0.5 * rim);
+        const Jet& jet =
+            jets[std::min<std::size_t>(jets.size() - 1, static_cast<std::size_t>(ejecta_rng.uniform() * 4.0))];
+        direction = in_cone(jet.axis, jet.half_angle, ejecta_rng);
+        speed = v_lo * std::pow(1.0 - ejecta_rng.uniform() * (1.0 - tail), -1.0 / k_exponent);
       }
+      const double flight = p.age - ejecta_rng.uniform(0.0, 0.5 * p.age);
+      const double lift = slow ? ejecta_rng.uniform(3.0, 8.0) * d : 3.0 * d;
+      x = launch + (lift + speed * flight) * direction;
+      if (shape.level(x) >= kEjectaClearance * d && placed.try_add(x)) break;
     }
     s.position.push_back(x);
     s.velocity.push_back(core_velocity(launch) + speed * direction);
     s.mass.push_back(mass);
-    s.density.push_back(p.density * ejecta_rng.uniform(0.8, 1.0));
-    s.smoothing_length.push_back(std::min(2.0 * d, p.smoothing_factor * d * ejecta_rng.uniform(1.0, 1.3)));
+    s.density.push_back(0.0);  // below, once all ejecta are placed
+    s.smoothing_length.push_back(0.0);
     s.material.push_back(ejecta_rng.uniform() < 0.3 ? kImpactorMaterial : kTargetMaterial);
     s.damage.push_back(1.0);
+  }
+  // What an SPH code would report for the thinned-out ejecta: h at the cap kMaxSmoothing d that SPH codes
+  // put on h (the ejecta are too sparse for the neighbour count that sets h in the core), and the summation
+  // density of every particle, core and ejecta, within the kernel's support 2 h.
+  const double h_max = kMaxSmoothing * d;
+  const std::vector<double> rho =
+      summation_density(s.position, mass, h_max, std::span(s.position).subspan(first_ejecta));
+  for (std::size_t k = 0; k < rho.size(); ++k) {
+    s.density[first_ejecta + k] = rho[k];
+    s.smoothing_length[first_ejecta + k] = std::min(h_max, p.smoothing_factor * std::cbrt(mass / rho[k]));
   }
   s.time = p.age;
   return out;

@@ -167,12 +167,13 @@ int accuracy_command(Arguments& args, const parallel::Communicator& comm) {
   const auto what = args.positional_first();
   if (what == "gravity") return accuracy_gravity(args, comm);
   if (what == "contacts") return accuracy_contacts(args, comm);
+  if (what == "handoff") return accuracy_handoff(args, comm);
   if (args.wants_help() || what.empty()) {
     if (comm.is_root())
-      std::puts("usage: gravel accuracy gravity|contacts [options]   (gravel accuracy gravity --help for the options)");
+      std::puts("usage: gravel accuracy gravity|contacts|handoff [options]   (gravel accuracy gravity --help for the options)");
     return what.empty() && !args.wants_help() ? 2 : 0;
   }
-  throw UsageError("gravel accuracy: unknown table \"" + what + "\" (available: gravity, contacts).");
+  throw UsageError("gravel accuracy: unknown table \"" + what + "\" (available: gravity, contacts, handoff).");
 }
 
 }  // namespace gravel::app

@@ -16,6 +16,8 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm);
 int compare_command(Arguments& args, const parallel::Communicator& comm);
 int bench_command(Arguments& args, const parallel::Communicator& comm);
 int accuracy_command(Arguments& args, const parallel::Communicator& comm);
+/// `gravel accuracy handoff` (accuracy_handoff.cpp); its siblings gravity and contacts are in bench.hpp.
+int accuracy_handoff(Arguments& args, const parallel::Communicator& comm);
 
 /// Reads CONFIG on rank 0, shares the text, parses and validates it on every rank (same result everywhere).
 [[nodiscard]] config::Config load_config(const std::string& path, const std::vector<std::string>& overrides,

@@ -12,6 +12,8 @@
 #include "gravel/core/error.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/handoff/pipeline.hpp"
+#include "gravel/handoff/plot_data.hpp"
+#include "gravel/io/handoff_plot_data.hpp"
 #include "gravel/io/snapshot.hpp"
 #include "gravel/io/sph_input.hpp"
 #include "gravel/parallel/agree.hpp"
@@ -20,7 +22,7 @@ namespace gravel::app {
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: gravel handoff CONFIG -o IC.h5 [--json] [--shape-out FILE.off|FILE.ply] [--set key=value ...]
+constexpr const char* kHelp = R"(usage: gravel handoff CONFIG -o IC.h5 [--json] [--shape-out FILE.off|FILE.ply] [--plot DIR] [--set key=value ...]
 
 Turns the SPH end state named in CONFIG's [handoff] section into N-body initial conditions
 (PHYSICS.md §5.3): core/ejecta split, alpha shape of the core, a fresh non-overlapping aggregate carved
@@ -32,6 +34,9 @@ root attributes of IC.h5, named handoff_<key>. Only [handoff] is read (README, s
 
   --json           print the report as one JSON object
   --shape-out F    write the core's surface mesh (overrides handoff.shape.out)
+  --plot DIR       draw the speed distributions (histogram + CDF, input vs output, KS distance) and views
+                   of input and output coloured by speed into DIR/*.png (overrides handoff.plot_dir;
+                   needs Debian's python3-matplotlib and python3-h5py)
   --set k=v        override a config key, e.g. --set handoff.aggregate.n_out=20000
 
 The stages run on rank 0 (the others wait); the snapshot is written by every rank.
@@ -100,6 +105,7 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
   const bool json = args.flag("--json");
   const auto output = args.option("-o");
   const auto shape_option = args.option("--shape-out");
+  const auto plot_option = args.option("--plot");
   const auto overrides = args.options("--set");
   const auto words = args.positional();
   if (words.size() != 1) throw UsageError("gravel handoff needs one CONFIG file (see gravel handoff --help).");
@@ -117,6 +123,7 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
   config::Handoff h;
   parallel::agree(comm, [&] { h = config::parse_handoff(text, path, overrides); });
   const std::string shape_out = shape_option.value_or(h.shape_out);
+  const std::string plot_dir = plot_option.value_or(h.plot_dir);
 
   Stopwatch clock;
   const io::SphState sph = io::read_sph(h.input, handoff::sph_read_options(h), comm);
@@ -152,9 +159,26 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
   }
   report.write_s = clock.seconds();
   report.total_s = total.seconds();
+  // After the snapshot, so that IC.h5 is complete even if python cannot draw the plots; not in total_s.
+  clock.reset();
+  std::vector<std::string> plots;
+  if (!plot_dir.empty())
+    parallel::agree(comm, [&] {
+      if (!comm.is_root()) return;
+      try {
+        plots = io::draw_handoff_plots(plot_dir, handoff::plot_data(sph, result));
+      } catch (const IoError& e) {
+        throw IoError(*output + " is complete, but " + e.what());
+      }
+    });
+  const double plot_s = clock.seconds();
   if (comm.is_root()) {
     if (!json) std::printf("gravel handoff: wrote %zu particles to %s\n", report.n_out, output->c_str());
-    report_of(report, h.input, *output).print(json);
+    BenchReport printed = report_of(report, h.input, *output);
+    if (!plot_dir.empty()) printed.add("plot_dir", plot_dir).add("plot_s", plot_s);
+    printed.print(json);
+    if (!json)
+      for (const std::string& png : plots) std::printf("plot: %s\n", png.c_str());
   }
   return 0;
 }

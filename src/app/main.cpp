@@ -31,6 +31,7 @@ commands:
   bench kernels   the tree kernels alone, per instruction set (JSON)
   accuracy gravity  the error-against-run-time table of tree gravity over theta and order
   accuracy contacts the error-against-run-time table of SSDEM over steps per contact
+  accuracy handoff  the error-against-run-time table of the handoff stage over n_out and aggregate kind
   help            this text;  gravel <command> --help for a command's options
   --version       print the version
 

@@ -67,7 +67,7 @@ void read_shape(Section& s, Handoff& h) {
 }
 
 void read_aggregate(Section& s, Handoff& h) {
-  h.aggregate_kind = s.choice("kind", {"hcp", "random"}, h.aggregate_kind);
+  h.aggregate_kind = s.choice("kind", {"hcp", "random", "settled"}, h.aggregate_kind);
   h.n_core = s.optional_integer("n_core");
   h.n_out = s.optional_integer("n_out");
   if (h.n_core && h.n_out) s.fail("n_out", "contradicts handoff.aggregate.n_core: give one of them");
@@ -79,6 +79,22 @@ void read_aggregate(Section& s, Handoff& h) {
   h.packing_fraction = s.number("packing_fraction", h.packing_fraction);
   if (!(h.packing_fraction > 0.0 && h.packing_fraction < 0.7))
     s.fail("packing_fraction", "must be in (0, 0.7) (equal spheres jam near 0.64), got " + format_double(h.packing_fraction));
+  const bool settled = h.aggregate_kind == "settled";
+  for (const char* key : {"mu_s", "mu_r", "eps_n", "settle_max_n", "settle_max_steps"})
+    forbid_unless(s, key, settled, "handoff.aggregate.kind is not \"settled\"");
+  if (settled) {
+    h.settle_mu_s = s.number("mu_s", h.settle_mu_s);
+    if (!(h.settle_mu_s >= 0.0)) s.fail("mu_s", "must be >= 0 (static friction of the settling), got " + format_double(h.settle_mu_s));
+    h.settle_mu_r = s.number("mu_r", h.settle_mu_r);
+    if (!(h.settle_mu_r >= 0.0)) s.fail("mu_r", "must be >= 0 (rolling friction of the settling), got " + format_double(h.settle_mu_r));
+    h.settle_eps_n = s.number("eps_n", h.settle_eps_n);
+    if (!(h.settle_eps_n > 0.0 && h.settle_eps_n <= 1.0))
+      s.fail("eps_n", "must be in (0, 1] (normal restitution of the settling), got " + format_double(h.settle_eps_n));
+    h.settle_max_n = s.integer("settle_max_n", h.settle_max_n);
+    if (h.settle_max_n < 100) s.fail("settle_max_n", "must be >= 100, got " + std::to_string(h.settle_max_n));
+    h.settle_max_steps = s.integer("settle_max_steps", h.settle_max_steps);
+    if (h.settle_max_steps < 1) s.fail("settle_max_steps", "must be >= 1, got " + std::to_string(h.settle_max_steps));
+  }
   h.density_rule = s.choice("density_rule", {"mass_consistent", "grain_density"}, h.density_rule);
   forbid_unless(s, "grain_density", h.density_rule == "grain_density",
                 "handoff.aggregate.density_rule is not \"grain_density\"");
@@ -109,6 +125,7 @@ void read_handoff(Section& s, Handoff& h) {
   const std::int64_t seed = s.integer("seed", 1);
   if (seed < 0) s.fail("seed", "must be >= 0, got " + std::to_string(seed));
   h.seed = static_cast<std::uint64_t>(seed);
+  h.plot_dir = s.text("plot_dir", "");  // `gravel handoff --plot DIR` overrides it
   Section u = s.sub("units");
   h.length_unit = positive(u, "length", units::length, 1.0);
   h.mass_unit = positive(u, "mass", units::mass, 1.0);
@@ -133,7 +150,7 @@ void read_handoff(Section& s, Handoff& h) {
   Section ejecta = s.sub("ejecta");
   h.ejecta_density = ejecta.optional_quantity("density", units::density);
   if (h.ejecta_density && !(*h.ejecta_density > 0.0))
-    ejecta.fail("density", "must be > 0 (or absent: each SPH particle's own density), got " +
+    ejecta.fail("density", "must be > 0 (or absent: the material's density), got " +
                                with_unit(*h.ejecta_density, units::density));
   ejecta.reject_unknown_keys();
 }

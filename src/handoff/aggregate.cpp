@@ -1,5 +1,6 @@
 // The fresh aggregate of the core (PHYSICS.md §5.3 steps 3-4): size a packing, carve it by centre with the
 // Shape's batch inside test, check the gaps, assign masses. No CGAL here: Shape's public interface only.
+// The settled packing itself is made in settle.cpp.
 #include "gravel/handoff/aggregate.hpp"
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "gravel/core/constants.hpp"
@@ -29,11 +31,8 @@ void require(bool ok, const char* key, const std::string& what) {
 }
 
 void validate(const AggregateParams& p) {
-  if (p.kind == AggregateKind::settled)
-    throw ConfigError(
-        "handoff.aggregate.kind: 'settled' (an SSDEM-settled aggregate) is not built yet; use "
-        "'hcp' or 'random'");
-  require(p.kind == AggregateKind::hcp || p.kind == AggregateKind::random, "kind", "unknown aggregate kind");
+  require(p.kind == AggregateKind::hcp || p.kind == AggregateKind::random || p.kind == AggregateKind::settled,
+          "kind", "unknown aggregate kind");
   require(p.n_core > 0, "n_core", "must be > 0, got " + std::to_string(p.n_core));
   require(p.core_mass > 0.0 && std::isfinite(p.core_mass), "core_mass",
           "must be > 0, got " + format_double(p.core_mass));
@@ -47,6 +46,13 @@ void validate(const AggregateParams& p) {
     require(p.packing_fraction > 0.0 && p.packing_fraction < 0.7, "packing_fraction",
             "must be in (0, 0.7) for a random packing, got " + format_double(p.packing_fraction));
     require(p.packing_cell >= 100, "packing_cell", "must be >= 100, got " + std::to_string(p.packing_cell));
+  }
+  if (p.kind == AggregateKind::settled) {
+    require(std::holds_alternative<ic::RadiiEqual>(p.radii), "kind",
+            "a settled aggregate is made of equal spheres (no radius distribution)");
+    require(p.settle_max_n >= 100, "settle_max_n", "must be >= 100, got " + std::to_string(p.settle_max_n));
+    require(p.settle_margin >= 0.0 && p.settle_margin < 1.0, "settle_margin",
+            "must be in [0, 1), got " + format_double(p.settle_margin));
   }
   require(p.count_tolerance >= 0.0 && std::isfinite(p.count_tolerance), "count_tolerance",
           "must be >= 0, got " + format_double(p.count_tolerance));
@@ -86,6 +92,77 @@ particles::ParticleSet carve_random(const Shape& shape, const ic::PeriodicPackin
   for (std::size_t k = 0; k < set.size(); ++k) {
     set.position[k] = centre + length * (set.position[k] - anchor);
     set.radius[k] *= length;
+  }
+  keep_inside(shape, set);
+  return set;
+}
+
+/// The shape's centroid and a radius about it within which the whole shape lies, from inside tests at the
+/// cell centres of a 64^3 grid over its box (~0.3 M tests, about a second): the farthest inside centre plus
+/// half a cell diagonal, capped by the farthest box corner (which bounds the shape exactly). A part of the
+/// shape thinner than a cell that sticks out past every inside cell centre can be missed.
+struct BoundingBall {
+  Vec3 centre = Vec3::Zero();
+  double radius = 0.0;
+};
+
+BoundingBall bounding_ball(const Shape& shape) {
+  constexpr int m = 64;
+  const Vec3 lo = shape.lo(), cell = (shape.hi() - lo) / m;
+  std::vector<Vec3> points;
+  points.reserve(static_cast<std::size_t>(m) * m * m);
+  for (int k = 0; k < m; ++k)
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) points.push_back(lo + cell.cwiseProduct(Vec3(i + 0.5, j + 0.5, k + 0.5)));
+  std::vector<std::uint8_t> inside(points.size());
+  shape.contains(points, inside);
+  std::array<ic::ExactSum, 3> sum;
+  std::size_t count = 0;
+  for (std::size_t q = 0; q < points.size(); ++q)
+    if (inside[q]) {
+      for (int a = 0; a < 3; ++a) sum[a].add(points[q][a]);
+      ++count;
+    }
+  if (count == 0) throw PhysicsError("handoff aggregate: no grid point of the shape's box is inside the shape");
+  BoundingBall b;
+  b.centre = Vec3(sum[0].value(), sum[1].value(), sum[2].value()) / static_cast<double>(count);
+  double farthest = 0.0;
+  for (std::size_t q = 0; q < points.size(); ++q)
+    if (inside[q]) farthest = std::max(farthest, (points[q] - b.centre).norm());
+  double corner = 0.0;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 x((c & 1) ? shape.hi().x() : lo.x(), (c & 2) ? shape.hi().y() : lo.y(),
+                 (c & 4) ? shape.hi().z() : lo.z());
+    corner = std::max(corner, (x - b.centre).norm());
+  }
+  b.radius = std::min(farthest + 0.5 * cell.norm(), corner);
+  return b;
+}
+
+/// Spheres to settle so that the ball's interior, scaled to hold the bounding ball, holds about
+/// n_core (1 + margin) centres inside the shape: n_int = n_core V_b / V_shape (1 + margin) in the interior,
+/// n_int (R_out / R_int)^3 in all, with R_out = (n / phi)^(1/3) radii (phi ~ 0.6) and R_int = R_out - skin.
+std::int64_t spheres_to_settle(std::int64_t n_core, double volume_ratio, double margin) {
+  const double interior = static_cast<double>(n_core) * volume_ratio * (1.0 + margin);
+  double n = interior;
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const double outer = std::cbrt(n / 0.6);
+    const double inner = std::max(outer - kSettleSkin, 0.5 * outer);  // tiny balls: the skin is most of it
+    n = interior * std::pow(outer / inner, 3);
+  }
+  return std::max<std::int64_t>(static_cast<std::int64_t>(std::ceil(n)), 500);
+}
+
+/// The settled ball scaled by `length` (metres per sphere radius) and centred on b.centre, carved.
+particles::ParticleSet carve_settled(const Shape& shape, const particles::ParticleSet& ball,
+                                     const BoundingBall& b, double length) {
+  particles::ParticleSet set;
+  set.reserve(ball.size());
+  for (std::size_t k = 0; k < ball.size(); ++k) {
+    if (length * ball.position[k].norm() > b.radius) continue;  // its centre cannot be in the shape
+    set.append(ball, k);
+    set.position.back() = b.centre + length * ball.position[k];
+    set.radius.back() = length * ball.radius[k];
   }
   keep_inside(shape, set);
   return set;
@@ -179,8 +256,38 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
 
   Stopwatch clock;
   ic::PeriodicPacking packing;
-  double length = 0.0;  // hcp: the sphere radius [m]; random: metres per packing unit
-  if (p.kind == AggregateKind::hcp) {
+  SettledBall ball;
+  BoundingBall bound;
+  double length = 0.0;  // hcp: the sphere radius [m]; random: metres per packing unit; settled: per radius
+  double smallest_length = 0.0;  // settled: below this the shape reaches into the ball's surface skin
+  if (p.kind == AggregateKind::settled) {
+    bound = bounding_ball(shape);
+    report.bounding_centre = bound.centre;
+    report.bounding_radius = bound.radius;
+    const double volume_ratio = 4.0 / 3.0 * pi * std::pow(bound.radius, 3) / shape_volume;
+    SettleParams settle = p.settle;
+    settle.n = spheres_to_settle(p.n_core, volume_ratio, p.settle_margin);
+    if (settle.n > p.settle_max_n)
+      throw ConfigError("handoff.aggregate.settle_max_n: a settled aggregate of n_core = " +
+                        std::to_string(p.n_core) + " in this shape needs " + std::to_string(settle.n) +
+                        " settled spheres, more than settle_max_n = " + std::to_string(p.settle_max_n) +
+                        "; raise it (the settling time grows as n^(4/3)) or use kind = \"random\"");
+    ball = settle_ball(settle, seed);
+    // A ball that did not come to rest, or whose interior is not a packing (a spread-out cloud, seen with
+    // ~8e4 spheres), would carve a sparse aggregate with spheres too small: refuse it.
+    const SettleReport& settled = ball.report;
+    if (!settled.settled || !(settled.interior_packing_fraction > 0.5 && settled.interior_packing_fraction < 0.7))
+      throw PhysicsError("handoff.aggregate.kind = \"settled\": the ball of " + std::to_string(settle.n) +
+                         " spheres " + (settled.settled ? "came to rest" : "did not come to rest") + " after " +
+                         std::to_string(settled.steps) + " steps with an interior packing fraction of " +
+                         format_double(settled.interior_packing_fraction) +
+                         " (a settled packing has 0.55-0.64); use kind = \"random\", or fewer spheres");
+    report.n_settled = settle.n;
+    report.settle = ball.report;
+    report.bulk_packing_fraction = ball.report.interior_packing_fraction;
+    smallest_length = bound.radius / ball.report.interior_radius;
+    length = smallest_length;
+  } else if (p.kind == AggregateKind::hcp) {
     report.bulk_packing_fraction = hcp_fraction / std::pow(1.0 + p.hcp_separation, 3);
     length = sizing_radius(report.bulk_packing_fraction, shape_volume, p.n_core);
   } else {
@@ -203,17 +310,26 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
 
   clock.reset();
   auto carve = [&](double at) {
-    return p.kind == AggregateKind::hcp ? carve_hcp(shape, p, offset, at)
-                                        : carve_random(shape, packing, offset, at);
+    if (p.kind == AggregateKind::hcp) return carve_hcp(shape, p, offset, at);
+    if (p.kind == AggregateKind::random) return carve_random(shape, packing, offset, at);
+    return carve_settled(shape, ball.particles, bound, at);
   };
   particles::ParticleSet set = carve(length);
   report.n_first_carve = static_cast<std::int64_t>(set.size());
-  const double ratio = static_cast<double>(set.size()) / static_cast<double>(p.n_core);
-  if (p.correct_count && std::fabs(ratio - 1.0) > p.count_tolerance && !set.empty()) {
-    length *= std::cbrt(ratio);  // too many spheres: make them bigger
+  auto count_ratio = [&] { return static_cast<double>(set.size()) / static_cast<double>(p.n_core); };
+  // The settled ball is denser at the centre than further out, so one correction may not be enough; and
+  // its scaling must not drop below smallest_length (the shape would reach into the skin).
+  const int max_corrections = p.kind == AggregateKind::settled ? 3 : 1;
+  while (p.correct_count && report.n_corrections < max_corrections &&
+         std::fabs(count_ratio() - 1.0) > p.count_tolerance && !set.empty()) {
+    const double next = std::max(smallest_length, length * std::cbrt(count_ratio()));  // too many: bigger
+    if (next == length) break;
+    length = next;
     set = carve(length);
-    report.n_corrections = 1;
+    ++report.n_corrections;
   }
+  if (p.kind == AggregateKind::settled)
+    report.reached_target = ball.report.settled && count_ratio() >= 1.0 - std::max(p.count_tolerance, 0.01);
   report.carve_seconds = clock.seconds();
   report.n_carved = static_cast<std::int64_t>(set.size());
   if (set.empty())

@@ -61,6 +61,26 @@ double median(std::vector<double> values) {
   return *mid;
 }
 
+/// Density of the ejecta spheres and of the bodies merged from them [kg/m^3]: the configured one, else the
+/// grain density when the core is built of grains of a given density (every output sphere the same
+/// material), else the median SPH density of the core — the solid material the SPH run modelled
+/// (PHYSICS.md §5.1: the target material's density, as pkdgrav hand-offs used; §3.3: merging at a fixed
+/// density). Not each particle's own SPH density: equal-volume spheres at that density reach 0.62 of the
+/// particle's own spacing (m / rho)^(1/3), so they overlap their SPH neighbours however far a stream has
+/// thinned out, and merging them (volume kept) runs through the whole stream (§5.1's overlap problem). At
+/// the material density rho0 a sphere has radius 0.62 d0, d0 = (m / rho0)^(1/3): ejecta thinned to below
+/// rho0 / 1.9 (spacing > 1.24 d0) stay apart, and a coherent clump at rho0 merges into one body of the
+/// clump's own volume, not more.
+double ejecta_density(const ic::SphState& sph, const SplitResult& split, const PipelineParams& params) {
+  if (params.ejecta_density) return *params.ejecta_density;
+  if (params.aggregate.density_rule == BulkDensityRule::grain_density) return params.aggregate.grain_density;
+  std::vector<double> core_density;
+  core_density.reserve(split.n_core);
+  for (std::size_t i = 0; i < sph.size(); ++i)
+    if (split.is_core[i]) core_density.push_back(sph.density[i]);
+  return median(std::move(core_density));
+}
+
 }  // namespace
 
 PipelineParams pipeline_params(const config::Handoff& h) {
@@ -73,7 +93,14 @@ PipelineParams pipeline_params(const config::Handoff& h) {
   p.split.reference_density = h.reference_density;
   p.split.max_damage = h.max_damage;
   p.alpha_multiple = h.alpha_multiple;
-  p.aggregate.kind = h.aggregate_kind == "random" ? AggregateKind::random : AggregateKind::hcp;
+  p.aggregate.kind = h.aggregate_kind == "random"    ? AggregateKind::random
+                     : h.aggregate_kind == "settled" ? AggregateKind::settled
+                                                     : AggregateKind::hcp;
+  p.aggregate.settle.mu_s = h.settle_mu_s;
+  p.aggregate.settle.mu_r = h.settle_mu_r;
+  p.aggregate.settle.eps_n = p.aggregate.settle.eps_t = h.settle_eps_n;
+  p.aggregate.settle.max_steps = h.settle_max_steps;
+  p.aggregate.settle_max_n = h.settle_max_n;
   p.aggregate.packing_fraction = h.packing_fraction;
   p.aggregate.density_rule =
       h.density_rule == "grain_density" ? BulkDensityRule::grain_density : BulkDensityRule::mass_consistent;
@@ -115,8 +142,10 @@ OverlapCount count_overlaps(std::span<const Vec3> x, std::span<const double> rad
   const double r_max = *std::max_element(radius.begin(), radius.end());
   Vec3 lo = x[0], hi = x[0];
   for (const Vec3& p : x) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  // Cells of edge >= 2 r_max (so overlapping pairs are in neighbouring cells), at most ~n cells.
-  double edge = std::max(2.0 * r_max, 1e-300);
+  // Cells of edge >= 2.5 r_max (so overlapping and touching pairs, e.g. two exactly touching spheres of the
+  // largest radius, are in neighbouring cells and inside the cut below), at most ~n cells.
+  const double reach = 2.5 * r_max;
+  double edge = std::max(reach, 1e-300);
   const Vec3 extent = hi - lo;
   while ((std::floor(extent.x() / edge) + 1) * (std::floor(extent.y() / edge) + 1) *
              (std::floor(extent.z() / edge) + 1) > 4.0 * static_cast<double>(n))
@@ -147,7 +176,7 @@ OverlapCount count_overlaps(std::span<const Vec3> x, std::span<const double> rad
             const std::uint32_t j = keyed[b].second;
             if (j <= i) continue;  // each pair once
             const double distance = (x[i] - x[j]).norm();
-            if (distance >= 2.0 * r_max) continue;
+            if (distance >= reach) continue;
             const double gap = distance - (radius[i] + radius[j]);
             out.min_gap = std::min(out.min_gap, gap);
             if (gap < 0.0) ++out.n_overlaps;
@@ -173,15 +202,16 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
   report.split_s = clock.seconds();
 
   // 6a. Ejecta: one sphere per SPH particle, their mutual overlaps merged first, so that the count that
-  // n_out asks for is known before the aggregate is built.
+  // n_out asks for is known before the aggregate is built. Every ejecta sphere and every body merged from
+  // them is solid material of one density (ejecta_density()), not of its SPH particle's density.
   clock.reset();
+  const double density = ejecta_density(sph, split, params);
   particles::ParticleSet ejecta;
   ejecta.require(particles::Field::spin);
   ejecta.resize(split.n_ejecta);
   std::size_t e = 0;
   for (std::size_t i = 0; i < sph.size(); ++i) {
     if (split.is_core[i]) continue;
-    const double density = params.ejecta_density.value_or(sph.density[i]);
     ejecta.id[e] = e;
     ejecta.mass[e] = sph.mass[i];
     ejecta.radius[e] = std::cbrt(3.0 * sph.mass[i] / (4.0 * std::numbers::pi * density));
@@ -190,7 +220,7 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
     ++e;
   }
   merge::MergeParams merge_params;
-  merge_params.density = params.ejecta_density.value_or(0.0);
+  merge_params.density = density;
   const merge::MergeReport ejecta_merged = merge::resolve_overlaps(ejecta, 0, merge_params);
   report.n_merges = ejecta_merged.n_merges;
   report.ejecta_s = clock.seconds();
@@ -286,6 +316,8 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
   report.total_s = total.seconds();
   result.particles = std::move(out);
   result.shape.emplace(std::move(shape));
+  result.sph_is_core = split.is_core;
+  result.core_velocity = split.core_velocity;
   return result;
 }
 

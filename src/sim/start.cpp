@@ -5,6 +5,8 @@
 #include "gravel/core/strings.hpp"
 #include "gravel/core/units.hpp"
 #include "gravel/handoff/pipeline.hpp"
+#include "gravel/handoff/plot_data.hpp"
+#include "gravel/io/handoff_plot_data.hpp"
 #include "gravel/ic/generate.hpp"
 #include "gravel/io/sph_input.hpp"
 #include "gravel/parallel/agree.hpp"
@@ -19,7 +21,8 @@ namespace gravel::sim {
 namespace {
 
 /// The handoff stage before step 0: the SPH end state of [handoff] turned into spheres on rank 0 (the
-/// stages are serial); the first domain sync shares them out. `summary`: a line for the log.
+/// stages are serial); the first domain sync shares them out. With handoff.plot_dir, rank 0 also draws the
+/// handoff plots there (before the run writes anything). `summary`: a line for the log.
 particles::ParticleSet from_handoff(const config::Handoff& h, const parallel::Communicator& comm,
                                     std::string& summary) {
   const io::SphState sph = io::read_sph(h.input, handoff::sph_read_options(h), comm);
@@ -27,11 +30,16 @@ particles::ParticleSet from_handoff(const config::Handoff& h, const parallel::Co
   parallel::agree(comm, [&] {
     if (comm.is_root()) result = handoff::run_pipeline(sph, handoff::pipeline_params(h));
   });
+  if (!h.plot_dir.empty())
+    parallel::agree(comm, [&] {
+      if (comm.is_root()) io::draw_handoff_plots(h.plot_dir, handoff::plot_data(sph, result));
+    });
   const handoff::PipelineReport& r = result.report;
   summary = "handoff " + h.input + ": " + std::to_string(r.n_sph) + " SPH particles -> " +
             std::to_string(r.n_out) + " (" + std::to_string(r.n_core) + " core, " + std::to_string(r.n_ejecta) +
             " ejecta), " + std::to_string(r.n_overlaps) + " overlaps, KS distance of the speeds " +
-            format_double(r.ks_speed) + ", " + format_double(r.total_s) + " s";
+            format_double(r.ks_speed) + ", " + format_double(r.total_s) + " s" +
+            (h.plot_dir.empty() ? "" : "; plots in " + h.plot_dir);
   return std::move(result.particles);
 }
 

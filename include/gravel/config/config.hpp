@@ -189,6 +189,7 @@ struct Handoff {
   double time_unit = 1.0;            // s
   std::optional<HandoffColumns> columns;
   std::uint64_t seed = 1;            // of the packing's placement
+  std::string plot_dir;              // "" = no plots; else the PNGs of the handoff go there (io/handoff_plot_data.hpp)
   // [handoff.split]
   std::string split_scale = "spacing";  // spacing | smoothing_length
   double linking_factor = 1.5;
@@ -201,19 +202,24 @@ struct Handoff {
   double alpha_multiple = 2.0;
   std::string shape_out;                // "" = not written
   // [handoff.aggregate]: exactly one of n_core / n_out
-  std::string aggregate_kind = "hcp";   // hcp | random
+  std::string aggregate_kind = "hcp";   // hcp | random | settled
   std::optional<std::int64_t> n_core;
   std::optional<std::int64_t> n_out;    // n_core = n_out - (ejecta SPH particles)
   double packing_fraction = 0.6;        // random only
   std::string density_rule = "mass_consistent";  // mass_consistent | grain_density
   double grain_density = 0.0;           // kg/m^3, grain_density rule only
+  double settle_mu_s = 0.5;             // settled only: friction of the settling run (handoff::SettleParams)
+  double settle_mu_r = 0.5;
+  double settle_eps_n = 0.3;
+  std::int64_t settle_max_n = 20000;    // settled only: most spheres it may settle
+  std::int64_t settle_max_steps = 100000;
   // [handoff.remap]
   std::string interpolation = "shepard";  // nearest | shepard | linear
   std::int64_t neighbours = 32;
   double kernel_support = 2.0;          // in smoothing lengths
   std::string spins = "none";           // none | curl
   // [handoff.ejecta]
-  std::optional<double> ejecta_density;  // kg/m^3; absent: each SPH particle's own density
+  std::optional<double> ejecta_density;  // kg/m^3; absent: grain density or the SPH core's (handoff::PipelineParams)
 };
 
 /// One key as it was resolved, for `gravel check` (value in TOML syntax, SI).

@@ -9,6 +9,7 @@
 #include <span>
 
 #include "gravel/core/vec3.hpp"
+#include "gravel/handoff/settle.hpp"
 #include "gravel/handoff/shape.hpp"
 #include "gravel/ic/random_packing.hpp"
 #include "gravel/particles/particle_set.hpp"
@@ -19,7 +20,8 @@ namespace gravel::handoff {
 enum class AggregateKind : std::uint8_t {
   hcp,     // the HCP lattice (equal spheres, phi = pi / (3 sqrt 2) / (1 + separation)^3)
   random,  // a random close packing of a periodic cube (ic::random_close_packing), tiled over the shape's box
-  settled,  // an SSDEM-settled aggregate (friction-dependent phi 0.55-0.64). Not built yet: ConfigError
+  settled,  // equal spheres settled under self-gravity with our SSDEM (settle_ball; friction-dependent phi
+            // ~0.55-0.64), its interior scaled so that it holds the shape
 };
 
 /// Which density is held fixed (PHYSICS.md §5.3 step 4).
@@ -48,6 +50,13 @@ struct AggregateParams {
   ic::RadiusDistribution radii = ic::RadiiEqual{};  // relative sizes only: the packing is scaled as a whole
   std::int64_t packing_cell = 20000;  // at most this many spheres in the periodic cube that is tiled
 
+  // settled: friction and damping of the settling run (settle.n is set from n_core, see build_aggregate);
+  // equal spheres only (radii is not used)
+  SettleParams settle;
+  std::int64_t settle_max_n = 20000;  // refuse (ConfigError) to settle more spheres than this (a ball of
+                                      // ~8e4 spread out instead of settling: not understood yet)
+  double settle_margin = 0.02;          // settle this fraction more than the sizing estimate needs
+
   // sizing: after the first carve, one more with the length scale times (n_carved / n_core)^(1/3) if the
   // count is off by more than count_tolerance (relative)
   bool correct_count = true;
@@ -58,12 +67,18 @@ struct AggregateReport {
   std::int64_t n_requested = 0;
   std::int64_t n_first_carve = 0;      // carved count with the first, analytic, sizing
   std::int64_t n_carved = 0;           // final count (= particles.size())
-  int n_corrections = 0;               // 0 or 1
+  int n_corrections = 0;               // 0 or 1 (settled: up to 3)
   double bulk_packing_fraction = 0.0;  // phi of the packing carved from (lattice value, or the periodic
                                        // packing's exact one)
   double effective_packing_fraction =
       0.0;                           // phi_eff = sum of sphere volumes / shape volume (scale-invariant)
-  bool reached_target = true;        // random: the packing reached params.packing_fraction
+  bool reached_target = true;        // random: the packing reached params.packing_fraction; settled: the
+                                     // ball settled (kinetic energy below the threshold) and the carve
+                                     // reached n_core without reaching into the ball's surface skin
+  std::int64_t n_settled = 0;        // settled: spheres in the settled ball
+  double bounding_radius = 0.0;      // settled: m, radius about bounding_centre that holds the shape
+  Vec3 bounding_centre = Vec3::Zero();  // settled: m, the centroid of the shape (sampled)
+  SettleReport settle;               // settled: the settling run
   double shape_volume = 0.0;         // m^3: Shape::volume()
   double volume = 0.0;               // m^3: volume of the aggregate's shape, scale^3 shape_volume
   double scale = 1.0;                // grain_density rule: length factor applied; 1 otherwise
@@ -75,14 +90,15 @@ struct AggregateReport {
   double bulk_density = 0.0;                                 // kg/m^3: M_core / volume
   double particle_density = 0.0;     // kg/m^3: of every sphere, bulk_density / phi_eff
   double mass_relative_error = 0.0;  // |exact sum of masses - M_core| / M_core (checked <= 1e-12)
-  double packing_seconds = 0.0;      // building the periodic packing (random) or nothing (hcp)
+  double packing_seconds = 0.0;      // building the periodic packing (random), settling the ball (settled,
+                                     // with the shape's bounding ball) or nothing (hcp)
   double carve_seconds = 0.0;        // tiling / lattice and the inside tests, all carves
   double check_seconds = 0.0;        // the overlap check
 };
 
 struct Aggregate {
   /// Ids 0..n-1 in carve order: hcp (layer k, row j, column i) of the lattice; random (tile z, y, x, index
-  /// in the periodic packing). Mass, radius, position set; velocity and acceleration zero; no optional field.
+  /// in the periodic packing); settled (distance from the settled ball's centre). Mass, radius, position set; velocity and acceleration zero; no optional field.
   particles::ParticleSet particles;
   AggregateReport report;
 };
@@ -93,9 +109,14 @@ struct Aggregate {
 /// centre the shape contains are kept (Containment::centre: the skin's missing and protruding parts cancel
 /// on average, so phi_eff ~ phi_bulk). Masses m_k = rho_particle 4/3 pi r_k^3, then all times
 /// M_core / sum m (exact sum), so the total is M_core to round-off.
+/// Settled: the shape's bounding ball (centroid c, radius R_b, from a 64^3 grid of inside tests) must fit
+/// inside the interior of the settled ball (radius R_int, its looser surface skin left out), so the ball is
+/// scaled by R_b / R_int or more; the number of spheres settled, n_core (V_b / V_shape) (R_out / R_int)^3
+/// (1 + settle_margin), makes that scaling carve about n_core, and up to three corrections (never below
+/// R_b / R_int) bring the count within count_tolerance. The settled ball is centred on c; no offset.
 /// After: no two spheres overlap (checked on a cell grid, O(n); PhysicsError otherwise). Deterministic:
 /// the same shape, params and seed give the same bits. Throws ConfigError (naming the handoff.aggregate key)
-/// for invalid params and for AggregateKind::settled; PhysicsError if nothing is carved.
+/// for invalid params; PhysicsError if nothing is carved.
 [[nodiscard]] Aggregate build_aggregate(const Shape& shape, const AggregateParams& params,
                                         std::uint64_t seed);
 

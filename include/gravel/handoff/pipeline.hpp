@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "gravel/config/config.hpp"
 #include "gravel/core/vec3.hpp"
@@ -32,7 +33,8 @@ struct PipelineParams {
   std::int64_t n_out = 0;
   RemapParams remap;
   /// kg/m^3: density of the ejecta spheres, r = (3 m / (4 pi rho))^(1/3), and of bodies made by merging
-  /// ejecta; nullopt: each SPH particle's own density, and merging keeps the volume.
+  /// ejecta; nullopt: the grain density under the grain_density rule, else the SPH core's median density
+  /// (the material's; not each particle's own, whose spheres always overlap their SPH neighbours).
   std::optional<double> ejecta_density;
   std::uint64_t seed = 1;  // build_aggregate's placement
 };
@@ -83,6 +85,10 @@ struct PipelineResult {
   particles::ParticleSet particles;
   PipelineReport report;
   std::optional<Shape> shape;  // the core's shape, for writing it out
+  /// The split, for the plots (io/handoff_plot_data.hpp): per SPH particle 1 core, 0 ejecta, and the SPH
+  /// core's centre-of-mass velocity, the frame of the report's speeds.
+  std::vector<std::uint8_t> sph_is_core;
+  Vec3 core_velocity = Vec3::Zero();
 };
 
 /// PHYSICS.md §5.3 steps 1-7 on `sph` (all of it on this rank):
@@ -100,7 +106,8 @@ struct PipelineResult {
 [[nodiscard]] PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& params);
 
 /// Pairs of spheres that overlap (|x_i - x_j| < R_i + R_j), counted once, and the smallest surface gap
-/// over the pairs closer than 2 max R (+infinity if none). Cell grid of edge 2 max R: O(N) for similar sizes.
+/// over the pairs closer than 2.5 max R (+infinity if none; touching pairs of the largest spheres count).
+/// Cell grid of edge 2.5 max R: O(N) for similar sizes.
 struct OverlapCount {
   std::size_t n_overlaps = 0;
   double min_gap = std::numeric_limits<double>::infinity();

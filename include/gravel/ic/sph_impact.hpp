@@ -18,12 +18,12 @@ struct SphImpact {
   std::uint64_t n = 400000;            // SPH particles, core and ejecta
   double core_radius = 25e3;           // m: radius of the undeformed core sphere
   double density = 2700.0;             // kg/m^3: mean SPH density (basalt)
-  double ejecta_fraction = 0.1;        // share of the particles in the ejecta, [0, 0.5]
-  double slow_ejecta_fraction = 0.25;  // share of the ejecta that is slow, near the surface, [0, 1]
+  double ejecta_fraction = 0.05;       // share of the particles in the ejecta, [0, 0.5]
+  double slow_ejecta_fraction = 0.1;   // share of the ejecta that is slow, near the surface, [0, 1]
   double max_ejecta_speed = 1000.0;    // m/s: fastest ejecta (> 3 escape speeds)
   double spin_period = 6.0 * 3600.0;   // s: rigid rotation of the core; 0 = none
   double expansion_speed = 1.0;        // m/s: radial expansion speed at the core radius, >= 0
-  double age = 60.0;                   // s since the impact: how far the ejecta have flown
+  double age = 120.0;                  // s since the impact: how far the ejecta have flown
   double smoothing_factor = 1.5;       // smoothing length / lattice spacing, [1.2, 2]
 };
 
@@ -82,13 +82,22 @@ struct SphImpactState {
 ///     truncated power law N(>v) ~ v^-1.2 on [1.5 v_esc, max_ejecta_speed] (cratering ejecta scaling,
 ///     Housen & Holsapple 2011, exponent 3 mu with mu ~ 0.4 [M]), so the speeds span more than a decade;
 ///     it sits at launch + (3 d + v (age - t_l)) along its direction, velocity = core velocity at launch
-///     + v direction (ballistic, no gravity). Positions with level < 2.5 d are redrawn, so every ejecta
-///     particle is at least ~2.5 d from the core and a friends-of-friends linking length of 1-2 d keeps it
-///     out of the core's group. 30 % are impactor material; damage 1; density rho0 U(0.8, 1); smoothing
-///     length f d U(1, 1.3) (capped at 2 d).
-///  4. Slow ejecta (slow_ejecta_fraction of the ejecta): launched like the fast ones but within 45 degrees
-///     of the crater normal at 0.3-1.2 v_esc (some bound, some not), 3-6 d above the launch point plus
+///     + v direction (ballistic, no gravity). 30 % are impactor material; damage 1.
+///  4. Slow ejecta (slow_ejecta_fraction of the ejecta): a conical curtain, launched from the bowl within
+///     0.9 rim radii of the axis, within 8 degrees of a direction leaning 25-50 degrees from the normal
+///     away from the axis, at 0.3-1.2 v_esc (some bound, some not), 3-8 d above the launch point plus
 ///     their flight. They test the boundness half of the core/ejecta split.
+///  5. Spacing: a drawn ejecta position is redrawn if it is closer than 2.5 d to the core's surface
+///     (level < 2.5 d; so a friends-of-friends linking length of 1.5-2 d keeps it out of the core's group)
+///     or closer than 1.3 d to an ejecta particle already placed — an SPH code keeps its particles about a
+///     spacing apart, expanding ejecta spread further, and equal-volume spheres at rho0 (radius 0.62 d)
+///     then do not overlap. The redraws thin out the slowest jet ejecta, which crowd near the crater (at
+///     the defaults ~14 % of the fast ones stay below 100 m/s instead of ~60 %). If 100000 redraws find no place, ConfigError (too many ejecta for the room
+///     that `age` gives them; the defaults leave ample room at every n).
+///  6. What an SPH code would report for the thinned ejecta: smoothing length at the cap h_max = 2 d that
+///     SPH codes put on h (below the 2.5 d clearance), and density the SPH sum sum_j m W(r_ij, h_max)
+///     over every particle (cubic spline, support 2 h_max) — below rho0, m W(0, h_max) = m / (pi h_max^3)
+///     for an isolated one; then h = min(h_max, smoothing_factor (m / rho)^(1/3)).
 /// Throws ConfigError "sph_impact.<key> must be ..." for invalid parameters (n < 1000 among them).
 [[nodiscard]] SphImpactState sph_impact(const SphImpact& parameters, std::uint64_t seed);
 

@@ -374,7 +374,7 @@ TEST_F(Aggregates, SameSeedSameBitsOtherSeedOtherCarve) {
   EXPECT_EQ(h1.particles.position, h2.particles.position);
 }
 
-TEST_F(Aggregates, RejectsBadParamsAndTheSettledKindIsNotBuiltYet) {
+TEST_F(Aggregates, RejectsBadParams) {
   AggregateParams p;
   p.n_core = 100;
   p.core_mass = 1e15;
@@ -388,7 +388,8 @@ TEST_F(Aggregates, RejectsBadParamsAndTheSettledKindIsNotBuiltYet) {
   };
   AggregateParams q = p;
   q.kind = AggregateKind::settled;
-  EXPECT_NE(message(q).find("not built yet"), std::string::npos);
+  q.settle_max_n = 50;
+  EXPECT_NE(message(q).find("handoff.aggregate.settle_max_n"), std::string::npos);
   q = p;
   q.n_core = 0;
   EXPECT_NE(message(q).find("handoff.aggregate.n_core"), std::string::npos);

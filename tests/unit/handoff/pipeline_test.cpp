@@ -145,8 +145,8 @@ TEST_F(Pipeline, SpeedDistributionIsReproduced) {
   // unchanged, so (triangle inequality on the mass-weighted CDFs)
   //   M D_all <= M_core D_core + (mass of ejecta SPH particles that merged) + (mass of core spheres that
   //   absorbed ejecta).
-  // (The synthetic ejecta are denser than the SPH spacing — most have a neighbour within 2 R — so most of
-  // them merge and D_all exceeds 0.05 here; see the printed values.)
+  // The synthetic ejecta are >= 1.3 d apart and their spheres 1.24 d across, so few merge (the printed
+  // values), and D_all stays near M_core D_core / M.
   const auto& s = impact_->state;
   const auto& p = result_->particles;
   std::map<std::array<double, 4>, double> ejecta_sph;  // (x, y, z, m) of the input
@@ -167,6 +167,7 @@ TEST_F(Pipeline, SpeedDistributionIsReproduced) {
               r.ks_speed, bound, r.ks_speed_core, (ejecta_total - unchanged) / total, hosts / total);
   EXPECT_LE(r.ks_speed, bound + 1e-12);
   EXPECT_GT(r.ks_speed, 0.0);
+  EXPECT_LE(r.ks_speed, 0.05);
 }
 
 TEST_F(Pipeline, CoreSpheresSitInTheSyntheticCoreShape) {
@@ -180,16 +181,30 @@ TEST_F(Pipeline, CoreSpheresSitInTheSyntheticCoreShape) {
   EXPECT_EQ(outside, 0u);
 }
 
-// KNOWN PROBLEM (disabled until fixed): the synthetic ejecta are denser than the SPH spacing, so their
-// equal-volume spheres overlap and merging (volume kept) runs away: ~96 % of the ejecta SPH particles end
-// in one body of ~12 km radius, which overlaps the core and is absorbed by ONE core sphere (5000 times
-// its mass). M, P and L are still exact, but that sphere is unphysical. Needs a cap on merging (e.g. keep
-// ejecta that overlap only slightly, or merge into the core aggregate's surface) — not built yet.
-TEST_F(Pipeline, DISABLED_NoSphereHoldsAPercentOfTheMass) {
+// No runaway merging: the synthetic ejecta keep >= 1.3 d apart (as SPH particles do) and become spheres of
+// radius 0.62 d at the material density (the default ejecta density), so no chain of overlaps runs through
+// a stream into one body. Before both fixes one body held ~10 % of the mass. The heaviest sphere may be
+// a core sphere that absorbed a few ejecta; each core sphere holds ~1 / n_core of the core.
+TEST_F(Pipeline, NoSphereHoldsAPercentOfTheMass) {
   const auto& p = result_->particles;
   double total = 0.0, largest = 0.0;
   for (double m : p.mass) total += m, largest = std::max(largest, m);
   EXPECT_LT(largest, 0.01 * total);
+}
+
+// The default ejecta density is the SPH core's median density: every ejecta sphere that kept its SPH
+// particle's mass has radius (3 m / (4 pi rho0))^(1/3), whatever its own (thinned) SPH density.
+TEST_F(Pipeline, EjectaSpheresAreAtTheMaterialDensity) {
+  const auto& s = impact_->state;
+  const auto& p = result_->particles;
+  std::vector<double> core_density(s.density.begin(), s.density.begin() + static_cast<std::ptrdiff_t>(impact_->n_core));
+  std::nth_element(core_density.begin(), core_density.begin() + core_density.size() / 2, core_density.end());
+  const double rho0 = core_density[core_density.size() / 2];
+  ASSERT_GT(result_->report.n_ejecta, 0u);
+  for (std::size_t i = result_->report.n_core; i < p.size(); ++i) {
+    const double rho = p.mass[i] / (4.0 / 3.0 * std::acos(-1.0) * std::pow(p.radius[i], 3));
+    ASSERT_NEAR(rho / rho0, 1.0, 1e-12) << i;
+  }
 }
 
 TEST(PipelineParamsTest, NOutNotAboveTheEjectaIsAConfigError) {

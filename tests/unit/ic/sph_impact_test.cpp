@@ -110,8 +110,8 @@ TEST(SphImpact, SameSeedSameStateOtherSeedOtherState) {
 TEST(SphImpact, CountsAndArraysAsRequested) {
   const SphImpactState& s = small_impact();
   EXPECT_EQ(s.state.size(), kN);
-  EXPECT_EQ(s.n_ejecta, 4000u);  // ejecta_fraction 0.1
-  EXPECT_EQ(s.n_slow, 1000u);    // slow_ejecta_fraction 0.25
+  EXPECT_EQ(s.n_ejecta, 2000u);  // ejecta_fraction 0.05
+  EXPECT_EQ(s.n_slow, 200u);     // slow_ejecta_fraction 0.1
   EXPECT_EQ(s.n_core + s.n_ejecta, kN);
   for (std::size_t size : {s.state.velocity.size(), s.state.mass.size(), s.state.density.size(),
                            s.state.smoothing_length.size(), s.state.material.size(), s.state.damage.size()})
@@ -129,7 +129,7 @@ TEST(SphImpact, CountsAndArraysAsRequested) {
 TEST(SphImpact, DefaultParametersGiveFourHundredThousandParticles) {
   const SphImpactState s = sph_impact(SphImpact{}, 1);
   EXPECT_EQ(s.state.size(), 400000u);
-  EXPECT_EQ(s.n_core, 360000u);
+  EXPECT_EQ(s.n_core, 380000u);
   // 4e5 particles in a ~25 km body: the SPH spacing is of order a kilometre (PHYSICS.md §5.3 seed example).
   EXPECT_GT(s.spacing, 400.0);
   EXPECT_LT(s.spacing, 1000.0);
@@ -232,11 +232,13 @@ TEST(SphImpact, EjectaAreFastBroadAndDetachedFromTheCore) {
   // Broad: N(>v) ~ v^-1.2 from 1.5 v_esc (~40 m/s) to 1 km/s puts the 5th and 95th percentiles a factor
   // ~8.7 apart; a narrow distribution (say +-30 % about a mean) would give < 2.
   EXPECT_GT(percentile(fast, 0.95) / percentile(fast, 0.05), 6.0);
-  EXPECT_GT(std::count_if(fast.begin(), fast.end(), [](double v) { return v > 300.0; }), 100);
-  EXPECT_GT(std::count_if(fast.begin(), fast.end(), [](double v) { return v < 100.0; }), 1000);
+  // Of 1800 fast ones, N(>v) ~ v^-1.2 would put ~10 % above 300 m/s and ~60 % below 100 m/s; the redraws
+  // that keep the ejecta 1.3 d apart thin out the slow end, which crowds near the crater (~14 % left).
+  EXPECT_GT(std::count_if(fast.begin(), fast.end(), [](double v) { return v > 300.0; }), 90);
+  EXPECT_GT(std::count_if(fast.begin(), fast.end(), [](double v) { return v < 100.0; }), 150);
   // All fast ejecta escape; some slow ones do and some do not (relative to rest, the core's frame).
   EXPECT_GT(*std::min_element(fast.begin(), fast.end()), s.escape_speed);
-  EXPECT_GT(std::count_if(slow.begin(), slow.end(), [&](double v) { return v < s.escape_speed; }), 100);
+  EXPECT_GT(std::count_if(slow.begin(), slow.end(), [&](double v) { return v < s.escape_speed; }), 70);
   EXPECT_GT(std::count_if(slow.begin(), slow.end(), [&](double v) { return v > s.escape_speed; }), 10);
 
   // Every ejecta particle is outside the shape, at least 2 spacings from every core particle, and moving
@@ -250,10 +252,53 @@ TEST(SphImpact, EjectaAreFastBroadAndDetachedFromTheCore) {
     nearest = std::sqrt(nearest);
     ASSERT_GT(nearest, 2.0 * s.spacing) << i;
     if (i >= s.n_core + n_fast) {
-      ASSERT_LT(nearest, 15.0 * s.spacing) << i;
+      ASSERT_LT(nearest, 20.0 * s.spacing) << i;
     }
     ASSERT_GT(x.dot(s.state.velocity[i]), 0.0) << i;
   }
+}
+
+TEST(SphImpact, EjectaKeepMoreThanASpacingApart) {
+  // SPH particles keep about a spacing apart, and expanding ejecta spread further. Equal-volume spheres at
+  // the material density rho0 have radius (3 / (4 pi))^(1/3) d = 0.6204 d, so ejecta pairs closer than
+  // 1.2407 d would overlap as spheres; none is (brute force over all pairs).
+  const SphImpactState& s = small_impact();
+  const double d = s.spacing;
+  const double touching = 2.0 * std::cbrt(3.0 / (4.0 * constants::pi)) * d;
+  double closest = INFINITY;
+  for (std::size_t i = s.n_core; i < kN; ++i)
+    for (std::size_t j = i + 1; j < kN; ++j)
+      closest = std::min(closest, (s.state.position[i] - s.state.position[j]).norm());
+  EXPECT_GT(closest, touching);
+  EXPECT_GE(closest, 1.3 * d);
+  // Not spread out at random over a huge volume either: most have an ejecta neighbour within 3 d.
+  std::vector<Vec3> ejecta(s.state.position.begin() + s.n_core, s.state.position.end());
+  std::vector<std::size_t> all(ejecta.size());
+  std::iota(all.begin(), all.end(), 0);
+  const auto nn = nearest_distances(ejecta, all, 3.0 * d);
+  EXPECT_LT(percentile(nn, 0.5), 2.0 * d);
+}
+
+TEST(SphImpact, EjectaDensityIsTheSphSumOfTheirNeighbours) {
+  // The ejecta's densities are what an SPH code reports for a thinned-out flow: below the intact rho0, so
+  // their volumes m / rho exceed d^3. An ejecta particle with no other particle within its kernel's
+  // support 2 h has only its own term, rho = m W(0, h) = m / (pi h^3) (cubic spline).
+  const SphImpactState& s = small_impact();
+  const SphImpact p;
+  const double d = s.spacing;
+  std::size_t isolated = 0;
+  for (std::size_t i = s.n_core; i < kN; ++i) {
+    const double rho = s.state.density[i], h = s.state.smoothing_length[i], m = s.state.mass[i];
+    ASSERT_LT(rho, p.density) << i;
+    ASSERT_GT(std::cbrt(m / rho), d) << i;
+    bool alone = true;
+    for (std::size_t j = 0; j < kN && alone; ++j)
+      alone = j == i || (s.state.position[j] - s.state.position[i]).norm() >= 2.0 * h;
+    if (!alone) continue;
+    ++isolated;
+    ASSERT_NEAR(rho, m / (constants::pi * h * h * h), 1e-12 * rho) << i;
+  }
+  EXPECT_GT(isolated, 10u);  // the far, fast ends of the jets
 }
 
 TEST(SphImpact, FriendsOfFriendsFindsExactlyTheCore) {

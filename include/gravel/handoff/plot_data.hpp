@@ -1,0 +1,16 @@
+// handoff: what the handoff plots show (io/handoff_plot_data.hpp), taken from the SPH input and the
+// pipeline's result — shared by `gravel handoff --plot` and `gravel run` with handoff.plot_dir.
+#pragma once
+
+#include "gravel/handoff/pipeline.hpp"
+#include "gravel/ic/sph_state.hpp"
+#include "gravel/io/handoff_plot_data.hpp"
+
+namespace gravel::handoff {
+
+/// Positions, masses, core flags and speeds |v - V_core| (V_core = result.core_velocity, the frame of the
+/// report's ks_speed) of both sides; the input's radii are the equal-volume (3 m / (4 pi rho))^(1/3), the
+/// output's its spheres; output ids [0, n_core) are the core.
+[[nodiscard]] io::HandoffPlotData plot_data(const ic::SphState& sph, const PipelineResult& result);
+
+}  // namespace gravel::handoff

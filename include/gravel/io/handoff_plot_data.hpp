@@ -1,0 +1,50 @@
+// io: the handoff's plots — DIR/handoff_plot_data.h5 (the SPH input and the output spheres with their
+// speeds in the SPH core's frame) and scripts/plot_handoff.py, which draws DIR/*.png from it. Plain
+// arrays: knows nothing of the handoff's stages (handoff/plot_data.hpp fills them in).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gravel/core/vec3.hpp"
+
+namespace gravel::io {
+
+/// One side of the handoff, one row per particle.
+struct HandoffPlotSample {
+  std::vector<Vec3> position;          // m
+  std::vector<double> speed;           // m/s: |v - V_core|, the speed the report's KS distance compares
+  std::vector<double> mass;            // kg
+  std::vector<double> radius;          // m: the output's spheres; the input's equal-volume (3 m / 4 pi rho)^(1/3)
+  std::vector<std::uint8_t> is_core;   // 1 core, 0 ejecta
+};
+
+struct HandoffPlotData {
+  HandoffPlotSample input;   // the SPH end state
+  HandoffPlotSample output;  // the spheres written
+  Vec3 core_velocity = Vec3::Zero();  // m/s: V_core, the SPH core's centre-of-mass velocity
+  double ks_speed = 0.0;              // the report's KS distance (all particles)
+  double ks_speed_core = 0.0;         // and for the core alone
+  std::string source;                 // the SPH file, for the titles
+};
+
+/// The file the data goes to and the script reads: DIR/handoff_plot_data.h5.
+[[nodiscard]] std::string handoff_plot_data_path(const std::string& dir);
+
+/// Serial (the calling rank alone), atomic: datasets input_{position,speed,mass,radius,is_core} and the
+/// same for output_, attributes core_velocity, ks_speed, ks_speed_core, source. Throws IoError naming
+/// `path` if a sample's arrays differ in length or the file cannot be written.
+void write_handoff_plot_data(const std::string& path, const HandoffPlotData& data);
+
+/// Where plot_handoff.py is: $GRAVEL_SCRIPTS_DIR if set and not empty, else the source tree's scripts/
+/// (compiled in).
+[[nodiscard]] std::string scripts_dir();
+
+/// Serial: creates `dir`, writes the data file there, then runs /usr/bin/python3 plot_handoff.py DIR
+/// (its output goes to DIR/plot_handoff.log). Returns the PNGs' paths as the script lists them. Throws
+/// IoError, one sentence naming the script or the log, if the script is missing or python, h5py or
+/// matplotlib fails; the data file is left in place then.
+std::vector<std::string> draw_handoff_plots(const std::string& dir, const HandoffPlotData& data);
+
+}  // namespace gravel::io
