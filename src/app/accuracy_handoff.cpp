@@ -190,13 +190,7 @@ int accuracy_handoff(Arguments& args, const parallel::Communicator& comm) {
     throw UsageError("gravel accuracy handoff needs one CONFIG file (see gravel accuracy handoff --help).");
   const std::string& path = words[0];
 
-  std::string text;
-  parallel::agree(comm, [&] {
-    if (comm.is_root()) text = config::read_text_file(path);
-  });
-  comm.broadcast(text);
-  config::Handoff base;
-  parallel::agree(comm, [&] { base = config::parse_handoff(text, path, overrides); });
+  const config::Handoff base = load_handoff_config(path, overrides, comm);
 
   Stopwatch clock;
   const io::SphState sph = io::read_sph(base.input, handoff::sph_read_options(base), comm);

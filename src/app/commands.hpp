@@ -19,8 +19,13 @@ int accuracy_command(Arguments& args, const parallel::Communicator& comm);
 /// `gravel accuracy handoff` (accuracy_handoff.cpp); its siblings gravity and contacts are in bench.hpp.
 int accuracy_handoff(Arguments& args, const parallel::Communicator& comm);
 
+/// The file's text, read on rank 0 and sent to all (an unreadable file fails on every rank alike).
+[[nodiscard]] std::string shared_text(const std::string& path, const parallel::Communicator& comm);
 /// Reads CONFIG on rank 0, shares the text, parses and validates it on every rank (same result everywhere).
 [[nodiscard]] config::Config load_config(const std::string& path, const std::vector<std::string>& overrides,
                                          const parallel::Communicator& comm);
+/// The same for CONFIG's [handoff] section alone (gravel handoff, gravel accuracy handoff).
+[[nodiscard]] config::Handoff load_handoff_config(const std::string& path, const std::vector<std::string>& overrides,
+                                                  const parallel::Communicator& comm);
 
 }  // namespace gravel::app

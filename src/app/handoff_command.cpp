@@ -115,11 +115,7 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
     throw UsageError("gravel handoff: --shape-out must end in .off or .ply, got \"" + *shape_option + "\".");
   const std::string& path = words[0];
 
-  std::string text;
-  parallel::agree(comm, [&] {
-    if (comm.is_root()) text = config::read_text_file(path);
-  });
-  comm.broadcast(text);
+  const std::string text = shared_text(path, comm);
   config::Handoff h;
   parallel::agree(comm, [&] { h = config::parse_handoff(text, path, overrides); });
   const std::string shape_out = shape_option.value_or(h.shape_out);

@@ -4,16 +4,7 @@
 # run with the same kind and n_out (the table is the stage itself); bad options refused in one sentence.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
-"$GRAVEL" ic sph-impact --n 20000 --seed 5 -o sph.h5 > ic.log
-cat > handoff.toml <<'TOML'
-[handoff]
-input = "sph.h5"
-[handoff.aggregate]
-n_out = 3000
-[handoff.remap]
-interpolation = "linear"
-spins = "curl"
-TOML
+small_handoff_scene
 "$GRAVEL" accuracy handoff handoff.toml --n-out 2000,4000 --json > table.json || fail "the table failed"
 for kind in hcp random; do
   for n in 2000 4000; do

@@ -3,16 +3,7 @@
 # the report as snapshot attributes, and bad input refused with one sentence and no output file.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
-"$GRAVEL" ic sph-impact --n 20000 --seed 5 -o sph.h5 > ic.log
-cat > handoff.toml <<'TOML'
-[handoff]
-input = "sph.h5"
-[handoff.aggregate]
-n_out = 3000
-[handoff.remap]
-interpolation = "linear"
-spins = "curl"
-TOML
+small_handoff_scene
 "$GRAVEL" handoff handoff.toml -o ic.h5 --json --shape-out core.off > report.json || fail "gravel handoff failed"
 $PY - report.json ic.h5 <<'PY' || fail "report / snapshot check"
 import json, sys

@@ -4,16 +4,7 @@
 # and of IC.h5; a missing plot script or a failing python gives one sentence, a non-zero exit and a valid IC.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
-"$GRAVEL" ic sph-impact --n 20000 --seed 5 -o sph.h5 > ic.log
-cat > handoff.toml <<'TOML'
-[handoff]
-input = "sph.h5"
-[handoff.aggregate]
-n_out = 3000
-[handoff.remap]
-interpolation = "linear"
-spins = "curl"
-TOML
+small_handoff_scene
 "$GRAVEL" handoff handoff.toml -o ic.h5 --json --plot plots > report.json || fail "gravel handoff --plot failed"
 for png in plots/handoff_speeds.png plots/handoff_views.png; do
   [ -s "$png" ] || { fail "$png was not written"; continue; }

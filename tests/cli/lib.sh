@@ -34,3 +34,18 @@ finish() {
   if [ "$failures" -ne 0 ]; then echo "$failures failure(s)" >&2; exit 1; fi
   echo "all passed"
 }
+
+# small_handoff_scene: sph.h5, a synthetic SPH impact of 20,000 particles, and handoff.toml, a [handoff]
+# config that turns it into 3,000 spheres (the shared start of the handoff tests).
+small_handoff_scene() {
+  "$GRAVEL" ic sph-impact --n 20000 --seed 5 -o sph.h5 > ic.log
+  cat > handoff.toml <<'TOML'
+[handoff]
+input = "sph.h5"
+[handoff.aggregate]
+n_out = 3000
+[handoff.remap]
+interpolation = "linear"
+spins = "curl"
+TOML
+}

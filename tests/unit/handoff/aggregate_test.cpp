@@ -15,27 +15,17 @@
 #include "gravel/handoff/aggregate.hpp"
 #include "gravel/handoff/shape.hpp"
 #include "gravel/ic/exact_sum.hpp"
+#include "aggregate_checks.hpp"
 
 namespace gravel::handoff {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using test::ball_volume;
+using test::sphere_in_ball;
+using test::sweep_min_gap;
+
 constexpr double hcp_fraction = 0.74048048969306104;  // pi / (3 sqrt 2)
 constexpr double d = 1000.0;                          // m: SPH spacing of the point clouds
-
-double ball_volume(double r) {
-  return 4.0 / 3.0 * pi * r * r * r;
-}
-
-/// Volume of the intersection of a sphere of radius r with a ball of radius R, centres D apart (the lens of
-/// two caps when the surfaces cross).
-double sphere_in_ball(double r, double R, double D) {
-  if (D >= R + r) return 0.0;
-  if (D <= R - r) return ball_volume(r);
-  if (D <= r - R) return ball_volume(R);
-  return pi * (R + r - D) * (R + r - D) *
-         (D * D + 2 * D * r - 3 * r * r + 2 * D * R + 6 * r * R - 3 * R * R) / (12 * D);
-}
 
 /// Cell centres of the cubic lattice of spacing d over [lo, hi], each jittered by up to 0.15 d per axis,
 /// kept where `inside` holds: an SPH body with particle volume d^3.
@@ -52,25 +42,6 @@ std::vector<Vec3> jittered_points(const Vec3& lo, const Vec3& hi, Inside inside,
         if (inside(x)) points.push_back(x);
       }
   return points;
-}
-
-/// Smallest surface gap by sweep and prune along x (independent of the module's grid): sort by x, test
-/// every pair closer than 3 r_max in x (the pairs min_gap looks at).
-double sweep_min_gap(const particles::ParticleSet& s) {
-  std::vector<std::size_t> order(s.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return s.position[a].x() < s.position[b].x(); });
-  const double reach = 3.0 * *std::max_element(s.radius.begin(), s.radius.end());
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t a = 0; a < order.size(); ++a)
-    for (std::size_t b = a + 1; b < order.size(); ++b) {
-      const std::size_t i = order[a], j = order[b];
-      if (s.position[j].x() - s.position[i].x() >= reach) break;
-      const double dist = (s.position[i] - s.position[j]).norm();
-      if (dist < reach) best = std::min(best, dist - (s.radius[i] + s.radius[j]));
-    }
-  return best;
 }
 
 /// Packing fraction inside the ball of radius R about c: the exact volume of every sphere's part inside it.

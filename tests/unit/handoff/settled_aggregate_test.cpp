@@ -18,26 +18,19 @@
 #include "gravel/handoff/aggregate.hpp"
 #include "gravel/handoff/shape.hpp"
 #include "gravel/ic/exact_sum.hpp"
+#include "aggregate_checks.hpp"
 
 namespace gravel::handoff {
 namespace {
 
-constexpr double pi = 3.14159265358979323846;
+using test::ball_volume;
+using test::sphere_in_ball;
+using test::sweep_min_gap;
+
 constexpr double d = 1000.0;                 // m: SPH spacing of the point cloud
 constexpr double ball_radius = 12 * d;       // the shape: a ball of ~7200 SPH points
 constexpr std::int64_t n_core = 2000;
 constexpr double core_mass = 1e16;           // kg
-
-double ball_volume(double r) { return 4.0 / 3.0 * pi * r * r * r; }
-
-/// Volume of the part of a sphere of radius r inside a ball of radius R, centres D apart.
-double sphere_in_ball(double r, double R, double D) {
-  if (D >= R + r) return 0.0;
-  if (D <= R - r) return ball_volume(r);
-  if (D <= r - R) return ball_volume(R);
-  return pi * (R + r - D) * (R + r - D) *
-         (D * D + 2 * D * r - 3 * r * r + 2 * D * R + 6 * r * R - 3 * R * R) / (12 * D);
-}
 
 Shape ball_shape() {
   Rng rng(21);
@@ -54,23 +47,6 @@ Shape ball_shape() {
   params.spacing = d;
   params.volume = static_cast<double>(points.size()) * d * d * d;
   return Shape::build(points, params);
-}
-
-/// Smallest surface gap by sweep and prune along x (not the module's cell grid).
-double sweep_min_gap(const particles::ParticleSet& s) {
-  std::vector<std::size_t> order(s.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return s.position[a].x() < s.position[b].x(); });
-  const double reach = 3.0 * *std::max_element(s.radius.begin(), s.radius.end());
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t a = 0; a < order.size(); ++a)
-    for (std::size_t b = a + 1; b < order.size(); ++b) {
-      const std::size_t i = order[a], j = order[b];
-      if (s.position[j].x() - s.position[i].x() >= reach) break;
-      best = std::min(best, (s.position[i] - s.position[j]).norm() - (s.radius[i] + s.radius[j]));
-    }
-  return best;
 }
 
 AggregateParams settled_params() {
