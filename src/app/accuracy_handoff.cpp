@@ -68,16 +68,6 @@ struct Skipped {
   std::string reason;  // the stage's ConfigError
 };
 
-/// `text` as the inside of a JSON string (BenchReport writes strings as they are).
-std::string json_escaped(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += static_cast<unsigned char>(c) < 0x20 ? ' ' : c;
-  }
-  return out;
-}
-
 /// "a,b,c" -> {"a", "b", "c"}; an empty item is a UsageError naming the option.
 std::vector<std::string> comma_list(const std::string& option, const std::string& text) {
   std::vector<std::string> items;
@@ -248,7 +238,7 @@ int accuracy_handoff(Arguments& args, const parallel::Communicator& comm) {
 
   if (json && comm.is_root()) {
     BenchReport input;
-    input.add("config", json_escaped(path)).add("input", json_escaped(base.input)).add("ranks", comm.size());
+    input.add("config", path).add("input", base.input).add("ranks", comm.size());
     input.add("n_sph", sph.size()).add("read_s", read_s);
     if (!rows.empty()) {
       input.add("n_core_sph", rows.front().report.n_core_sph)
@@ -265,7 +255,7 @@ int accuracy_handoff(Arguments& args, const parallel::Communicator& comm) {
       BenchReport b;
       b.add("kind", skipped[k].kind)
           .add("n_out_requested", skipped[k].n_out_requested)
-          .add("reason", json_escaped(skipped[k].reason));
+          .add("reason", skipped[k].reason);
       out += (k ? ", " : "") + b.json();
     }
     std::printf("%s]}\n", out.c_str());

@@ -71,15 +71,34 @@ double median(std::vector<double> values) {
   return values.size() % 2 ? values[m] : 0.5 * (values[m - 1] + values[m]);
 }
 
+/// s as a JSON string literal: quotes, backslashes and control characters escaped (paths and error
+/// messages go into the reports).
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char code[8];
+      std::snprintf(code, sizeof code, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += code;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 std::string BenchReport::json() const {
   std::string out = "{";
   for (std::size_t k = 0; k < entries_.size(); ++k) {
     if (k) out += ", ";
-    out += "\"" + entries_[k].first + "\": ";
+    out += json_string(entries_[k].first) + ": ";
     std::visit(
         [&](const auto& v) {
           using T = std::decay_t<decltype(v)>;
-          if constexpr (std::is_same_v<T, std::string>) out += "\"" + v + "\"";
+          if constexpr (std::is_same_v<T, std::string>) out += json_string(v);
           else if constexpr (std::is_same_v<T, double>) out += std::isfinite(v) ? format_double(v) : "null";
           else out += std::to_string(v);
         },

@@ -85,4 +85,20 @@ PY
 [ -s run_out/snapshot_000000005.h5 ] || fail "no snapshot after 5 steps"
 sed '/^\[handoff\]/,$d' run.toml > nohandoff.toml
 expect_error run_without_handoff "needs a [handoff] section" "$GRAVEL" run nohandoff.toml
+
+# A path with a quote and a backslash stays valid JSON in the report.
+mkdir -p 'odd"dir\x' && cp sph.h5 'odd"dir\x/sph.h5'
+cat > odd.toml <<'TOML'
+[handoff]
+input = 'odd"dir\x/sph.h5'
+[handoff.aggregate]
+n_out = 3000
+TOML
+"$GRAVEL" handoff odd.toml -o odd.h5 --json > odd.json || fail "gravel handoff on a quoted path failed"
+$PY - odd.json <<'PY' || fail "the report of a quoted path is not JSON"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["input"] == 'odd"dir\\x/sph.h5', r["input"]
+print("a quoted input path round-trips through the JSON report:", r["input"])
+PY
 finish
