@@ -63,8 +63,9 @@ void Ssdem::pair_pass(double dt) {
                            nullptr, nullptr, nullptr};
   if (gather) {
     r.resize(n_pairs);
-    out = {r.fx.data(), r.fy.data(), r.fz.data(), r.tax.data(), r.tay.data(), r.taz.data(),
-           r.tbx.data(), r.tby.data(), r.tbz.data(), nullptr, nullptr, nullptr};
+    double* f = r.records.data();
+    out = {f, f + 1, f + 2, f + 3, f + 4, f + 5, f + 6, f + 7, f + 8, nullptr, nullptr, nullptr};
+    out.force_stride = PairResults::kDoubles;
   } else {
     std::fill(loads_.begin(), loads_.end(), Load{});
     out.loads = loads_.data();
@@ -90,12 +91,13 @@ void Ssdem::pair_pass(double dt) {
       for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e) {
         const std::uint32_t k = incidence[e] >> 1;
         if (age[k] == 0) continue;
+        const double* f = r[k];  // force on a, torque on a, torque on b
         if (incidence[e] & 1u) {  // the pair's b
-          sum.force.x() -= r.fx[k], sum.force.y() -= r.fy[k], sum.force.z() -= r.fz[k];
-          sum.torque.x() += r.tbx[k], sum.torque.y() += r.tby[k], sum.torque.z() += r.tbz[k];
+          sum.force.x() -= f[0], sum.force.y() -= f[1], sum.force.z() -= f[2];
+          sum.torque.x() += f[6], sum.torque.y() += f[7], sum.torque.z() += f[8];
         } else {
-          sum.force.x() += r.fx[k], sum.force.y() += r.fy[k], sum.force.z() += r.fz[k];
-          sum.torque.x() += r.tax[k], sum.torque.y() += r.tay[k], sum.torque.z() += r.taz[k];
+          sum.force.x() += f[0], sum.force.y() += f[1], sum.force.z() += f[2];
+          sum.torque.x() += f[3], sum.torque.y() += f[4], sum.torque.z() += f[5];
         }
       }
       loads[i] = sum;

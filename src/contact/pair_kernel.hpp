@@ -36,6 +36,9 @@ struct KernelOutput {
   double* dissipated;          // J this step (0 at dt = 0)
   double* stored;              // J in the springs afterwards
   double* overlap_ratio;       // overlap / smaller radius
+  /// Pair o's force and torques are at fx[o * stride] ... tbz[o * stride]: 1 for separate arrays, 9 for
+  /// one record of the nine per pair (fx = record, fy = record + 1, ...).
+  std::size_t force_stride = 1;
   /// Set: each pair's force and torques are added to loads[a] and loads[b] in pair order (one thread),
   /// and fx..tbz are not written. The force and torque arrays written, then summed per body in the same
   /// order, give the same bits.

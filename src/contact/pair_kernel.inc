@@ -351,7 +351,7 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
     }
   } else {
     for (int l = 0; l < count; ++l) {
-      const std::size_t o = at(l);
+      const std::size_t o = at(l) * out.force_stride;
       out.fx[o] = B.fx[l], out.fy[o] = B.fy[l], out.fz[o] = B.fz[l];
       out.tax[o] = B.tax[l], out.tay[o] = B.tay[l], out.taz[o] = B.taz[l];
       out.tbx[o] = B.tbx[l], out.tby[o] = B.tby[l], out.tbz[o] = B.tbz[l];

@@ -66,13 +66,14 @@ struct ContactTiming {
 /// The contact law for these parameters (k_t defaults to 2/7 k_n).
 [[nodiscard]] dem::Law make_law(const config::Ssdem& c, double k_n);
 
-/// The pair kernel's results per candidate pair of one step (written for the touching ones), one array per
-/// quantity.
+/// The pair kernel's force and torques per candidate pair of one step (written for the touching ones), as
+/// one record of nine doubles per pair — force on a, torque on a, torque on b — so that gathering a body's
+/// pairs reads one or two cache lines per pair.
 struct PairResults {
-  std::vector<double> fx, fy, fz, tax, tay, taz, tbx, tby, tbz;  // force on a, torques on a and b
-  void resize(std::size_t n) {
-    for (auto* v : {&fx, &fy, &fz, &tax, &tay, &taz, &tbx, &tby, &tbz}) v->resize(n);
-  }
+  static constexpr std::size_t kDoubles = 9;
+  std::vector<double> records;
+  void resize(std::size_t n) { records.resize(n * kDoubles); }
+  [[nodiscard]] const double* operator[](std::size_t k) const { return records.data() + k * kDoubles; }
 };
 
 class Ssdem {
