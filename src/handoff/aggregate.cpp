@@ -273,10 +273,11 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
                         " settled spheres, more than settle_max_n = " + std::to_string(p.settle_max_n) +
                         "; raise it (the settling time grows as n^(4/3)) or use kind = \"random\"");
     ball = settle_ball(settle, seed);
-    // A ball that did not come to rest, or whose interior is not a packing (a spread-out cloud, seen with
-    // ~8e4 spheres), would carve a sparse aggregate with spheres too small: refuse it.
+    // A ball that did not come to rest, or whose interior is looser than a random loose packing (the
+    // settled fraction falls with the ball's size: 0.641 for 5e3 spheres, 0.561 for 9e3, 0.527 for 1.3e4,
+    // 0.44 for 1.8e4, not understood yet), would carve an aggregate that is not a settled pile: refuse it.
     const SettleReport& settled = ball.report;
-    if (!settled.settled || !(settled.interior_packing_fraction > 0.5 && settled.interior_packing_fraction < 0.7))
+    if (!settled.settled || !(settled.interior_packing_fraction >= 0.55 && settled.interior_packing_fraction < 0.7))
       throw PhysicsError("handoff.aggregate.kind = \"settled\": the ball of " + std::to_string(settle.n) +
                          " spheres " + (settled.settled ? "came to rest" : "did not come to rest") + " after " +
                          std::to_string(settled.steps) + " steps with an interior packing fraction of " +

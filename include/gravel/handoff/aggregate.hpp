@@ -53,8 +53,8 @@ struct AggregateParams {
   // settled: friction and damping of the settling run (settle.n is set from n_core, see build_aggregate);
   // equal spheres only (radii is not used)
   SettleParams settle;
-  std::int64_t settle_max_n = 20000;  // refuse (ConfigError) to settle more spheres than this (a ball of
-                                      // ~8e4 spread out instead of settling: not understood yet)
+  std::int64_t settle_max_n = 10000;  // refuse (ConfigError) to settle more spheres than this (larger
+                                      // balls settle looser and looser: not understood yet)
   double settle_margin = 0.02;          // settle this fraction more than the sizing estimate needs
 
   // sizing: after the first carve, one more with the length scale times (n_carved / n_core)^(1/3) if the

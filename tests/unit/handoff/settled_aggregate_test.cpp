@@ -140,5 +140,17 @@ TEST_F(SettledAggregate, TooManySpheresToSettleIsAClearError) {
   }
 }
 
+// A ball stopped before it came to rest is not a settled pile: refused, not carved.
+TEST_F(SettledAggregate, ABallThatDidNotComeToRestIsRefused) {
+  AggregateParams p = settled_params();
+  p.settle.max_steps = 20;
+  try {
+    (void)build_aggregate(*shape_, p, 7);
+    FAIL() << "expected a PhysicsError";
+  } catch (const PhysicsError& e) {
+    EXPECT_NE(std::string(e.what()).find("did not come to rest after 20 steps"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace gravel::handoff
