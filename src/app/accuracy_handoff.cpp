@@ -9,6 +9,7 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
+#include "handoff_report.hpp"
 #include "gravel/config/load.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
@@ -119,26 +120,13 @@ double shape_volume_error(const handoff::PipelineReport& r) {
   return std::abs(r.shape_volume - r.sph_core_volume) / r.sph_core_volume;
 }
 
-/// One row as JSON. The keys shared with `gravel handoff --json` have its names and values.
+/// One row as JSON: the report of `gravel handoff --json` (the same keys and values; read and write
+/// times 0, the table reads once and writes nothing) and the row's own keys.
 std::string json_of(const Row& row) {
-  const handoff::PipelineReport& r = row.report;
   BenchReport b;
   b.add("kind", row.kind).add("n_out_requested", row.n_out_requested);
-  b.add("n_out", r.n_out).add("n_core", r.n_core).add("n_ejecta", r.n_ejecta);
-  b.add("n_merges", r.n_merges).add("n_absorbed", r.n_absorbed);
-  b.add("ks_speed", r.ks_speed).add("ks_speed_core", r.ks_speed_core);
-  b.add("mass_rel_error", r.mass_rel_error).add("momentum_rel_error", r.momentum_rel_error);
-  b.add("angular_momentum_rel_error", r.angular_momentum_rel_error);
-  b.add("n_overlaps", r.n_overlaps).add("min_gap", r.min_gap);
-  b.add("min_radius", r.min_radius).add("max_radius", r.max_radius);
-  b.add("shape_volume", r.shape_volume).add("sph_core_volume", r.sph_core_volume);
-  b.add("shape_volume_rel_error", shape_volume_error(r));
-  b.add("packing_fraction", r.packing_fraction).add("particle_density", r.particle_density);
-  b.add("split_s", r.split_s).add("shape_s", r.shape_s).add("aggregate_s", r.aggregate_s);
-  b.add("remap_s", r.remap_s)
-      .add("ejecta_s", r.ejecta_s)
-      .add("verify_s", r.verify_s)
-      .add("total_s", r.total_s);
+  add_handoff_report(b, row.report);
+  b.add("shape_volume_rel_error", shape_volume_error(row.report));
   return b.json();
 }
 

@@ -80,6 +80,7 @@ void Ssdem::pair_pass(double dt) {
   }
   if (gather) {
     // Each body's pairs in pair order; a pair touches this step if its age is > 0.
+    if (incidence_stale_) build_incidence();
     const std::uint32_t* offset = incidence_offset_.data();
     const std::uint32_t* incidence = incidence_.data();
     const std::uint32_t* age = P.age.data();

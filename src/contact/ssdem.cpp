@@ -167,7 +167,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());
-  build_incidence();
+  incidence_stale_ = true;  // built when several threads first need it (evaluate.cpp)
   built_ = true;
   rebuild_requested_ = false;
   ++stats_.rebuilds;
@@ -186,6 +186,7 @@ void Ssdem::build_incidence() {
     incidence_[next[P.a[k]]++] = code;
     incidence_[next[P.b[k]]++] = code | 1u;
   }
+  incidence_stale_ = false;
 }
 
 void Ssdem::predict(const particles::ParticleSet& p, double dt) {

@@ -129,7 +129,7 @@ class Ssdem {
  private:
   /// The narrow phase, the law for every touching pair and the sums per body (evaluate.cpp).
   void pair_pass(double dt);
-  /// Each body's candidate pairs (after a rebuild).
+  /// Each body's candidate pairs (after a rebuild, when several threads sum the forces).
   void build_incidence();
   /// fast_ for bodies [begin, end) with the step dt; whether any is fast.
   bool flag_fast(std::size_t begin, std::size_t end, double dt);
@@ -157,6 +157,7 @@ class Ssdem {
   // For the per-body sums on several threads: each body's candidate pairs in pair order (k << 1 | 1 when
   // the body is the pair's b).
   std::vector<std::uint32_t> incidence_offset_, incidence_;
+  bool incidence_stale_ = true;  // the pair list changed since they were built
   PairResults results_;                         // per candidate pair, this step (several threads)
   std::vector<PairTotals> chunk_totals_;            // per chunk of candidates, this step (evaluate.cpp)
   std::vector<SweepResult> chunk_sweeps_;
