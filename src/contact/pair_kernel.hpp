@@ -49,7 +49,7 @@ struct KernelOutput {
 };
 
 /// Evaluates touching pairs [begin, end) of `touching` (pair indices into `pairs`): reads the bodies
-/// (`bodies`: 14 doubles per body, the layout of BodyState), updates the pairs' histories and writes the
+/// (`bodies`: kBodyDoubles doubles per body, the layout of BodyState), updates the pairs' histories and writes the
 /// results at the same positions in `out`.
 using PairKernel = void (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs,
                             const std::uint32_t* touching, std::size_t begin, std::size_t end, const KernelOutput& out);

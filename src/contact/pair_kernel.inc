@@ -8,6 +8,9 @@
 // with the unnormalised Rodrigues form c v + k x v + (k.v) k / (1 + c), which needs no square root.
 
 #include <cmath>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 namespace {
 
@@ -108,9 +111,9 @@ inline void prefetch_pair(const double* bodies, const double* records, std::uint
   const double* h = records + k * gravel::contact::kHistoryDoubles;
   __builtin_prefetch(h);
   __builtin_prefetch(h + gravel::contact::kHistoryDoubles - 1);
-  const double* A = bodies + 14 * static_cast<std::size_t>(a);
-  const double* B = bodies + 14 * static_cast<std::size_t>(b);
-  __builtin_prefetch(A), __builtin_prefetch(A + 13), __builtin_prefetch(B), __builtin_prefetch(B + 13);
+  const double* A = bodies + gravel::contact::kBodyDoubles * static_cast<std::size_t>(a);
+  const double* B = bodies + gravel::contact::kBodyDoubles * static_cast<std::size_t>(b);
+  __builtin_prefetch(A), __builtin_prefetch(A + 8), __builtin_prefetch(B), __builtin_prefetch(B + 8);
 }
 
 /// Lanes [0, count) of the block: the bodies and histories of pairs idx[0..count).
@@ -120,7 +123,7 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
   using namespace gravel::contact;
 #pragma omp simd
   for (int l = 0; l < count; ++l) {
-    const int a = 14 * pa[idx[l]], b = 14 * pb[idx[l]];
+    const int a = kBodyDoubles * pa[idx[l]], b = kBodyDoubles * pb[idx[l]];
     B.xa[l] = bodies[a], B.ya[l] = bodies[a + 1], B.za[l] = bodies[a + 2], B.ra[l] = bodies[a + 3];
     B.vxa[l] = bodies[a + 4], B.vya[l] = bodies[a + 5], B.vza[l] = bodies[a + 6], B.ma[l] = bodies[a + 7];
     B.wxa[l] = bodies[a + 8], B.wya[l] = bodies[a + 9], B.wza[l] = bodies[a + 10];
@@ -130,12 +133,13 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
     B.wxb[l] = bodies[b + 8], B.wyb[l] = bodies[b + 9], B.wzb[l] = bodies[b + 10];
     B.hxb[l] = bodies[b + 11], B.hyb[l] = bodies[b + 12], B.hzb[l] = bodies[b + 13];
   }
+#pragma omp simd
   for (int l = 0; l < count; ++l) {
-    const double* h = records + static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
-    B.shx[l] = h[kShearX], B.shy[l] = h[kShearY], B.shz[l] = h[kShearZ];
-    B.nox[l] = h[kNormalX], B.noy[l] = h[kNormalY], B.noz[l] = h[kNormalZ];
-    B.rox[l] = h[kRollX], B.roy[l] = h[kRollY], B.roz[l] = h[kRollZ];
-    B.twist[l] = h[kTwist];
+    const std::size_t h = static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
+    B.shx[l] = records[h + kShearX], B.shy[l] = records[h + kShearY], B.shz[l] = records[h + kShearZ];
+    B.nox[l] = records[h + kNormalX], B.noy[l] = records[h + kNormalY], B.noz[l] = records[h + kNormalZ];
+    B.rox[l] = records[h + kRollX], B.roy[l] = records[h + kRollY], B.roz[l] = records[h + kRollZ];
+    B.twist[l] = records[h + kTwist];
   }
 }
 
@@ -326,11 +330,25 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
   const double dt = law.dt;
   const auto at = [&](int l) { return out_at != nullptr ? static_cast<std::size_t>(out_at[l]) : first + static_cast<std::size_t>(l); };
   if (PairTotals* totals = out.totals) {
+    // The block's sums (in a fixed order: the same bits for any thread count), then the deepest overlap:
+    // the first lane of the largest.
+    double dissipated = 0.0, stored = 0.0, worst = 0.0;
+#pragma omp simd reduction(+ : dissipated, stored) reduction(max : worst)
     for (int l = 0; l < count; ++l) {
-      totals->dissipated += dt > 0.0 ? B.dissipated[l] : 0.0;
-      totals->stored += B.stored[l] + B.held[l];
+      dissipated += dt > 0.0 ? B.dissipated[l] : 0.0;
+      stored += B.stored[l] + B.held[l];
       const double ratio = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
-      if (ratio > totals->ratio) totals->ratio = ratio, totals->deepest = at(l);
+      worst = worst > ratio ? worst : ratio;
+    }
+    totals->dissipated += dissipated;
+    totals->stored += stored;
+    if (worst > totals->ratio) {
+      for (int l = 0; l < count; ++l) {
+        if (B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]) == worst) {
+          totals->ratio = worst, totals->deepest = at(l);
+          break;
+        }
+      }
     }
   } else {
     for (int l = 0; l < count; ++l) {
@@ -392,6 +410,66 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const 
   }
 }
 
+/// Candidates [s, s + m): those that touch appended to list[n...] and their ages counted up; the others'
+/// ages set to 0, and those of them that were touching appended to ended[n_ended...]. No branch on the
+/// outcome (about a third touch, at random); the lists may be written up to 16 entries past their ends.
+inline void touch_span(const double* __restrict bodies, const std::uint32_t* __restrict pa,
+                       const std::uint32_t* __restrict pb, std::uint32_t* __restrict age, std::size_t s, int m,
+                       std::size_t n_pairs, std::uint32_t* __restrict list, int& n, std::uint32_t* __restrict ended,
+                       int& n_ended) {
+  using gravel::contact::kBodyDoubles;
+  constexpr std::size_t kAhead = 16;  // the partner is often far in memory: ask for it a few candidates early
+  int i = 0;
+#if defined(__AVX512F__)
+  // 16 candidates at a time: the positions gathered (index = body * 16 doubles, so at most 2^27 bodies),
+  // the touching ones' indices compressed into the list.
+  static_assert(kBodyDoubles == 16);
+  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i one = _mm512_set1_epi32(1);
+  for (; i + 16 <= m; i += 16) {
+    const std::size_t k0 = s + static_cast<std::size_t>(i);
+    for (std::size_t j = k0 + kAhead; j < std::min(n_pairs, k0 + kAhead + 16); ++j)
+      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[j]));
+    const __m512i ia = _mm512_slli_epi32(_mm512_loadu_si512(pa + k0), 4);
+    const __m512i ib = _mm512_slli_epi32(_mm512_loadu_si512(pb + k0), 4);
+    __mmask16 touching = 0;
+    for (int half = 0; half < 2; ++half) {
+      const __m256i ja = half == 0 ? _mm512_castsi512_si256(ia) : _mm512_extracti64x4_epi64(ia, 1);
+      const __m256i jb = half == 0 ? _mm512_castsi512_si256(ib) : _mm512_extracti64x4_epi64(ib, 1);
+      const __m512d dx = _mm512_sub_pd(_mm512_i32gather_pd(jb, bodies, 8), _mm512_i32gather_pd(ja, bodies, 8));
+      const __m512d dy = _mm512_sub_pd(_mm512_i32gather_pd(jb, bodies + 1, 8), _mm512_i32gather_pd(ja, bodies + 1, 8));
+      const __m512d dz = _mm512_sub_pd(_mm512_i32gather_pd(jb, bodies + 2, 8), _mm512_i32gather_pd(ja, bodies + 2, 8));
+      const __m512d sum = _mm512_add_pd(_mm512_i32gather_pd(ja, bodies + 3, 8), _mm512_i32gather_pd(jb, bodies + 3, 8));
+      const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
+      const __mmask8 t = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(sum, sum), _CMP_LT_OQ);
+      touching = static_cast<__mmask16>(touching | (static_cast<unsigned>(t) << (8 * half)));
+    }
+    const __m512i k = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(k0)), iota);
+    const __m512i old_age = _mm512_loadu_si512(age + k0);
+    const __mmask16 was = _mm512_test_epi32_mask(old_age, old_age);
+    const __mmask16 gone = static_cast<__mmask16>(was & ~touching);
+    _mm512_storeu_si512(list + n, _mm512_maskz_compress_epi32(touching, k));
+    n += __builtin_popcount(touching);
+    _mm512_storeu_si512(ended + n_ended, _mm512_maskz_compress_epi32(gone, k));
+    n_ended += __builtin_popcount(gone);
+    _mm512_storeu_si512(age + k0, _mm512_maskz_add_epi32(touching, old_age, one));
+  }
+#endif
+  for (; i < m; ++i) {
+    const std::size_t k = s + static_cast<std::size_t>(i);
+    if (k + kAhead < n_pairs) __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[k + kAhead]));
+    const double* A = bodies + kBodyDoubles * static_cast<std::size_t>(pa[k]);
+    const double* B = bodies + kBodyDoubles * static_cast<std::size_t>(pb[k]);
+    const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
+    const std::uint32_t t = dx * dx + dy * dy + dz * dz < sum * sum, old_age = age[k];
+    list[n] = static_cast<std::uint32_t>(k);
+    n += static_cast<int>(t);
+    ended[n_ended] = static_cast<std::uint32_t>(k);
+    n_ended += static_cast<int>(t == 0 && old_age > 0);
+    age[k] = t != 0 ? old_age + 1 : 0;
+  }
+}
+
 gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLaw& kernel_law,
                                                  const double* bodies, gravel::contact::ContactArrays& P,
                                                  std::size_t begin, std::size_t end, const std::uint8_t* fast,
@@ -403,49 +481,49 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
   const std::uint32_t* __restrict pb = P.b.data();
   std::uint32_t* __restrict age = P.age.data();
   double* records = P.records.data();
-  const std::size_t n_pairs = P.size();
   SweepResult result;
-  if (out.totals != nullptr) *out.totals = {0.0, 0.0, 0.0, n_pairs};
-  Block B;
-  alignas(64) std::uint32_t pending[kBlock];
-  int count = 0;
-  if (fast != nullptr) {  // a loop of its own: a call in the main loop costs it its registers
+  if (out.totals != nullptr) *out.totals = {0.0, 0.0, 0.0, P.size()};
+  if (fast != nullptr) {
     for (std::size_t k = begin; k < end; ++k)
       if (fast[pa[k]] | fast[pb[k]]) fast_pairs->push_back(static_cast<std::uint32_t>(k));
   }
-  constexpr std::size_t kAhead = 16;  // the partner is often far in memory: ask for it early
-  for (std::size_t k = begin; k < end; ++k) {
-    if (k + kAhead < n_pairs) __builtin_prefetch(bodies + 14 * static_cast<std::size_t>(pb[k + kAhead]));
-    const double* A = bodies + 14 * static_cast<std::size_t>(pa[k]);
-    const double* Bb = bodies + 14 * static_cast<std::size_t>(pb[k]);
-    const double dx = Bb[0] - A[0], dy = Bb[1] - A[1], dz = Bb[2] - A[2], sum = A[3] + Bb[3];
-    if (dx * dx + dy * dy + dz * dz < sum * sum) {
-      ++age[k];
-      // The block runs about kBlock / (touching fraction) candidates later: the rest of the pair's data
-      // arrives meanwhile.
-      prefetch_pair(bodies, records, pa[k], pb[k], k);
-      if (out.loads != nullptr) __builtin_prefetch(&out.loads[pb[k]], 1);
-      pending[count++] = static_cast<std::uint32_t>(k);
-      if (count == kBlock) {
-        gather(B, bodies, records, pa, pb, pending, count);
-        apply_law(law, B, count);
-        finish(law, B, count, pa, pb, pending, 0, pending, records, out);
-        result.touching += count;
-        count = 0;
-      }
-    } else if (age[k] > 0) {
-      // The contact ended: what its friction springs held is dissipated (the limits vanish with the
-      // normal force), and the pair starts afresh.
-      result.ended += P.energy(k);
-      P.set_history(k, gravel::dem::History{});
-    }
-  }
-  if (count > 0) {
-    gather(B, bodies, records, pa, pb, pending, count);
+  // Spans of candidates: first which touch (vectorised, no branch: about a third do, at random), then the
+  // touching ones' law in full blocks; a block's leftover lanes wait for the next span.
+  constexpr int kSpan = 1024;
+  const std::size_t n_pairs = P.size();
+  alignas(64) std::uint32_t list[kSpan + kBlock + 16], ended[kSpan + 16];  // + 16: whole-vector stores
+  Block B;
+  int pending = 0;
+  auto run_block = [&](const std::uint32_t* idx, int count) {
+    gather(B, bodies, records, pa, pb, idx, count);
     apply_law(law, B, count);
-    finish(law, B, count, pa, pb, pending, 0, pending, records, out);
-    result.touching += count;
+    finish(law, B, count, pa, pb, idx, 0, idx, records, out);
+  };
+  for (std::size_t s = begin; s < end; s += kSpan) {
+    const int m = static_cast<int>(std::min<std::size_t>(kSpan, end - s));
+    int n = pending, n_ended = 0;
+    touch_span(bodies, pa, pb, age, s, m, n_pairs, list, n, ended, n_ended);
+    for (int e = 0; e < n_ended; ++e) {
+      // What the ended contact's friction springs held is dissipated (the limits vanish with the normal
+      // force), and the pair starts afresh.
+      result.ended += P.energy(ended[e]);
+      P.set_history(ended[e], gravel::dem::History{});
+    }
+    result.touching += static_cast<std::size_t>(n - pending);
+    // The law, block by block; the next block's records and bodies asked for while this one runs.
+    int first = 0;
+    for (int i = 0; i < std::min(n, kBlock); ++i) prefetch_pair(bodies, records, pa[list[i]], pb[list[i]], list[i]);
+    for (; first + kBlock <= n; first += kBlock) {
+      for (int i = first + kBlock; i < std::min(n, first + 2 * kBlock); ++i) {
+        prefetch_pair(bodies, records, pa[list[i]], pb[list[i]], list[i]);
+        if (out.loads != nullptr) __builtin_prefetch(&out.loads[pb[list[i]]], 1);
+      }
+      run_block(list + first, kBlock);
+    }
+    pending = n - first;
+    for (int i = 0; i < pending; ++i) list[i] = list[first + i];
   }
+  if (pending > 0) run_block(list, pending);
   return result;
 }
 

@@ -10,17 +10,21 @@
 
 namespace gravel::contact {
 
-/// What a pair needs of one body (PHYSICS.md §1: velocities and spins are the predicted ones).
-struct BodyState {
+/// What a pair needs of one body (PHYSICS.md §1: velocities and spins are the predicted ones). Two whole
+/// cache lines: the first holds all the touch test reads (and the velocity and mass), so a candidate
+/// costs one line per body; 14 doubles unpadded would straddle three lines for half the bodies.
+struct alignas(64) BodyState {
   Vec3 position;   // m
   double radius;   // m
   Vec3 velocity;   // m/s, predicted: v_n + dt a_n
   double mass;     // kg
   Vec3 spin;       // rad/s, predicted
   Vec3 half_spin;  // rad/s, omega_{n+1/2}: drove the last drift (transports the springs)
+  double unused[2] = {0.0, 0.0};
 };
-// The pair kernel reads bodies as 14 consecutive doubles (pair_kernel.inc).
-static_assert(sizeof(BodyState) == 14 * sizeof(double));
+/// The pair kernel reads bodies as this many consecutive doubles (pair_kernel.inc), fields in the order above.
+inline constexpr int kBodyDoubles = 16;
+static_assert(sizeof(BodyState) == kBodyDoubles * sizeof(double));
 
 /// Force and torque on one body, summed over its contacts.
 struct Load {
