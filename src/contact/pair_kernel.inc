@@ -106,14 +106,11 @@ Constants constants_of(const gravel::contact::detail::KernelLaw& law) {
           law.tangential, law.cundall_strack, law.rolling, law.twisting};
 }
 
-/// Asks for what the pair's block will read: its history record and both bodies' records.
-inline void prefetch_pair(const double* bodies, const double* records, std::uint32_t a, std::uint32_t b, std::size_t k) {
+/// Asks for pair k's history record (one or two cache lines).
+inline void prefetch_record(const double* records, std::size_t k) {
   const double* h = records + k * gravel::contact::kHistoryDoubles;
   __builtin_prefetch(h);
   __builtin_prefetch(h + gravel::contact::kHistoryDoubles - 1);
-  const double* A = bodies + gravel::contact::kBodyDoubles * static_cast<std::size_t>(a);
-  const double* B = bodies + gravel::contact::kBodyDoubles * static_cast<std::size_t>(b);
-  __builtin_prefetch(A), __builtin_prefetch(A + 8), __builtin_prefetch(B), __builtin_prefetch(B + 8);
 }
 
 /// Lanes [0, count) of the block: the bodies and histories of pairs idx[0..count).
@@ -396,14 +393,9 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const 
   for (std::size_t first = begin; first < end; first += kBlock) {
     const int count = static_cast<int>(std::min<std::size_t>(kBlock, end - first));
     const std::uint32_t* idx = touching + first;
-    // The next block's records and bodies, asked for now: the pairs are reached by index, and waiting for
-    // each record's first cache line was the largest cost of the loop at 10^5 spheres.
+    // The next block's records, asked for now: the pairs are reached by index.
     const std::size_t next_end = std::min(end, first + 2 * static_cast<std::size_t>(kBlock));
-    for (std::size_t t = first + kBlock; t < next_end; ++t) {
-      const std::size_t k = touching[t];
-      prefetch_pair(bodies, records, pa[k], pb[k], k);
-      if (out.loads != nullptr) __builtin_prefetch(&out.loads[pb[k]], 1);
-    }
+    for (std::size_t t = first + kBlock; t < next_end; ++t) prefetch_record(records, touching[t]);
     gather(B, bodies, records, pa, pb, idx, count);
     apply_law(law, B, count);
     finish(law, B, count, pa, pb, idx, first, nullptr, records, out);
@@ -511,13 +503,12 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
     }
     result.touching += static_cast<std::size_t>(n - pending);
     // The law, block by block; the next block's records and bodies asked for while this one runs.
+    // The law, block by block; the next block's records asked for while this one runs (the bodies'
+    // first lines are fresh from the touch test; asking for more measured no faster).
     int first = 0;
-    for (int i = 0; i < std::min(n, kBlock); ++i) prefetch_pair(bodies, records, pa[list[i]], pb[list[i]], list[i]);
+    for (int i = 0; i < std::min(n, kBlock); ++i) prefetch_record(records, list[i]);
     for (; first + kBlock <= n; first += kBlock) {
-      for (int i = first + kBlock; i < std::min(n, first + 2 * kBlock); ++i) {
-        prefetch_pair(bodies, records, pa[list[i]], pb[list[i]], list[i]);
-        if (out.loads != nullptr) __builtin_prefetch(&out.loads[pb[list[i]]], 1);
-      }
+      for (int i = first + kBlock; i < std::min(n, first + 2 * kBlock); ++i) prefetch_record(records, list[i]);
       run_block(list + first, kBlock);
     }
     pending = n - first;
