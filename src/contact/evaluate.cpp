@@ -185,12 +185,12 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
     ghosts_.add_back(std::span<const Load>(loads_.data() + n, loads_.size() - n), std::span<Load>(loads_.data(), n), comm);
   }
   stats_.exchange_seconds += clock.seconds();
+  const BodyState* state = bodies_.state.data();
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t r = row(k);  // (mass and radius from the rows: the body records span two cache lines)
-    const double m = p.mass[r], radius = p.radius[r];
-    p.acceleration[r] += loads_[k].force / m;
-    p.spin_rate[r] += loads_[k].torque / (0.4 * m * radius * radius);
+    const std::size_t r = row(k);
+    p.acceleration[r] += loads_[k].force * state[k].inverse_mass;
+    p.spin_rate[r] += loads_[k].torque * state[k].inverse_inertia;
   }
   collect_stats(comm);
 }
