@@ -502,7 +502,6 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
       P.set_history(ended[e], gravel::dem::History{});
     }
     result.touching += static_cast<std::size_t>(n - pending);
-    // The law, block by block; the next block's records and bodies asked for while this one runs.
     // The law, block by block; the next block's records asked for while this one runs (the bodies'
     // first lines are fresh from the touch test; asking for more measured no faster).
     int first = 0;

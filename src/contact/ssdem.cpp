@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "gravel/contact/history_routing.hpp"
 #include "gravel/core/error.hpp"
@@ -166,6 +167,10 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
     ghost_tree_.build(copy, tree::TreeParams{16, 1, 0.7});
     histories = route_histories(std::move(histories), std::span(bodies_.id).first(n), comm);
   }
+  // The AVX-512 touch test gathers with 32-bit offsets of 16 doubles per body (pair_kernel.inc).
+  if (bodies_.size() >= (std::size_t{1} << 27))
+    throw ConfigError("contacts: a rank holds " + std::to_string(bodies_.size()) +
+                      " bodies with its ghosts, more than the 134,217,727 the pair kernel indexes; use more ranks.");
   pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());
