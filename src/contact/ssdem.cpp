@@ -20,14 +20,20 @@ double margin_of(const BodyState& s, const Vec3& velocity, double skin, double d
   return skin * s.radius + kLookaheadSteps * velocity.norm() * dt;
 }
 
-BodyState state_of(const particles::ParticleSet& p, std::size_t r, double dt) {
-  BodyState s;
+/// The fields of a body's record that change every step: its position, predicted velocity and spin, and
+/// half-step spin.
+void set_motion(BodyState& s, const particles::ParticleSet& p, std::size_t r, double dt) {
   s.position = p.position[r];
-  s.radius = p.radius[r];
   s.velocity = p.velocity[r] + (0.5 * dt) * p.acceleration[r];
-  s.mass = p.mass[r];
   s.spin = p.spin[r] + (0.5 * dt) * p.spin_rate[r];
   s.half_spin = p.spin[r];
+}
+
+BodyState state_of(const particles::ParticleSet& p, std::size_t r, double dt) {
+  BodyState s;
+  set_motion(s, p, r, dt);
+  s.radius = p.radius[r];
+  s.mass = p.mass[r];
   s.inverse_mass = 1.0 / s.mass;
   s.inverse_inertia = 1.0 / (0.4 * s.mass * s.radius * s.radius);
   return s;
@@ -200,30 +206,16 @@ void Ssdem::predict(const particles::ParticleSet& p, double dt) {
   predict_dt_ = dt;
   fast_.resize(bodies_.state.size());
   const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
-  const std::uint32_t* rows = row_of_body_.empty() ? nullptr : row_of_body_.data();
-  const double half = 0.5 * dt;
-  const Vec3* __restrict x = p.position.data();
-  const Vec3* __restrict v = p.velocity.data();
-  const Vec3* __restrict a = p.acceleration.data();
-  const Vec3* __restrict w = p.spin.data();
-  const Vec3* __restrict dw = p.spin_rate.data();
-  BodyState* __restrict state = bodies_.state.data();
-  std::uint8_t* __restrict fast = fast_.data();
   int any = 0;
-  // The moving fields into the records (as state_of, without a temporary): this pass streams every body.
-  // Masses and radii, and their inverses, are those of the last rebuild: they change only by a merge, and
-  // a merge changes the particle count, which forces a rebuild (rebuild_due).
+  // Only the moving fields, in place: masses and radii, and their inverses, are those of the last
+  // rebuild. They change only by a merge, and a merge changes the particle count, which forces a rebuild
+  // (rebuild_due).
 #pragma omp parallel for schedule(static) reduction(| : any) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const std::size_t r = rows != nullptr ? rows[k] : static_cast<std::size_t>(k);
-    BodyState& s = state[k];
-    s.position = x[r];
-    s.velocity = v[r] + half * a[r];
-    s.spin = w[r] + half * dw[r];
-    s.half_spin = w[r];
-    const std::uint8_t f = is_fast(s, dt);
-    fast[k] = f;
-    any |= f;
+    BodyState& s = bodies_.state[k];
+    set_motion(s, p, row(k), dt);
+    fast_[k] = is_fast(s, dt);
+    any |= fast_[k];
   }
   any_local_fast_ = any != 0;
 }
