@@ -106,20 +106,71 @@ Constants constants_of(const gravel::contact::detail::KernelLaw& law) {
           law.tangential, law.cundall_strack, law.rolling, law.twisting};
 }
 
-/// Asks for pair k's history record (one or two cache lines).
-inline void prefetch_record(const double* records, std::size_t k) {
-  const double* h = records + k * gravel::contact::kHistoryDoubles;
+/// Asks for the history record at position p (one or two cache lines).
+inline void prefetch_record(const double* records, std::size_t p) {
+  const double* h = records + p * gravel::contact::kHistoryDoubles;
   __builtin_prefetch(h);
   __builtin_prefetch(h + gravel::contact::kHistoryDoubles - 1);
 }
 
+#if defined(__AVX512F__)
+/// c[f] = (r[0][f], ..., r[7][f]): eight rows of eight doubles as eight columns (its own inverse).
+inline void transpose8(const __m512d* r, __m512d* c) {
+  const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
+  const __m512d t4 = _mm512_unpacklo_pd(r[4], r[5]), t5 = _mm512_unpackhi_pd(r[4], r[5]);
+  const __m512d t6 = _mm512_unpacklo_pd(r[6], r[7]), t7 = _mm512_unpackhi_pd(r[6], r[7]);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  const __m512d u0 = _mm512_permutex2var_pd(t0, lo, t2), u1 = _mm512_permutex2var_pd(t0, hi, t2);
+  const __m512d u2 = _mm512_permutex2var_pd(t1, lo, t3), u3 = _mm512_permutex2var_pd(t1, hi, t3);
+  const __m512d u4 = _mm512_permutex2var_pd(t4, lo, t6), u5 = _mm512_permutex2var_pd(t4, hi, t6);
+  const __m512d u6 = _mm512_permutex2var_pd(t5, lo, t7), u7 = _mm512_permutex2var_pd(t5, hi, t7);
+  c[0] = _mm512_shuffle_f64x2(u0, u4, 0x44), c[4] = _mm512_shuffle_f64x2(u0, u4, 0xEE);
+  c[2] = _mm512_shuffle_f64x2(u1, u5, 0x44), c[6] = _mm512_shuffle_f64x2(u1, u5, 0xEE);
+  c[1] = _mm512_shuffle_f64x2(u2, u6, 0x44), c[5] = _mm512_shuffle_f64x2(u2, u6, 0xEE);
+  c[3] = _mm512_shuffle_f64x2(u3, u7, 0x44), c[7] = _mm512_shuffle_f64x2(u3, u7, 0xEE);
+}
+
+/// Eight doubles from offset `at` of eight records (row j at base + stride * index[j] + at), as columns
+/// stored to out[f] + l for the fields f with out[f] != nullptr.
+inline void gather8(const double* base, std::size_t stride, const std::uint32_t* index, int at, __mmask8 fields,
+                    double* const* out, int l) {
+  __m512d row[8], col[8];
+  for (int j = 0; j < 8; ++j) row[j] = _mm512_maskz_loadu_pd(fields, base + stride * index[j] + at);
+  transpose8(row, col);
+  for (int f = 0; f < 8; ++f)
+    if (out[f] != nullptr) _mm512_store_pd(out[f] + l, col[f]);
+}
+#endif
+
 /// Lanes [0, count) of the block: the bodies and histories of pairs idx[0..count).
 inline void gather(Block& B, const double* __restrict bodies, const double* __restrict records,
-                   const std::uint32_t* __restrict pa, const std::uint32_t* __restrict pb,
-                   const std::uint32_t* idx, int count) {
+                   const std::uint32_t* __restrict slot, const std::uint32_t* __restrict pa,
+                   const std::uint32_t* __restrict pb, const std::uint32_t* idx, int count) {
   using namespace gravel::contact;
+  int first = 0;
+#if defined(__AVX512F__)
+  // Eight lanes at a time, each record read as whole lines and turned into columns (vgatherdpd, one
+  // element per load, measured slower).
+  double* const body_a[2][8] = {{B.xa, B.ya, B.za, B.ra, B.vxa, B.vya, B.vza, B.ma},
+                                {B.wxa, B.wya, B.wza, B.hxa, B.hya, B.hza, nullptr, nullptr}};
+  double* const body_b[2][8] = {{B.xb, B.yb, B.zb, B.rb, B.vxb, B.vyb, B.vzb, B.mb},
+                                {B.wxb, B.wyb, B.wzb, B.hxb, B.hyb, B.hzb, nullptr, nullptr}};
+  double* const history[2][8] = {{B.shx, B.shy, B.shz, B.nox, B.noy, B.noz, B.rox, B.roy},
+                                 {B.roz, B.twist, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr}};
+  for (; first + 8 <= count; first += 8) {
+    std::uint32_t ia[8], ib[8], is[8];
+    for (int j = 0; j < 8; ++j) ia[j] = pa[idx[first + j]], ib[j] = pb[idx[first + j]], is[j] = slot[idx[first + j]];
+    for (int line = 0; line < 2; ++line) {
+      gather8(bodies, kBodyDoubles, ia, 8 * line, 0xFF, body_a[line], first);
+      gather8(bodies, kBodyDoubles, ib, 8 * line, 0xFF, body_b[line], first);
+    }
+    gather8(records, kHistoryDoubles, is, 0, 0xFF, history[0], first);
+    gather8(records, kHistoryDoubles, is, 8, 0x03, history[1], first);
+  }
+#endif
 #pragma omp simd
-  for (int l = 0; l < count; ++l) {
+  for (int l = first; l < count; ++l) {
     const int a = kBodyDoubles * pa[idx[l]], b = kBodyDoubles * pb[idx[l]];
     B.xa[l] = bodies[a], B.ya[l] = bodies[a + 1], B.za[l] = bodies[a + 2], B.ra[l] = bodies[a + 3];
     B.vxa[l] = bodies[a + 4], B.vya[l] = bodies[a + 5], B.vza[l] = bodies[a + 6], B.ma[l] = bodies[a + 7];
@@ -131,8 +182,8 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
     B.hxb[l] = bodies[b + 11], B.hyb[l] = bodies[b + 12], B.hzb[l] = bodies[b + 13];
   }
 #pragma omp simd
-  for (int l = 0; l < count; ++l) {
-    const std::size_t h = static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
+  for (int l = first; l < count; ++l) {
+    const std::size_t h = static_cast<std::size_t>(slot[idx[l]]) * kHistoryDoubles;
     B.shx[l] = records[h + kShearX], B.shy[l] = records[h + kShearY], B.shz[l] = records[h + kShearZ];
     B.nox[l] = records[h + kNormalX], B.noy[l] = records[h + kNormalY], B.noz[l] = records[h + kNormalZ];
     B.rox[l] = records[h + kRollX], B.roy[l] = records[h + kRollY], B.roz[l] = records[h + kRollZ];
@@ -321,7 +372,7 @@ inline void apply_law(const Constants& law, Block& B, int count) {
 /// to the loads; the sums into totals; the springs back to their records.
 inline void finish(const Constants& law, const Block& B, int count, const std::uint32_t* __restrict pa,
                    const std::uint32_t* __restrict pb, const std::uint32_t* idx, std::size_t first,
-                   const std::uint32_t* out_at, double* __restrict records,
+                   const std::uint32_t* out_at, double* __restrict records, const std::uint32_t* __restrict slot,
                    const gravel::contact::detail::KernelOutput& out) {
   using namespace gravel::contact;
   const double dt = law.dt;
@@ -373,7 +424,7 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
     }
   }
   for (int l = 0; l < count; ++l) {
-    double* h = records + static_cast<std::size_t>(idx[l]) * kHistoryDoubles;
+    double* h = records + static_cast<std::size_t>(slot[idx[l]]) * kHistoryDoubles;
     h[kShearX] = B.shx[l], h[kShearY] = B.shy[l], h[kShearZ] = B.shz[l];
     h[kNormalX] = B.nx[l], h[kNormalY] = B.ny[l], h[kNormalZ] = B.nz[l];
     h[kRollX] = B.rox[l], h[kRollY] = B.roy[l], h[kRollZ] = B.roz[l];
@@ -388,6 +439,7 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const 
   const std::uint32_t* pa = P.a.data();
   const std::uint32_t* pb = P.b.data();
   double* records = P.records.data();
+  const std::uint32_t* slot = P.slot.data();
   if (out.totals != nullptr) *out.totals = {0.0, 0.0, 0.0, end};
   Block B;
   for (std::size_t first = begin; first < end; first += kBlock) {
@@ -395,10 +447,10 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const 
     const std::uint32_t* idx = touching + first;
     // The next block's records, asked for now: the pairs are reached by index.
     const std::size_t next_end = std::min(end, first + 2 * static_cast<std::size_t>(kBlock));
-    for (std::size_t t = first + kBlock; t < next_end; ++t) prefetch_record(records, touching[t]);
-    gather(B, bodies, records, pa, pb, idx, count);
+    for (std::size_t t = first + kBlock; t < next_end; ++t) prefetch_record(records, slot[touching[t]]);
+    gather(B, bodies, records, slot, pa, pb, idx, count);
     apply_law(law, B, count);
-    finish(law, B, count, pa, pb, idx, first, nullptr, records, out);
+    finish(law, B, count, pa, pb, idx, first, nullptr, records, slot, out);
   }
 }
 
@@ -410,7 +462,9 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
                        std::size_t n_pairs, std::uint32_t* __restrict list, int& n, std::uint32_t* __restrict ended,
                        int& n_ended) {
   using gravel::contact::kBodyDoubles;
-  constexpr std::size_t kAhead = 16;  // the partner is often far in memory: ask for it a few candidates early
+  // The partner is often far in memory: both its lines are asked for this many candidates early (about
+  // a DRAM latency ahead; 16 measured 25 % slower at 10^5 spheres, 256 no faster). The law reads them too.
+  constexpr std::size_t kAhead = 128;
   int i = 0;
 #if defined(__AVX512F__)
   // 16 candidates at a time: the positions gathered (index = body * 16 doubles, so at most 2^27 bodies),
@@ -420,8 +474,14 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
   const __m512i one = _mm512_set1_epi32(1);
   for (; i + 16 <= m; i += 16) {
     const std::size_t k0 = s + static_cast<std::size_t>(i);
-    for (std::size_t j = k0 + kAhead; j < std::min(n_pairs, k0 + kAhead + 16); ++j)
+    for (std::size_t j = k0 + kAhead; j < std::min(n_pairs, k0 + kAhead + 16); ++j) {
       __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[j]));
+      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[j]) + 8);
+    }
+    if (k0 + kAhead < n_pairs) {  // a changes every few candidates and mostly stays in the cache
+      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pa[k0 + kAhead]));
+      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pa[k0 + kAhead]) + 8);
+    }
     const __m512i ia = _mm512_slli_epi32(_mm512_loadu_si512(pa + k0), 4);
     const __m512i ib = _mm512_slli_epi32(_mm512_loadu_si512(pb + k0), 4);
     __mmask16 touching = 0;
@@ -449,7 +509,10 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
 #endif
   for (; i < m; ++i) {
     const std::size_t k = s + static_cast<std::size_t>(i);
-    if (k + kAhead < n_pairs) __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[k + kAhead]));
+    if (k + kAhead < n_pairs) {
+      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[k + kAhead]));
+      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[k + kAhead]) + 8);
+    }
     const double* A = bodies + kBodyDoubles * static_cast<std::size_t>(pa[k]);
     const double* B = bodies + kBodyDoubles * static_cast<std::size_t>(pb[k]);
     const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
@@ -473,6 +536,7 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
   const std::uint32_t* __restrict pb = P.b.data();
   std::uint32_t* __restrict age = P.age.data();
   double* records = P.records.data();
+  const std::uint32_t* slot = P.slot.data();
   SweepResult result;
   if (out.totals != nullptr) *out.totals = {0.0, 0.0, 0.0, P.size()};
   if (fast != nullptr) {
@@ -487,9 +551,9 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
   Block B;
   int pending = 0;
   auto run_block = [&](const std::uint32_t* idx, int count) {
-    gather(B, bodies, records, pa, pb, idx, count);
+    gather(B, bodies, records, slot, pa, pb, idx, count);
     apply_law(law, B, count);
-    finish(law, B, count, pa, pb, idx, 0, idx, records, out);
+    finish(law, B, count, pa, pb, idx, 0, idx, records, slot, out);
   };
   for (std::size_t s = begin; s < end; s += kSpan) {
     const int m = static_cast<int>(std::min<std::size_t>(kSpan, end - s));
@@ -502,12 +566,18 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
       P.set_history(ended[e], gravel::dem::History{});
     }
     result.touching += static_cast<std::size_t>(n - pending);
-    // The law, block by block; the next block's records asked for while this one runs (the bodies'
-    // first lines are fresh from the touch test; asking for more measured no faster).
+    // The law, block by block; the next block's records and b's loads asked for while this one runs (the
+    // bodies were asked for by the touch test).
     int first = 0;
-    for (int i = 0; i < std::min(n, kBlock); ++i) prefetch_record(records, list[i]);
+    for (int i = 0; i < std::min(n, kBlock); ++i) prefetch_record(records, slot[list[i]]);
     for (; first + kBlock <= n; first += kBlock) {
-      for (int i = first + kBlock; i < std::min(n, first + 2 * kBlock); ++i) prefetch_record(records, list[i]);
+      for (int i = first + kBlock; i < std::min(n, first + 2 * kBlock); ++i) {
+        prefetch_record(records, slot[list[i]]);
+        if (out.loads != nullptr) {
+          __builtin_prefetch(out.loads + pb[list[i]], 1);
+          __builtin_prefetch(reinterpret_cast<const char*>(out.loads + pb[list[i]]) + sizeof(Load) - 1, 1);
+        }
+      }
       run_block(list + first, kBlock);
     }
     pending = n - first;

@@ -124,6 +124,7 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
       ++k;
     }
   }
+  contacts_.arrange();
 }
 
 std::vector<Entry> PairList::touching(const Bodies& bodies) const {

@@ -1,10 +1,14 @@
 // contact: the candidate pairs and their histories. The pair indices are arrays of their own (the narrow
 // phase streams through them); a pair's history is one record of consecutive doubles, because the pair
 // loop reaches the touching pairs by index: one or two cache lines per pair instead of one per field
-// (measured at 10^5 spheres, where the histories no longer fit in the cache).
+// (measured at 10^5 spheres, where the histories no longer fit in the cache). After a rebuild the records
+// of the pairs in contact come first, in pair order (arrange): contacts last many steps, so until the next
+// rebuild the pair loop reads most of its records as one stream instead of one in three.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <numeric>
 #include <vector>
 
 #include "gravel/dem/pair_force.hpp"
@@ -19,17 +23,33 @@ enum HistoryField : int {
 
 struct ContactArrays {
   std::vector<std::uint32_t> a, b;  // body indices: a local, b local or a ghost; id_a < id_b
-  std::vector<double> records;      // kHistoryDoubles per pair
+  std::vector<double> records;      // kHistoryDoubles per pair; pair k's at position slot[k]
+  std::vector<std::uint32_t> slot;  // a permutation of [0, size())
   std::vector<std::uint32_t> age;   // steps in contact (0: not touching)
 
   [[nodiscard]] std::size_t size() const { return a.size(); }
   void clear() { resize(0); }
+  /// Pairs [0, min(n, size())) keep their histories; the records return to pair order.
   void resize(std::size_t n) {
-    a.resize(n), b.resize(n), age.resize(n);
+    std::vector<std::uint32_t> in_order(size());
+    std::iota(in_order.begin(), in_order.end(), 0u);
+    place_records(in_order);
+    a.resize(n), b.resize(n), age.resize(n), slot.resize(n);
+    std::iota(slot.begin(), slot.end(), 0u);
     records.resize(n * kHistoryDoubles);
   }
-  [[nodiscard]] double* record(std::size_t k) { return records.data() + k * kHistoryDoubles; }
-  [[nodiscard]] const double* record(std::size_t k) const { return records.data() + k * kHistoryDoubles; }
+  /// The records of the pairs in contact (age > 0) first, in pair order, then the others'.
+  void arrange() {
+    std::vector<std::uint32_t> place(size());
+    std::uint32_t next = 0;
+    for (std::size_t k = 0; k < size(); ++k)
+      if (age[k] > 0) place[k] = next++;
+    for (std::size_t k = 0; k < size(); ++k)
+      if (age[k] == 0) place[k] = next++;
+    place_records(place);
+  }
+  [[nodiscard]] double* record(std::size_t k) { return at(slot[k]); }
+  [[nodiscard]] const double* record(std::size_t k) const { return records.data() + std::size_t{slot[k]} * kHistoryDoubles; }
   [[nodiscard]] double energy(std::size_t k) const { return record(k)[kEnergy]; }
 
   [[nodiscard]] dem::History history(std::size_t k) const {
@@ -50,6 +70,29 @@ struct ContactArrays {
     r[kRollX] = h.roll.x(), r[kRollY] = h.roll.y(), r[kRollZ] = h.roll.z();
     r[kTwist] = h.twist, r[kEnergy] = h.energy;
     age[k] = h.age;
+  }
+
+ private:
+  double* at(std::size_t position) { return records.data() + position * kHistoryDoubles; }
+  /// Moves pair k's record to position place[k] (a permutation), in place, one cycle at a time: a
+  /// second copy of the records would double their memory at every rebuild.
+  void place_records(const std::vector<std::uint32_t>& place) {
+    std::vector<std::uint32_t> destination(size());  // of the record now at each position
+    for (std::size_t k = 0; k < size(); ++k) destination[slot[k]] = place[k];
+    std::vector<bool> moved(size());
+    double carried[kHistoryDoubles];
+    for (std::size_t start = 0; start < size(); ++start) {
+      if (moved[start]) continue;
+      std::copy_n(at(start), kHistoryDoubles, carried);
+      std::size_t p = start;
+      do {  // the record from p goes to its destination; the one found there is carried on
+        const std::size_t q = destination[p];
+        std::swap_ranges(carried, carried + kHistoryDoubles, at(q));
+        moved[p] = true;
+        p = q;
+      } while (p != start);
+    }
+    slot = place;
   }
 };
 
