@@ -152,6 +152,7 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
 #if defined(__AVX512F__)
   // Eight lanes at a time, each record read as whole lines and turned into columns (vgatherdpd, one
   // element per load, measured slower).
+  static_assert(kBodyDoubles == 16);  // two lines per body
   double* const body_a[2][8] = {{B.xa, B.ya, B.za, B.ra, B.vxa, B.vya, B.vza, B.ma},
                                 {B.wxa, B.wya, B.wza, B.hxa, B.hya, B.hza, nullptr, nullptr}};
   double* const body_b[2][8] = {{B.xb, B.yb, B.zb, B.rb, B.vxb, B.vyb, B.vzb, B.mb},
@@ -171,7 +172,7 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
 #endif
 #pragma omp simd
   for (int l = first; l < count; ++l) {
-    const int a = kBodyDoubles * pa[idx[l]], b = kBodyDoubles * pb[idx[l]];
+    const int a = kBodyDoubles * pa[idx[l]], b = kBodyDoubles * pb[idx[l]];  // < 2^31: ssdem.cpp limits the bodies
     B.xa[l] = bodies[a], B.ya[l] = bodies[a + 1], B.za[l] = bodies[a + 2], B.ra[l] = bodies[a + 3];
     B.vxa[l] = bodies[a + 4], B.vya[l] = bodies[a + 5], B.vza[l] = bodies[a + 6], B.ma[l] = bodies[a + 7];
     B.wxa[l] = bodies[a + 8], B.wya[l] = bodies[a + 9], B.wza[l] = bodies[a + 10];
@@ -467,9 +468,7 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
   constexpr std::size_t kAhead = 128;
   int i = 0;
 #if defined(__AVX512F__)
-  // 16 candidates at a time: the positions gathered (index = body * 16 doubles, so at most 2^27 bodies),
-  // the touching ones' indices compressed into the list.
-  static_assert(kBodyDoubles == 16);
+  // 16 candidates at a time: the touching ones' indices compressed into the list.
   const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const __m512i one = _mm512_set1_epi32(1);
   for (; i + 16 <= m; i += 16) {
@@ -482,16 +481,30 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
       __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pa[k0 + kAhead]));
       __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pa[k0 + kAhead]) + 8);
     }
-    const __m512i ia = _mm512_slli_epi32(_mm512_loadu_si512(pa + k0), 4);
-    const __m512i ib = _mm512_slli_epi32(_mm512_loadu_si512(pb + k0), 4);
     __mmask16 touching = 0;
     for (int half = 0; half < 2; ++half) {
-      const __m256i ja = half == 0 ? _mm512_castsi512_si256(ia) : _mm512_extracti64x4_epi64(ia, 1);
-      const __m256i jb = half == 0 ? _mm512_castsi512_si256(ib) : _mm512_extracti64x4_epi64(ib, 1);
-      const __m512d dx = _mm512_sub_pd(_mm512_i32gather_pd(jb, bodies, 8), _mm512_i32gather_pd(ja, bodies, 8));
-      const __m512d dy = _mm512_sub_pd(_mm512_i32gather_pd(jb, bodies + 1, 8), _mm512_i32gather_pd(ja, bodies + 1, 8));
-      const __m512d dz = _mm512_sub_pd(_mm512_i32gather_pd(jb, bodies + 2, 8), _mm512_i32gather_pd(ja, bodies + 2, 8));
-      const __m512d sum = _mm512_add_pd(_mm512_i32gather_pd(ja, bodies + 3, 8), _mm512_i32gather_pd(jb, bodies + 3, 8));
+      __m512d dx, dy, dz, sum;
+      for (int side = 0; side < 2; ++side) {
+        // Each body's first four doubles (x, y, z, R) as one load; two bodies per register, then 4 x 4
+        // transposes (gathers, one load per element, measured slower).
+        const std::uint32_t* index = (side == 0 ? pa : pb) + k0 + 8 * half;
+        __m512d q[4];
+        for (int j = 0; j < 4; ++j) {
+          const __m256d lo = _mm256_loadu_pd(bodies + kBodyDoubles * static_cast<std::size_t>(index[j]));
+          const __m256d hi = _mm256_loadu_pd(bodies + kBodyDoubles * static_cast<std::size_t>(index[j + 4]));
+          q[j] = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+        }
+        const __m512d t0 = _mm512_unpacklo_pd(q[0], q[1]), t1 = _mm512_unpackhi_pd(q[0], q[1]);
+        const __m512d t2 = _mm512_unpacklo_pd(q[2], q[3]), t3 = _mm512_unpackhi_pd(q[2], q[3]);
+        const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+        const __m512d x = _mm512_permutex2var_pd(t0, even, t2), z = _mm512_permutex2var_pd(t0, odd, t2);
+        const __m512d y = _mm512_permutex2var_pd(t1, even, t3), r = _mm512_permutex2var_pd(t1, odd, t3);
+        if (side == 0) {
+          dx = x, dy = y, dz = z, sum = r;
+        } else {
+          dx = _mm512_sub_pd(x, dx), dy = _mm512_sub_pd(y, dy), dz = _mm512_sub_pd(z, dz), sum = _mm512_add_pd(sum, r);
+        }
+      }
       const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
       const __mmask8 t = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(sum, sum), _CMP_LT_OQ);
       touching = static_cast<__mmask16>(touching | (static_cast<unsigned>(t) << (8 * half)));

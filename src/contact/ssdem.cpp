@@ -173,7 +173,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
     ghost_tree_.build(copy, tree::TreeParams{16, 1, 0.7});
     histories = route_histories(std::move(histories), std::span(bodies_.id).first(n), comm);
   }
-  // The AVX-512 touch test gathers with 32-bit offsets of 16 doubles per body (pair_kernel.inc).
+  // The pair kernel's gathers take 32-bit offsets of 16 doubles per body (pair_kernel.inc).
   if (bodies_.size() >= (std::size_t{1} << 27))
     throw ConfigError("contacts: a rank holds " + std::to_string(bodies_.size()) +
                       " bodies with its ghosts, more than the 134,217,727 the pair kernel indexes; use more ranks.");
