@@ -81,7 +81,7 @@ add_test(NAME validation_ssdem_rubble_pile_5000
 set_tests_properties(validation_ssdem_rubble_pile_5000 PROPERTIES LABELS "validation;long" TIMEOUT 5400)
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
-foreach(script errors restart output contacts_guard contacts_ranks handoff accuracy_handoff handoff_plot)
+foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh)
     continue()
   endif()

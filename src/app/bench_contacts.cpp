@@ -1,6 +1,7 @@
 // gravel bench contacts: steps of an SSDEM scene, timed by phase (broad phase, pair loop, exchange).
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -27,7 +28,7 @@ rolling mu_r 0.1, twisting mu_t 0.1, beta 0.5, cohesion) and dt = contact durati
   dense-cluster: N equal spheres (R = 1 m, 2000 kg/m^3) of a random close packing (jammed, phi ~0.637) filling a
   ball, speeds uniform in [0, 0.1 m/s]; k_n from max_overlap = 1 % and max_speed = 0.14 m/s (so that the
   fastest head-on pair overlaps about 1 % of a radius); no gravity unless --gravity (tree, theta 0.7, order 4).
-Defaults: N = 100000, S = 500 measured steps after W = 50, all threads. Under mpirun, the ranks share the
+Defaults: N = 100000, S = 500 measured steps after W = 50, K = the cores / R. Under mpirun, the ranks share the
 scene (ORB domains, ghosts); --ranks R started on one rank runs itself under mpirun -np R. With --json, prints one JSON object:
   n, ranks, threads, steps, dt_s, k_n, s_per_step, particle_steps_per_s, contacts_per_particle (mean
   touching pairs per particle over the measured steps), candidates_per_particle, ns_per_contact_step (the
@@ -123,10 +124,13 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   run.n = o.integer("--n", 100000);
   run.steps = o.integer("--steps", 500);
   run.warmup = o.integer("--warmup", 50);
-  run.threads = static_cast<int>(o.integer("--threads", omp_get_max_threads()));
+  const std::int64_t ranks = o.integer("--ranks", comm.size());
+  // The ranks share this machine's cores: by default each takes its share (R ranks of all threads each
+  // would oversubscribe the cores R times over).
+  const std::int64_t share = std::max<std::int64_t>(1, omp_get_max_threads() / std::max<std::int64_t>(1, ranks));
+  run.threads = static_cast<int>(o.integer("--threads", share));
   run.gravity = args.flag("--gravity");
   const bool json = args.flag("--json");
-  const std::int64_t ranks = o.integer("--ranks", comm.size());
   o.finish();
   if (ranks != comm.size()) {
     if (comm.size() != 1 || ranks < 1)
