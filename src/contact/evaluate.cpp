@@ -45,9 +45,9 @@ void Ssdem::pair_pass(double dt) {
   // 1. One sweep over the candidates: which touch, the law for those (vectorised over blocks of touching
   // pairs), the histories of contacts that ended. In chunks of a fixed size whose sums are added in
   // order, and each body's forces summed in pair order, so that the bits are the same for any thread
-  // count: one thread adds the forces per body as it goes; several write them per pair, then gather each
-  // body's pairs.
-  constexpr std::size_t kChunkPairs = 8192;
+  // count: one thread adds the forces per body as it goes; on several, each takes a contiguous run of
+  // chunks and adds those of the bodies whose pairs are all its own, and writes the others' per pair, to
+  // be gathered per body afterwards.
   const std::size_t n_chunks = (n_pairs + kChunkPairs - 1) / kChunkPairs;
   chunk_totals_.assign(n_chunks, PairTotals{});
   chunk_sweeps_.assign(n_chunks, SweepResult{});
@@ -57,37 +57,48 @@ void Ssdem::pair_pass(double dt) {
   const detail::KernelLaw law = detail::flatten(law_, dt);
   const detail::PairSweep sweep = detail::best_pair_kernels().sweep;
   const std::uint8_t* fast = any_fast ? fast_.data() : nullptr;
-  const bool gather = omp_get_max_threads() > 1 && n_pairs > kThreadedPairs;
+  const int threads = omp_get_max_threads();
+  const bool gather = threads > 1 && n_pairs > kThreadedPairs;
   PairResults& r = results_;
   detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
                            nullptr, nullptr, nullptr};
   if (gather) {
+    if (incidence_stale_ || incidence_threads_ != threads) build_incidence(threads);
     r.resize(n_pairs);
     double* f = r.records.data();
     out = {f, f + 1, f + 2, f + 3, f + 4, f + 5, f + 6, f + 7, f + 8, nullptr, nullptr, nullptr};
     out.force_stride = PairResults::kDoubles;
-  } else {
-    std::fill(loads_.begin(), loads_.end(), Load{});
-    out.loads = loads_.data();
+    out.shared = pair_shared_.data();
   }
-  const auto chunks = static_cast<std::ptrdiff_t>(n_chunks);
-#pragma omp parallel for schedule(static) if (gather)
-  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
-    const std::size_t begin = static_cast<std::size_t>(c) * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
-    detail::KernelOutput mine = out;
-    mine.totals = &chunk_totals_[c];
-    chunk_sweeps_[c] = sweep(law, flat, P, begin, end, fast, &fast_pairs_[c], mine);
+  std::fill(loads_.begin(), loads_.end(), Load{});
+  out.loads = loads_.data();
+#pragma omp parallel num_threads(gather ? threads : 1)
+  {
+    // Thread t takes the chunks build_incidence gave it; a smaller team than asked for (OMP_DYNAMIC)
+    // leaves them all to its first thread, which keeps every body's pairs on one thread.
+    const int t = omp_get_thread_num();
+    std::size_t first = 0, last = t == 0 ? n_chunks : 0;
+    if (gather && omp_get_num_threads() == threads) {
+      first = first_chunk(n_chunks, t, threads);
+      last = first_chunk(n_chunks, t + 1, threads);
+    }
+    for (std::size_t c = first; c < last; ++c) {
+      const std::size_t begin = c * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
+      detail::KernelOutput mine = out;
+      mine.totals = &chunk_totals_[c];
+      chunk_sweeps_[c] = sweep(law, flat, P, begin, end, fast, &fast_pairs_[c], mine);
+    }
   }
   if (gather) {
-    // Each body's pairs in pair order; a pair touches this step if its age is > 0.
-    if (incidence_stale_) build_incidence();
+    // The shared bodies' pairs in pair order; a pair touches this step if its age is > 0.
     const std::uint32_t* offset = incidence_offset_.data();
     const std::uint32_t* incidence = incidence_.data();
     const std::uint32_t* age = P.age.data();
     Load* loads = loads_.data();
-    const auto n_bodies = static_cast<std::ptrdiff_t>(loads_.size());
+    const auto n_shared = static_cast<std::ptrdiff_t>(shared_bodies_.size());
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n_bodies; ++i) {
+    for (std::ptrdiff_t j = 0; j < n_shared; ++j) {
+      const std::uint32_t i = shared_bodies_[j];
       Load sum;
       for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e) {
         const std::uint32_t k = incidence[e] >> 1;

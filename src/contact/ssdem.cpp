@@ -187,19 +187,44 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   stats_.broad_seconds += clock.seconds();
 }
 
-void Ssdem::build_incidence() {
+void Ssdem::build_incidence(int threads) {
   const ContactArrays& P = pairs_.contacts();
+  const std::size_t n_chunks = (P.size() + kChunkPairs - 1) / kChunkPairs;
+  // The thread each body's pairs fall to: none yet, one, or several (more threads than fit a byte: all
+  // shared).
+  constexpr std::uint8_t kNone = 0xFE, kShared = 0xFF;
+  std::vector<std::uint8_t> owner(bodies_.size(), threads < kNone ? kNone : kShared);
+  for (int t = 0; t < threads && threads < kNone; ++t) {
+    const std::size_t end = std::min(P.size(), first_chunk(n_chunks, t + 1, threads) * kChunkPairs);
+    for (std::size_t k = first_chunk(n_chunks, t, threads) * kChunkPairs; k < end; ++k) {
+      for (const std::uint32_t i : {P.a[k], P.b[k]}) {
+        if (owner[i] == kNone) owner[i] = static_cast<std::uint8_t>(t);
+        else if (owner[i] != t) owner[i] = kShared;
+      }
+    }
+  }
+  pair_shared_.resize(P.size());
+  for (std::size_t k = 0; k < P.size(); ++k)
+    pair_shared_[k] = static_cast<std::uint8_t>((owner[P.a[k]] == kShared ? 1u : 0u) | (owner[P.b[k]] == kShared ? 2u : 0u));
+  shared_bodies_.clear();
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    if (owner[i] == kShared) shared_bodies_.push_back(static_cast<std::uint32_t>(i));
+  // The shared bodies' pairs, k ascending: each body's list is in pair order.
   incidence_offset_.assign(bodies_.size() + 1, 0);
-  for (std::size_t k = 0; k < P.size(); ++k) ++incidence_offset_[P.a[k] + 1], ++incidence_offset_[P.b[k] + 1];
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    if (pair_shared_[k] & 1u) ++incidence_offset_[P.a[k] + 1];
+    if (pair_shared_[k] & 2u) ++incidence_offset_[P.b[k] + 1];
+  }
   for (std::size_t i = 0; i < bodies_.size(); ++i) incidence_offset_[i + 1] += incidence_offset_[i];
-  incidence_.resize(2 * P.size());
+  incidence_.resize(incidence_offset_.back());
   std::vector<std::uint32_t> next(incidence_offset_.begin(), incidence_offset_.end() - 1);
-  for (std::size_t k = 0; k < P.size(); ++k) {  // k ascending: each body's list is in pair order
+  for (std::size_t k = 0; k < P.size(); ++k) {
     const auto code = static_cast<std::uint32_t>(k << 1);
-    incidence_[next[P.a[k]]++] = code;
-    incidence_[next[P.b[k]]++] = code | 1u;
+    if (pair_shared_[k] & 1u) incidence_[next[P.a[k]]++] = code;
+    if (pair_shared_[k] & 2u) incidence_[next[P.b[k]]++] = code | 1u;
   }
   incidence_stale_ = false;
+  incidence_threads_ = threads;
 }
 
 void Ssdem::predict(const particles::ParticleSet& p, double dt) {

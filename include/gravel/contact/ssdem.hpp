@@ -129,8 +129,14 @@ class Ssdem {
  private:
   /// The narrow phase, the law for every touching pair and the sums per body (evaluate.cpp).
   void pair_pass(double dt);
-  /// Each body's candidate pairs (after a rebuild, when several threads sum the forces).
-  void build_incidence();
+  /// For `threads` threads sharing the sweep: which bodies have pairs on more than one thread
+  /// (pair_shared_, shared_bodies_), and those bodies' candidate pairs (after a rebuild).
+  void build_incidence(int threads);
+  /// Thread t of `threads` sweeps chunks [first_chunk(t), first_chunk(t + 1)) of the candidates.
+  [[nodiscard]] static std::size_t first_chunk(std::size_t n_chunks, int t, int threads) {
+    return n_chunks * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+  }
+  static constexpr std::size_t kChunkPairs = 8192;  // candidates per chunk of the sweep (evaluate.cpp)
   /// fast_ for bodies [begin, end) with the step dt; whether any is fast.
   bool flag_fast(std::size_t begin, std::size_t end, double dt);
   void collect_stats(const parallel::Communicator& comm);
@@ -154,10 +160,14 @@ class Ssdem {
   std::vector<Load> loads_;               // per body (ghosts too), this step
   std::vector<std::uint8_t> fast_;        // per body: could close a pair by a quarter of its radius in a step
   bool any_local_fast_ = false;           // some local body is (predict())
-  // For the per-body sums on several threads: each body's candidate pairs in pair order (k << 1 | 1 when
-  // the body is the pair's b).
-  std::vector<std::uint32_t> incidence_offset_, incidence_;
+  // For the per-body sums on several threads (evaluate.cpp): a body whose pairs all fall to one thread
+  // has its forces added by that thread; the others' ("shared") are gathered after the sweep, from their
+  // candidate pairs in pair order (k << 1 | 1 when the body is the pair's b).
+  std::vector<std::uint8_t> pair_shared_;       // per candidate: 1 its a is shared, 2 its b
+  std::vector<std::uint32_t> shared_bodies_;
+  std::vector<std::uint32_t> incidence_offset_, incidence_;  // of the shared bodies only
   bool incidence_stale_ = true;  // the pair list changed since they were built
+  int incidence_threads_ = 0;    // the thread count they were built for
   PairResults results_;                         // per candidate pair, this step (several threads)
   std::vector<PairTotals> chunk_totals_;            // per chunk of candidates, this step (evaluate.cpp)
   std::vector<SweepResult> chunk_sweeps_;

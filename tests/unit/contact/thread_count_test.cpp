@@ -1,5 +1,6 @@
 // The contact pass gives the same bits on any number of threads: one thread sums the forces per body in
-// pair order as the sweep goes, several gather each body's pairs in the same order (evaluate.cpp).
+// pair order as the sweep goes; several add those of the bodies whose pairs are all their own the same way
+// and gather the others' pairs afterwards in the same order (evaluate.cpp).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -46,17 +47,22 @@ Outcome run(int threads) {
   return out;
 }
 
-TEST(ThreadCount, OneAndTwoThreadsGiveTheSameBits) {
-  const Outcome one = run(1), two = run(2);
+// Two and three threads: each thread's own bodies summed as it sweeps, the bodies on the seams between
+// the threads' runs of pairs gathered afterwards (three threads: uneven runs, two seams).
+TEST(ThreadCount, OneTwoAndThreeThreadsGiveTheSameBits) {
+  const Outcome one = run(1);
   std::printf("%llu touching pairs after 10 steps\n", static_cast<unsigned long long>(one.touching));
   ASSERT_GT(one.candidates, 50000u) << "the scene must exercise the threaded sweep and per-body sums";
-  EXPECT_EQ(one.touching, two.touching);
-  EXPECT_EQ(one.dissipated, two.dissipated);
-  ASSERT_EQ(one.id, two.id);
-  std::size_t differ = 0;
-  for (std::size_t i = 0; i < one.id.size(); ++i)
-    differ += one.acceleration[i] != two.acceleration[i] || one.spin_rate[i] != two.spin_rate[i];
-  EXPECT_EQ(differ, 0u);
+  for (const int threads : {2, 3}) {
+    const Outcome other = run(threads);
+    EXPECT_EQ(one.touching, other.touching) << threads << " threads";
+    EXPECT_EQ(one.dissipated, other.dissipated) << threads << " threads";
+    ASSERT_EQ(one.id, other.id);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < one.id.size(); ++i)
+      differ += one.acceleration[i] != other.acceleration[i] || one.spin_rate[i] != other.spin_rate[i];
+    EXPECT_EQ(differ, 0u) << threads << " threads";
+  }
 }
 
 }  // namespace
