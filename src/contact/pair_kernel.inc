@@ -407,42 +407,32 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
       out.overlap_ratio[o] = B.overlap[l] / (B.ra[l] < B.rb[l] ? B.ra[l] : B.rb[l]);
     }
   }
+  // Lane l's force and torques: added to a's or b's loads, or written for the pair.
+  const auto add_to_a = [&](Load& a, int l) {
+    a.force.x() += B.fx[l], a.force.y() += B.fy[l], a.force.z() += B.fz[l];
+    a.torque.x() += B.tax[l], a.torque.y() += B.tay[l], a.torque.z() += B.taz[l];
+  };
+  const auto add_to_b = [&](Load& b, int l) {
+    b.force.x() -= B.fx[l], b.force.y() -= B.fy[l], b.force.z() -= B.fz[l];
+    b.torque.x() += B.tbx[l], b.torque.y() += B.tby[l], b.torque.z() += B.tbz[l];
+  };
+  const auto write_pair = [&](int l) {
+    const std::size_t o = at(l) * out.force_stride;
+    out.fx[o] = B.fx[l], out.fy[o] = B.fy[l], out.fz[o] = B.fz[l];
+    out.tax[o] = B.tax[l], out.tay[o] = B.tay[l], out.taz[o] = B.taz[l];
+    out.tbx[o] = B.tbx[l], out.tby[o] = B.tby[l], out.tbz[o] = B.tbz[l];
+  };
   if (Load* loads = out.loads; loads != nullptr && out.shared != nullptr) {
     for (int l = 0; l < count; ++l) {
       const std::uint8_t shared = out.shared[idx[l]];
-      if ((shared & 1u) == 0) {
-        Load& a = loads[pa[idx[l]]];
-        a.force.x() += B.fx[l], a.force.y() += B.fy[l], a.force.z() += B.fz[l];
-        a.torque.x() += B.tax[l], a.torque.y() += B.tay[l], a.torque.z() += B.taz[l];
-      }
-      if ((shared & 2u) == 0) {
-        Load& b = loads[pb[idx[l]]];
-        b.force.x() -= B.fx[l], b.force.y() -= B.fy[l], b.force.z() -= B.fz[l];
-        b.torque.x() += B.tbx[l], b.torque.y() += B.tby[l], b.torque.z() += B.tbz[l];
-      }
-      if (shared != 0) {
-        const std::size_t o = at(l) * out.force_stride;
-        out.fx[o] = B.fx[l], out.fy[o] = B.fy[l], out.fz[o] = B.fz[l];
-        out.tax[o] = B.tax[l], out.tay[o] = B.tay[l], out.taz[o] = B.taz[l];
-        out.tbx[o] = B.tbx[l], out.tby[o] = B.tby[l], out.tbz[o] = B.tbz[l];
-      }
+      if ((shared & 1u) == 0) add_to_a(loads[pa[idx[l]]], l);
+      if ((shared & 2u) == 0) add_to_b(loads[pb[idx[l]]], l);
+      if (shared != 0) write_pair(l);
     }
   } else if (loads != nullptr) {
-    for (int l = 0; l < count; ++l) {
-      Load& a = loads[pa[idx[l]]];
-      Load& b = loads[pb[idx[l]]];
-      a.force.x() += B.fx[l], a.force.y() += B.fy[l], a.force.z() += B.fz[l];
-      b.force.x() -= B.fx[l], b.force.y() -= B.fy[l], b.force.z() -= B.fz[l];
-      a.torque.x() += B.tax[l], a.torque.y() += B.tay[l], a.torque.z() += B.taz[l];
-      b.torque.x() += B.tbx[l], b.torque.y() += B.tby[l], b.torque.z() += B.tbz[l];
-    }
+    for (int l = 0; l < count; ++l) add_to_a(loads[pa[idx[l]]], l), add_to_b(loads[pb[idx[l]]], l);
   } else {
-    for (int l = 0; l < count; ++l) {
-      const std::size_t o = at(l) * out.force_stride;
-      out.fx[o] = B.fx[l], out.fy[o] = B.fy[l], out.fz[o] = B.fz[l];
-      out.tax[o] = B.tax[l], out.tay[o] = B.tay[l], out.taz[o] = B.taz[l];
-      out.tbx[o] = B.tbx[l], out.tby[o] = B.tby[l], out.tbz[o] = B.tbz[l];
-    }
+    for (int l = 0; l < count; ++l) write_pair(l);
   }
   for (int l = 0; l < count; ++l) {
     double* h = records + static_cast<std::size_t>(slot[idx[l]]) * kHistoryDoubles;
