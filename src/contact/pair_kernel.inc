@@ -106,6 +106,12 @@ Constants constants_of(const gravel::contact::detail::KernelLaw& law) {
           law.tangential, law.cundall_strack, law.rolling, law.twisting};
 }
 
+/// Asks for both cache lines of body i.
+inline void prefetch_body(const double* bodies, std::size_t i) {
+  __builtin_prefetch(bodies + gravel::contact::kBodyDoubles * i);
+  __builtin_prefetch(bodies + gravel::contact::kBodyDoubles * i + 8);
+}
+
 /// Asks for the history record at position p (one or two cache lines).
 inline void prefetch_record(const double* records, std::size_t p) {
   const double* h = records + p * gravel::contact::kHistoryDoubles;
@@ -114,21 +120,24 @@ inline void prefetch_record(const double* records, std::size_t p) {
 }
 
 #if defined(__AVX512F__)
+/// Four registers of two 4-double records each (q[j] = record j, then record j + 4) as four columns,
+/// c[f] = field f of records 0..7; applied to 8-double rows, c[f] holds fields f (low half) and f + 4
+/// (high half) of rows 0..3.
+inline void transpose4(const __m512d* q, __m512d* c) {
+  const __m512d t0 = _mm512_unpacklo_pd(q[0], q[1]), t1 = _mm512_unpackhi_pd(q[0], q[1]);
+  const __m512d t2 = _mm512_unpacklo_pd(q[2], q[3]), t3 = _mm512_unpackhi_pd(q[2], q[3]);
+  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  c[0] = _mm512_permutex2var_pd(t0, even, t2), c[2] = _mm512_permutex2var_pd(t0, odd, t2);
+  c[1] = _mm512_permutex2var_pd(t1, even, t3), c[3] = _mm512_permutex2var_pd(t1, odd, t3);
+}
+
 /// c[f] = (r[0][f], ..., r[7][f]): eight rows of eight doubles as eight columns (its own inverse).
 inline void transpose8(const __m512d* r, __m512d* c) {
-  const __m512d t0 = _mm512_unpacklo_pd(r[0], r[1]), t1 = _mm512_unpackhi_pd(r[0], r[1]);
-  const __m512d t2 = _mm512_unpacklo_pd(r[2], r[3]), t3 = _mm512_unpackhi_pd(r[2], r[3]);
-  const __m512d t4 = _mm512_unpacklo_pd(r[4], r[5]), t5 = _mm512_unpackhi_pd(r[4], r[5]);
-  const __m512d t6 = _mm512_unpacklo_pd(r[6], r[7]), t7 = _mm512_unpackhi_pd(r[6], r[7]);
-  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  const __m512d u0 = _mm512_permutex2var_pd(t0, lo, t2), u1 = _mm512_permutex2var_pd(t0, hi, t2);
-  const __m512d u2 = _mm512_permutex2var_pd(t1, lo, t3), u3 = _mm512_permutex2var_pd(t1, hi, t3);
-  const __m512d u4 = _mm512_permutex2var_pd(t4, lo, t6), u5 = _mm512_permutex2var_pd(t4, hi, t6);
-  const __m512d u6 = _mm512_permutex2var_pd(t5, lo, t7), u7 = _mm512_permutex2var_pd(t5, hi, t7);
-  c[0] = _mm512_shuffle_f64x2(u0, u4, 0x44), c[4] = _mm512_shuffle_f64x2(u0, u4, 0xEE);
-  c[2] = _mm512_shuffle_f64x2(u1, u5, 0x44), c[6] = _mm512_shuffle_f64x2(u1, u5, 0xEE);
-  c[1] = _mm512_shuffle_f64x2(u2, u6, 0x44), c[5] = _mm512_shuffle_f64x2(u2, u6, 0xEE);
-  c[3] = _mm512_shuffle_f64x2(u3, u7, 0x44), c[7] = _mm512_shuffle_f64x2(u3, u7, 0xEE);
+  __m512d u[4], v[4];  // rows 0-3 and 4-7: fields f and f + 4 in each
+  transpose4(r, u);
+  transpose4(r + 4, v);
+  for (int f = 0; f < 4; ++f)
+    c[f] = _mm512_shuffle_f64x2(u[f], v[f], 0x44), c[f + 4] = _mm512_shuffle_f64x2(u[f], v[f], 0xEE);
 }
 
 /// Eight doubles from offset `at` of eight records (row j at base + stride * index[j] + at), as columns
@@ -483,14 +492,9 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
   const __m512i one = _mm512_set1_epi32(1);
   for (; i + 16 <= m; i += 16) {
     const std::size_t k0 = s + static_cast<std::size_t>(i);
-    for (std::size_t j = k0 + kAhead; j < std::min(n_pairs, k0 + kAhead + 16); ++j) {
-      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[j]));
-      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[j]) + 8);
-    }
-    if (k0 + kAhead < n_pairs) {  // a changes every few candidates and mostly stays in the cache
-      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pa[k0 + kAhead]));
-      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pa[k0 + kAhead]) + 8);
-    }
+    for (std::size_t j = k0 + kAhead; j < std::min(n_pairs, k0 + kAhead + 16); ++j) prefetch_body(bodies, pb[j]);
+    // a changes every few candidates and mostly stays in the cache
+    if (k0 + kAhead < n_pairs) prefetch_body(bodies, pa[k0 + kAhead]);
     __mmask16 touching = 0;
     for (int half = 0; half < 2; ++half) {
       __m512d dx, dy, dz, sum;
@@ -504,15 +508,13 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
           const __m256d hi = _mm256_loadu_pd(bodies + kBodyDoubles * static_cast<std::size_t>(index[j + 4]));
           q[j] = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
         }
-        const __m512d t0 = _mm512_unpacklo_pd(q[0], q[1]), t1 = _mm512_unpackhi_pd(q[0], q[1]);
-        const __m512d t2 = _mm512_unpacklo_pd(q[2], q[3]), t3 = _mm512_unpackhi_pd(q[2], q[3]);
-        const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-        const __m512d x = _mm512_permutex2var_pd(t0, even, t2), z = _mm512_permutex2var_pd(t0, odd, t2);
-        const __m512d y = _mm512_permutex2var_pd(t1, even, t3), r = _mm512_permutex2var_pd(t1, odd, t3);
+        __m512d c[4];  // x, y, z, R of the eight
+        transpose4(q, c);
         if (side == 0) {
-          dx = x, dy = y, dz = z, sum = r;
+          dx = c[0], dy = c[1], dz = c[2], sum = c[3];
         } else {
-          dx = _mm512_sub_pd(x, dx), dy = _mm512_sub_pd(y, dy), dz = _mm512_sub_pd(z, dz), sum = _mm512_add_pd(sum, r);
+          dx = _mm512_sub_pd(c[0], dx), dy = _mm512_sub_pd(c[1], dy), dz = _mm512_sub_pd(c[2], dz);
+          sum = _mm512_add_pd(sum, c[3]);
         }
       }
       const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
@@ -532,10 +534,7 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
 #endif
   for (; i < m; ++i) {
     const std::size_t k = s + static_cast<std::size_t>(i);
-    if (k + kAhead < n_pairs) {
-      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[k + kAhead]));
-      __builtin_prefetch(bodies + kBodyDoubles * static_cast<std::size_t>(pb[k + kAhead]) + 8);
-    }
+    if (k + kAhead < n_pairs) prefetch_body(bodies, pb[k + kAhead]);
     const double* A = bodies + kBodyDoubles * static_cast<std::size_t>(pa[k]);
     const double* B = bodies + kBodyDoubles * static_cast<std::size_t>(pb[k]);
     const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];

@@ -113,6 +113,7 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
   }
   std::size_t total = 0;
   for (const auto& f : found) total += f.size();
+  contacts_.clear();  // every pair's history is set below: none of the old list's need keeping
   contacts_.resize(total);
   std::size_t k = 0;
   const dem::History fresh;

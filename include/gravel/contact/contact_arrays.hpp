@@ -31,9 +31,11 @@ struct ContactArrays {
   void clear() { resize(0); }
   /// Pairs [0, min(n, size())) keep their histories; the records return to pair order.
   void resize(std::size_t n) {
-    std::vector<std::uint32_t> in_order(size());
-    std::iota(in_order.begin(), in_order.end(), 0u);
-    place_records(in_order);
+    if (std::min(n, size()) > 0) {  // nothing kept: nothing to move
+      std::vector<std::uint32_t> in_order(size());
+      std::iota(in_order.begin(), in_order.end(), 0u);
+      place_records(in_order);
+    }
     a.resize(n), b.resize(n), age.resize(n), slot.resize(n);
     std::iota(slot.begin(), slot.end(), 0u);
     records.resize(n * kHistoryDoubles);
@@ -49,7 +51,7 @@ struct ContactArrays {
     place_records(place);
   }
   [[nodiscard]] double* record(std::size_t k) { return at(slot[k]); }
-  [[nodiscard]] const double* record(std::size_t k) const { return records.data() + std::size_t{slot[k]} * kHistoryDoubles; }
+  [[nodiscard]] const double* record(std::size_t k) const { return at(slot[k]); }
   [[nodiscard]] double energy(std::size_t k) const { return record(k)[kEnergy]; }
 
   [[nodiscard]] dem::History history(std::size_t k) const {
@@ -74,6 +76,7 @@ struct ContactArrays {
 
  private:
   double* at(std::size_t position) { return records.data() + position * kHistoryDoubles; }
+  [[nodiscard]] const double* at(std::size_t position) const { return records.data() + position * kHistoryDoubles; }
   /// Moves pair k's record to position place[k] (a permutation), in place, one cycle at a time: a
   /// second copy of the records would double their memory at every rebuild.
   void place_records(const std::vector<std::uint32_t>& place) {
