@@ -8,7 +8,7 @@
 // with the unnormalised Rodrigues form c v + k x v + (k.v) k / (1 + c), which needs no square root.
 
 #include <cmath>
-#if defined(__AVX512F__)
+#if defined(__AVX2__)
 #include <immintrin.h>
 #endif
 
@@ -150,6 +150,52 @@ inline void gather8(const double* base, std::size_t stride, const std::uint32_t*
   for (int f = 0; f < 8; ++f)
     if (out[f] != nullptr) _mm512_store_pd(out[f] + l, col[f]);
 }
+#elif defined(__AVX2__)
+/// c[f] = (r[0][f], ..., r[3][f]): four rows of four doubles as four columns (its own inverse).
+inline void transpose4(const __m256d* r, __m256d* c) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+  c[0] = _mm256_permute2f128_pd(t0, t2, 0x20), c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c[2] = _mm256_permute2f128_pd(t0, t2, 0x31), c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+/// Four doubles from offset `at` of four records (row j at base + stride * index[j] + at), as columns
+/// stored to out[f] + l for the fields f with out[f] != nullptr.
+inline void gather4(const double* base, std::size_t stride, const std::uint32_t* index, int at, double* const* out,
+                    int l) {
+  __m256d row[4], col[4];
+  for (int j = 0; j < 4; ++j) row[j] = _mm256_loadu_pd(base + stride * index[j] + at);
+  transpose4(row, col);
+  for (int f = 0; f < 4; ++f)
+    if (out[f] != nullptr) _mm256_store_pd(out[f] + l, col[f]);
+}
+
+/// pshufb patterns that move the 32-bit lanes set in a 4-bit mask to the front, in order (AVX2 has no
+/// compress instruction).
+struct CompressTable {
+  alignas(16) std::uint8_t pattern[16][16];
+};
+constexpr CompressTable make_compress_table() {
+  CompressTable t{};
+  for (int mask = 0; mask < 16; ++mask) {
+    int out = 0;
+    for (int lane = 0; lane < 4; ++lane) {
+      if (((mask >> lane) & 1) == 0) continue;
+      for (int byte = 0; byte < 4; ++byte) t.pattern[mask][4 * out + byte] = static_cast<std::uint8_t>(4 * lane + byte);
+      ++out;
+    }
+    for (int byte = 4 * out; byte < 16; ++byte) t.pattern[mask][byte] = 0x80;  // zero
+  }
+  return t;
+}
+inline constexpr CompressTable kCompress = make_compress_table();
+
+/// Appends the lanes of `values` set in `mask` (4 bits) to list[n...] (writes 4 entries), n counted up.
+inline void compress4(__m128i values, unsigned mask, std::uint32_t* list, int& n) {
+  const __m128i pattern = _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.pattern[mask]));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(list + n), _mm_shuffle_epi8(values, pattern));
+  n += __builtin_popcount(mask);
+}
 #endif
 
 /// Lanes [0, count) of the block: the bodies and histories of pairs idx[0..count).
@@ -177,6 +223,30 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
     }
     gather8(records, kHistoryDoubles, is, 0, 0xFF, history[0], first);
     gather8(records, kHistoryDoubles, is, 8, 0x03, history[1], first);
+  }
+#elif defined(__AVX2__)
+  // Four lanes at a time, each record read as 4-double rows and turned into columns (vgatherdpd is slow
+  // on AMD, and the compiler's scalar gathers insert one element at a time).
+  static_assert(kBodyDoubles == 16);
+  double* const body_a[4][4] = {{B.xa, B.ya, B.za, B.ra}, {B.vxa, B.vya, B.vza, B.ma},
+                                {B.wxa, B.wya, B.wza, B.hxa}, {B.hya, B.hza, nullptr, nullptr}};
+  double* const body_b[4][4] = {{B.xb, B.yb, B.zb, B.rb}, {B.vxb, B.vyb, B.vzb, B.mb},
+                                {B.wxb, B.wyb, B.wzb, B.hxb}, {B.hyb, B.hzb, nullptr, nullptr}};
+  double* const history[2][4] = {{B.shx, B.shy, B.shz, B.nox}, {B.noy, B.noz, B.rox, B.roy}};
+  for (; first + 4 <= count; first += 4) {
+    std::uint32_t ia[4], ib[4], is[4];
+    for (int j = 0; j < 4; ++j) ia[j] = pa[idx[first + j]], ib[j] = pb[idx[first + j]], is[j] = slot[idx[first + j]];
+    for (int part = 0; part < 4; ++part) {
+      gather4(bodies, kBodyDoubles, ia, 4 * part, body_a[part], first);
+      gather4(bodies, kBodyDoubles, ib, 4 * part, body_b[part], first);
+    }
+    gather4(records, kHistoryDoubles, is, 0, history[0], first);
+    gather4(records, kHistoryDoubles, is, 4, history[1], first);
+    // The last two fields as 2-double rows: four doubles from field 8 would read past the last record.
+    __m128d row[4];
+    for (int j = 0; j < 4; ++j) row[j] = _mm_loadu_pd(records + kHistoryDoubles * static_cast<std::size_t>(is[j]) + kRollZ);
+    _mm256_store_pd(B.roz + first, _mm256_set_m128d(_mm_unpacklo_pd(row[2], row[3]), _mm_unpacklo_pd(row[0], row[1])));
+    _mm256_store_pd(B.twist + first, _mm256_set_m128d(_mm_unpackhi_pd(row[2], row[3]), _mm_unpackhi_pd(row[0], row[1])));
   }
 #endif
 #pragma omp simd
@@ -439,11 +509,62 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
       if (shared != 0) write_pair(l);
     }
   } else if (loads != nullptr) {
-    for (int l = 0; l < count; ++l) add_to_a(loads[pa[idx[l]]], l), add_to_b(loads[pb[idx[l]]], l);
+    int l = 0;
+#if defined(__AVX2__) && !defined(__AVX512F__)
+    // Four lanes at a time, each side's six sums as a 4- and a 2-double add (a Load is six doubles: force,
+    // then torque); lane by lane, a before b, so each body's sums are added in the same order as below.
+    static_assert(sizeof(Load) == 6 * sizeof(double));
+    const __m256d negate = _mm256_set1_pd(-0.0);
+    for (; l + 4 <= count; l += 4) {
+      __m256d col[4], on_a[4], on_b[4], torques[4];  // rows: F_a, T_a.x | F_b, T_b.x | T_a.yz, T_b.yz
+      col[0] = _mm256_load_pd(B.fx + l), col[1] = _mm256_load_pd(B.fy + l), col[2] = _mm256_load_pd(B.fz + l);
+      col[3] = _mm256_load_pd(B.tax + l);
+      transpose4(col, on_a);
+      for (int f = 0; f < 3; ++f) col[f] = _mm256_xor_pd(col[f], negate);
+      col[3] = _mm256_load_pd(B.tbx + l);
+      transpose4(col, on_b);
+      col[0] = _mm256_load_pd(B.tay + l), col[1] = _mm256_load_pd(B.taz + l);
+      col[2] = _mm256_load_pd(B.tby + l), col[3] = _mm256_load_pd(B.tbz + l);
+      transpose4(col, torques);
+      for (int j = 0; j < 4; ++j) {
+        double* a = reinterpret_cast<double*>(loads + pa[idx[l + j]]);
+        _mm256_storeu_pd(a, _mm256_add_pd(_mm256_loadu_pd(a), on_a[j]));
+        _mm_storeu_pd(a + 4, _mm_add_pd(_mm_loadu_pd(a + 4), _mm256_castpd256_pd128(torques[j])));
+        double* b = reinterpret_cast<double*>(loads + pb[idx[l + j]]);
+        _mm256_storeu_pd(b, _mm256_add_pd(_mm256_loadu_pd(b), on_b[j]));
+        _mm_storeu_pd(b + 4, _mm_add_pd(_mm_loadu_pd(b + 4), _mm256_extractf128_pd(torques[j], 1)));
+      }
+    }
+#endif
+    for (; l < count; ++l) add_to_a(loads[pa[idx[l]]], l), add_to_b(loads[pb[idx[l]]], l);
   } else {
     for (int l = 0; l < count; ++l) write_pair(l);
   }
-  for (int l = 0; l < count; ++l) {
+  int l = 0;
+#if defined(__AVX2__) && !defined(__AVX512F__)
+  // Four lanes at a time: the columns turned back into rows, stored four fields at a time.
+  static_assert(kNormalX == 3 && kRollZ == 8 && kEnergy == 10 && kHistoryDoubles == 11);
+  for (; l + 4 <= count; l += 4) {
+    double* h[4];
+    for (int j = 0; j < 4; ++j) h[j] = records + static_cast<std::size_t>(slot[idx[l + j]]) * kHistoryDoubles;
+    const double* const columns[3][4] = {{B.shx, B.shy, B.shz, B.nx}, {B.ny, B.nz, B.rox, B.roy},
+                                         {B.roz, B.twist, B.held, B.held}};
+    for (int part = 0; part < 3; ++part) {
+      __m256d col[4], row[4];
+      for (int f = 0; f < 4; ++f) col[f] = _mm256_load_pd(columns[part][f] + l);
+      transpose4(col, row);
+      for (int j = 0; j < 4; ++j) {
+        if (part < 2) {
+          _mm256_storeu_pd(h[j] + 4 * part, row[j]);
+        } else {  // three fields left: four would overwrite the next record's first
+          _mm_storeu_pd(h[j] + kRollZ, _mm256_castpd256_pd128(row[j]));
+          _mm_store_sd(h[j] + kEnergy, _mm256_extractf128_pd(row[j], 1));
+        }
+      }
+    }
+  }
+#endif
+  for (; l < count; ++l) {
     double* h = records + static_cast<std::size_t>(slot[idx[l]]) * kHistoryDoubles;
     h[kShearX] = B.shx[l], h[kShearY] = B.shy[l], h[kShearZ] = B.shz[l];
     h[kNormalX] = B.nx[l], h[kNormalY] = B.ny[l], h[kNormalZ] = B.nz[l];
@@ -530,6 +651,42 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
     _mm512_storeu_si512(ended + n_ended, _mm512_maskz_compress_epi32(gone, k));
     n_ended += __builtin_popcount(gone);
     _mm512_storeu_si512(age + k0, _mm512_maskz_add_epi32(touching, old_age, one));
+  }
+#elif defined(__AVX2__)
+  // 8 candidates at a time, as above with 4-wide registers; the lists compressed by table.
+  const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  for (; i + 8 <= m; i += 8) {
+    const std::size_t k0 = s + static_cast<std::size_t>(i);
+    for (std::size_t j = k0 + kAhead; j < std::min(n_pairs, k0 + kAhead + 8); ++j) prefetch_body(bodies, pb[j]);
+    if (k0 + kAhead < n_pairs) prefetch_body(bodies, pa[k0 + kAhead]);
+    unsigned touching = 0;
+    for (int half = 0; half < 2; ++half) {
+      __m256d c[2][4];  // x, y, z, R of the four a's and the four b's
+      for (int side = 0; side < 2; ++side) {
+        const std::uint32_t* index = (side == 0 ? pa : pb) + k0 + 4 * half;
+        __m256d row[4];
+        for (int j = 0; j < 4; ++j) row[j] = _mm256_loadu_pd(bodies + kBodyDoubles * static_cast<std::size_t>(index[j]));
+        transpose4(row, c[side]);
+      }
+      const __m256d dx = _mm256_sub_pd(c[1][0], c[0][0]), dy = _mm256_sub_pd(c[1][1], c[0][1]);
+      const __m256d dz = _mm256_sub_pd(c[1][2], c[0][2]), sum = _mm256_add_pd(c[0][3], c[1][3]);
+      const __m256d d2 = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dx, dx)));
+      touching |= static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(sum, sum), _CMP_LT_OQ)))
+                  << (4 * half);
+    }
+    const __m256i old_age = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(age + k0));
+    const unsigned idle = static_cast<unsigned>(
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(old_age, _mm256_setzero_si256()))));
+    const unsigned gone = ~idle & ~touching & 0xFFu;
+    const __m256i touch_lanes = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(static_cast<int>(touching)), bit), bit);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(age + k0),
+                        _mm256_and_si256(_mm256_add_epi32(old_age, _mm256_set1_epi32(1)), touch_lanes));
+    const __m128i k_lo = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k0)), _mm_setr_epi32(0, 1, 2, 3));
+    const __m128i k_hi = _mm_add_epi32(k_lo, _mm_set1_epi32(4));
+    compress4(k_lo, touching & 15u, list, n);
+    compress4(k_hi, touching >> 4, list, n);
+    compress4(k_lo, gone & 15u, ended, n_ended);
+    compress4(k_hi, gone >> 4, ended, n_ended);
   }
 #endif
   for (; i < m; ++i) {
