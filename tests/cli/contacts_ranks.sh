@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
 # SSDEM contacts over MPI ranks, end to end. One settling scene — a cold cloud of 1000 equal spheres
 # collapsing under tree gravity onto soft-sphere contacts — run on 1, 2 and 4 ranks:
-#  1. the same statistics of the final, mostly settled pile on every rank count, within 1 % of 1 rank:
-#     contact count, packing fraction and settled radius (defined in the Python below). The runs differ
-#     in round-off only (other essential trees, other pair orders), which the granular flow amplifies, so
-#     only statistics can agree;
+#  1. the same statistics of the final, settled pile on every rank count: packing fraction and settled
+#     radius within 1 % of 1 rank, the contact count within 2 % (all defined in the Python below). The
+#     runs differ in round-off only (other essential trees, other pair orders), which the granular flow
+#     amplifies, so only statistics can agree. The contact count of a jammed pile of 1000 spheres is the
+#     noisiest of the three: at rest (step 10000 on), three round-off realisations (1, 2 and 4 ranks,
+#     2026-12-21) held 1608, 1628 and 1592 contacts, a spread of 1.2 %, while their packing fractions and
+#     radii agreed to 0.03 %; 1 % would fail on chance alone (4000 spheres, for half that spread, would
+#     take five times as long);
 #  2. a restart on the same rank count continues bit for bit: each run writes a checkpoint half way, in
 #     the middle of the settling (hundreds of contacts with tangential, rolling and twisting springs in
 #     their histories); continuing from it must reproduce the final positions, velocities and spins of
 #     the uninterrupted run exactly (1 and 2 ranks).
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
-STEPS=${CONTACTS_RANKS_STEPS:-8000}
+STEPS=${CONTACTS_RANKS_STEPS:-12000}
 HALF=$((STEPS / 2))
 # The physics of tests/validation/ssdem_rubble_pile_test.cpp (strong damping and friction: the pile is at
-# rest, its contacts no longer changing, from about step 8000), except max_speed: the free fall of the
+# rest, its contacts no longer changing, from about step 10000: 1607-1609 contacts on 1 rank from there to
+# step 16000, while at step 8000 they were still 1 % short of that), except max_speed: the free fall of the
 # cloud's surface to a random close packing (0.154 m/s for 1000 spheres of 50 m at packing fraction 0.5)
 # rather than that test's escape speed (0.527 m/s) — 3.4 times fewer steps, at the price of overlaps up to
 # ~1.1 % of a radius in the collapse (the guard warns only from 3 %).
@@ -93,6 +98,7 @@ def stats(path):
         phi = float(np.mean([any(np.linalg.norm(x[j] - p) < r[j] for j in h) for p, h in zip(points, hits)]))
     return contacts, phi, r50
 names = ("contacts", "packing fraction", "settled radius [m]")
+tolerance = {"contacts": 0.02, "packing fraction": 0.01, "settled radius [m]": 0.01}
 ref = stats(sys.argv[1])
 bad = 0
 for path in sys.argv[1:]:
@@ -100,12 +106,12 @@ for path in sys.argv[1:]:
     line = "  ".join(f"{n} {v:.6g} ({100 * (v / r - 1):+.2f} %)" for n, v, r in zip(names, s, ref))
     print(f"{path}: {line}")
     for n, v, r in zip(names, s, ref):
-        if abs(v / r - 1) > 0.01:
-            print(f"  {n} differs from 1 rank by more than 1 %", file=sys.stderr)
+        if abs(v / r - 1) > tolerance[n]:
+            print(f"  {n} differs from 1 rank by more than {100 * tolerance[n]:.0f} %", file=sys.stderr)
             bad += 1
 sys.exit(1 if bad else 0)
 PY
-$PY stats.py ranks1/$final ranks2/$final ranks4/$final || fail "statistics differ between rank counts by more than 1 %"
+$PY stats.py ranks1/$final ranks2/$final ranks4/$final || fail "statistics differ between rank counts by more than their tolerances"
 
 # Restart from the half-way checkpoint on the same rank count, into a fresh folder.
 for np in 1 2; do
