@@ -160,14 +160,16 @@ inline void transpose4(const __m256d* r, __m256d* c) {
 }
 
 /// Four doubles from offset `at` of four records (row j at base + stride * index[j] + at), as columns
-/// stored to out[f] + l for the fields f with out[f] != nullptr.
-inline void gather4(const double* base, std::size_t stride, const std::uint32_t* index, int at, double* const* out,
-                    int l) {
+/// stored to c0 + l, ..., c3 + l (c2 and c3 may be null: not stored). Always inlined, so that the
+/// null tests fold away.
+[[gnu::always_inline]] inline void gather4(const double* base, std::size_t stride, const std::uint32_t* index, int at,
+                                           int l, double* c0, double* c1, double* c2, double* c3) {
   __m256d row[4], col[4];
   for (int j = 0; j < 4; ++j) row[j] = _mm256_loadu_pd(base + stride * index[j] + at);
   transpose4(row, col);
-  for (int f = 0; f < 4; ++f)
-    if (out[f] != nullptr) _mm256_store_pd(out[f] + l, col[f]);
+  _mm256_store_pd(c0 + l, col[0]), _mm256_store_pd(c1 + l, col[1]);
+  if (c2 != nullptr) _mm256_store_pd(c2 + l, col[2]);
+  if (c3 != nullptr) _mm256_store_pd(c3 + l, col[3]);
 }
 
 /// pshufb patterns that move the 32-bit lanes set in a 4-bit mask to the front, in order (AVX2 has no
@@ -227,21 +229,21 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
 #elif defined(__AVX2__)
   // Four lanes at a time, each record read as 4-double rows and turned into columns (vgatherdpd is slow
   // on AMD, and the compiler's scalar gathers insert one element at a time).
-  static_assert(kBodyDoubles == 16);
-  double* const body_a[4][4] = {{B.xa, B.ya, B.za, B.ra}, {B.vxa, B.vya, B.vza, B.ma},
-                                {B.wxa, B.wya, B.wza, B.hxa}, {B.hya, B.hza, nullptr, nullptr}};
-  double* const body_b[4][4] = {{B.xb, B.yb, B.zb, B.rb}, {B.vxb, B.vyb, B.vzb, B.mb},
-                                {B.wxb, B.wyb, B.wzb, B.hxb}, {B.hyb, B.hzb, nullptr, nullptr}};
-  double* const history[2][4] = {{B.shx, B.shy, B.shz, B.nox}, {B.noy, B.noz, B.rox, B.roy}};
+  static_assert(kBodyDoubles == 16 && kNormalX == 3 && kRollZ == 8);
   for (; first + 4 <= count; first += 4) {
     std::uint32_t ia[4], ib[4], is[4];
     for (int j = 0; j < 4; ++j) ia[j] = pa[idx[first + j]], ib[j] = pb[idx[first + j]], is[j] = slot[idx[first + j]];
-    for (int part = 0; part < 4; ++part) {
-      gather4(bodies, kBodyDoubles, ia, 4 * part, body_a[part], first);
-      gather4(bodies, kBodyDoubles, ib, 4 * part, body_b[part], first);
-    }
-    gather4(records, kHistoryDoubles, is, 0, history[0], first);
-    gather4(records, kHistoryDoubles, is, 4, history[1], first);
+    const int l = first;
+    gather4(bodies, kBodyDoubles, ia, 0, l, B.xa, B.ya, B.za, B.ra);
+    gather4(bodies, kBodyDoubles, ia, 4, l, B.vxa, B.vya, B.vza, B.ma);
+    gather4(bodies, kBodyDoubles, ia, 8, l, B.wxa, B.wya, B.wza, B.hxa);
+    gather4(bodies, kBodyDoubles, ia, 12, l, B.hya, B.hza, nullptr, nullptr);
+    gather4(bodies, kBodyDoubles, ib, 0, l, B.xb, B.yb, B.zb, B.rb);
+    gather4(bodies, kBodyDoubles, ib, 4, l, B.vxb, B.vyb, B.vzb, B.mb);
+    gather4(bodies, kBodyDoubles, ib, 8, l, B.wxb, B.wyb, B.wzb, B.hxb);
+    gather4(bodies, kBodyDoubles, ib, 12, l, B.hyb, B.hzb, nullptr, nullptr);
+    gather4(records, kHistoryDoubles, is, 0, l, B.shx, B.shy, B.shz, B.nox);
+    gather4(records, kHistoryDoubles, is, 4, l, B.noy, B.noz, B.rox, B.roy);
     // The last two fields as 2-double rows: four doubles from field 8 would read past the last record.
     __m128d row[4];
     for (int j = 0; j < 4; ++j) row[j] = _mm_loadu_pd(records + kHistoryDoubles * static_cast<std::size_t>(is[j]) + kRollZ);
@@ -657,8 +659,12 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
   const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
   for (; i + 8 <= m; i += 8) {
     const std::size_t k0 = s + static_cast<std::size_t>(i);
-    for (std::size_t j = k0 + kAhead; j < std::min(n_pairs, k0 + kAhead + 8); ++j) prefetch_body(bodies, pb[j]);
-    if (k0 + kAhead < n_pairs) prefetch_body(bodies, pa[k0 + kAhead]);
+    if (k0 + kAhead + 8 <= n_pairs) {
+      for (int j = 0; j < 8; ++j) prefetch_body(bodies, pb[k0 + kAhead + j]);
+      prefetch_body(bodies, pa[k0 + kAhead]);
+    } else {
+      for (std::size_t j = k0 + kAhead; j < n_pairs; ++j) prefetch_body(bodies, pb[j]);
+    }
     unsigned touching = 0;
     for (int half = 0; half < 2; ++half) {
       __m256d c[2][4];  // x, y, z, R of the four a's and the four b's
