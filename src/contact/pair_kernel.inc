@@ -172,6 +172,14 @@ inline void transpose4(const __m256d* r, __m256d* c) {
   if (c3 != nullptr) _mm256_store_pd(c3 + l, col[3]);
 }
 
+/// The rows of lanes l..l + 3 of four columns: row[j] = (c0[l + j], c1[l + j], c2[l + j], c3[l + j]).
+[[gnu::always_inline]] inline void rows4(const double* c0, const double* c1, const double* c2, const double* c3, int l,
+                                         __m256d* row) {
+  const __m256d col[4] = {_mm256_load_pd(c0 + l), _mm256_load_pd(c1 + l), _mm256_load_pd(c2 + l),
+                          _mm256_load_pd(c3 + l)};
+  transpose4(col, row);
+}
+
 /// pshufb patterns that move the 32-bit lanes set in a 4-bit mask to the front, in order (AVX2 has no
 /// compress instruction).
 struct CompressTable {
@@ -516,24 +524,18 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
     // Four lanes at a time, each side's six sums as a 4- and a 2-double add (a Load is six doubles: force,
     // then torque); lane by lane, a before b, so each body's sums are added in the same order as below.
     static_assert(sizeof(Load) == 6 * sizeof(double));
-    const __m256d negate = _mm256_set1_pd(-0.0);
+    const __m256d negate_force = _mm256_setr_pd(-0.0, -0.0, -0.0, 0.0);
     for (; l + 4 <= count; l += 4) {
-      __m256d col[4], on_a[4], on_b[4], torques[4];  // rows: F_a, T_a.x | F_b, T_b.x | T_a.yz, T_b.yz
-      col[0] = _mm256_load_pd(B.fx + l), col[1] = _mm256_load_pd(B.fy + l), col[2] = _mm256_load_pd(B.fz + l);
-      col[3] = _mm256_load_pd(B.tax + l);
-      transpose4(col, on_a);
-      for (int f = 0; f < 3; ++f) col[f] = _mm256_xor_pd(col[f], negate);
-      col[3] = _mm256_load_pd(B.tbx + l);
-      transpose4(col, on_b);
-      col[0] = _mm256_load_pd(B.tay + l), col[1] = _mm256_load_pd(B.taz + l);
-      col[2] = _mm256_load_pd(B.tby + l), col[3] = _mm256_load_pd(B.tbz + l);
-      transpose4(col, torques);
+      __m256d on_a[4], on_b[4], torques[4];  // rows: F_a, T_a.x | F_b, T_b.x | T_a.yz, T_b.yz
+      rows4(B.fx, B.fy, B.fz, B.tax, l, on_a);
+      rows4(B.fx, B.fy, B.fz, B.tbx, l, on_b);
+      rows4(B.tay, B.taz, B.tby, B.tbz, l, torques);
       for (int j = 0; j < 4; ++j) {
         double* a = reinterpret_cast<double*>(loads + pa[idx[l + j]]);
         _mm256_storeu_pd(a, _mm256_add_pd(_mm256_loadu_pd(a), on_a[j]));
         _mm_storeu_pd(a + 4, _mm_add_pd(_mm_loadu_pd(a + 4), _mm256_castpd256_pd128(torques[j])));
         double* b = reinterpret_cast<double*>(loads + pb[idx[l + j]]);
-        _mm256_storeu_pd(b, _mm256_add_pd(_mm256_loadu_pd(b), on_b[j]));
+        _mm256_storeu_pd(b, _mm256_add_pd(_mm256_loadu_pd(b), _mm256_xor_pd(on_b[j], negate_force)));
         _mm_storeu_pd(b + 4, _mm_add_pd(_mm_loadu_pd(b + 4), _mm256_extractf128_pd(torques[j], 1)));
       }
     }
@@ -547,22 +549,17 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
   // Four lanes at a time: the columns turned back into rows, stored four fields at a time.
   static_assert(kNormalX == 3 && kRollZ == 8 && kEnergy == 10 && kHistoryDoubles == 11);
   for (; l + 4 <= count; l += 4) {
-    double* h[4];
-    for (int j = 0; j < 4; ++j) h[j] = records + static_cast<std::size_t>(slot[idx[l + j]]) * kHistoryDoubles;
-    const double* const columns[3][4] = {{B.shx, B.shy, B.shz, B.nx}, {B.ny, B.nz, B.rox, B.roy},
-                                         {B.roz, B.twist, B.held, B.held}};
-    for (int part = 0; part < 3; ++part) {
-      __m256d col[4], row[4];
-      for (int f = 0; f < 4; ++f) col[f] = _mm256_load_pd(columns[part][f] + l);
-      transpose4(col, row);
-      for (int j = 0; j < 4; ++j) {
-        if (part < 2) {
-          _mm256_storeu_pd(h[j] + 4 * part, row[j]);
-        } else {  // three fields left: four would overwrite the next record's first
-          _mm_storeu_pd(h[j] + kRollZ, _mm256_castpd256_pd128(row[j]));
-          _mm_store_sd(h[j] + kEnergy, _mm256_extractf128_pd(row[j], 1));
-        }
-      }
+    __m256d first[4], second[4], last[4];  // fields 0-3, 4-7 and 8-10 of the four records
+    rows4(B.shx, B.shy, B.shz, B.nx, l, first);
+    rows4(B.ny, B.nz, B.rox, B.roy, l, second);
+    rows4(B.roz, B.twist, B.held, B.held, l, last);
+    for (int j = 0; j < 4; ++j) {
+      double* h = records + static_cast<std::size_t>(slot[idx[l + j]]) * kHistoryDoubles;
+      _mm256_storeu_pd(h, first[j]);
+      _mm256_storeu_pd(h + 4, second[j]);
+      // three fields left: four would overwrite the next record's first
+      _mm_storeu_pd(h + kRollZ, _mm256_castpd256_pd128(last[j]));
+      _mm_store_sd(h + kEnergy, _mm256_extractf128_pd(last[j], 1));
     }
   }
 #endif
