@@ -10,7 +10,7 @@
 #     radii agreed to 0.03 %; 1 % would fail on chance alone (4000 spheres, for half that spread, would
 #     take five times as long);
 #  2. a restart on the same rank count continues bit for bit: each run writes a checkpoint half way, in
-#     the middle of the settling (hundreds of contacts with tangential, rolling and twisting springs in
+#     the middle of the settling (about 1500 contacts with tangential, rolling and twisting springs in
 #     their histories); continuing from it must reproduce the final positions, velocities and spins of
 #     the uninterrupted run exactly (1 and 2 ranks).
 GRAVEL=$1
