@@ -79,6 +79,10 @@ gravel_module(tree      DEPENDS gravel_particles OpenMP::OpenMP_CXX)
 gravel_module(gravity   DEPENDS gravel_tree gravel_domain gravel_particles gravel_parallel gravel_config)
 # errno from sqrt is never read; without this flag GCC will not vectorise loops that call sqrt.
 target_compile_options(gravel_gravity PRIVATE -fno-math-errno)
+# The direct-summation tile kernel: its test for softened (overlapping) pairs is a select, which GCC keeps as
+# a branch under -ftrapping-math wherever there are no AVX-512 masks — the AVX2 and SSE2 clones stayed
+# scalar, 4x slower. We never trap on FP exceptions; the flag changes no result (no reassociation).
+set_source_files_properties(src/gravity/direct_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 # The tree kernels, once per instruction set; kernel_dispatch.cpp picks one at run time, so one binary
 # runs on old cluster nodes and uses AVX-512 where it exists (GRAVEL_SIMD=sse2|avx2|avx512 overrides).
 set_source_files_properties(src/gravity/tree_kernels_avx512.cpp PROPERTIES

@@ -42,9 +42,10 @@ template <bool Potential>
   }
 }
 
-// The loop over targets is independent per i (no reduction), so it vectorises without -ffast-math; the
-// rare overlapping pairs (softened spline) are redone in a scalar pass. Built for several instruction
-// sets, picked at run time, so one binary runs on old cluster nodes and uses AVX-512 where it exists.
+// The loop over targets is independent per i (no reduction), so it vectorises without -ffast-math (but
+// with -fno-trapping-math for its selects: CMakeLists.txt); the rare overlapping pairs (softened spline)
+// are redone in a scalar pass. Built for several instruction sets, picked at run time, so one binary runs
+// on old cluster nodes and uses AVX-512 where it exists.
 template <bool Spline, bool Potential>
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void tile(
     const double* __restrict tx, const double* __restrict ty, const double* __restrict tz,
