@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "direct_kernel.hpp"
+#include "gravel/gravity/softening.hpp"
 
 namespace gravel::gravity {
 namespace {
@@ -71,8 +72,8 @@ void DirectSum::add_accelerations(particles::ParticleSet& local, const parallel:
   }
 }
 
-std::vector<Vec3> direct_accelerations(const particles::ParticleSet& sources, std::span<const std::size_t> targets,
-                                       const config::GravityDirect& params) {
+DirectField direct_field(const particles::ParticleSet& sources, std::span<const std::size_t> targets,
+                         const config::GravityDirect& params, bool with_potential) {
   detail::Coordinates t;
   t.resize(targets.size());
   for (std::size_t k = 0; k < targets.size(); ++k) {
@@ -86,15 +87,36 @@ std::vector<Vec3> direct_accelerations(const particles::ParticleSet& sources, st
   detail::KernelParams kp;
   kp.spline = params.softening.kernel == config::Softening::Kernel::spline;
   kp.plummer_eps2 = params.softening.plummer_length * params.softening.plummer_length;
-  kp.self_offset = -1;  // the self pair has r = 0 and contributes no force
+  kp.with_potential = with_potential;
+  kp.self_offset = -1;  // the self pair has r = 0 and contributes no force; its potential is removed below
   // Targets in tiles, in parallel: each tile's accumulators are its own.
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t begin = 0; begin < targets.size(); begin += detail::kTileSize)
     detail::accumulate(t, begin, std::min(targets.size(), begin + detail::kTileSize), all, kp, acc);
-  std::vector<Vec3> out(targets.size());
+  DirectField out;
+  out.acceleration.resize(targets.size());
   for (std::size_t k = 0; k < targets.size(); ++k)
-    out[k] = params.G * Vec3(acc.ax[k] + acc.ax_err[k], acc.ay[k] + acc.ay_err[k], acc.az[k] + acc.az_err[k]);
+    out.acceleration[k] =
+        params.G * Vec3(acc.ax[k] + acc.ax_err[k], acc.ay[k] + acc.ay_err[k], acc.az[k] + acc.az_err[k]);
+  if (with_potential) {
+    // The kernel skips only self pairs at a fixed offset (j == i + offset), not those of a sample of
+    // targets, so each target's softened potential of itself is taken back out here: like DirectSum's,
+    // a particle's potential excludes its own mass.
+    const bool spline = kp.spline;
+    const double eps = params.softening.plummer_length;
+    out.potential.resize(targets.size());
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+      const double m = t.mass[k], T = 2.0 * t.radius[k];
+      const double self = spline ? (T > 0.0 ? m * spline_factors(0.0, T).g : 0.0) : m * plummer_factors(0.0, eps).g;
+      out.potential[k] = params.G * ((acc.phi[k] - self) + acc.phi_err[k]);
+    }
+  }
   return out;
+}
+
+std::vector<Vec3> direct_accelerations(const particles::ParticleSet& sources, std::span<const std::size_t> targets,
+                                       const config::GravityDirect& params) {
+  return direct_field(sources, targets, params, false).acceleration;
 }
 
 }  // namespace gravel::gravity

@@ -39,4 +39,12 @@ class DirectSum {
                                                      std::span<const std::size_t> targets,
                                                      const config::GravityDirect& params);
 
+/// The same with, if asked, the potentials there (each excluding the particle itself; empty if not asked).
+struct DirectField {
+  std::vector<Vec3> acceleration;
+  std::vector<double> potential;
+};
+[[nodiscard]] DirectField direct_field(const particles::ParticleSet& sources, std::span<const std::size_t> targets,
+                                       const config::GravityDirect& params, bool with_potential);
+
 }  // namespace gravel::gravity

@@ -37,10 +37,6 @@ void check_split(const particles::ParticleSet& all, const char* scene, bool orb)
   gravity::TreeGravity(tree_params()).add_accelerations(serial, parallel::Communicator(MPI_COMM_SELF), true);
   std::map<std::uint64_t, std::size_t> serial_row;
   for (std::size_t i = 0; i < n; ++i) serial_row[serial.id[i]] = i;
-  // Exact potentials: the scale against which the potentials' differences are judged.
-  auto exact_phi = all;
-  exact_phi.require(particles::Field::potential);
-  gravity::DirectSum(config::GravityDirect{}).add_accelerations(exact_phi, parallel::Communicator(MPI_COMM_SELF), true);
 
   const std::size_t first = n * world.rank() / world.size();
   const std::size_t last = n * (world.rank() + 1) / world.size();
@@ -57,8 +53,10 @@ void check_split(const particles::ParticleSet& all, const char* scene, bool orb)
   std::vector<std::size_t> targets, rows;
   for (std::size_t i = 0; i < local.size(); ++i)
     if (local.id[i] % 8 == 0) targets.push_back(all_row.at(local.id[i])), rows.push_back(i);
-  config::GravityDirect direct;
-  const auto exact = gravity::direct_accelerations(all, targets, direct);
+  // Exact accelerations and potentials (the scale against which the potentials' differences are judged)
+  // at the sample only: an eighth of the N^2 pairs.
+  const auto exact_field = gravity::direct_field(all, targets, config::GravityDirect{}, true);
+  const auto& exact = exact_field.acceleration;
   double tree_vs_direct = 0.0, serial_vs_direct = 0.0, ranks_vs_serial = 0.0, phi_vs_serial = 0.0,
          phi_serial_vs_direct = 0.0, phi_ranks_vs_direct = 0.0;
   bool finite = true;
@@ -70,7 +68,7 @@ void check_split(const particles::ParticleSet& all, const char* scene, bool orb)
     serial_vs_direct += (serial.acceleration[s] - exact[k]).squaredNorm() / exact[k].squaredNorm();
     ranks_vs_serial += (a - serial.acceleration[s]).squaredNorm() / serial.acceleration[s].squaredNorm();
     phi_vs_serial += std::pow((local.potential[rows[k]] - serial.potential[s]) / serial.potential[s], 2);
-    const double phi_exact = exact_phi.potential[targets[k]];
+    const double phi_exact = exact_field.potential[k];
     phi_serial_vs_direct += std::pow((serial.potential[s] - phi_exact) / phi_exact, 2);
     phi_ranks_vs_direct += std::pow((local.potential[rows[k]] - phi_exact) / phi_exact, 2);
   }

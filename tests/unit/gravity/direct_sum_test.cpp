@@ -116,3 +116,24 @@ TEST(DirectSum, CoincidentParticlesStayFinite) {
   for (const auto& a : p.acceleration) EXPECT_TRUE(a.allFinite());
   for (double phi : p.potential) EXPECT_TRUE(std::isfinite(phi));
 }
+
+// The sampled reference: at every third particle, the same accelerations and potentials (self excluded)
+// as the textbook loop, with either kernel; overlapping spheres exercise the softened self term.
+TEST(DirectSum, DirectFieldAtASampleMatchesTextbookLoop) {
+  for (const auto kernel : {config::Softening::Kernel::spline, config::Softening::Kernel::plummer}) {
+    auto p = testing_support::random_ball(600, 1.0, 1.0 / 600, 0.08);
+    const auto prm = params(kernel, 0.05, 2.0);
+    std::vector<std::size_t> sample;
+    for (std::size_t i = 1; i < p.size(); i += 3) sample.push_back(i);
+    const auto field = gravity::direct_field(p, sample, prm, true);
+    const Reference ref = naive(p, prm);
+    ASSERT_EQ(field.acceleration.size(), sample.size());
+    ASSERT_EQ(field.potential.size(), sample.size());
+    for (std::size_t k = 0; k < sample.size(); ++k) {
+      const std::size_t i = sample[k];
+      EXPECT_LE((field.acceleration[k] - ref.acceleration[i]).norm(), 1e-14 * ref.acceleration[i].norm()) << i;
+      EXPECT_NEAR(field.potential[k], ref.potential[i], 1e-13 * std::abs(ref.potential[i])) << i;
+    }
+    EXPECT_TRUE(gravity::direct_field(p, sample, prm, false).potential.empty());
+  }
+}
