@@ -3,17 +3,30 @@
 
 set(GRAVEL_MPIRUN ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root)
 
-# gravel_test(name SOURCES ... LIBS ... [LABELS ...] [NP 1 2 4] [TIMEOUT s])
+# The GoogleTest main of every suite, compiled once, and the precompiled header that every suite reuses:
+# GoogleTest, MPI, Eigen and the standard library are two thirds of a test's compile time (5.7 of 8.5 s).
+# (One per suite cost as much as it saved; in the libraries it saved little and brought GCC 12's false
+# -Warray-bounds on std::string.) A suite must compile with the same flags to use it, hence OpenMP for all
+# (no test has an OpenMP pragma); GCC warns (-Winvalid-pch) where it cannot use it. A test relying on a
+# header it does not include still fails without it: configure with -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON.
+add_library(gravel_test_main STATIC support/test_main.cpp)
+target_link_libraries(gravel_test_main PUBLIC gravel_flags Eigen3::Eigen GTest::gtest MPI::MPI_CXX OpenMP::OpenMP_CXX)
+target_precompile_headers(gravel_test_main PRIVATE <algorithm> <array> <cmath> <cstdint> <cstdio> <filesystem>
+  <functional> <map> <memory> <optional> <span> <string> <string_view> <utility> <variant> <vector>
+  <Eigen/Core> <Eigen/Geometry> <gtest/gtest.h> <mpi.h>)
+
+# gravel_test(name SOURCES ... LIBS ... [LABELS ...] [NP 1 2 4] [TIMEOUT s] [ARGS ...])
 # Without NP: one ctest test running the whole binary (one MPI start-up instead of one per case; the
 # GoogleTest report names the failing cases). With NP: the binary under mpirun at each rank count; it fails
 # if it fails on any rank.
 function(gravel_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS;NP" ${ARGN})
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS;NP;ARGS" ${ARGN})
   if(NOT T_SOURCES)
     return()
   endif()
-  add_executable(${name} ${T_SOURCES} ${PROJECT_SOURCE_DIR}/tests/support/test_main.cpp)
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest MPI::MPI_CXX)
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} gravel_test_main)
+  target_precompile_headers(${name} REUSE_FROM gravel_test_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
   target_compile_definitions(${name} PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              GRAVEL_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
@@ -23,12 +36,14 @@ function(gravel_test name)
   if(T_NP)
     foreach(np ${T_NP})
       add_test(NAME ${name}_np${np} COMMAND ${GRAVEL_MPIRUN} -np ${np} $<TARGET_FILE:${name}>)
-      # One thread per rank: several ranks share the CI machine's two cores.
+      # One thread per rank: several ranks share the CI machine's two cores. PROCESSORS: ctest runs
+      # nothing beside a job that fills the machine (ranks waiting in MPI spin; sharing the cores with
+      # another test made the slowest jobs five times slower).
       set_tests_properties(${name}_np${np} PROPERTIES LABELS "mpi;${T_LABELS}" TIMEOUT ${T_TIMEOUT}
-                           ENVIRONMENT OMP_NUM_THREADS=1)
+                           ENVIRONMENT OMP_NUM_THREADS=1 PROCESSORS ${np})
     endforeach()
   else()
-    add_test(NAME ${name} COMMAND $<TARGET_FILE:${name}>)
+    add_test(NAME ${name} COMMAND $<TARGET_FILE:${name}> ${T_ARGS})
     set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
   endif()
 endfunction()
@@ -69,11 +84,22 @@ if(TARGET gravel_handoff)
 endif()
 gravel_suite(integrate LIBS gravel_integrate gravel_gravity gravel_analysis gravel_ic)
 gravel_suite(analysis  LIBS gravel_analysis gravel_ic)
-gravel_suite(sim       LIBS libgravel NP 1 2 3 4)
+# The rank-count test runs its scene on 1, 2, ... and all the job's ranks itself: 4 covers 1 to 4.
+gravel_suite(sim       LIBS libgravel NP 4)
 
 # Physics against analytic answers (serial; a few seconds to a minute each).
+# The slowest suites of the binary are tests of their own, so that ctest can run them beside others; the
+# test named `validation` runs all the rest. They use every core (OpenMP), hence PROCESSORS.
 file(GLOB validation_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
-gravel_test(validation SOURCES ${validation_sources} LIBS libgravel LABELS validation TIMEOUT 900)
+set(validation_own_suites ColdCollapse TreeEnergy SsdemRubblePile SsdemExtreme)
+list(TRANSFORM validation_own_suites APPEND ".*" OUTPUT_VARIABLE validation_own_filters)
+list(JOIN validation_own_filters ":" validation_others)
+gravel_test(validation SOURCES ${validation_sources} LIBS libgravel LABELS validation TIMEOUT 900
+            ARGS --gtest_filter=-${validation_others})
+foreach(suite ${validation_own_suites})
+  add_test(NAME validation_${suite} COMMAND $<TARGET_FILE:validation> --gtest_filter=${suite}.*)
+  set_tests_properties(validation_${suite} PROPERTIES LABELS validation TIMEOUT 900 PROCESSORS 2)
+endforeach()
 # The 5000-sphere rubble pile (minutes): a DISABLED_ case of the validation binary, run only with -L long.
 add_test(NAME validation_ssdem_rubble_pile_5000
          COMMAND $<TARGET_FILE:validation> --gtest_also_run_disabled_tests
@@ -87,4 +113,32 @@ foreach(script errors restart output contacts_guard contacts_ranks bench_contact
   endif()
   add_test(NAME cli_${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:gravel>)
   set_tests_properties(cli_${script} PROPERTIES LABELS "cli" TIMEOUT 600)
+endforeach()
+# The ranks scene on 4000 spheres: the contact count within 1 % (its realisations spread about half as
+# much as those of 1000 spheres). On 1 rank its contacts were 6031 at step 12000, 6283 at 16000 and
+# 6285-6287 from 20000 on, hence 24000 steps. About ten minutes, so only with -L long.
+if(TEST cli_contacts_ranks)
+  add_test(NAME cli_contacts_ranks_4000
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/contacts_ranks.sh $<TARGET_FILE:gravel>)
+  set_tests_properties(cli_contacts_ranks_4000 PROPERTIES LABELS "cli;long" TIMEOUT 5400 PROCESSORS 4
+    ENVIRONMENT "CONTACTS_RANKS_N=4000;CONTACTS_RANKS_MAX_SPEED=0.244 m/s;CONTACTS_RANKS_STEPS=24000;CONTACTS_RANKS_CONTACTS_TOLERANCE=0.01")
+endif()
+# Seconds each of the slowest tests took on a 2-core CI machine (Zen 3, 2026-12-21): ctest starts the
+# costliest first, so that none of them is left running alone at the end of a clean clone's first run
+# (later runs use the times ctest records itself).
+foreach(test_cost cli_contacts_ranks:53 validation_SsdemRubblePile:43 handoff_unit:40 validation_TreeEnergy:40
+                  ic_unit:28 cli_restart:26 validation_ColdCollapse:21 cli_accuracy_handoff:20
+                  cli_handoff_plot:16)
+  string(REPLACE ":" ";" test_cost ${test_cost})
+  list(GET test_cost 0 test)
+  list(GET test_cost 1 cost)
+  if(TEST ${test})
+    set_tests_properties(${test} PROPERTIES COST ${cost})
+  endif()
+endforeach()
+# The scripts that run gravel under mpirun on several ranks fill the machine (see gravel_test).
+foreach(script restart output contacts_ranks handoff handoff_plot)
+  if(TEST cli_${script})
+    set_tests_properties(cli_${script} PROPERTIES PROCESSORS 4)
+  endif()
 endforeach()
