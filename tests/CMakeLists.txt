@@ -114,15 +114,6 @@ foreach(script errors restart output contacts_guard contacts_ranks bench_contact
   add_test(NAME cli_${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:gravel>)
   set_tests_properties(cli_${script} PROPERTIES LABELS "cli" TIMEOUT 600)
 endforeach()
-# The ranks scene on 4000 spheres: the contact count within 1 % (its realisations spread about half as
-# much as those of 1000 spheres). On 1 rank its contacts were 6031 at step 12000, 6283 at 16000 and
-# 6285-6287 from 20000 on, hence 24000 steps. About ten minutes, so only with -L long.
-if(TEST cli_contacts_ranks)
-  add_test(NAME cli_contacts_ranks_4000
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/contacts_ranks.sh $<TARGET_FILE:gravel>)
-  set_tests_properties(cli_contacts_ranks_4000 PROPERTIES LABELS "cli;long" TIMEOUT 5400 PROCESSORS 4
-    ENVIRONMENT "CONTACTS_RANKS_N=4000;CONTACTS_RANKS_MAX_SPEED=0.244 m/s;CONTACTS_RANKS_STEPS=24000;CONTACTS_RANKS_CONTACTS_TOLERANCE=0.01")
-endif()
 # Seconds each of the slowest tests took on a 2-core CI machine (Zen 3, 2026-12-21): ctest starts the
 # costliest first, so that none of them is left running alone at the end of a clean clone's first run
 # (later runs use the times ctest records itself).

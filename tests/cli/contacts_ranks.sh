@@ -7,8 +7,9 @@
 #     amplifies, so only statistics can agree. The contact count of a jammed pile of 1000 spheres is the
 #     noisiest of the three: at rest (step 10000 on), three round-off realisations (1, 2 and 4 ranks,
 #     2026-12-21) held 1608, 1628 and 1592 contacts, a spread of 1.2 %, while their packing fractions and
-#     radii agreed to 0.03 %; 1 % would fail on chance alone (4000 spheres, for half that spread, would
-#     take five times as long);
+#     radii agreed to 0.03 %; 1 % would fail on chance alone. A larger pile does not help: 4000 spheres
+#     (max_speed 0.244 m/s, 24000 steps, at rest from step 20000) held 6285, 6318 and 6385 contacts on 1, 2
+#     and 4 ranks (2026-12-21), a spread of 1.6 %, with packing fractions and radii within 0.07 %;
 #  2. a restart on the same rank count continues bit for bit: each run writes a checkpoint half way, in
 #     the middle of the settling (about 1500 contacts with tangential, rolling and twisting springs in
 #     their histories); continuing from it must reproduce the final positions, velocities and spins of
