@@ -112,6 +112,26 @@ inline void prefetch_body(const double* bodies, std::size_t i) {
   __builtin_prefetch(bodies + gravel::contact::kBodyDoubles * i + 8);
 }
 
+/// The partner of a candidate pair is often far in memory: both its lines are asked for this many
+/// candidates early (about a DRAM latency ahead; 16 measured 25 % slower at 10^5 spheres, 256 no faster).
+/// The law reads them too.
+inline constexpr std::size_t kTouchAhead = 128;
+
+/// Asks for the bodies of the Width candidates kTouchAhead after candidate k: every partner b, and one a
+/// (a changes every few candidates and mostly stays in the cache). A bound test per candidate only near
+/// the end of the pairs.
+template <int Width>
+inline void prefetch_candidates(const double* bodies, const std::uint32_t* pa, const std::uint32_t* pb, std::size_t k,
+                                std::size_t n_pairs) {
+  const std::size_t first = k + kTouchAhead;
+  if (first + Width <= n_pairs) {
+    for (int j = 0; j < Width; ++j) prefetch_body(bodies, pb[first + j]);
+  } else {
+    for (std::size_t j = first; j < n_pairs; ++j) prefetch_body(bodies, pb[j]);
+  }
+  if (first < n_pairs) prefetch_body(bodies, pa[first]);
+}
+
 /// Asks for the history record at position p (one or two cache lines).
 inline void prefetch_record(const double* records, std::size_t p) {
   const double* h = records + p * gravel::contact::kHistoryDoubles;
@@ -602,9 +622,6 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
                        std::size_t n_pairs, std::uint32_t* __restrict list, int& n, std::uint32_t* __restrict ended,
                        int& n_ended) {
   using gravel::contact::kBodyDoubles;
-  // The partner is often far in memory: both its lines are asked for this many candidates early (about
-  // a DRAM latency ahead; 16 measured 25 % slower at 10^5 spheres, 256 no faster). The law reads them too.
-  constexpr std::size_t kAhead = 128;
   int i = 0;
 #if defined(__AVX512F__)
   // 16 candidates at a time: the touching ones' indices compressed into the list.
@@ -612,9 +629,7 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
   const __m512i one = _mm512_set1_epi32(1);
   for (; i + 16 <= m; i += 16) {
     const std::size_t k0 = s + static_cast<std::size_t>(i);
-    for (std::size_t j = k0 + kAhead; j < std::min(n_pairs, k0 + kAhead + 16); ++j) prefetch_body(bodies, pb[j]);
-    // a changes every few candidates and mostly stays in the cache
-    if (k0 + kAhead < n_pairs) prefetch_body(bodies, pa[k0 + kAhead]);
+    prefetch_candidates<16>(bodies, pa, pb, k0, n_pairs);
     __mmask16 touching = 0;
     for (int half = 0; half < 2; ++half) {
       __m512d dx, dy, dz, sum;
@@ -656,12 +671,7 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
   const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
   for (; i + 8 <= m; i += 8) {
     const std::size_t k0 = s + static_cast<std::size_t>(i);
-    if (k0 + kAhead + 8 <= n_pairs) {
-      for (int j = 0; j < 8; ++j) prefetch_body(bodies, pb[k0 + kAhead + j]);
-      prefetch_body(bodies, pa[k0 + kAhead]);
-    } else {
-      for (std::size_t j = k0 + kAhead; j < n_pairs; ++j) prefetch_body(bodies, pb[j]);
-    }
+    prefetch_candidates<8>(bodies, pa, pb, k0, n_pairs);
     unsigned touching = 0;
     for (int half = 0; half < 2; ++half) {
       __m256d c[2][4];  // x, y, z, R of the four a's and the four b's
@@ -694,7 +704,7 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
 #endif
   for (; i < m; ++i) {
     const std::size_t k = s + static_cast<std::size_t>(i);
-    if (k + kAhead < n_pairs) prefetch_body(bodies, pb[k + kAhead]);
+    if (k + kTouchAhead < n_pairs) prefetch_body(bodies, pb[k + kTouchAhead]);
     const double* A = bodies + kBodyDoubles * static_cast<std::size_t>(pa[k]);
     const double* B = bodies + kBodyDoubles * static_cast<std::size_t>(pb[k]);
     const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
