@@ -105,7 +105,7 @@ set_source_files_properties(src/contact/pair_kernel_sse2.cpp PROPERTIES COMPILE_
 # merge: hard-sphere merging with mass, momentum and angular momentum conserved (handoff ejecta, and the
 # perfect-merging collision mode).
 gravel_module(merge     DEPENDS gravel_particles)
-gravel_module(integrate DEPENDS gravel_particles)
+gravel_module(integrate DEPENDS gravel_particles OpenMP::OpenMP_CXX)
 # handoff: SPH end state -> initial conditions. The only module that includes CGAL. The settled aggregate
 # (settle.cpp) runs our own SSDEM and tree gravity.
 gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate gravel_merge gravel_tree gravel_io gravel_ic gravel_particles gravel_config EXTRA CGAL::CGAL)

@@ -70,7 +70,9 @@ void Ssdem::pair_pass(double dt) {
     out.force_stride = PairResults::kDoubles;
     out.shared = pair_shared_.data();
   }
-  std::fill(loads_.begin(), loads_.end(), Load{});
+  const auto n_bodies = static_cast<std::ptrdiff_t>(loads_.size());
+#pragma omp parallel for schedule(static) if (n_bodies > 20000)
+  for (std::ptrdiff_t i = 0; i < n_bodies; ++i) loads_[i] = Load{};
   out.loads = loads_.data();
 #pragma omp parallel num_threads(gather ? threads : 1)
   {
@@ -196,12 +198,12 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
     ghosts_.add_back(std::span<const Load>(loads_.data() + n, loads_.size() - n), std::span<Load>(loads_.data(), n), comm);
   }
   stats_.exchange_seconds += clock.seconds();
-  const BodyState* state = bodies_.state.data();
+  const Inverse* inverse = inverse_.data();
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t r = row(k);
-    p.acceleration[r] += loads_[k].force * state[k].inverse_mass;
-    p.spin_rate[r] += loads_[k].torque * state[k].inverse_inertia;
+    p.acceleration[r] = loads_[k].force * inverse[k].mass;
+    p.spin_rate[r] = loads_[k].torque * inverse[k].inertia;
   }
   collect_stats(comm);
 }

@@ -34,8 +34,6 @@ BodyState state_of(const particles::ParticleSet& p, std::size_t r, double dt) {
   set_motion(s, p, r, dt);
   s.radius = p.radius[r];
   s.mass = p.mass[r];
-  s.inverse_mass = 1.0 / s.mass;
-  s.inverse_inertia = 1.0 / (0.4 * s.mass * s.radius * s.radius);
   return s;
 }
 
@@ -150,9 +148,11 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   bodies_.state.resize(n);
   margin_.resize(n);
   reference_.resize(n);
+  inverse_.resize(n);
   double margin_max = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     bodies_.state[k] = state_of(p, k, dt);
+    inverse_[k] = {1.0 / p.mass[k], 1.0 / (0.4 * p.mass[k] * p.radius[k] * p.radius[k])};
     margin_[k] = margin_of(bodies_.state[k], p.velocity[k], config_.skin, dt);
     reference_[k] = p.position[k];
     margin_max = std::max(margin_max, margin_[k]);
@@ -232,7 +232,7 @@ void Ssdem::predict(const particles::ParticleSet& p, double dt) {
   fast_.resize(bodies_.state.size());
   const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
   int any = 0;
-  // Only the moving fields, in place: masses and radii, and their inverses, are those of the last
+  // Only the moving fields, in place: masses and radii, and their inverses (inverse_), are those of the last
   // rebuild. They change only by a merge, and a merge changes the particle count, which forces a rebuild
   // (rebuild_due).
 #pragma omp parallel for schedule(static) reduction(| : any) if (n > 20000)

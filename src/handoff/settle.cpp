@@ -107,9 +107,7 @@ void step(particles::ParticleSet& p, contact::Ssdem& contacts, Gravity& gravity,
   integrate::kick(p, 0.5 * dt);
   integrate::drift(p, dt);
   if (contacts.rebuild_due(p, dt, comm)) contacts.rebuild(p, dt, contacts.histories(), comm);
-  contacts.predict(p, dt);  // from a_n, before it is overwritten
-  for (auto& a : p.acceleration) a.setZero();
-  for (auto& w : p.spin_rate) w.setZero();
+  contacts.predict(p, dt);  // from a_n, before evaluate overwrites it
   contacts.evaluate(p, dt, comm);
   const Stopwatch gravity_clock;
   if (gravity.add(p, comm)) contacts.particles_reordered(gravity.original_index());  // the tree sorted them
@@ -253,8 +251,6 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
   // Forces at step 0 (dt = 0: the springs stay put), as the Simulation does before its first step.
   contacts.rebuild(p, dt, {}, self);
   contacts.predict(p, 0.0);
-  for (auto& a : p.acceleration) a.setZero();
-  for (auto& w : p.spin_rate) w.setZero();
   contacts.evaluate(p, 0.0, self);
   if (gravity.add(p, self)) contacts.particles_reordered(gravity.original_index());
 

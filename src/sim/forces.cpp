@@ -23,11 +23,14 @@ void Forces::prepare(particles::ParticleSet& p, const parallel::Communicator& co
 }
 
 void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential, double dt) {
-  if (contacts_) contacts_->predict(p, dt);  // from a_n, before it is overwritten
-  for (auto& a : p.acceleration) a.setZero();
-  if (p.has(particles::Field::spin_rate))
-    for (auto& w : p.spin_rate) w.setZero();
-  if (contacts_) contacts_->evaluate(p, dt, comm);
+  if (contacts_) {
+    contacts_->predict(p, dt);           // from a_n, before evaluate overwrites it
+    contacts_->evaluate(p, dt, comm);  // sets a and dw/dt: no pass that zeroes them first
+  } else {
+    for (auto& a : p.acceleration) a.setZero();
+    if (p.has(particles::Field::spin_rate))
+      for (auto& w : p.spin_rate) w.setZero();
+  }
   const bool potential = with_potential && p.has(particles::Field::potential);
   std::visit([&](auto& solver) { solver.add_accelerations(p, comm, potential); }, gravity_);
   // Tree gravity reorders the particles into its tree order; the contacts follow their bodies.

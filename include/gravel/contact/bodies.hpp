@@ -20,8 +20,7 @@ struct alignas(64) BodyState {
   double mass;     // kg
   Vec3 spin;       // rad/s, predicted
   Vec3 half_spin;  // rad/s, omega_{n+1/2}: drove the last drift (transports the springs)
-  // 1 / m and 1 / (2/5 m R^2), for turning the loads into accelerations (the pair kernel does not read them).
-  double inverse_mass = 0.0, inverse_inertia = 0.0;
+  double unused[2] = {0.0, 0.0};  // pads the record to two lines
 };
 /// The pair kernel reads bodies as this many consecutive doubles (pair_kernel.inc), fields in the order above.
 inline constexpr int kBodyDoubles = 16;

@@ -98,12 +98,13 @@ class Ssdem {
   void rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> histories, const parallel::Communicator& comm);
 
   /// Takes the predicted velocities and spins v + dt/2 a, w + dt/2 dw/dt of the local particles (PHYSICS.md
-  /// §1: the velocities are v_{n+1/2}, the accelerations still a_n). Call before the accelerations are reset.
+  /// §1: the velocities are v_{n+1/2}, the accelerations still a_n). Call before evaluate() overwrites
+  /// the accelerations.
   void predict(const particles::ParticleSet& p, double dt);
-  /// Collective: evaluates every contact at the current positions (after predict() and after the
-  /// accelerations were reset) and adds force / m to the accelerations and torque / I (I = 2/5 m R^2) to
-  /// the spin rates. dt = 0 (the force evaluation before the first step) evaluates the forces without
-  /// advancing the springs or counting dissipation.
+  /// Collective: evaluates every contact at the current positions (after predict()) and sets the
+  /// accelerations to force / m and the spin rates to torque / I (I = 2/5 m R^2), overwriting them: the
+  /// other forces add theirs afterwards, and no pass has to zero them first. dt = 0 (the force evaluation
+  /// before the first step) evaluates the forces without advancing the springs or counting dissipation.
   void evaluate(particles::ParticleSet& p, double dt, const parallel::Communicator& comm);
   /// Throws PhysicsError (the same on every rank) if the last evaluate() found an overlap above
   /// kOverlapError of the smaller radius or a pair about to pass through each other.
@@ -158,6 +159,12 @@ class Ssdem {
   std::vector<Vec3> reference_;           // per local body: position at the rebuild
   std::vector<std::uint32_t> row_of_body_;  // local body -> particle row (empty: the identity)
   std::vector<Load> loads_;               // per body (ghosts too), this step
+  /// Per local body, from the last rebuild: 1 / m and 1 / I (I = 2/5 m R^2), which turn its load into
+  /// accelerations. Apart from the bodies, whose second line evaluate would otherwise read for them alone.
+  struct Inverse {
+    double mass, inertia;
+  };
+  std::vector<Inverse> inverse_;
   std::vector<std::uint8_t> fast_;        // per body: could close a pair by a quarter of its radius in a step
   bool any_local_fast_ = false;           // some local body is (predict())
   // For the per-body sums on several threads (evaluate.cpp): a body whose pairs all fall to one thread

@@ -3,6 +3,7 @@
 // and gather the others' pairs afterwards in the same order (evaluate.cpp).
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <cmath>
 
 #include "contact_scenes.hpp"
 #include "gravel/contact/ssdem.hpp"
@@ -34,8 +35,11 @@ Outcome run(int threads) {
     }
     if (ssdem.rebuild_due(p, dt, self)) ssdem.rebuild(p, dt, ssdem.histories(), self);
     ssdem.predict(p, dt);
-    for (auto& a : p.acceleration) a.setZero();
-    for (auto& w : p.spin_rate) w.setZero();
+    // evaluate() overwrites the accelerations and spin rates: what they held (NaN, on more than one
+    // thread) must not show in the results.
+    const double stale = threads > 1 ? std::nan("") : 0.0;
+    for (auto& a : p.acceleration) a.setConstant(stale);
+    for (auto& w : p.spin_rate) w.setConstant(stale);
     ssdem.evaluate(p, dt, self);
     out.dissipated += ssdem.stats().dissipated;
     for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += dt * p.acceleration[i], p.spin[i] += dt * p.spin_rate[i];
