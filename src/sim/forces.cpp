@@ -24,7 +24,7 @@ void Forces::prepare(particles::ParticleSet& p, const parallel::Communicator& co
 
 void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential, double dt) {
   if (contacts_) {
-    contacts_->predict(p, dt);           // from a_n, before evaluate overwrites it
+    contacts_->predict(p, dt);         // from a_n, before evaluate overwrites it
     contacts_->evaluate(p, dt, comm);  // sets a and dw/dt: no pass that zeroes them first
   } else {
     for (auto& a : p.acceleration) a.setZero();
