@@ -98,8 +98,9 @@ target_compile_options(gravel_contact PRIVATE -fno-math-errno)
 # selects: -fno-trapping-math lets the compiler evaluate both sides (we never trap on FP exceptions); it
 # changes no result (no reassociation, unlike -ffast-math). GCC 12's generic tuning loads a gathered
 # vector element by element; the AVX-512 kernel gathers the pairs' bodies, so it asks for the instructions.
+# (GCC bug 105593 again, as -Wuninitialized once the blocks' lane count is a constant.)
 set_source_files_properties(src/contact/pair_kernel_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mavx2;-mfma;-mprefer-vector-width=512;-fno-trapping-math;-Wno-maybe-uninitialized;-mtune-ctrl=use_gather,use_gather_4parts,use_gather_2parts")
+  COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mavx2;-mfma;-mprefer-vector-width=512;-fno-trapping-math;-Wno-maybe-uninitialized;-Wno-uninitialized;-mtune-ctrl=use_gather,use_gather_4parts,use_gather_2parts")
 set_source_files_properties(src/contact/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-fno-trapping-math")
 set_source_files_properties(src/contact/pair_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 # merge: hard-sphere merging with mass, momentum and angular momentum conserved (handoff ejecta, and the

@@ -114,6 +114,8 @@ foreach(script errors restart output contacts_guard contacts_ranks bench_contact
   add_test(NAME cli_${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:gravel>)
   set_tests_properties(cli_${script} PROPERTIES LABELS "cli" TIMEOUT 600)
 endforeach()
+# Six settling runs (default and domain.reproducible, each on 1, 2 and 4 ranks) and four half restarts.
+set_tests_properties(cli_contacts_ranks PROPERTIES TIMEOUT 1200)
 # Seconds each of the slowest tests took on a 2-core CI machine (Zen 3, 2026-12-21): ctest starts the
 # costliest first, so that none of them is left running alone at the end of a clean clone's first run
 # (later runs use the times ctest records itself).

@@ -149,6 +149,9 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
   Section domain = top.sub("domain");
   read_domain(domain, c.domain);
   domain.reject_unknown_keys();
+  if (c.domain.reproducible && std::holds_alternative<GravityDirect>(c.gravity))
+    domain.fail("reproducible", "= true works with gravity.solver = \"tree\" or \"none\", not \"direct\" "
+                                "(its ring of ranks sums in an order that depends on the rank count)");
   Section handoff = top.sub("handoff");
   if (handoff.present()) {
     c.handoff.emplace();

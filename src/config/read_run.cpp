@@ -67,6 +67,7 @@ void read_domain(Section& s, Domain& d) {
                                       format_double(d.rebalance_threshold));
   d.rebalance_every = s.integer("rebalance_every", 0);
   if (d.rebalance_every < 0) s.fail("rebalance_every", "must be >= 0 (steps; 0: only by the threshold)");
+  d.reproducible = s.boolean("reproducible", false);
 }
 
 }  // namespace gravel::config

@@ -48,7 +48,7 @@ void Ssdem::pair_pass(double dt) {
   // count: one thread adds the forces per body as it goes; on several, each takes a contiguous run of
   // chunks and adds those of the bodies whose pairs are all its own, and writes the others' per pair, to
   // be gathered per body afterwards.
-  const std::size_t n_chunks = (n_pairs + kChunkPairs - 1) / kChunkPairs;
+  const std::size_t n_chunks = chunk_count();
   chunk_totals_.assign(n_chunks, PairTotals{});
   chunk_sweeps_.assign(n_chunks, SweepResult{});
   fast_pairs_.resize(n_chunks);
@@ -58,7 +58,7 @@ void Ssdem::pair_pass(double dt) {
   const detail::PairSweep sweep = detail::best_pair_kernels().sweep;
   const std::uint8_t* fast = any_fast ? fast_.data() : nullptr;
   const int threads = omp_get_max_threads();
-  const bool gather = threads > 1 && n_pairs > kThreadedPairs;
+  const bool gather = reproducible_ || (threads > 1 && n_pairs > kThreadedPairs);
   PairResults& r = results_;
   detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
                            nullptr, nullptr, nullptr};
@@ -85,7 +85,7 @@ void Ssdem::pair_pass(double dt) {
       last = first_chunk(n_chunks, t + 1, threads);
     }
     for (std::size_t c = first; c < last; ++c) {
-      const std::size_t begin = c * kChunkPairs, end = std::min(n_pairs, begin + kChunkPairs);
+      const std::size_t begin = chunk_begin(c), end = chunk_end(c);
       detail::KernelOutput mine = out;
       mine.totals = &chunk_totals_[c];
       chunk_sweeps_[c] = sweep(law, flat, P, begin, end, fast, &fast_pairs_[c], mine);
@@ -118,10 +118,11 @@ void Ssdem::pair_pass(double dt) {
     }
   }
 
-  // 2. The sums in chunk order; the deepest overlap is the first in pair order of the largest.
+  // 2. The sums in chunk order; the deepest overlap is the first in pair order of the largest. Owned
+  // pairs only: the mirrors are counted by their owners.
   double dissipated = 0.0, stored = 0.0, ratio = 0.0;
   std::size_t deepest = n_pairs, n_touching = 0;
-  for (std::size_t c = 0; c < n_chunks; ++c) {
+  for (std::size_t c = 0; c < owned_chunks(); ++c) {
     const PairTotals& t = chunk_totals_[c];
     n_touching += chunk_sweeps_[c].touching;
     if (dt > 0.0) dissipated += chunk_sweeps_[c].ended;
@@ -194,7 +195,7 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
   pair_pass(dt);
   stats_.pair_seconds += clock.seconds();
   clock.reset();
-  if (comm.size() > 1) {
+  if (comm.size() > 1 && !reproducible_) {  // reproducible: each rank has all its bodies' pairs
     ghosts_.add_back(std::span<const Load>(loads_.data() + n, loads_.size() - n), std::span<Load>(loads_.data(), n), comm);
   }
   stats_.exchange_seconds += clock.seconds();

@@ -31,7 +31,7 @@ Worst agree(const Worst& mine, double global_value, const parallel::Communicator
 }  // namespace
 
 void Ssdem::collect_stats(const parallel::Communicator& comm) {
-  stats_.candidates = comm.sum<std::uint64_t>(pairs_.size() + boundaries_.contacts().size());
+  stats_.candidates = comm.sum<std::uint64_t>(pairs_.owned() + boundaries_.contacts().size());
   stats_.touching = comm.sum<std::uint64_t>(step_.touching);
   std::vector<double> sums = {step_.dissipated, step_.stored};
   comm.sum_in_place(std::span<double>(sums));

@@ -301,8 +301,12 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
   }
 }
 
-/// The law for lanes [0, count): forces, torques, energies and the new springs, all in the block.
-inline void apply_law(const Constants& law, Block& B, int count) {
+/// The law for all kBlock lanes: forces, torques, energies and the new springs, all in the block. Always
+/// the whole block (whole_block pads a short one): its vector loops then have no scalar remainder, whose
+/// contractions into FMAs can round otherwise, so a pair's result does not depend on its lane — the bits
+/// that domain.reproducible needs from other pair orders.
+inline void apply_law(const Constants& law, Block& B) {
+  constexpr int count = kBlock;
   const double dt = law.dt, k_n = law.k_n, normal_damping = law.normal_damping;
   const double k_t = law.k_t, tangential_damping = law.tangential_damping, mu_s = law.mu_s;
   const bool cundall_strack = law.cundall_strack;
@@ -592,6 +596,14 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
   }
 }
 
+/// A block's pair indices, or for a short block (count < kBlock) a copy padded with its last pair: the
+/// law runs on whole blocks (apply_law); the padding lanes' results are not used.
+inline const std::uint32_t* whole_block(const std::uint32_t* idx, int count, std::uint32_t* padded) {
+  if (count == kBlock) return idx;
+  for (int l = 0; l < kBlock; ++l) padded[l] = idx[l < count ? l : count - 1];
+  return padded;
+}
+
 void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const double* bodies,
                     gravel::contact::ContactArrays& P, const std::uint32_t* touching, std::size_t begin,
                     std::size_t end, const gravel::contact::detail::KernelOutput& out) {
@@ -608,8 +620,9 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const 
     // The next block's records, asked for now: the pairs are reached by index.
     const std::size_t next_end = std::min(end, first + 2 * static_cast<std::size_t>(kBlock));
     for (std::size_t t = first + kBlock; t < next_end; ++t) prefetch_record(records, slot[touching[t]]);
-    gather(B, bodies, records, slot, pa, pb, idx, count);
-    apply_law(law, B, count);
+    alignas(64) std::uint32_t padded[kBlock];
+    gather(B, bodies, records, slot, pa, pb, whole_block(idx, count, padded), kBlock);
+    apply_law(law, B);
     finish(law, B, count, pa, pb, idx, first, nullptr, records, slot, out);
   }
 }
@@ -708,7 +721,12 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
     const double* A = bodies + kBodyDoubles * static_cast<std::size_t>(pa[k]);
     const double* B = bodies + kBodyDoubles * static_cast<std::size_t>(pb[k]);
     const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
-    const std::uint32_t t = dx * dx + dy * dy + dz * dz < sum * sum, old_age = age[k];
+#if defined(__FMA__)
+    const double d2 = std::fma(dz, dz, std::fma(dy, dy, dx * dx));  // as the vector loops round it
+#else
+    const double d2 = dx * dx + dy * dy + dz * dz;
+#endif
+    const std::uint32_t t = d2 < sum * sum, old_age = age[k];
     list[n] = static_cast<std::uint32_t>(k);
     n += static_cast<int>(t);
     ended[n_ended] = static_cast<std::uint32_t>(k);
@@ -742,9 +760,10 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
   alignas(64) std::uint32_t list[kSpan + kBlock + 16], ended[kSpan + 16];  // + 16: whole-vector stores
   Block B;
   int pending = 0;
+  alignas(64) std::uint32_t padded[kBlock];
   auto run_block = [&](const std::uint32_t* idx, int count) {
-    gather(B, bodies, records, slot, pa, pb, idx, count);
-    apply_law(law, B, count);
+    gather(B, bodies, records, slot, pa, pb, whole_block(idx, count, padded), kBlock);
+    apply_law(law, B);
     finish(law, B, count, pa, pb, idx, 0, idx, records, slot, out);
   };
   for (std::size_t s = begin; s < end; s += kSpan) {

@@ -69,7 +69,7 @@ class HistoryTable {
 }  // namespace
 
 void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, const tree::Tree& local_tree,
-                       const tree::Tree* ghost_tree, std::span<const Entry> carried) {
+                       const tree::Tree* ghost_tree, std::span<const Entry> carried, bool mirrors) {
   const std::size_t n_local = bodies.n_local;
   const auto& state = bodies.state;
   const auto& id = bodies.id;
@@ -84,19 +84,26 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
     const dem::History* history;
   };
   const int threads = omp_get_max_threads();
-  std::vector<std::vector<Found>> found(threads);
+  std::vector<std::vector<Found>> found(threads), mirrored(threads);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const std::size_t begin = n_local * t / threads, end = n_local * (t + 1) / threads;
     std::vector<Found>& out = found[t];
-    std::vector<std::uint32_t> partners;
+    std::vector<std::uint32_t> partners, lower_ghosts;
     for (std::size_t a = begin; a < end; ++a) {
       const Vec3& x = state[a].position;
       const double reach_a = state[a].radius + margin[a];
       partners.clear();
+      lower_ghosts.clear();
       auto consider = [&](std::uint32_t b) {
-        if (id[b] <= id[a]) return;
+        if (id[b] <= id[a]) {
+          // A mirror, tested as its owner tests it (from the lower id): both ranks list it or neither.
+          if (!mirrors || b < n_local) return;
+          const double r = state[b].radius + margin[b] + state[a].radius + margin[a];
+          if ((x - state[b].position).squaredNorm() <= r * r) lower_ghosts.push_back(b);
+          return;
+        }
         const double r = reach_a + state[b].radius + margin[b];
         if ((state[b].position - x).squaredNorm() <= r * r) partners.push_back(b);
       };
@@ -109,8 +116,14 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
       }
       std::sort(partners.begin(), partners.end());
       for (std::uint32_t b : partners) out.push_back({static_cast<std::uint32_t>(a), b, table.find(id[a], id[b])});
+      std::sort(lower_ghosts.begin(), lower_ghosts.end());
+      for (std::uint32_t g : lower_ghosts)
+        mirrored[t].push_back({g, static_cast<std::uint32_t>(a), table.find(id[g], id[a])});
     }
   }
+  owned_ = 0;
+  for (const auto& f : found) owned_ += f.size();
+  for (auto& f : mirrored) found.push_back(std::move(f));  // after every owned pair
   std::size_t total = 0;
   for (const auto& f : found) total += f.size();
   contacts_.clear();  // every pair's history is set below: none of the old list's need keeping
@@ -130,7 +143,7 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
 
 std::vector<Entry> PairList::touching(const Bodies& bodies) const {
   std::vector<Entry> out;
-  for (std::size_t k = 0; k < contacts_.size(); ++k)
+  for (std::size_t k = 0; k < owned_; ++k)
     if (contacts_.age[k] > 0) out.push_back(Entry{bodies.id[contacts_.a[k]], bodies.id[contacts_.b[k]], contacts_.history(k)});
   return out;
 }

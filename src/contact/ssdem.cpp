@@ -171,13 +171,13 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
     }
     particles::ParticleSet copy = positions_of(std::span(bodies_.state).subspan(n), std::span(bodies_.id).subspan(n));
     ghost_tree_.build(copy, tree::TreeParams{16, 1, 0.7});
-    histories = route_histories(std::move(histories), std::span(bodies_.id).first(n), comm);
+    histories = route_histories(std::move(histories), std::span(bodies_.id).first(n), comm, reproducible_);
   }
   // The pair kernel's gathers take 32-bit offsets of 16 doubles per body (pair_kernel.inc).
   if (bodies_.size() >= (std::size_t{1} << 27))
     throw ConfigError("contacts: a rank holds " + std::to_string(bodies_.size()) +
                       " bodies with its ghosts, more than the 134,217,727 the pair kernel indexes; use more ranks.");
-  pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories);
+  pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories, reproducible_ && parallel);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());
   incidence_stale_ = true;  // built when several threads first need it (evaluate.cpp)
@@ -189,26 +189,34 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
 
 void Ssdem::build_incidence(int threads) {
   const ContactArrays& P = pairs_.contacts();
-  const std::size_t n_chunks = (P.size() + kChunkPairs - 1) / kChunkPairs;
-  // The thread each body's pairs fall to: none yet, one, or several (more threads than fit a byte: all
-  // shared).
-  constexpr std::uint8_t kNone = 0xFE, kShared = 0xFF;
-  std::vector<std::uint8_t> owner(bodies_.size(), threads < kNone ? kNone : kShared);
-  for (int t = 0; t < threads && threads < kNone; ++t) {
-    const std::size_t end = std::min(P.size(), first_chunk(n_chunks, t + 1, threads) * kChunkPairs);
-    for (std::size_t k = first_chunk(n_chunks, t, threads) * kChunkPairs; k < end; ++k) {
-      for (const std::uint32_t i : {P.a[k], P.b[k]}) {
-        if (owner[i] == kNone) owner[i] = static_cast<std::uint8_t>(t);
-        else if (owner[i] != t) owner[i] = kShared;
+  const std::size_t n_local = bodies_.n_local;
+  pair_shared_.resize(P.size());
+  shared_bodies_.clear();
+  if (reproducible_) {
+    // Every local body gathers all its pairs (a ghost's side is added in the sweep, and never used).
+    for (std::size_t k = 0; k < P.size(); ++k)
+      pair_shared_[k] = static_cast<std::uint8_t>((P.a[k] < n_local ? 1u : 0u) | (P.b[k] < n_local ? 2u : 0u));
+    for (std::size_t i = 0; i < n_local; ++i) shared_bodies_.push_back(static_cast<std::uint32_t>(i));
+  } else {
+    const std::size_t n_chunks = chunk_count();
+    // The thread each body's pairs fall to: none yet, one, or several (more threads than fit a byte: all
+    // shared).
+    constexpr std::uint8_t kNone = 0xFE, kShared = 0xFF;
+    std::vector<std::uint8_t> owner(bodies_.size(), threads < kNone ? kNone : kShared);
+    for (int t = 0; t < threads && threads < kNone; ++t) {
+      const std::size_t end = chunk_begin(first_chunk(n_chunks, t + 1, threads));
+      for (std::size_t k = chunk_begin(first_chunk(n_chunks, t, threads)); k < end; ++k) {
+        for (const std::uint32_t i : {P.a[k], P.b[k]}) {
+          if (owner[i] == kNone) owner[i] = static_cast<std::uint8_t>(t);
+          else if (owner[i] != t) owner[i] = kShared;
+        }
       }
     }
+    for (std::size_t k = 0; k < P.size(); ++k)
+      pair_shared_[k] = static_cast<std::uint8_t>((owner[P.a[k]] == kShared ? 1u : 0u) | (owner[P.b[k]] == kShared ? 2u : 0u));
+    for (std::size_t i = 0; i < bodies_.size(); ++i)
+      if (owner[i] == kShared) shared_bodies_.push_back(static_cast<std::uint32_t>(i));
   }
-  pair_shared_.resize(P.size());
-  for (std::size_t k = 0; k < P.size(); ++k)
-    pair_shared_[k] = static_cast<std::uint8_t>((owner[P.a[k]] == kShared ? 1u : 0u) | (owner[P.b[k]] == kShared ? 2u : 0u));
-  shared_bodies_.clear();
-  for (std::size_t i = 0; i < bodies_.size(); ++i)
-    if (owner[i] == kShared) shared_bodies_.push_back(static_cast<std::uint32_t>(i));
   // The shared bodies' pairs, k ascending: each body's list is in pair order.
   incidence_offset_.assign(bodies_.size() + 1, 0);
   for (std::size_t k = 0; k < P.size(); ++k) {
@@ -222,6 +230,14 @@ void Ssdem::build_incidence(int threads) {
     const auto code = static_cast<std::uint32_t>(k << 1);
     if (pair_shared_[k] & 1u) incidence_[next[P.a[k]]++] = code;
     if (pair_shared_[k] & 2u) incidence_[next[P.b[k]]++] = code | 1u;
+  }
+  if (reproducible_) {
+    // Reordered by the partner's id, which no rank count changes (a body meets each partner in one pair).
+    const auto& id = bodies_.id;
+    const auto partner_id = [&](std::uint32_t code) { return id[(code & 1u) ? P.a[code >> 1] : P.b[code >> 1]]; };
+    for (std::size_t i = 0; i < n_local; ++i)
+      std::sort(incidence_.begin() + incidence_offset_[i], incidence_.begin() + incidence_offset_[i + 1],
+                [&](std::uint32_t x, std::uint32_t y) { return partner_id(x) < partner_id(y); });
   }
   incidence_stale_ = false;
   incidence_threads_ = threads;

@@ -179,16 +179,23 @@ void TreeGravity::evaluate(particles::ParticleSet& p, bool with_potential, std::
   stats_.isa = kernels.isa;
 }
 
-void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::Communicator& comm,
-                                    bool with_potential) {
-  const tree::TreeParams tp{params_.bucket_size, params_.order, params_.theta};
-  tree_.build(p, tp);
+void TreeGravity::build_local_tree(particles::ParticleSet& p) {
+  tree_.build(p, tree::TreeParams{params_.bucket_size, params_.order, params_.theta});
   stats_.build_seconds = tree_.build_seconds();
   stats_.moments_seconds = tree_.moments_seconds();
-  Stopwatch clock;
   for (auto* v : {&leaf_x_, &leaf_y_, &leaf_z_, &mass_, &radius_}) v->clear();
   add_sources(tree_.cells(), p.position, p.mass, p.radius);
   find_groups();
+}
+
+void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::Communicator& comm,
+                                    bool with_potential) {
+  if (replicated_) {
+    add_replicated(p, comm, with_potential);
+    return;
+  }
+  build_local_tree(p);
+  Stopwatch clock;
   std::vector<WalkTree> trees;
   trees.push_back({tree_.cells(), tree_.cells().empty() ? nullptr : tree_.multipoles(0), 0});
 
@@ -227,6 +234,60 @@ void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::C
   }
   evaluate(p, with_potential, trees);
   stats_.walk_seconds = clock.seconds() - stats_.exchange_seconds;
+  stats_.tree_bytes = tree_.bytes() + (leaf_x_.capacity() * 5 + groups_.capacity()) * sizeof(float);
+  stats_.depth = tree_.depth();
+}
+
+void TreeGravity::add_replicated(particles::ParticleSet& p, const parallel::Communicator& comm,
+                                 bool with_potential) {
+  Stopwatch exchange;
+  const std::size_t n = p.size();
+  std::vector<double> mine(5 * n);  // x, y, z, mass, radius
+  for (std::size_t i = 0; i < n; ++i) {
+    const double row[5] = {p.position[i].x(), p.position[i].y(), p.position[i].z(), p.mass[i], p.radius[i]};
+    std::copy(row, row + 5, mine.begin() + static_cast<std::ptrdiff_t>(5 * i));
+  }
+  const std::vector<std::uint64_t> ids = comm.all_gather_v<std::uint64_t>(p.id);
+  const std::vector<double> values = comm.all_gather_v<double>(mine);
+  stats_.exchange_seconds = exchange.seconds();
+  stats_.bytes_sent = comm.size() > 1 ? n * (5 * sizeof(double) + sizeof(std::uint64_t)) : 0;
+
+  // In id order, which no rank count changes: the tree, its moments and every walk are then the same.
+  std::vector<std::uint32_t> by_id(ids.size());
+  for (std::uint32_t k = 0; k < by_id.size(); ++k) by_id[k] = k;
+  std::sort(by_id.begin(), by_id.end(), [&](std::uint32_t x, std::uint32_t y) { return ids[x] < ids[y]; });
+  particles::ParticleSet& all = everyone_;
+  all.resize(0);
+  if (with_potential) all.require(particles::Field::potential);
+  if (p.has(particles::Field::work)) all.require(particles::Field::work);
+  all.resize(ids.size());
+  for (std::size_t k = 0; k < by_id.size(); ++k) {
+    const double* v = &values[5 * std::size_t(by_id[k])];
+    all.id[k] = ids[by_id[k]];
+    all.position[k] = Vec3(v[0], v[1], v[2]);
+    all.mass[k] = v[3];
+    all.radius[k] = v[4];
+    all.acceleration[k].setZero();
+  }
+  build_local_tree(all);
+  Stopwatch clock;
+  const WalkTree whole{tree_.cells(), tree_.cells().empty() ? nullptr : tree_.multipoles(0), 0};
+  evaluate(all, with_potential, std::span(&whole, 1));
+
+  // Back to the local particles, found by id (all is in tree order: its row of sorted row s is row_of[s]).
+  const auto& original = tree_.original_index();
+  std::vector<std::uint32_t> row_of(original.size());
+  for (std::uint32_t r = 0; r < original.size(); ++r) row_of[original[r]] = r;
+  std::vector<std::uint64_t> sorted_ids(by_id.size());
+  for (std::size_t k = 0; k < by_id.size(); ++k) sorted_ids[k] = ids[by_id[k]];
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto s = static_cast<std::size_t>(std::lower_bound(sorted_ids.begin(), sorted_ids.end(), p.id[i]) - sorted_ids.begin());
+    const std::uint32_t r = row_of[s];
+    p.acceleration[i] += all.acceleration[r];
+    if (with_potential) p.potential[i] = all.potential[r];
+    if (p.has(particles::Field::work)) p.work[i] = all.work[r];
+  }
+  stats_.walk_seconds = clock.seconds();
   stats_.tree_bytes = tree_.bytes() + (leaf_x_.capacity() * 5 + groups_.capacity()) * sizeof(float);
   stats_.depth = tree_.depth();
 }

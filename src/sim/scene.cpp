@@ -57,6 +57,9 @@ std::vector<std::string> describe_modules(const config::Config& c) {
   if (c.uniform_gravity != std::array<double, 3>{0, 0, 0})
     out.push_back("uniform gravity: (" + format_double(c.uniform_gravity[0]) + ", " + format_double(c.uniform_gravity[1]) +
                   ", " + format_double(c.uniform_gravity[2]) + ") m/s^2");
+  if (c.domain.reproducible)
+    out.push_back("reproducible: the same bits on any rank count (tree gravity replicated on every rank, each "
+                  "body's contact forces summed by partner id)");
   out.push_back("diagnostics: energy, momentum, angular momentum every " + std::to_string(c.diagnostics.every) +
                 " steps; NaN check every step");
   std::string snapshots = "snapshots: HDF5 + XDMF in " + c.output.dir;

@@ -15,6 +15,13 @@ namespace gravel::sim {
 
 namespace {
 
+/// The gravity solver of the config; domain.reproducible replicates the tree on every rank.
+gravity::Solver solver_of(const config::Config& c) {
+  gravity::Solver solver = gravity::make_solver(c.gravity);
+  if (auto* tree = std::get_if<gravity::TreeGravity>(&solver)) tree->set_replicated(c.domain.reproducible);
+  return solver;
+}
+
 bool progress_enabled(const config::Diagnostics& d, bool root) {
   if (!root) return false;
   if (d.progress == config::Diagnostics::Progress::on) return true;
@@ -33,7 +40,7 @@ Simulation::Simulation(config::Config config, const parallel::Communicator& comm
       comm_(comm),
       log_(log),
       balancer_(config_.domain, comm.size()),
-      forces_(gravity::make_solver(config_.gravity),
+      forces_(solver_of(config_),
               Vec3(config_.uniform_gravity[0], config_.uniform_gravity[1], config_.uniform_gravity[2])),
       output_(config_, comm_),
       rng_(config_.run.seed),

@@ -182,6 +182,7 @@ void Simulation::setup_contacts(std::optional<double> checkpoint_dt) {
                       " (or set run.dt = \"auto\").");
   }
   forces_.enable_contacts(contact::Ssdem(*c, timing));
+  forces_.contacts()->set_reproducible(config_.domain.reproducible);
 }
 
 std::string Simulation::write_checkpoint(const char* why) {

@@ -14,6 +14,9 @@
 #     the middle of the settling (about 1500 contacts with tangential, rolling and twisting springs in
 #     their histories); continuing from it must reproduce the final positions, velocities and spins of
 #     the uninterrupted run exactly (1 and 2 ranks).
+#  3. with domain.reproducible = true the three rank counts give the same bits (hence the same
+#     statistics, contact count included, to 0 %), and a checkpoint continues bit for bit on another rank
+#     count: the 2-rank run's half-way checkpoint on 4 ranks and on 1.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
 STEPS=${CONTACTS_RANKS_STEPS:-12000}
@@ -98,8 +101,10 @@ def stats(path):
         hits = tree.query_ball_point(points, r.max())
         phi = float(np.mean([any(np.linalg.norm(x[j] - p) < r[j] for j in h) for p, h in zip(points, hits)]))
     return contacts, phi, r50
+import os
 names = ("contacts", "packing fraction", "settled radius [m]")
-tolerance = {"contacts": 0.02, "packing fraction": 0.01, "settled radius [m]": 0.01}
+tolerance = {"contacts": float(os.environ.get("CONTACTS_TOLERANCE", "0.02")), "packing fraction": 0.01,
+             "settled radius [m]": 0.01}
 ref = stats(sys.argv[1])
 bad = 0
 for path in sys.argv[1:]:
@@ -113,6 +118,27 @@ for path in sys.argv[1:]:
 sys.exit(1 if bad else 0)
 PY
 $PY stats.py ranks1/$final ranks2/$final ranks4/$final || fail "statistics differ between rank counts by more than their tolerances"
+
+# Whether snapshots hold the same bits (rows in any order): the first against each of the others.
+cat > same.py <<'PY'
+import sys
+import h5py, numpy as np
+def rows(path):
+    with h5py.File(path, "r") as f:
+        order = np.argsort(f["id"][()])
+        return {k: f[k][()][order] for k in ("id", "position", "velocity", "spin")}
+a = rows(sys.argv[1])
+same = True
+for path in sys.argv[2:]:
+    b = rows(path)
+    for k in a:
+        if not (a[k].shape == b[k].shape and np.array_equal(a[k].view(np.uint8), b[k].view(np.uint8))):
+            worst = np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))
+            print(f"  {path}: {k} differs, largest difference {worst:.3e} of the largest value", file=sys.stderr)
+            same = False
+    print(("bit-identical to " if same else "NOT bit-identical to ") + sys.argv[1] + ": " + path)
+sys.exit(0 if same else 1)
+PY
 
 # Restart from the half-way checkpoint on the same rank count, into a fresh folder.
 for np in 1 2; do
@@ -133,23 +159,23 @@ PY
     --set output.dir=\"restart$np\" --restart ranks$np/$half > restart$np.log || fail "$np ranks: restart failed"
   echo "$np rank(s): restart from step $HALF, $((STEPS - HALF)) steps in $((SECONDS - start)) s"
   grep -q "restarted from ranks$np/$half" restart$np.log || fail "$np ranks: did not restart from $half"
-  $PY - ranks$np/$final restart$np/$final <<'PY' || fail "$np ranks: the restart is not bit-identical"
-import sys
-import h5py, numpy as np
-def rows(path):
-    with h5py.File(path, "r") as f:
-        order = np.argsort(f["id"][()])
-        return {k: f[k][()][order] for k in ("id", "position", "velocity", "spin")}
-a, b = rows(sys.argv[1]), rows(sys.argv[2])
-same = True
-for k in a:
-    equal = a[k].shape == b[k].shape and np.array_equal(a[k].view(np.uint8), b[k].view(np.uint8))
-    if not equal:
-        worst = np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))
-        print(f"  {k}: differs, largest difference {worst:.3e} of the largest value", file=sys.stderr)
-        same = False
-print(("bit-identical: " if same else "NOT bit-identical: ") + sys.argv[2])
-sys.exit(0 if same else 1)
-PY
+  $PY same.py ranks$np/$final restart$np/$final || fail "$np ranks: the restart is not bit-identical"
+done
+
+# domain.reproducible: the same bits on every rank count, and across rank counts through a checkpoint.
+for np in 1 2 4; do
+  start=$SECONDS
+  OMP_NUM_THREADS=$((np == 1 ? 2 : 1)) "${MPIRUN[@]}" -np $np "$GRAVEL" run pile.toml --set domain.reproducible=true \
+    --set output.dir=\"same$np\" > same$np.log || fail "$np ranks, reproducible: run failed (same$np.log)"
+  echo "$np rank(s), reproducible: $STEPS steps in $((SECONDS - start)) s"
+done
+$PY same.py same1/$final same2/$final same4/$final || fail "reproducible: the rank counts' results differ"
+CONTACTS_TOLERANCE=0.01 $PY stats.py same1/$final same2/$final same4/$final ||
+  fail "reproducible: statistics differ between rank counts by more than 1 %"
+for np in 4 1; do
+  OMP_NUM_THREADS=1 "${MPIRUN[@]}" -np $np "$GRAVEL" run pile.toml --set domain.reproducible=true \
+    --set output.dir=\"across$np\" --restart same2/$half > across$np.log || fail "reproducible: restart on $np ranks failed"
+  grep -q "restarted from same2/$half" across$np.log || fail "reproducible: did not restart from same2/$half"
+  $PY same.py same2/$final across$np/$final || fail "reproducible: the 2-rank checkpoint continued on $np ranks differs"
 done
 finish

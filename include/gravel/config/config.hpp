@@ -170,6 +170,10 @@ using Contacts = std::variant<ContactsNone, Ssdem>;
 struct Domain {
   double rebalance_threshold = 0.1;  // recompute the ORB when (max rank work / mean) - 1 exceeds this
   std::int64_t rebalance_every = 0;  // ... or every this many steps (0: only by the threshold)
+  // The same bits on any rank count: tree gravity from a copy of every particle on every rank, each
+  // body's contact forces summed in the order of its partners' ids. Costs O(N) memory and traffic per
+  // rank and step: for validation and scenes up to ~1e5 particles (README, Running at scale).
+  bool reproducible = false;
 };
 
 // ---- [handoff]: SPH end state -> initial conditions (PHYSICS.md §5.3; README "Handoff") ---------------

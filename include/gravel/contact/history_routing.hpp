@@ -21,8 +21,9 @@ namespace gravel::contact {
 /// Collective: every entry (from any rank) whose id_a is among some rank's `local_ids` ends up on that
 /// rank; entries of particles that no longer exist are dropped. Returns this rank's entries, sorted by
 /// (id_a, id_b). Communication: skipped when every entry already sits with its particle; otherwise the
-/// ids once and the entries twice (to the directory rank id mod P, then to the owner).
+/// ids once and the entries twice (to the directory rank id mod P, then to the owner). With `both`, an
+/// entry also goes to the rank holding id_b (if another; the mirrors of domain.reproducible).
 [[nodiscard]] std::vector<Entry> route_histories(std::vector<Entry> entries, std::span<const std::uint64_t> local_ids,
-                                                 const parallel::Communicator& comm);
+                                                 const parallel::Communicator& comm, bool both = false);
 
 }  // namespace gravel::contact

@@ -31,18 +31,24 @@ class PairList {
   /// body order (original_index the identity), `ghost_tree` one over the ghosts (its original_index maps
   /// to ghost number; may be empty). Pairs are sorted by (a, b). Histories are taken from `carried` for
   /// pairs it holds (by ids); other pairs start fresh. Uses OpenMP threads; deterministic.
+  /// With `mirrors`, the pairs (ghost a, local b) with id_a < id_b follow them, as [owned(), size()):
+  /// pairs another rank owns, evaluated here too (from the same bodies and histories, hence to the same
+  /// bits) so that every local body has all its pairs on its own rank (domain.reproducible).
   void rebuild(const Bodies& bodies, std::span<const double> margin, const tree::Tree& local_tree,
-               const tree::Tree* ghost_tree, std::span<const Entry> carried);
+               const tree::Tree* ghost_tree, std::span<const Entry> carried, bool mirrors = false);
 
   [[nodiscard]] std::size_t size() const { return contacts_.size(); }
+  /// The pairs this rank owns (the first id local) are [0, owned()); the rest are mirrors.
+  [[nodiscard]] std::size_t owned() const { return owned_; }
   [[nodiscard]] ContactArrays& contacts() { return contacts_; }
   [[nodiscard]] const ContactArrays& contacts() const { return contacts_; }
 
-  /// The histories of the pairs in contact (age > 0), by ids.
+  /// The histories of the owned pairs in contact (age > 0), by ids.
   [[nodiscard]] std::vector<Entry> touching(const Bodies& bodies) const;
 
  private:
   ContactArrays contacts_;
+  std::size_t owned_ = 0;
 };
 
 }  // namespace gravel::contact

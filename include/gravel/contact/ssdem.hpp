@@ -3,6 +3,7 @@
 // torques to the spin rates. Only constructed when [contacts] model = "ssdem".
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -127,17 +128,39 @@ class Ssdem {
   }
   [[nodiscard]] std::vector<Entry> take_seeded() { return std::move(seeded_); }
 
+  /// The same bits on any rank count (domain.reproducible): each local body's forces are summed over all
+  /// its pairs in the order of its partners' ids. A pair with a ghost is then evaluated on both ranks (the
+  /// owner's copy counts in the totals and the checkpoint; its history goes to both), and nothing is
+  /// added back to other ranks. Slower: every pair's forces are written and gathered. Set before the
+  /// first rebuild.
+  void set_reproducible(bool on) { reproducible_ = on; }
+
  private:
   /// The narrow phase, the law for every touching pair and the sums per body (evaluate.cpp).
   void pair_pass(double dt);
   /// For `threads` threads sharing the sweep: which bodies have pairs on more than one thread
-  /// (pair_shared_, shared_bodies_), and those bodies' candidate pairs (after a rebuild).
+  /// (pair_shared_, shared_bodies_), and those bodies' candidate pairs (after a rebuild). Reproducible:
+  /// every local body, its pairs in the order of the partners' ids.
   void build_incidence(int threads);
   /// Thread t of `threads` sweeps chunks [first_chunk(t), first_chunk(t + 1)) of the candidates.
   [[nodiscard]] static std::size_t first_chunk(std::size_t n_chunks, int t, int threads) {
     return n_chunks * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
   }
   static constexpr std::size_t kChunkPairs = 8192;  // candidates per chunk of the sweep (evaluate.cpp)
+  /// The chunks: of kChunkPairs candidates each, the owned pairs' first and the mirrors' after them, so
+  /// that no chunk holds both (the owned ones' give the totals).
+  [[nodiscard]] std::size_t owned_chunks() const { return (pairs_.owned() + kChunkPairs - 1) / kChunkPairs; }
+  [[nodiscard]] std::size_t chunk_count() const {
+    return owned_chunks() + (pairs_.size() - pairs_.owned() + kChunkPairs - 1) / kChunkPairs;
+  }
+  /// The first candidate of chunk c (c = chunk_count(): the end).
+  [[nodiscard]] std::size_t chunk_begin(std::size_t c) const {
+    const std::size_t owned = owned_chunks();
+    return c < owned ? c * kChunkPairs : std::min(pairs_.size(), pairs_.owned() + (c - owned) * kChunkPairs);
+  }
+  [[nodiscard]] std::size_t chunk_end(std::size_t c) const {
+    return std::min(c < owned_chunks() ? pairs_.owned() : pairs_.size(), chunk_begin(c) + kChunkPairs);
+  }
   /// fast_ for bodies [begin, end) with the step dt; whether any is fast.
   bool flag_fast(std::size_t begin, std::size_t end, double dt);
   void collect_stats(const parallel::Communicator& comm);
@@ -150,6 +173,7 @@ class Ssdem {
   double predict_dt_ = 0.0;
   bool rebuild_requested_ = true;
   bool built_ = false;
+  bool reproducible_ = false;
 
   Bodies bodies_;
   PairList pairs_;

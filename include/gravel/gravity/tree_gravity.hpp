@@ -38,8 +38,16 @@ class TreeGravity {
   /// reorders the local particles into tree order. Collective: with several ranks, each sends every other
   /// the part of its tree that the other's domain needs (the locally essential tree, chosen by the one
   /// opening criterion), so the force error is that of a single tree. Records each particle's cost in
-  /// Field::work if the particles carry it.
+  /// Field::work if the particles carry it. Replicated (set_replicated): see there; the local particles
+  /// keep their order.
   void add_accelerations(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential);
+
+  /// Replicated: every rank gathers every particle, in id order, builds the one tree over them and walks
+  /// it for all, so each particle's acceleration has the same bits on any rank count
+  /// (domain.reproducible). O(N) memory and traffic per rank and step; the work is not shared out.
+  void set_replicated(bool on) { replicated_ = on; }
+  /// Whether add_accelerations reorders the local particles (into the order of tree()).
+  [[nodiscard]] bool reorders_particles() const { return !replicated_; }
 
   [[nodiscard]] const config::GravityTree& params() const { return params_; }
   /// Groups of at most this many particles share one walk (default 64).
@@ -53,8 +61,12 @@ class TreeGravity {
   void add_sources(std::span<const tree::Cell> cells, std::span<const Vec3> position, std::span<const double> mass,
                    std::span<const double> radius);
   void find_groups();
+  /// The tree over p (reordering p into its order), its sources and its groups.
+  void build_local_tree(particles::ParticleSet& p);
   /// Walk and kernels for every group of the local tree, over all the given trees.
   void evaluate(particles::ParticleSet& p, bool with_potential, std::span<const WalkTree> trees);
+  /// add_accelerations when replicated.
+  void add_replicated(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential);
 
   config::GravityTree params_;
   int group_size_ = 64;  // measured best of 16..128 for N = 1e5..1e6 (README)
@@ -62,6 +74,8 @@ class TreeGravity {
   TreeStats stats_;
   std::vector<float> leaf_x_, leaf_y_, leaf_z_, mass_, radius_;
   std::vector<std::uint32_t> groups_;
+  bool replicated_ = false;
+  particles::ParticleSet everyone_;  // replicated: every rank's particles, in tree order
 };
 
 }  // namespace gravel::gravity

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 
 #include "gravel/domain/decomposition.hpp"
@@ -134,6 +135,62 @@ TEST(TreeGravityRanks, RankWithoutParticles) {
   }
   worst = world.max(worst);
   EXPECT_LE(worst, 1e-5);
+}
+
+// Replicated (domain.reproducible): the same bits for every particle whatever the rank count, the split
+// and the order the particles come in, the local rows left in their order, and the accuracy of one tree.
+TEST(TreeGravityRanks, ReplicatedHasTheSameBitsOnAnyRankCount) {
+  parallel::Communicator world;
+  const auto all = testing_support::random_ball(5001, 1.0e4, 1.0e12, 5.0, 17);
+  // Reference: one process, the particles in reverse order.
+  particles::ParticleSet reversed;
+  reversed.require(particles::Field::potential);
+  reversed.resize(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const std::size_t j = all.size() - 1 - i;
+    reversed.id[i] = all.id[j], reversed.position[i] = all.position[j];
+    reversed.mass[i] = all.mass[j], reversed.radius[i] = all.radius[j];
+    reversed.acceleration[i].setZero();
+  }
+  gravity::TreeGravity one(tree_params());
+  one.set_replicated(true);
+  one.add_accelerations(reversed, parallel::Communicator(MPI_COMM_SELF), true);
+  std::map<std::uint64_t, std::size_t> row;
+  for (std::size_t i = 0; i < reversed.size(); ++i) row[reversed.id[i]] = i;
+  EXPECT_EQ(reversed.id.front(), all.id.back()) << "replicated gravity reordered the particles";
+  // The usual tree of the same particles: different leaves' orders, agreement to its round-off.
+  auto serial = all;
+  gravity::TreeGravity(tree_params()).add_accelerations(serial, parallel::Communicator(MPI_COMM_SELF), false);
+  double vs_tree = 0.0;
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    const Vec3& r = reversed.acceleration[row.at(serial.id[i])];
+    vs_tree = std::max(vs_tree, (r - serial.acceleration[i]).norm() / serial.acceleration[i].norm());
+  }
+  EXPECT_LE(vs_tree, 1e-5);
+
+  // On the world: uneven blocks, then ORB domains.
+  const std::size_t n = all.size();
+  auto local = testing_support::slice(all, n * world.rank() / world.size(), n * (world.rank() + 1) / world.size() -
+                                                                                 n * world.rank() / world.size());
+  domain::migrate(local, domain::Decomposition::balance(local, {}, world), world);
+  local.require(particles::Field::potential);
+  const std::vector<std::uint64_t> ids_before = local.id;
+  gravity::TreeGravity solver(tree_params());
+  solver.set_replicated(true);
+  solver.add_accelerations(local, world, true);
+  EXPECT_EQ(local.id, ids_before) << "replicated gravity reordered the local particles";
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < local.size(); ++i) {
+    const std::size_t r = row.at(local.id[i]);
+    differ += std::memcmp(local.acceleration[i].data(), reversed.acceleration[r].data(), 3 * sizeof(double)) != 0;
+    differ += std::memcmp(&local.potential[i], &reversed.potential[r], sizeof(double)) != 0;
+  }
+  const std::uint64_t total_differ = world.sum<std::uint64_t>(differ);
+  EXPECT_EQ(total_differ, 0u) << "on " << world.size() << " ranks";
+  EXPECT_EQ(world.sum<std::uint64_t>(local.size()), n);
+  if (world.is_root())
+    std::printf("  replicated on %d rank(s): %llu of %zu particles bit-identical to one process; one process "
+                "against the usual tree %.2e\n", world.size(), static_cast<unsigned long long>(n - total_differ), n, vs_tree);
 }
 
 // No particles on any rank: nothing to do, no crash, no hang.

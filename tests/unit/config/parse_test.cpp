@@ -96,7 +96,8 @@ TEST(ConfigParse, EveryKeyIsResolvedOnceAndDefaultsAreMarked) {
                                                "diagnostics.every",
                                                "diagnostics.progress",
                                                "domain.rebalance_threshold",
-                                               "domain.rebalance_every"};
+                                               "domain.rebalance_every",
+                                               "domain.reproducible"};
   EXPECT_EQ(keys, expected);
 
   const std::set<std::string> in_file = {"run.dt",    "run.t_end",          "initial.kind",

@@ -571,5 +571,14 @@ TEST(ConfigDomain, DefaultsAndValidation) {
                       "domain.rebalance_every"));
 }
 
+TEST(ConfigDomain, ReproducibleNeedsAnOrderFreeGravity) {
+  EXPECT_FALSE(parse_text(kBase).domain.reproducible);
+  EXPECT_TRUE(parse_text(kBase + "[domain]\nreproducible = true\n").domain.reproducible);
+  EXPECT_TRUE(parse_text(kBase + "[gravity]\nsolver = \"none\"\n[domain]\nreproducible = true\n").domain.reproducible);
+  const std::string e = config_error(kBase + "[gravity]\nsolver = \"direct\"\n[domain]\nreproducible = true\n");
+  EXPECT_TRUE(located(e, "test.toml:12:", "domain.reproducible")) << e;
+  EXPECT_TRUE(contains(e, "\"direct\"")) << e;
+}
+
 }  // namespace
 }  // namespace gravel::config

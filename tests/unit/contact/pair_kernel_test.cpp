@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -550,6 +551,40 @@ TEST(PairKernel, RangeInTheMiddleTouchesOnlyItself) {
       EXPECT_EQ(e.compared, end - begin);
       EXPECT_LE(e.worst(), kTolerance);
       EXPECT_LE(same.force, 1e-14) << "a pair's result depends on where its block starts";
+    }
+  }
+}
+
+// A pair's result has the same bits wherever it falls in a block (first lane, last, or a short block's):
+// the same pairs in reverse order, in uneven pieces, give bit-identical forces, torques, energies and
+// springs. domain.reproducible relies on it: another rank count lists the pairs in another order.
+TEST(PairKernel, APairsBitsDoNotDependOnItsLane) {
+  for (const std::string isa : {"sse2", "avx2", "avx512"}) {
+    if (!supported(isa)) continue;
+    const PairKernels& kernel = kernels(isa);
+    for (const Variant& v : variants()) {
+      SCOPED_TRACE(isa + ": " + v.name);
+      const KernelLaw law = contact::detail::flatten(v.law, v.dt);
+      Pairs forward = random_pairs(1000, 4242);
+      Pairs backward = forward;
+      std::reverse(backward.touching.begin(), backward.touching.end());
+      const std::size_t n = forward.touching.size();
+      Outputs in_order(n), reversed(n);
+      kernel.evaluate(law, reinterpret_cast<const double*>(forward.bodies.data()), forward.pairs,
+                      forward.touching.data(), 0, n, in_order.view());
+      // Pieces of 1, 2, 3, ... pairs: every lane position and many short blocks.
+      for (std::size_t begin = 0, size = 1; begin < n; begin += size, ++size)
+        kernel.evaluate(law, reinterpret_cast<const double*>(backward.bodies.data()), backward.pairs,
+                        backward.touching.data(), begin, std::min(n, begin + size), reversed.view());
+      std::size_t differ = 0;
+      for (std::size_t t = 0; t < n; ++t) {
+        const std::size_t u = n - 1 - t;  // the same pair's place in the reversed list
+        for (std::size_t f = 0; f < in_order.all().size(); ++f)
+          differ += std::memcmp(&(*in_order.all()[f])[t], &(*reversed.all()[f])[u], sizeof(double)) != 0;
+        const std::uint32_t p = forward.touching[t];
+        differ += !same_bits(forward.pairs.history(p), backward.pairs.history(p));
+      }
+      EXPECT_EQ(differ, 0u) << "of " << n << " pairs' results and springs";
     }
   }
 }
