@@ -58,7 +58,9 @@ void Ssdem::pair_pass(double dt) {
   const detail::PairSweep sweep = detail::best_pair_kernels().sweep;
   const std::uint8_t* fast = any_fast ? fast_.data() : nullptr;
   const int threads = omp_get_max_threads();
-  const bool gather = reproducible_ || (threads > 1 && n_pairs > kThreadedPairs);
+  // Reproducible: every body's forces gathered (by partner id), on several threads only when worth it.
+  const bool threaded = threads > 1 && n_pairs > kThreadedPairs;
+  const bool gather = reproducible_ || threaded;
   PairResults& r = results_;
   detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
                            nullptr, nullptr, nullptr};
@@ -74,13 +76,13 @@ void Ssdem::pair_pass(double dt) {
 #pragma omp parallel for schedule(static) if (n_bodies > 20000)
   for (std::ptrdiff_t i = 0; i < n_bodies; ++i) loads_[i] = Load{};
   out.loads = loads_.data();
-#pragma omp parallel num_threads(gather ? threads : 1)
+#pragma omp parallel num_threads(threaded ? threads : 1)
   {
     // Thread t takes the chunks build_incidence gave it; a smaller team than asked for (OMP_DYNAMIC)
     // leaves them all to its first thread, which keeps every body's pairs on one thread.
     const int t = omp_get_thread_num();
     std::size_t first = 0, last = t == 0 ? n_chunks : 0;
-    if (gather && omp_get_num_threads() == threads) {
+    if (threaded && omp_get_num_threads() == threads) {
       first = first_chunk(n_chunks, t, threads);
       last = first_chunk(n_chunks, t + 1, threads);
     }
@@ -92,13 +94,14 @@ void Ssdem::pair_pass(double dt) {
     }
   }
   if (gather) {
-    // The shared bodies' pairs in pair order; a pair touches this step if its age is > 0.
+    // The shared bodies' pairs in pair order (reproducible: partner id order); a pair touches this step if
+    // its age is > 0.
     const std::uint32_t* offset = incidence_offset_.data();
     const std::uint32_t* incidence = incidence_.data();
     const std::uint32_t* age = P.age.data();
     Load* loads = loads_.data();
     const auto n_shared = static_cast<std::ptrdiff_t>(shared_bodies_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (threaded)
     for (std::ptrdiff_t j = 0; j < n_shared; ++j) {
       const std::uint32_t i = shared_bodies_[j];
       Load sum;

@@ -7,12 +7,15 @@
 //       (each rank also runs the whole scene on MPI_COMM_SELF);
 //   (c) after steps with forced rebuilds and a moving decomposition (histories routed between ranks), the
 //       contact histories and the touching count equal the one-rank run's: a pair's history does not
-//       depend on which rank computes it.
+//       depend on which rank computes it;
+//   (d) with set_reproducible (domain.reproducible) the same run gives every particle the bits of the
+//       one-rank run, and the same histories to the bit.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <tuple>
@@ -46,7 +49,7 @@ config::Ssdem law() { return test::all_slots_law(); }
 /// change rank.
 class Run {
  public:
-  Run(const parallel::Communicator& comm, const particles::ParticleSet& all) : comm_(comm) {
+  Run(const parallel::Communicator& comm, const particles::ParticleSet& all, bool reproducible = false) : comm_(comm) {
     const ic::Range mine = ic::block_range(all.size(), comm.rank(), comm.size());
     for (auto f : all.fields()) p.require(f);
     for (std::uint64_t i = mine.first; i < mine.end(); ++i) p.append(all, i);
@@ -55,6 +58,7 @@ class Run {
     dt = timing.max_dt;
     k_n = timing.k_n;
     ssdem = std::make_unique<contact::Ssdem>(c, timing);
+    ssdem->set_reproducible(reproducible);
     prepare();
     compute(0.0);  // the force evaluation before the first step
   }
@@ -321,4 +325,52 @@ TEST(SsdemRanks, HistoriesEqualOneRankAfterSteps) {
   EXPECT_LE(d_roll, 1e-12);
   EXPECT_LE(d_twist, 1e-12);
   EXPECT_LE(d_energy, 1e-12);
+}
+
+/// Whether two histories hold the same bits, field by field (the struct has padding).
+bool same_bits(const dem::History& a, const dem::History& b) {
+  const auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  return same(a.shear, b.shear) && same(a.normal_old, b.normal_old) && same(a.roll, b.roll) && same(a.twist, b.twist) &&
+         same(a.energy, b.energy) && a.age == b.age;
+}
+
+// (d) Reproducible: the bits of one rank, after steps, forced rebuilds and migrations, and the same
+// histories; Newton's third law still exact (each rank keeps its own body's share of a mirrored pair).
+TEST(SsdemRanks, ReproducibleGivesTheBitsOfOneRank) {
+  const parallel::Communicator world;
+  const parallel::Communicator self(MPI_COMM_SELF);
+  const particles::ParticleSet all = scene();
+  ::Run many(world, all, true), one(self, all, true);  // (gtest's Test has a Run too)
+  double worst_force = 0.0;
+  for (int s = 0; s < kSteps; ++s) {
+    if (s == 5 || s == 12 || s == 20) many.ssdem->request_rebuild(), one.ssdem->request_rebuild();
+    many.step();
+    one.step();
+    const Totals t = totals(many.p, world);
+    worst_force = std::max(worst_force, t.force.norm() / t.force_scale);
+  }
+  const ById a = gather(many.p, world), b = gather(one.p, self);
+  ASSERT_EQ(a.row.size(), b.row.size());
+  std::size_t differ = 0;
+  for (const auto& [id, k] : b.row) {
+    const std::size_t j = a.row.at(id);
+    differ += std::memcmp(a.acceleration[j].data(), b.acceleration[k].data(), 3 * sizeof(double)) != 0;
+    differ += std::memcmp(a.spin_rate[j].data(), b.spin_rate[k].data(), 3 * sizeof(double)) != 0;
+  }
+  const auto ha = all_histories(*many.ssdem, world), hb = all_histories(*one.ssdem, self);
+  ASSERT_EQ(ha.size(), hb.size());
+  std::size_t differ_histories = 0;
+  for (std::size_t k = 0; k < ha.size(); ++k)
+    differ_histories += ha[k].id_a != hb[k].id_a || ha[k].id_b != hb[k].id_b ||
+                        !same_bits(ha[k].history, hb[k].history);
+  const int rebuilds = world.max(many.rebuilds);  // collective: not inside the root's printf
+  if (root())
+    std::printf("  reproducible on %d rank(s), %d steps, %d rebuilds, %llu particles moved: %zu of %zu particles' "
+                "accelerations and spin rates and %zu of %zu histories differ from 1 rank; |sum m a| / sum |m a| "
+                "%.2e\n", world.size(), kSteps, rebuilds, static_cast<unsigned long long>(many.moved),
+                differ, b.row.size(), differ_histories, hb.size(), worst_force);
+  EXPECT_EQ(many.ssdem->stats().touching, one.ssdem->stats().touching);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(differ_histories, 0u);
+  EXPECT_LE(worst_force, 1e-14);
 }
