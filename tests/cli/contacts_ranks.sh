@@ -129,16 +129,18 @@ def rows(path):
         order = np.argsort(f["id"][()])
         return {k: f[k][()][order] for k in ("id", "position", "velocity", "spin")}
 a = rows(sys.argv[1])
-same = True
+all_same = True
 for path in sys.argv[2:]:
     b = rows(path)
+    same = True
     for k in a:
         if not (a[k].shape == b[k].shape and np.array_equal(a[k].view(np.uint8), b[k].view(np.uint8))):
             worst = np.max(np.abs(a[k] - b[k])) / np.max(np.abs(a[k]))
             print(f"  {path}: {k} differs, largest difference {worst:.3e} of the largest value", file=sys.stderr)
             same = False
     print(("bit-identical to " if same else "NOT bit-identical to ") + sys.argv[1] + ": " + path)
-sys.exit(0 if same else 1)
+    all_same = all_same and same
+sys.exit(0 if all_same else 1)
 PY
 
 # Restart from the half-way checkpoint on the same rank count, into a fresh folder.
