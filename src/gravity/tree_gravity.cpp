@@ -269,6 +269,7 @@ void TreeGravity::add_replicated(particles::ParticleSet& p, const parallel::Comm
     all.radius[k] = v[4];
     all.acceleration[k].setZero();
   }
+  const std::vector<std::uint64_t> sorted_ids = all.id;  // before the tree reorders them
   build_local_tree(all);
   Stopwatch clock;
   const WalkTree whole{tree_.cells(), tree_.cells().empty() ? nullptr : tree_.multipoles(0), 0};
@@ -278,8 +279,6 @@ void TreeGravity::add_replicated(particles::ParticleSet& p, const parallel::Comm
   const auto& original = tree_.original_index();
   std::vector<std::uint32_t> row_of(original.size());
   for (std::uint32_t r = 0; r < original.size(); ++r) row_of[original[r]] = r;
-  std::vector<std::uint64_t> sorted_ids(by_id.size());
-  for (std::size_t k = 0; k < by_id.size(); ++k) sorted_ids[k] = ids[by_id[k]];
   for (std::size_t i = 0; i < n; ++i) {
     const auto s = static_cast<std::size_t>(std::lower_bound(sorted_ids.begin(), sorted_ids.end(), p.id[i]) - sorted_ids.begin());
     const std::uint32_t r = row_of[s];
