@@ -7,10 +7,10 @@
 namespace gravel::contact {
 namespace {
 
-/// Calls visit(k) for every particle k (in the tree's order) of a cell that may lie within `reach` of x:
-/// a cell is skipped when its box is farther than reach + its largest radius + `margin_max`.
+/// Calls visit(k) for every particle k (in the tree's order) of a cell that may lie within `reach` of a
+/// point of `box`: a cell is skipped when its box is farther than reach + its largest radius + `margin_max`.
 template <class Visit>
-void for_each_near(const tree::Tree& t, const Vec3& x, double reach, double margin_max, Visit&& visit) {
+void for_each_near(const tree::Tree& t, const tree::Box& box, double reach, double margin_max, Visit&& visit) {
   if (t.empty()) return;
   const auto& cells = t.cells();
   std::uint32_t stack[256];
@@ -19,7 +19,7 @@ void for_each_near(const tree::Tree& t, const Vec3& x, double reach, double marg
   while (top > 0) {
     const tree::Cell& c = cells[stack[--top]];
     const double r = reach + c.max_radius + margin_max;
-    if (c.box.distance_squared(x) > r * r) continue;
+    if (c.box.distance_squared(box) > r * r) continue;
     if (c.is_leaf()) {
       for (std::uint32_t k = c.first; k < c.first + c.count; ++k) visit(k);
       continue;
@@ -77,48 +77,84 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
   for (double m : margin) margin_max = std::max(margin_max, m);
   const HistoryTable table(carried);
 
-  // Each thread takes a contiguous range of bodies, so concatenating the threads' lists in thread order
-  // gives pairs sorted by a whatever the thread count.
+  // The trees are walked once per leaf of the local tree, for every body of the leaf at once (a walk per
+  // body cost most of a rebuild): a cell near a body is near the box of its leaf. Each thread takes a
+  // contiguous range of leaves, whose bodies are contiguous (body order is the local tree's), so
+  // concatenating the threads' lists in thread order gives pairs sorted by a whatever the thread count.
   struct Found {
     std::uint32_t a, b;
     const dem::History* history;
   };
+  std::vector<std::uint32_t> leaves;
+  for (std::uint32_t c = 0; c < local_tree.cells().size(); ++c)
+    if (local_tree.cells()[c].is_leaf()) leaves.push_back(c);  // depth first: in body order
   const int threads = omp_get_max_threads();
   std::vector<std::vector<Found>> found(threads), mirrored(threads);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
-    const std::size_t begin = n_local * t / threads, end = n_local * (t + 1) / threads;
+    const std::size_t leaf_begin = leaves.size() * t / threads, leaf_end = leaves.size() * (t + 1) / threads;
     std::vector<Found>& out = found[t];
-    std::vector<std::uint32_t> partners, lower_ghosts;
-    for (std::size_t a = begin; a < end; ++a) {
-      const Vec3& x = state[a].position;
-      const double reach_a = state[a].radius + margin[a];
-      partners.clear();
-      lower_ghosts.clear();
-      auto consider = [&](std::uint32_t b) {
-        if (id[b] <= id[a]) {
-          // A mirror, tested as its owner tests it (from the lower id): both ranks list it or neither.
-          if (!mirrors || b < n_local) return;
-          const double r = state[b].radius + margin[b] + state[a].radius + margin[a];
-          if ((x - state[b].position).squaredNorm() <= r * r) lower_ghosts.push_back(b);
-          return;
-        }
-        const double r = reach_a + state[b].radius + margin[b];
-        if ((state[b].position - x).squaredNorm() <= r * r) partners.push_back(b);
-      };
-      for_each_near(local_tree, x, reach_a, margin_max, [&](std::uint32_t k) { consider(k); });
+    std::vector<std::uint32_t> near, partners, lower_ghosts;
+    std::vector<double> near_x, near_y, near_z, near_reach;
+    std::vector<double> close;  // 1: may touch (doubles: so that the test vectorises)
+    for (std::size_t l = leaf_begin; l < leaf_end; ++l) {
+      const tree::Cell& leaf = local_tree.cells()[leaves[l]];
+      double leaf_reach = 0.0;
+      for (std::uint32_t a = leaf.first; a < leaf.first + leaf.count; ++a)
+        leaf_reach = std::max(leaf_reach, state[a].radius + margin[a]);
+      near.clear();
+      for_each_near(local_tree, leaf.box, leaf_reach, margin_max, [&](std::uint32_t k) { near.push_back(k); });
       if (ghost_tree) {
         const auto& ghost_of = ghost_tree->original_index();
-        for_each_near(*ghost_tree, x, reach_a, margin_max, [&](std::uint32_t k) {
-          consider(static_cast<std::uint32_t>(n_local + ghost_of[k]));
+        for_each_near(*ghost_tree, leaf.box, leaf_reach, margin_max, [&](std::uint32_t k) {
+          near.push_back(static_cast<std::uint32_t>(n_local + ghost_of[k]));
         });
       }
-      std::sort(partners.begin(), partners.end());
-      for (std::uint32_t b : partners) out.push_back({static_cast<std::uint32_t>(a), b, table.find(id[a], id[b])});
-      std::sort(lower_ghosts.begin(), lower_ghosts.end());
-      for (std::uint32_t g : lower_ghosts)
-        mirrored[t].push_back({g, static_cast<std::uint32_t>(a), table.find(id[g], id[a])});
+      // The near bodies' centres and reaches side by side, for a quick test of every body of the leaf
+      // against each (vectorised); the few that pass get the exact test below.
+      const std::size_t n_near = near.size();
+      near_x.resize(n_near), near_y.resize(n_near), near_z.resize(n_near), near_reach.resize(n_near);
+      close.resize(n_near);
+      for (std::size_t j = 0; j < n_near; ++j) {
+        const BodyState& s = state[near[j]];
+        near_x[j] = s.position.x(), near_y[j] = s.position.y(), near_z[j] = s.position.z();
+        near_reach[j] = s.radius + margin[near[j]];
+      }
+      for (std::uint32_t a = leaf.first; a < leaf.first + leaf.count; ++a) {
+        const Vec3& x = state[a].position;
+        const double reach_a = state[a].radius + margin[a];
+        partners.clear();
+        lower_ghosts.clear();
+        auto consider = [&](std::uint32_t b) {
+          if (id[b] <= id[a]) {
+            // A mirror, tested as its owner tests it (from the lower id): both ranks list it or neither.
+            if (!mirrors || b < n_local) return;
+            const double r = state[b].radius + margin[b] + state[a].radius + margin[a];
+            if ((x - state[b].position).squaredNorm() <= r * r) lower_ghosts.push_back(b);
+            return;
+          }
+          const double r = reach_a + state[b].radius + margin[b];
+          if ((state[b].position - x).squaredNorm() <= r * r) partners.push_back(b);
+        };
+        // Looser than the exact test by far more than its rounding: it lets through every pair that passes.
+        const double xa = x.x(), ya = x.y(), za = x.z();
+        const double* __restrict nx = near_x.data();
+        const double* __restrict ny = near_y.data();
+        const double* __restrict nz = near_z.data();
+        const double* __restrict nr = near_reach.data();
+        double* __restrict flag = close.data();
+        for (std::size_t j = 0; j < n_near; ++j) {
+          const double dx = nx[j] - xa, dy = ny[j] - ya, dz = nz[j] - za, r = reach_a + nr[j];
+          flag[j] = dx * dx + dy * dy + dz * dz <= r * r * (1.0 + 1e-9) ? 1.0 : 0.0;
+        }
+        for (std::size_t j = 0; j < n_near; ++j)
+          if (close[j] != 0.0) consider(near[j]);
+        std::sort(partners.begin(), partners.end());
+        for (std::uint32_t b : partners) out.push_back({a, b, table.find(id[a], id[b])});
+        std::sort(lower_ghosts.begin(), lower_ghosts.end());
+        for (std::uint32_t g : lower_ghosts) mirrored[t].push_back({g, a, table.find(id[g], id[a])});
+      }
     }
   }
   owned_ = 0;

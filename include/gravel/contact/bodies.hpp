@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "gravel/core/huge_pages.hpp"
 #include "gravel/core/vec3.hpp"
 #include "gravel/parallel/communicator.hpp"
 
@@ -55,7 +56,7 @@ struct SweepResult {
 struct Bodies {
   std::size_t n_local = 0;         // [0, n_local): this rank's particles; the rest are ghosts
   std::vector<std::uint64_t> id;
-  std::vector<BodyState> state;
+  HugeVector<BodyState> state;
 
   [[nodiscard]] std::size_t size() const { return id.size(); }
 };

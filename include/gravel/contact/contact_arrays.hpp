@@ -11,6 +11,7 @@
 #include <numeric>
 #include <vector>
 
+#include "gravel/core/huge_pages.hpp"
 #include "gravel/dem/pair_force.hpp"
 
 namespace gravel::contact {
@@ -22,10 +23,10 @@ enum HistoryField : int {
 };
 
 struct ContactArrays {
-  std::vector<std::uint32_t> a, b;  // body indices: a local, b local or a ghost; id_a < id_b
-  std::vector<double> records;      // kHistoryDoubles per pair; pair k's at position slot[k]
-  std::vector<std::uint32_t> slot;  // a permutation of [0, size())
-  std::vector<std::uint32_t> age;   // steps in contact (0: not touching)
+  HugeVector<std::uint32_t> a, b;  // body indices: a local, b local or a ghost; id_a < id_b
+  HugeVector<double> records;      // kHistoryDoubles per pair; pair k's at position slot[k]
+  HugeVector<std::uint32_t> slot;  // a permutation of [0, size())
+  HugeVector<std::uint32_t> age;   // steps in contact (0: not touching)
 
   [[nodiscard]] std::size_t size() const { return a.size(); }
   void clear() { resize(0); }
@@ -95,7 +96,7 @@ struct ContactArrays {
         p = q;
       } while (p != start);
     }
-    slot = place;
+    slot.assign(place.begin(), place.end());
   }
 };
 

@@ -72,7 +72,7 @@ struct ContactTiming {
 /// pairs reads one or two cache lines per pair.
 struct PairResults {
   static constexpr std::size_t kDoubles = 9;
-  std::vector<double> records;
+  HugeVector<double> records;
   void resize(std::size_t n) { records.resize(n * kDoubles); }
   [[nodiscard]] const double* operator[](std::size_t k) const { return records.data() + k * kDoubles; }
 };
@@ -182,7 +182,7 @@ class Ssdem {
   std::vector<double> margin_;            // per body: how far it may move before the list is rebuilt [m]
   std::vector<Vec3> reference_;           // per local body: position at the rebuild
   std::vector<std::uint32_t> row_of_body_;  // local body -> particle row (empty: the identity)
-  std::vector<Load> loads_;               // per body (ghosts too), this step
+  HugeVector<Load> loads_;                // per body (ghosts too), this step
   /// Per local body, from the last rebuild: 1 / m and 1 / I (I = 2/5 m R^2), which turn its load into
   /// accelerations. Apart from the bodies, whose second line evaluate would otherwise read for them alone.
   struct Inverse {

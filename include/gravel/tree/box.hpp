@@ -30,6 +30,11 @@ struct Box {
     const Vec3 d = (lo - x).cwiseMax(x - hi).cwiseMax(0.0);
     return d.squaredNorm();
   }
+  /// Squared distance between the nearest points of two boxes (0 if they overlap).
+  [[nodiscard]] double distance_squared(const Box& b) const {
+    const Vec3 d = (lo - b.hi).cwiseMax(b.lo - hi).cwiseMax(0.0);
+    return d.squaredNorm();
+  }
   /// Largest distance from x to a point of the box (to a corner).
   [[nodiscard]] double max_distance(const Vec3& x) const {
     return (x - lo).cwiseAbs().cwiseMax((x - hi).cwiseAbs()).norm();

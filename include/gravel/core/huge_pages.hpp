@@ -1,0 +1,50 @@
+// core: an allocator that asks Linux for 2 MiB pages (transparent huge pages) for large arrays. The
+// contact arrays are read by index all over tens of megabytes each step; with 4 KiB pages most of those
+// reads also miss the TLB (the 10^5-sphere dense cluster's pair loop: 94.8 -> 90.9 ns per contact-step,
+// medians of 3, AMD EPYC).
+// Debian's default THP mode is "madvise", so an array has to ask; small ones do not bother.
+#pragma once
+
+#include <cstddef>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <vector>
+
+#include <sys/mman.h>
+
+namespace gravel {
+
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  static constexpr std::size_t kPage = std::size_t{2} << 20;
+
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) {}  // NOLINT: rebinding, as std::allocator
+
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < kPage) return std::allocator<T>().allocate(n);
+    const std::size_t rounded = (bytes + kPage - 1) / kPage * kPage;
+    void* p = std::aligned_alloc(kPage, rounded);
+    if (p == nullptr) throw std::bad_alloc();
+    // Before the first touch, so the pages are huge from their first fault. Only advice: where THP is off,
+    // the pages stay small and nothing else changes.
+    madvise(p, rounded, MADV_HUGEPAGE);
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) {
+    if (n * sizeof(T) < kPage) return std::allocator<T>().deallocate(p, n);
+    std::free(p);
+  }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const { return true; }
+};
+
+/// A vector whose storage, once it reaches 2 MiB, lies on huge pages.
+template <class T>
+using HugeVector = std::vector<T, HugePageAllocator<T>>;
+
+}  // namespace gravel
