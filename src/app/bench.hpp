@@ -86,7 +86,8 @@ struct DenseClusterRun {
 struct DenseClusterResult {
   std::uint64_t n = 0;
   double dt = 0.0, k_n = 0.0, s_per_step = 0.0, particle_steps_per_s = 0.0;
-  double contacts_per_particle = 0.0, candidates_per_particle = 0.0, ns_per_contact_step = 0.0;
+  double contacts_per_particle = 0.0, candidates_per_particle = 0.0, tested_per_particle = 0.0;
+  double ns_per_contact_step = 0.0;
   double broad_phase_fraction = 0.0, pair_loop_fraction = 0.0, exchange_fraction = 0.0;
   std::uint64_t rebuilds = 0;
   double max_overlap = 0.0;

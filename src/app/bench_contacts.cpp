@@ -31,10 +31,11 @@ rolling mu_r 0.1, twisting mu_t 0.1, beta 0.5, cohesion) and dt = contact durati
 Defaults: N = 100000, S = 500 measured steps after W = 50, K = the cores / R. Under mpirun, the ranks share the
 scene (ORB domains, ghosts); --ranks R started on one rank runs itself under mpirun -np R. With --json, prints one JSON object:
   n, ranks, threads, steps, dt_s, k_n, s_per_step, particle_steps_per_s, contacts_per_particle (mean
-  touching pairs per particle over the measured steps), candidates_per_particle, ns_per_contact_step (the
-  pair loop's core-seconds per contact per step, all ranks), broad_phase_fraction, pair_loop_fraction,
-  exchange_fraction (of the step's wall time), rebuilds, max_overlap (largest overlap / radius seen),
-  peak_rss_bytes.
+  touching pairs per particle over the measured steps), candidates_per_particle, tested_per_particle
+  (candidates tested per step; the others slept, farther apart than the bodies had travelled),
+  ns_per_contact_step (the pair loop's core-seconds per contact per step, all ranks), broad_phase_fraction,
+  pair_loop_fraction, exchange_fraction (of the step's wall time), rebuilds, max_overlap (largest overlap /
+  radius seen), peak_rss_bytes.
 )";
 
 }  // namespace
@@ -104,6 +105,7 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
   r.particle_steps_per_s = double(n) * steps / wall;
   r.contacts_per_particle = touching / steps / double(n);
   r.candidates_per_particle = double(end.candidates) / double(n);
+  r.tested_per_particle = double(comm.sum<std::uint64_t>(end.tested - start.tested)) / steps / double(n);
   r.ns_per_contact_step = 1e9 * comm.sum((end.pair_seconds - start.pair_seconds) * run.threads) / touching;
   r.broad_phase_fraction = fraction(end.broad_seconds - start.broad_seconds);
   r.pair_loop_fraction = fraction(end.pair_seconds - start.pair_seconds);
@@ -156,6 +158,7 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   report.add("particle_steps_per_s", r.particle_steps_per_s);
   report.add("contacts_per_particle", r.contacts_per_particle);
   report.add("candidates_per_particle", r.candidates_per_particle);
+  report.add("tested_per_particle", r.tested_per_particle);
   report.add("ns_per_contact_step", r.ns_per_contact_step);
   report.add("broad_phase_fraction", r.broad_phase_fraction);
   report.add("pair_loop_fraction", r.pair_loop_fraction);

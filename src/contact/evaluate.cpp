@@ -40,6 +40,8 @@ void Ssdem::pair_pass(double dt) {
   // step; that needs |v_a - v_b| dt > f (R_a + R_b), so at least one body with |v| dt > f R: without one,
   // no pair is checked. predict() flagged the local bodies; the ghosts are flagged here.
   if (dt != predict_dt_) flag_fast(0, bodies_.n_local, dt);
+  travel_ += 2.0 * std::sqrt(moved2_);
+  moved2_ = 0.0;
   const bool any_fast = dt > 0.0 && (flag_fast(bodies_.n_local, state.size(), dt) || any_local_fast_);
 
   // 1. One sweep over the candidates: which touch, the law for those (vectorised over blocks of touching
@@ -90,7 +92,7 @@ void Ssdem::pair_pass(double dt) {
       const std::size_t begin = chunk_begin(c), end = chunk_end(c);
       detail::KernelOutput mine = out;
       mine.totals = &chunk_totals_[c];
-      chunk_sweeps_[c] = sweep(law, flat, P, begin, end, fast, &fast_pairs_[c], mine);
+      chunk_sweeps_[c] = sweep(law, flat, P, begin, end, travel_, fast, &fast_pairs_[c], mine);
     }
   }
   if (gather) {
@@ -128,6 +130,7 @@ void Ssdem::pair_pass(double dt) {
   for (std::size_t c = 0; c < owned_chunks(); ++c) {
     const PairTotals& t = chunk_totals_[c];
     n_touching += chunk_sweeps_[c].touching;
+    stats_.tested += chunk_sweeps_[c].tested;
     if (dt > 0.0) dissipated += chunk_sweeps_[c].ended;
     dissipated += t.dissipated;
     stored += t.stored;
@@ -191,7 +194,13 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
   Stopwatch clock;
   if (comm.size() > 1) {
     const std::vector<BodyState> ghosts = ghosts_.refresh(std::span<const BodyState>(bodies_.state.data(), n), comm);
-    std::copy(ghosts.begin(), ghosts.end(), bodies_.state.begin() + static_cast<std::ptrdiff_t>(n));
+    double moved2 = 0.0;
+    for (std::size_t g = 0; g < ghosts.size(); ++g) {
+      BodyState& s = bodies_.state[n + g];
+      moved2 = std::max(moved2, (ghosts[g].position - s.position).squaredNorm());
+      s = ghosts[g];
+    }
+    moved2_ = std::max(moved2_, moved2);
   }
   stats_.exchange_seconds += clock.seconds();
   clock.reset();

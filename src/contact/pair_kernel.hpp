@@ -58,15 +58,17 @@ struct KernelOutput {
 using PairKernel = void (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs,
                             const std::uint32_t* touching, std::size_t begin, std::size_t end, const KernelOutput& out);
 
-/// One pass over candidates [begin, end) of `pairs`: each pair that touches has its age counted up and
-/// the law evaluated (in blocks, as `PairKernel`; results at the pair's index in the per-pair arrays, or
-/// added to the loads in pair order); a pair that stopped touching loses its history (age 0) and its
-/// springs' energy goes to `ended`. Candidates with a body flagged in `fast` (if not null) are appended to
-/// `fast_pairs` for the tunnelling check. `totals` (required) gets the sums; its `deepest` is a pair index
-/// (pairs.size() if nothing overlaps).
+/// One pass over candidates [begin, end) of `pairs`: each pair in contact, or apart with its wake at or
+/// below `travel` (ContactArrays::wake: the bodies' travel since the rebuild), is tested; the others
+/// cannot touch yet and are skipped. A tested pair that touches has its age counted up and the law
+/// evaluated (in blocks, as `PairKernel`; results at the pair's index in the per-pair arrays, or added to
+/// the loads in pair order); one apart has its wake set to travel + its gap, and if it was touching it
+/// loses its history (age 0) and its springs' energy goes to `ended`. Candidates with a body flagged in
+/// `fast` (if not null) are appended to `fast_pairs` for the tunnelling check. `totals` (required) gets
+/// the sums; its `deepest` is a pair index (pairs.size() if nothing overlaps).
 using PairSweep = SweepResult (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs, std::size_t begin,
-                                  std::size_t end, const std::uint8_t* fast, std::vector<std::uint32_t>* fast_pairs,
-                                  const KernelOutput& out);
+                                  std::size_t end, double travel, const std::uint8_t* fast,
+                                  std::vector<std::uint32_t>* fast_pairs, const KernelOutput& out);
 
 struct PairKernels {
   PairKernel evaluate;

@@ -117,27 +117,49 @@ inline void prefetch_body(const double* bodies, std::size_t i) {
 /// The law reads them too.
 inline constexpr std::size_t kTouchAhead = 128;
 
-/// Asks for the bodies of the Width candidates kTouchAhead after candidate k: every partner b, and one a
-/// (a changes every few candidates and mostly stays in the cache). A bound test per candidate only near
-/// the end of the pairs.
-template <int Width>
-inline void prefetch_candidates(const double* bodies, const std::uint32_t* pa, const std::uint32_t* pb, std::size_t k,
-                                std::size_t n_pairs) {
-  const std::size_t first = k + kTouchAhead;
-  if (first + Width <= n_pairs) {
-    for (int j = 0; j < Width; ++j) prefetch_body(bodies, pb[first + j]);
-  } else {
-    for (std::size_t j = first; j < n_pairs; ++j) prefetch_body(bodies, pb[j]);
-  }
-  if (first < n_pairs) prefetch_body(bodies, pa[first]);
-}
-
 /// Asks for the history record at position p (one or two cache lines).
 inline void prefetch_record(const double* records, std::size_t p) {
   const double* h = records + p * gravel::contact::kHistoryDoubles;
   __builtin_prefetch(h);
   __builtin_prefetch(h + gravel::contact::kHistoryDoubles - 1);
 }
+
+#if defined(__AVX2__)
+/// c[f] = (r[0][f], ..., r[3][f]): four rows of four doubles as four columns (its own inverse).
+inline void transpose4(const __m256d* r, __m256d* c) {
+  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
+  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
+  c[0] = _mm256_permute2f128_pd(t0, t2, 0x20), c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+  c[2] = _mm256_permute2f128_pd(t0, t2, 0x31), c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+/// pshufb patterns that move the 32-bit lanes set in a 4-bit mask to the front, in order (AVX2 has no
+/// compress instruction).
+struct CompressTable {
+  alignas(16) std::uint8_t pattern[16][16];
+};
+constexpr CompressTable make_compress_table() {
+  CompressTable t{};
+  for (int mask = 0; mask < 16; ++mask) {
+    int out = 0;
+    for (int lane = 0; lane < 4; ++lane) {
+      if (((mask >> lane) & 1) == 0) continue;
+      for (int byte = 0; byte < 4; ++byte) t.pattern[mask][4 * out + byte] = static_cast<std::uint8_t>(4 * lane + byte);
+      ++out;
+    }
+    for (int byte = 4 * out; byte < 16; ++byte) t.pattern[mask][byte] = 0x80;  // zero
+  }
+  return t;
+}
+inline constexpr CompressTable kCompress = make_compress_table();
+
+/// Appends the lanes of `values` set in `mask` (4 bits) to list[n...] (writes 4 entries), n counted up.
+inline void compress4(__m128i values, unsigned mask, std::uint32_t* list, int& n) {
+  const __m128i pattern = _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.pattern[mask]));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(list + n), _mm_shuffle_epi8(values, pattern));
+  n += __builtin_popcount(mask);
+}
+#endif
 
 #if defined(__AVX512F__)
 /// Four registers of two 4-double records each (q[j] = record j, then record j + 4) as four columns,
@@ -171,14 +193,6 @@ inline void gather8(const double* base, std::size_t stride, const std::uint32_t*
     if (out[f] != nullptr) _mm512_store_pd(out[f] + l, col[f]);
 }
 #elif defined(__AVX2__)
-/// c[f] = (r[0][f], ..., r[3][f]): four rows of four doubles as four columns (its own inverse).
-inline void transpose4(const __m256d* r, __m256d* c) {
-  const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]), t1 = _mm256_unpackhi_pd(r[0], r[1]);
-  const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]), t3 = _mm256_unpackhi_pd(r[2], r[3]);
-  c[0] = _mm256_permute2f128_pd(t0, t2, 0x20), c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
-  c[2] = _mm256_permute2f128_pd(t0, t2, 0x31), c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
-}
-
 /// Four doubles from offset `at` of four records (row j at base + stride * index[j] + at), as columns
 /// stored to c0 + l, ..., c3 + l (c2 and c3 may be null: not stored). Always inlined, so that the
 /// null tests fold away.
@@ -198,33 +212,6 @@ inline void transpose4(const __m256d* r, __m256d* c) {
   const __m256d col[4] = {_mm256_load_pd(c0 + l), _mm256_load_pd(c1 + l), _mm256_load_pd(c2 + l),
                           _mm256_load_pd(c3 + l)};
   transpose4(col, row);
-}
-
-/// pshufb patterns that move the 32-bit lanes set in a 4-bit mask to the front, in order (AVX2 has no
-/// compress instruction).
-struct CompressTable {
-  alignas(16) std::uint8_t pattern[16][16];
-};
-constexpr CompressTable make_compress_table() {
-  CompressTable t{};
-  for (int mask = 0; mask < 16; ++mask) {
-    int out = 0;
-    for (int lane = 0; lane < 4; ++lane) {
-      if (((mask >> lane) & 1) == 0) continue;
-      for (int byte = 0; byte < 4; ++byte) t.pattern[mask][4 * out + byte] = static_cast<std::uint8_t>(4 * lane + byte);
-      ++out;
-    }
-    for (int byte = 4 * out; byte < 16; ++byte) t.pattern[mask][byte] = 0x80;  // zero
-  }
-  return t;
-}
-inline constexpr CompressTable kCompress = make_compress_table();
-
-/// Appends the lanes of `values` set in `mask` (4 bits) to list[n...] (writes 4 entries), n counted up.
-inline void compress4(__m128i values, unsigned mask, std::uint32_t* list, int& n) {
-  const __m128i pattern = _mm_load_si128(reinterpret_cast<const __m128i*>(kCompress.pattern[mask]));
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(list + n), _mm_shuffle_epi8(values, pattern));
-  n += __builtin_popcount(mask);
 }
 #endif
 
@@ -627,71 +614,73 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const 
   }
 }
 
-/// Candidates [s, s + m): those that touch appended to list[n...] and their ages counted up; the others'
-/// ages set to 0, and those of them that were touching appended to ended[n_ended...]. No branch on the
-/// outcome (about a third touch, at random); the lists may be written up to 16 entries past their ends.
-inline void touch_span(const double* __restrict bodies, const std::uint32_t* __restrict pa,
-                       const std::uint32_t* __restrict pb, std::uint32_t* __restrict age, std::size_t s, int m,
-                       std::size_t n_pairs, std::uint32_t* __restrict list, int& n, std::uint32_t* __restrict ended,
-                       int& n_ended) {
+/// The candidates [begin, end) that this step's sweep tests, appended to test: those in contact, and those
+/// whose wake the travel has reached (ContactArrays::wake; a NaN wake counts as reached). Writes up to 8
+/// entries past the last. end - begin < 2^31 (a rank's pairs are far fewer).
+inline std::size_t select_candidates(const std::uint32_t* __restrict age, const double* __restrict wake, double travel,
+                                     std::size_t begin, std::size_t end, std::uint32_t* __restrict test) {
+  std::size_t k = begin;
+  int n = 0;
+#if defined(__AVX2__)
+  const __m256d reach = _mm256_set1_pd(travel);
+  for (; k + 8 <= end; k += 8) {
+    const __m256i old_age = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(age + k));
+    const unsigned idle = static_cast<unsigned>(
+        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(old_age, _mm256_setzero_si256()))));
+    const unsigned due =
+        static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(wake + k), reach, _CMP_NGT_UQ))) |
+        static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_loadu_pd(wake + k + 4), reach, _CMP_NGT_UQ))) << 4;
+    const unsigned chosen = (~idle | due) & 0xFFu;
+    const __m128i k_lo = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), _mm_setr_epi32(0, 1, 2, 3));
+    compress4(k_lo, chosen & 15u, test, n);
+    compress4(_mm_add_epi32(k_lo, _mm_set1_epi32(4)), chosen >> 4, test, n);
+  }
+#endif
+  for (; k < end; ++k) {
+    test[n] = static_cast<std::uint32_t>(k);
+    n += static_cast<int>(age[k] != 0 || !(wake[k] > travel));
+  }
+  return static_cast<std::size_t>(n);
+}
+
+/// The wake of a pair found apart at gap (centre distance - radii) when the travel was `travel`: it
+/// cannot touch before the travel has grown by the gap. Less a part in 10^9 of the radii, far more than
+/// the rounding of the distance.
+inline double wake_of(double travel, double distance, double radii) {
+  return travel + ((distance - radii) - 1e-9 * radii);
+}
+
+/// Tests the candidates test[i], i in [first, first + m) of the n_test: those that touch appended to
+/// list[n...] and their ages counted up; the others' ages set to 0 and their wakes marked, and those of
+/// them that were touching appended to ended[n_ended...]. No branch on the outcome; the lists may be
+/// written up to 16 entries past their ends.
+inline void touch_candidates(const double* __restrict bodies, const std::uint32_t* __restrict pa,
+                             const std::uint32_t* __restrict pb, std::uint32_t* __restrict age, double* __restrict wake,
+                             double travel, const std::uint32_t* __restrict test, std::size_t first, int m,
+                             std::size_t n_test, std::uint32_t* __restrict list, int& n, std::uint32_t* __restrict ended,
+                             int& n_ended) {
   using gravel::contact::kBodyDoubles;
   int i = 0;
-#if defined(__AVX512F__)
-  // 16 candidates at a time: the touching ones' indices compressed into the list.
-  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m512i one = _mm512_set1_epi32(1);
-  for (; i + 16 <= m; i += 16) {
-    const std::size_t k0 = s + static_cast<std::size_t>(i);
-    prefetch_candidates<16>(bodies, pa, pb, k0, n_pairs);
-    __mmask16 touching = 0;
-    for (int half = 0; half < 2; ++half) {
-      __m512d dx, dy, dz, sum;
-      for (int side = 0; side < 2; ++side) {
-        // Each body's first four doubles (x, y, z, R) as one load; two bodies per register, then 4 x 4
-        // transposes (gathers, one load per element, measured slower).
-        const std::uint32_t* index = (side == 0 ? pa : pb) + k0 + 8 * half;
-        __m512d q[4];
-        for (int j = 0; j < 4; ++j) {
-          const __m256d lo = _mm256_loadu_pd(bodies + kBodyDoubles * static_cast<std::size_t>(index[j]));
-          const __m256d hi = _mm256_loadu_pd(bodies + kBodyDoubles * static_cast<std::size_t>(index[j + 4]));
-          q[j] = _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
-        }
-        __m512d c[4];  // x, y, z, R of the eight
-        transpose4(q, c);
-        if (side == 0) {
-          dx = c[0], dy = c[1], dz = c[2], sum = c[3];
-        } else {
-          dx = _mm512_sub_pd(c[0], dx), dy = _mm512_sub_pd(c[1], dy), dz = _mm512_sub_pd(c[2], dz);
-          sum = _mm512_add_pd(sum, c[3]);
-        }
-      }
-      const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dy, dy, _mm512_mul_pd(dx, dx)));
-      const __mmask8 t = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(sum, sum), _CMP_LT_OQ);
-      touching = static_cast<__mmask16>(touching | (static_cast<unsigned>(t) << (8 * half)));
-    }
-    const __m512i k = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(k0)), iota);
-    const __m512i old_age = _mm512_loadu_si512(age + k0);
-    const __mmask16 was = _mm512_test_epi32_mask(old_age, old_age);
-    const __mmask16 gone = static_cast<__mmask16>(was & ~touching);
-    _mm512_storeu_si512(list + n, _mm512_maskz_compress_epi32(touching, k));
-    n += __builtin_popcount(touching);
-    _mm512_storeu_si512(ended + n_ended, _mm512_maskz_compress_epi32(gone, k));
-    n_ended += __builtin_popcount(gone);
-    _mm512_storeu_si512(age + k0, _mm512_maskz_add_epi32(touching, old_age, one));
-  }
-#elif defined(__AVX2__)
-  // 8 candidates at a time, as above with 4-wide registers; the lists compressed by table.
-  const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+#if defined(__AVX2__)
+  // 8 candidates at a time: each body's first four doubles (x, y, z, R) as one load, then 4 x 4
+  // transposes (gathers, one load per element, measured slower); the lists compressed by table.
   for (; i + 8 <= m; i += 8) {
-    const std::size_t k0 = s + static_cast<std::size_t>(i);
-    prefetch_candidates<8>(bodies, pa, pb, k0, n_pairs);
+    const std::uint32_t* k = test + first + i;
+    // The bodies of the candidate kTouchAhead on, asked for now (about a DRAM latency ahead).
+    const std::size_t ahead = first + i + kTouchAhead;
+    if (ahead + 8 <= n_test) {
+      for (int j = 0; j < 8; ++j) prefetch_body(bodies, pb[test[ahead + j]]);
+      prefetch_body(bodies, pa[test[ahead]]);
+    }
     unsigned touching = 0;
+    alignas(32) double marks[8];
     for (int half = 0; half < 2; ++half) {
       __m256d c[2][4];  // x, y, z, R of the four a's and the four b's
       for (int side = 0; side < 2; ++side) {
-        const std::uint32_t* index = (side == 0 ? pa : pb) + k0 + 4 * half;
+        const std::uint32_t* index = side == 0 ? pa : pb;
         __m256d row[4];
-        for (int j = 0; j < 4; ++j) row[j] = _mm256_loadu_pd(bodies + kBodyDoubles * static_cast<std::size_t>(index[j]));
+        for (int j = 0; j < 4; ++j)
+          row[j] = _mm256_loadu_pd(bodies + kBodyDoubles * static_cast<std::size_t>(index[k[4 * half + j]]));
         transpose4(row, c[side]);
       }
       const __m256d dx = _mm256_sub_pd(c[1][0], c[0][0]), dy = _mm256_sub_pd(c[1][1], c[0][1]);
@@ -699,16 +688,19 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
       const __m256d d2 = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dx, dx)));
       touching |= static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(sum, sum), _CMP_LT_OQ)))
                   << (4 * half);
+      // wake_of, four at a time (the same operations in the same order as the scalar one).
+      const __m256d gap = _mm256_sub_pd(_mm256_sub_pd(_mm256_sqrt_pd(d2), sum), _mm256_mul_pd(_mm256_set1_pd(1e-9), sum));
+      _mm256_store_pd(marks + 4 * half, _mm256_add_pd(_mm256_set1_pd(travel), gap));
     }
-    const __m256i old_age = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(age + k0));
-    const unsigned idle = static_cast<unsigned>(
-        _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpeq_epi32(old_age, _mm256_setzero_si256()))));
-    const unsigned gone = ~idle & ~touching & 0xFFu;
-    const __m256i touch_lanes = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(static_cast<int>(touching)), bit), bit);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(age + k0),
-                        _mm256_and_si256(_mm256_add_epi32(old_age, _mm256_set1_epi32(1)), touch_lanes));
-    const __m128i k_lo = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k0)), _mm_setr_epi32(0, 1, 2, 3));
-    const __m128i k_hi = _mm_add_epi32(k_lo, _mm_set1_epi32(4));
+    unsigned gone = 0;
+    for (int j = 0; j < 8; ++j) {
+      const std::uint32_t t = (touching >> j) & 1u, old_age = age[k[j]];
+      gone |= static_cast<unsigned>(t == 0 && old_age > 0) << j;
+      age[k[j]] = t != 0 ? old_age + 1 : 0;
+      wake[k[j]] = marks[j];  // a pair in contact is tested whatever its wake
+    }
+    const __m128i k_lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(k));
+    const __m128i k_hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(k + 4));
     compress4(k_lo, touching & 15u, list, n);
     compress4(k_hi, touching >> 4, list, n);
     compress4(k_lo, gone & 15u, ended, n_ended);
@@ -716,8 +708,8 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
   }
 #endif
   for (; i < m; ++i) {
-    const std::size_t k = s + static_cast<std::size_t>(i);
-    if (k + kTouchAhead < n_pairs) prefetch_body(bodies, pb[k + kTouchAhead]);
+    const std::uint32_t k = test[first + static_cast<std::size_t>(i)];
+    if (first + i + kTouchAhead < n_test) prefetch_body(bodies, pb[test[first + i + kTouchAhead]]);
     const double* A = bodies + kBodyDoubles * static_cast<std::size_t>(pa[k]);
     const double* B = bodies + kBodyDoubles * static_cast<std::size_t>(pb[k]);
     const double dx = B[0] - A[0], dy = B[1] - A[1], dz = B[2] - A[2], sum = A[3] + B[3];
@@ -727,24 +719,26 @@ inline void touch_span(const double* __restrict bodies, const std::uint32_t* __r
     const double d2 = dx * dx + dy * dy + dz * dz;
 #endif
     const std::uint32_t t = d2 < sum * sum, old_age = age[k];
-    list[n] = static_cast<std::uint32_t>(k);
+    list[n] = k;
     n += static_cast<int>(t);
-    ended[n_ended] = static_cast<std::uint32_t>(k);
+    ended[n_ended] = k;
     n_ended += static_cast<int>(t == 0 && old_age > 0);
     age[k] = t != 0 ? old_age + 1 : 0;
+    wake[k] = wake_of(travel, std::sqrt(d2), sum);
   }
 }
 
 gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLaw& kernel_law,
                                                  const double* bodies, gravel::contact::ContactArrays& P,
-                                                 std::size_t begin, std::size_t end, const std::uint8_t* fast,
-                                                 std::vector<std::uint32_t>* fast_pairs,
+                                                 std::size_t begin, std::size_t end, double travel,
+                                                 const std::uint8_t* fast, std::vector<std::uint32_t>* fast_pairs,
                                                  const gravel::contact::detail::KernelOutput& out) {
   using namespace gravel::contact;
   const Constants law = constants_of(kernel_law);
   const std::uint32_t* __restrict pa = P.a.data();
   const std::uint32_t* __restrict pb = P.b.data();
   std::uint32_t* __restrict age = P.age.data();
+  double* __restrict wake = P.wake.data();
   double* records = P.records.data();
   const std::uint32_t* slot = P.slot.data();
   SweepResult result;
@@ -753,10 +747,14 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
     for (std::size_t k = begin; k < end; ++k)
       if (fast[pa[k]] | fast[pb[k]]) fast_pairs->push_back(static_cast<std::uint32_t>(k));
   }
-  // Spans of candidates: first which touch (vectorised, no branch: about a third do, at random), then the
-  // touching ones' law in full blocks; a block's leftover lanes wait for the next span.
+  // The candidates to test: a pair apart sleeps until the bodies could have closed its gap.
+  thread_local std::vector<std::uint32_t> test;
+  test.resize(end - begin + 8);
+  const std::size_t n_test = select_candidates(age, wake, travel, begin, end, test.data());
+  result.tested = n_test;
+  // Spans of them: first which touch (vectorised, no branch: most do, at random), then the touching
+  // ones' law in full blocks; a block's leftover lanes wait for the next span.
   constexpr int kSpan = 1024;
-  const std::size_t n_pairs = P.size();
   alignas(64) std::uint32_t list[kSpan + kBlock + 16], ended[kSpan + 16];  // + 16: whole-vector stores
   Block B;
   int pending = 0;
@@ -766,10 +764,10 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
     apply_law(law, B);
     finish(law, B, count, pa, pb, idx, 0, idx, records, slot, out);
   };
-  for (std::size_t s = begin; s < end; s += kSpan) {
-    const int m = static_cast<int>(std::min<std::size_t>(kSpan, end - s));
+  for (std::size_t s = 0; s < n_test; s += kSpan) {
+    const int m = static_cast<int>(std::min<std::size_t>(kSpan, n_test - s));
     int n = pending, n_ended = 0;
-    touch_span(bodies, pa, pb, age, s, m, n_pairs, list, n, ended, n_ended);
+    touch_candidates(bodies, pa, pb, age, wake, travel, test.data(), s, m, n_test, list, n, ended, n_ended);
     for (int e = 0; e < n_ended; ++e) {
       // What the ended contact's friction springs held is dissipated (the limits vanish with the normal
       // force), and the pair starts afresh.

@@ -180,6 +180,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories, reproducible_ && parallel);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());
+  travel_ = 0.0, moved2_ = 0.0;  // every pair's wake is 0: all are tested next
   incidence_stale_ = true;  // built when several threads first need it (evaluate.cpp)
   built_ = true;
   rebuild_requested_ = false;
@@ -248,17 +249,21 @@ void Ssdem::predict(const particles::ParticleSet& p, double dt) {
   fast_.resize(bodies_.state.size());
   const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
   int any = 0;
+  double moved2 = 0.0;
   // Only the moving fields, in place: masses and radii, and their inverses (inverse_), are those of the last
   // rebuild. They change only by a merge, and a merge changes the particle count, which forces a rebuild
   // (rebuild_due).
-#pragma omp parallel for schedule(static) reduction(| : any) if (n > 20000)
+#pragma omp parallel for schedule(static) reduction(| : any) reduction(max : moved2) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     BodyState& s = bodies_.state[k];
+    const Vec3 before = s.position;
     set_motion(s, p, row(k), dt);
+    moved2 = std::max(moved2, (s.position - before).squaredNorm());
     fast_[k] = is_fast(s, dt);
     any |= fast_[k];
   }
   any_local_fast_ = any != 0;
+  moved2_ = std::max(moved2_, moved2);
 }
 
 bool Ssdem::flag_fast(std::size_t begin, std::size_t end, double dt) {

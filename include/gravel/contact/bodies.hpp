@@ -50,6 +50,7 @@ struct PairTotals {
 /// What a sweep over candidate pairs found besides its forces and sums.
 struct SweepResult {
   std::size_t touching = 0;  // candidates in contact
+  std::size_t tested = 0;    // candidates tested (the others' wakes lay ahead of the travel)
   double ended = 0.0;        // J: what the springs of the contacts that ended held
 };
 

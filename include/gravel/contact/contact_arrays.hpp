@@ -27,6 +27,10 @@ struct ContactArrays {
   HugeVector<double> records;      // kHistoryDoubles per pair; pair k's at position slot[k]
   HugeVector<std::uint32_t> slot;  // a permutation of [0, size())
   HugeVector<std::uint32_t> age;   // steps in contact (0: not touching)
+  /// A pair not in contact cannot touch before the bodies' travel since the rebuild (Ssdem::travel_)
+  /// reaches wake: until then the sweep skips it (its gap, at the step it was last tested, marked ahead of
+  /// the travel then). 0 for a new pair: tested at once.
+  HugeVector<double> wake;
 
   [[nodiscard]] std::size_t size() const { return a.size(); }
   void clear() { resize(0); }
@@ -37,7 +41,7 @@ struct ContactArrays {
       std::iota(in_order.begin(), in_order.end(), 0u);
       place_records(in_order);
     }
-    a.resize(n), b.resize(n), age.resize(n), slot.resize(n);
+    a.resize(n), b.resize(n), age.resize(n), slot.resize(n), wake.resize(n);
     std::iota(slot.begin(), slot.end(), 0u);
     records.resize(n * kHistoryDoubles);
   }

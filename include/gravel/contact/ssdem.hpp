@@ -39,6 +39,7 @@ struct ContactStats {
   double dissipated = 0.0;       // J, this step
   double stored = 0.0;           // J, in the springs after this step
   std::uint64_t rebuilds = 0;
+  std::uint64_t tested = 0;       // this rank, all steps: candidates the sweep tested (the rest slept)
   double broad_seconds = 0.0;     // rebuilds: tree, ghost import, pair search, history routing
   double pair_seconds = 0.0;      // the pair loop: the law and the sums per body
   double exchange_seconds = 0.0;  // ghost refresh and add-back
@@ -191,6 +192,11 @@ class Ssdem {
   std::vector<Inverse> inverse_;
   std::vector<std::uint8_t> fast_;        // per body: could close a pair by a quarter of its radius in a step
   bool any_local_fast_ = false;           // some local body is (predict())
+  // How far the bodies may have gone since the rebuild: a pair's gap closes by at most the two bodies'
+  // displacements, each at most the largest of the step, so travel_ grows by twice that per pair pass
+  // (ContactArrays::wake).
+  double travel_ = 0.0;
+  double moved2_ = 0.0;  // the largest squared displacement of a body since the last pair pass
   // For the per-body sums on several threads (evaluate.cpp): a body whose pairs all fall to one thread
   // has its forces added by that thread; the others' ("shared") are gathered after the sweep, from their
   // candidate pairs in pair order (k << 1 | 1 when the body is the pair's b).

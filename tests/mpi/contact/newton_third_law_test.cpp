@@ -9,7 +9,9 @@
 //       contact histories and the touching count equal the one-rank run's: a pair's history does not
 //       depend on which rank computes it;
 //   (d) with set_reproducible (domain.reproducible) the same run gives every particle the bits of the
-//       one-rank run, and the same histories to the bit.
+//       one-rank run, and the same histories to the bit;
+//   (e) pairs apart that sleep (not tested until the bodies could have closed their gaps) wake by the
+//       ghosts' travel too: the contacts are those a test of all pairs finds.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -373,4 +375,29 @@ TEST(SsdemRanks, ReproducibleGivesTheBitsOfOneRank) {
   EXPECT_EQ(differ, 0u);
   EXPECT_EQ(differ_histories, 0u);
   EXPECT_LE(worst_force, 1e-14);
+}
+
+// (e) Pairs apart sleep until the bodies could have closed their gaps, the ghosts' motion counted: with the
+// even ranks' spheres at rest and the odd ranks' moving into them, a rank's own bodies hardly move, and a
+// pair with a ghost wakes by the ghost's travel alone. Every step, the contacts are exactly those a test
+// of all pairs of the gathered spheres finds.
+TEST(SsdemRanks, SleepingPairsWakeByTheGhostsTravelToo) {
+  const parallel::Communicator world;
+  if (world.size() == 1) GTEST_SKIP() << "needs ranks at rest and ranks moving";
+  ::Run run(world, test::pressed_cluster(2000, 2000, kSeed + 7, 1.0));
+  if (world.rank() % 2 == 0)
+    for (auto& v : run.p.velocity) v.setZero();
+  std::uint64_t changed = 0, before = 0;
+  for (int step = 0; step < kSteps; ++step) {
+    run.step();
+    const std::vector<Vec3> x = world.all_gather_v<Vec3>(run.p.position);
+    const std::vector<double> r = world.all_gather_v<double>(run.p.radius);
+    std::uint64_t expected = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      for (std::size_t j = i + 1; j < x.size(); ++j) expected += (x[j] - x[i]).squaredNorm() < (r[i] + r[j]) * (r[i] + r[j]);
+    ASSERT_EQ(run.ssdem->stats().touching, expected) << "step " << step;
+    changed += step > 0 && expected != before;
+    before = expected;
+  }
+  EXPECT_GT(changed, kSteps / 2) << "contacts must come and go";
 }

@@ -641,9 +641,9 @@ TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
     const std::size_t split = 1111;  // two sweeps, as two chunks of the pair pass
     std::vector<std::uint32_t> fast_found;
     const auto* bodies = reinterpret_cast<const double*>(s.bodies.data());
-    const contact::SweepResult first = kernels(isa).sweep(k, bodies, s.pairs, 0, split, fast.data(), &fast_found, by_pair.view());
+    const contact::SweepResult first = kernels(isa).sweep(k, bodies, s.pairs, 0, split, 0.0, fast.data(), &fast_found, by_pair.view());
     const contact::SweepResult second =
-        kernels(isa).sweep(k, bodies, s.pairs, split, s.pairs.size(), fast.data(), &fast_found, by_pair.view());
+        kernels(isa).sweep(k, bodies, s.pairs, split, s.pairs.size(), 0.0, fast.data(), &fast_found, by_pair.view());
     EXPECT_EQ(first.touching + second.touching, s.touching.size());
     EXPECT_EQ(fast_found, fast_expected);
     EXPECT_NEAR(first.ended + second.ended, ended_expected, 1e-14 * ended_expected);
