@@ -25,32 +25,21 @@ struct Elements<contact::Owner> {
 
 namespace gravel::contact {
 
-std::vector<Entry> route_histories(std::vector<Entry> entries, std::span<const std::uint64_t> local_ids,
-                                   const parallel::Communicator& comm, bool both) {
-  std::vector<std::uint64_t> sorted(local_ids.begin(), local_ids.end());
-  std::sort(sorted.begin(), sorted.end());
-  auto is_local = [&](std::uint64_t id) { return std::binary_search(sorted.begin(), sorted.end(), id); };
+namespace {
+
+/// The holders of the ids of `routed` entries (from every rank) by a directory, rank id mod P, which
+/// learns who holds each local id; the entries go to the directory of their first id (with `both`, also
+/// of their second), which sends them on to the holders. Returns the entries that reached this rank.
+std::vector<Entry> by_directory(const std::vector<Entry>& routed, const std::vector<std::uint64_t>& sorted_local,
+                                const parallel::Communicator& comm, bool both) {
   const int ranks = comm.size();
-  // Wanted here: the entries of local first ids (and with `both`, of local second ids).
-  auto wanted = [&](const Entry& e) { return is_local(e.id_a) || (both && is_local(e.id_b)); };
-  const bool settled = std::all_of(entries.begin(), entries.end(), [&](const Entry& e) {
-    return is_local(e.id_a) && (!both || is_local(e.id_b) || e.id_b > boundary_id(std::size_t{1} << 32));
-  });
-  if (ranks == 1 || comm.min(static_cast<int>(settled)) == 1) {
-    std::erase_if(entries, [&](const Entry& e) { return !wanted(e); });
-    std::sort(entries.begin(), entries.end(), by_ids);
-    return entries;
-  }
   auto directory_of = [&](std::uint64_t id) { return static_cast<int>(id % static_cast<std::uint64_t>(ranks)); };
-  // 1. The directory: rank id mod P learns who holds each id.
   std::vector<std::vector<Owner>> owners(ranks);
-  for (std::uint64_t id : sorted) owners[directory_of(id)].push_back({id, static_cast<std::uint64_t>(comm.rank())});
+  for (std::uint64_t id : sorted_local) owners[directory_of(id)].push_back({id, static_cast<std::uint64_t>(comm.rank())});
   std::vector<Owner> directory = comm.all_to_all_v(owners);
   std::sort(directory.begin(), directory.end(), [](const Owner& a, const Owner& b) { return a.id < b.id; });
-  // 2. Entries to the directory of their first particle, 3. and on to its holder.
-  // (With `both`, also to the directory of the second, which sends it on if its holder is another.)
   std::vector<std::vector<Entry>> out(ranks);
-  for (const Entry& e : entries) {
+  for (const Entry& e : routed) {
     out[directory_of(e.id_a)].push_back(e);
     if (both && directory_of(e.id_b) != directory_of(e.id_a)) out[directory_of(e.id_b)].push_back(e);
   }
@@ -63,19 +52,55 @@ std::vector<Entry> route_histories(std::vector<Entry> entries, std::span<const s
   };
   for (const Entry& e : at_directory) {
     // A directory sends an entry on to the holders of the ids it serves (once if they are one rank; a
-    // rank that gets it from two directories keeps one copy, below). Boundaries have no holder.
+    // rank that gets it from two directories keeps one copy). Boundaries have no holder.
     const int of_a = directory_of(e.id_a) == comm.rank() ? holder(e.id_a) : -1;
     const int of_b = both && directory_of(e.id_b) == comm.rank() ? holder(e.id_b) : -1;
     if (of_a >= 0) out[of_a].push_back(e);
     if (of_b >= 0 && of_b != of_a) out[of_b].push_back(e);
   }
-  std::vector<Entry> mine = comm.all_to_all_v(out);
-  std::sort(mine.begin(), mine.end(), by_ids);
-  // A rank holding both particles of an entry served by two directories gets it twice.
-  mine.erase(std::unique(mine.begin(), mine.end(), [](const Entry& x, const Entry& y) {
-               return x.id_a == y.id_a && x.id_b == y.id_b;
-             }), mine.end());
-  return mine;
+  return comm.all_to_all_v(out);
+}
+
+// Up to this many entries on the move in all, every rank takes them all and keeps its own: one collective
+// instead of the directory's three (after a rebuild's migration only the pairs of the few particles that
+// changed rank move). 10^5 entries are about 12 MB.
+constexpr std::uint64_t kGatherAll = 100000;
+
+}  // namespace
+
+std::vector<Entry> route_histories(std::vector<Entry> entries, std::span<const std::uint64_t> local_ids,
+                                   const parallel::Communicator& comm, bool both) {
+  std::vector<std::uint64_t> sorted(local_ids.begin(), local_ids.end());
+  std::sort(sorted.begin(), sorted.end());
+  auto is_local = [&](std::uint64_t id) { return std::binary_search(sorted.begin(), sorted.end(), id); };
+  // Wanted here: the entries of local first ids (and with `both`, of local second ids). Maybe wanted
+  // elsewhere too: those of a first id (with `both`, or a second id other than a boundary's) not local.
+  auto wanted = [&](const Entry& e) { return is_local(e.id_a) || (both && is_local(e.id_b)); };
+  auto maybe_elsewhere = [&](const Entry& e) {
+    return !is_local(e.id_a) || (both && !is_local(e.id_b) && e.id_b <= boundary_id(std::size_t{1} << 32));
+  };
+  std::vector<Entry> routed;
+  for (const Entry& e : entries)
+    if (maybe_elsewhere(e)) routed.push_back(e);
+  std::erase_if(entries, [&](const Entry& e) { return !wanted(e); });  // what stays
+  const std::uint64_t moving = comm.size() == 1 ? 0 : comm.sum<std::uint64_t>(routed.size());
+  if (moving == 0) return entries;
+  std::vector<Entry> arrived;
+  if (moving <= kGatherAll) {
+    arrived = comm.all_gather_v<Entry>(routed);
+    std::erase_if(arrived, [&](const Entry& e) { return !wanted(e); });
+  } else {
+    arrived = by_directory(routed, sorted, comm, both);
+  }
+  // An entry may arrive twice (from two directories), or be one this rank kept (with `both`): one copy.
+  std::sort(arrived.begin(), arrived.end(), by_ids);
+  arrived.erase(std::unique(arrived.begin(), arrived.end(), [](const Entry& x, const Entry& y) {
+                  return x.id_a == y.id_a && x.id_b == y.id_b;
+                }), arrived.end());
+  auto arrived_too = [&](const Entry& e) { return std::binary_search(arrived.begin(), arrived.end(), e, by_ids); };
+  std::erase_if(entries, arrived_too);
+  entries.insert(entries.end(), arrived.begin(), arrived.end());
+  return entries;
 }
 
 }  // namespace gravel::contact

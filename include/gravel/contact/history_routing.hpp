@@ -19,10 +19,12 @@ struct Elements<contact::Entry> {
 namespace gravel::contact {
 
 /// Collective: every entry (from any rank) whose id_a is among some rank's `local_ids` ends up on that
-/// rank; entries of particles that no longer exist are dropped. Returns this rank's entries, sorted by
-/// (id_a, id_b). Communication: skipped when every entry already sits with its particle; otherwise the
-/// ids once and the entries twice (to the directory rank id mod P, then to the owner). With `both`, an
-/// entry also goes to the rank holding id_b (if another; the mirrors of domain.reproducible).
+/// rank, once; entries of particles that no longer exist are dropped. Returns this rank's entries, in no
+/// particular order (their users look them up by ids). Only the entries whose particles are not all here
+/// move: none, and nothing is sent; up to 10^5 in all, every rank takes them all and keeps its own;
+/// more (a restart on another rank count), by a directory (rank id mod P learns who holds each id; the
+/// entries go there, then on to the holder). With `both`, an entry also goes to the rank holding id_b
+/// (if another; the mirrors of domain.reproducible).
 [[nodiscard]] std::vector<Entry> route_histories(std::vector<Entry> entries, std::span<const std::uint64_t> local_ids,
                                                  const parallel::Communicator& comm, bool both = false);
 
