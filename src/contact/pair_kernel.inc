@@ -14,7 +14,10 @@
 
 namespace {
 
-constexpr int kBlock = 32;
+// Touching pairs per block of the law. 16 rather than 32 since the sleeping pairs (2026-12-21, AVX2 VM,
+// with kTouchAhead 64 rather than 128: 77 against 80 ns per contact-step, medians of 3 twice): a block's
+// columns take 10 KB of the L1 instead of 20, beside the bodies asked for ahead.
+constexpr int kBlock = 16;
 
 /// Round to nearest for |x| < 2^51 (no libm call, so that it vectorises).
 inline double round_nearest(double x) {
@@ -113,9 +116,10 @@ inline void prefetch_body(const double* bodies, std::size_t i) {
 }
 
 /// The partner of a candidate pair is often far in memory: both its lines are asked for this many
-/// candidates early (about a DRAM latency ahead; 16 measured 25 % slower at 10^5 spheres, 256 no faster).
+/// candidates early (about a DRAM latency ahead; 16 measured 25 % slower at 10^5 spheres, 256 no faster;
+/// 64 since only the pairs in contact or awake are tested, see kBlock).
 /// The law reads them too.
-inline constexpr std::size_t kTouchAhead = 128;
+inline constexpr std::size_t kTouchAhead = 64;
 
 /// Asks for the history record at position p (one or two cache lines).
 inline void prefetch_record(const double* records, std::size_t p) {
