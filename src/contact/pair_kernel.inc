@@ -666,7 +666,7 @@ inline void touch_candidates(const double* __restrict bodies, const std::uint32_
   using gravel::contact::kBodyDoubles;
   int i = 0;
 #if defined(__AVX2__)
-  // 8 candidates at a time: each body's first four doubles (x, y, z, R) as one load, then 4 x 4
+  // 8 candidates at a time (the AVX-512 build too): each body's x, y, z, R as one load, then 4 x 4
   // transposes (gathers, one load per element, measured slower); the lists compressed by table.
   for (; i + 8 <= m; i += 8) {
     const std::uint32_t* k = test + first + i;
