@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "gravel/config/config.hpp"
 #include "gravel/contact/ssdem.hpp"
@@ -43,6 +44,19 @@ inline config::Ssdem all_slots_law() {
   c.beta = 0.5;
   c.cohesion = 1e3;
   return c;
+}
+
+/// Pairs of spheres (centres x, radii r) that overlap, by a test of every pair: the answer the pair list's
+/// contacts must give.
+inline std::uint64_t touching_by_all_pairs(std::span<const Vec3> x, std::span<const double> r) {
+  std::uint64_t n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      const double sum = r[i] + r[j];
+      n += (x[j] - x[i]).squaredNorm() < sum * sum;
+    }
+  }
+  return n;
 }
 
 }  // namespace gravel::test

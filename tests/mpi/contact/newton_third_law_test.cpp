@@ -392,9 +392,7 @@ TEST(SsdemRanks, SleepingPairsWakeByTheGhostsTravelToo) {
     run.step();
     const std::vector<Vec3> x = world.all_gather_v<Vec3>(run.p.position);
     const std::vector<double> r = world.all_gather_v<double>(run.p.radius);
-    std::uint64_t expected = 0;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      for (std::size_t j = i + 1; j < x.size(); ++j) expected += (x[j] - x[i]).squaredNorm() < (r[i] + r[j]) * (r[i] + r[j]);
+    const std::uint64_t expected = test::touching_by_all_pairs(x, r);
     ASSERT_EQ(run.ssdem->stats().touching, expected) << "step " << step;
     changed += step > 0 && expected != before;
     before = expected;

@@ -11,18 +11,6 @@
 namespace gravel::contact {
 namespace {
 
-/// Pairs of p whose spheres overlap, by a test of every pair.
-std::uint64_t touching_by_all_pairs(const particles::ParticleSet& p) {
-  std::uint64_t n = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::size_t j = i + 1; j < p.size(); ++j) {
-      const double sum = p.radius[i] + p.radius[j];
-      n += (p.position[j] - p.position[i]).squaredNorm() < sum * sum;
-    }
-  }
-  return n;
-}
-
 TEST(SleepingPairs, ContactsAreThoseATestOfAllPairsFinds) {
   // A pressed cluster springs apart at up to 1 m/s: contacts end and others begin.
   particles::ParticleSet p = test::pressed_cluster(2000, 1000, 11, 0.985);
@@ -38,7 +26,7 @@ TEST(SleepingPairs, ContactsAreThoseATestOfAllPairsFinds) {
     ssdem.predict(p, dt);
     ssdem.evaluate(p, dt, self);
     for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += dt * p.acceleration[i], p.spin[i] += dt * p.spin_rate[i];
-    const std::uint64_t expected = touching_by_all_pairs(p);
+    const std::uint64_t expected = test::touching_by_all_pairs(p.position, p.radius);
     ASSERT_EQ(ssdem.stats().touching, expected) << "step " << step;
     candidate_steps += ssdem.stats().candidates;
     if (step == 0) first_touching = expected;
