@@ -76,13 +76,13 @@ std::vector<Entry> route_histories(std::vector<Entry> entries, std::span<const s
   // Wanted here: the entries of local first ids (and with `both`, of local second ids). Maybe wanted
   // elsewhere too: those of a first id (with `both`, or a second id other than a boundary's) not local.
   auto wanted = [&](const Entry& e) { return is_local(e.id_a) || (both && is_local(e.id_b)); };
-  auto maybe_elsewhere = [&](const Entry& e) {
-    return !is_local(e.id_a) || (both && !is_local(e.id_b) && e.id_b <= boundary_id(std::size_t{1} << 32));
-  };
-  std::vector<Entry> routed;
-  for (const Entry& e : entries)
-    if (maybe_elsewhere(e)) routed.push_back(e);
-  std::erase_if(entries, [&](const Entry& e) { return !wanted(e); });  // what stays
+  std::vector<Entry> staying, routed;
+  for (const Entry& e : entries) {
+    const bool a_here = is_local(e.id_a), b_here = both && is_local(e.id_b);
+    if (a_here || b_here) staying.push_back(e);
+    if (!a_here || (both && !b_here && e.id_b <= boundary_id(std::size_t{1} << 32))) routed.push_back(e);
+  }
+  entries = std::move(staying);
   const std::uint64_t moving = comm.size() == 1 ? 0 : comm.sum<std::uint64_t>(routed.size());
   if (moving == 0) return entries;
   std::vector<Entry> arrived;
