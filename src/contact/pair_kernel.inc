@@ -62,6 +62,9 @@ struct Block {
   alignas(64) double rstar[kBlock], sqrt_mu[kBlock];
   alignas(64) double ux[kBlock], uy[kBlock], uz[kBlock], utx[kBlock], uty[kBlock], utz[kBlock];
   alignas(64) double fn_size[kBlock];  // |F_N| before cohesion (the friction limits)
+  // The friction stages' trial values: force, rolling rate, the spring's size before, the slip scale.
+  alignas(64) double ftx[kBlock], fty[kBlock], ftz[kBlock], rrx[kBlock], rry[kBlock], rrz[kBlock];
+  alignas(64) double old2[kBlock], scale[kBlock];
   // Transport of the springs: rotation about the mean normal, then old normal onto new.
   alignas(64) double mx[kBlock], my[kBlock], mz[kBlock], cos1[kBlock], sin1[kBlock];
   alignas(64) double kx[kBlock], ky[kBlock], kz[kBlock], c2[kBlock], inv1c[kBlock];
@@ -333,11 +336,17 @@ inline void apply_law(const Constants& law, Block& B) {
     const double stored = 0.5 * k_n * ov * ov - fc * ov;
     const double f_along = fn + fc;
     B.fx[l] = f_along * nx, B.fy[l] = f_along * ny, B.fz[l] = f_along * nz;
-    B.tax[l] = B.tay[l] = B.taz[l] = 0.0;
-    B.tbx[l] = B.tby[l] = B.tbz[l] = 0.0;
     B.dissipated[l] = normal_damping * B.sqrt_mu[l] * un * un * dt;  // the dashpot's work
     B.stored[l] = stored;
-    B.held[l] = 0.0;
+  }
+  // The torques and the springs' energy start with the tangential stage, which assigns them (zeroing
+  // them here and adding there compiled to rep stos, 6 % of the law); without it, from zero.
+  if (!law.tangential) {
+    for (int l = 0; l < count; ++l) {
+      B.tax[l] = B.tay[l] = B.taz[l] = 0.0;
+      B.tbx[l] = B.tby[l] = B.tbz[l] = 0.0;
+      B.held[l] = 0.0;
+    }
   }
 
   // The transport rotations, shared by the tangential and the rolling spring (§2.3 steps 1-2).
@@ -363,46 +372,64 @@ inline void apply_law(const Constants& law, Block& B) {
     }
   }
 
-  // Tangential spring, dashpot and Coulomb limit (§2.3), its torques (§2.5).
+  // Tangential spring, dashpot and Coulomb limit (§2.3), its torques (§2.5); then the rolling spring
+  // (§2.4). Each in three loops: the trial spring and force; the slipping lanes' scale; the outcome. The
+  // square root and division of the scale are on a chain of ~35 cycles that, inside one long loop, each
+  // lane waited for (the hottest instructions of the law); in a short loop of their own many are in
+  // flight. The slip tests compare squares, so a lane that sticks needs neither.
   if (law.tangential) {
 #pragma omp simd
     for (int l = 0; l < count; ++l) {
       double sx = B.shx[l], sy = B.shy[l], sz = B.shz[l];
-      const double old2 = sx * sx + sy * sy + sz * sz;  // kept by the transport (a rotation)
+      B.old2[l] = sx * sx + sy * sy + sz * sz;  // kept by the transport (a rotation)
       transport(B, l, sx, sy, sz);
-      const double utx = B.utx[l], uty = B.uty[l], utz = B.utz[l];
-      sx += dt * utx, sy += dt * uty, sz += dt * utz;
+      sx += dt * B.utx[l], sy += dt * B.uty[l], sz += dt * B.utz[l];
+      B.shx[l] = sx, B.shy[l] = sy, B.shz[l] = sz;
       const double c_t = tangential_damping * B.sqrt_mu[l];
-      double ftx = k_t * sx + c_t * utx, fty = k_t * sy + c_t * uty, ftz = k_t * sz + c_t * utz;
-      const double limit = mu_s * B.fn_size[l];
-      const double size = std::sqrt(ftx * ftx + fty * fty + ftz * ftz);
-      const bool slip = size > limit;
-      // Cundall-Strack: the force rescaled to the limit, the spring to match.
-      const double scale = slip ? limit / size : 1.0;
-      const double cs_fx = ftx * scale, cs_fy = fty * scale, cs_fz = ftz * scale;
-      const double inv_kt = k_t > 0.0 ? 1.0 / k_t : 0.0;
-      const double cs_sx = (cs_fx - c_t * utx) * inv_kt, cs_sy = (cs_fy - c_t * uty) * inv_kt, cs_sz = (cs_fz - c_t * utz) * inv_kt;
-      // pkdgrav: the spring lets go; the dashpot alone, capped at the limit.
-      const double ut_size = std::sqrt(utx * utx + uty * uty + utz * utz);
-      const double dash = c_t * ut_size;
-      const double pk_scale = ut_size > 0.0 ? (dash < limit ? dash : limit) / ut_size : 0.0;
+      B.ftx[l] = k_t * sx + c_t * B.utx[l], B.fty[l] = k_t * sy + c_t * B.uty[l], B.ftz[l] = k_t * sz + c_t * B.utz[l];
+    }
+    if (cundall_strack) {
+      // The force rescaled to the limit (and the spring to match).
+#pragma omp simd
+      for (int l = 0; l < count; ++l) {
+        const double size2 = B.ftx[l] * B.ftx[l] + B.fty[l] * B.fty[l] + B.ftz[l] * B.ftz[l];
+        const double limit = mu_s * B.fn_size[l];
+        B.scale[l] = size2 > limit * limit ? limit / std::sqrt(size2) : 1.0;
+      }
+    } else {
+      // pkdgrav: the spring lets go; the dashpot alone, capped at the limit: F = scale u_t.
+#pragma omp simd
+      for (int l = 0; l < count; ++l) {
+        const double ut2 = B.utx[l] * B.utx[l] + B.uty[l] * B.uty[l] + B.utz[l] * B.utz[l];
+        const double c_t = tangential_damping * B.sqrt_mu[l], limit = mu_s * B.fn_size[l];
+        B.scale[l] = c_t * c_t * ut2 > limit * limit ? limit / std::sqrt(ut2) : c_t;
+      }
+    }
+    const double inv_kt = k_t > 0.0 ? 1.0 / k_t : 0.0;
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const double utx = B.utx[l], uty = B.uty[l], utz = B.utz[l];
+      const double c_t = tangential_damping * B.sqrt_mu[l], limit = mu_s * B.fn_size[l], scale = B.scale[l];
+      double sx = B.shx[l], sy = B.shy[l], sz = B.shz[l], ftx = B.ftx[l], fty = B.fty[l], ftz = B.ftz[l];
+      const bool slip = ftx * ftx + fty * fty + ftz * ftz > limit * limit;
       const bool cs = cundall_strack;
-      ftx = slip ? (cs ? cs_fx : pk_scale * utx) : ftx;
-      fty = slip ? (cs ? cs_fy : pk_scale * uty) : fty;
-      ftz = slip ? (cs ? cs_fz : pk_scale * utz) : ftz;
-      sx = slip ? (cs ? cs_sx : 0.0) : sx;
-      sy = slip ? (cs ? cs_sy : 0.0) : sy;
-      sz = slip ? (cs ? cs_sz : 0.0) : sz;
+      // Cundall-Strack: the force rescaled to the limit, the spring to match; pkdgrav: the dashpot alone.
+      const double slip_fx = cs ? ftx * scale : scale * utx, slip_fy = cs ? fty * scale : scale * uty;
+      const double slip_fz = cs ? ftz * scale : scale * utz;
+      sx = slip ? (cs ? (slip_fx - c_t * utx) * inv_kt : 0.0) : sx;
+      sy = slip ? (cs ? (slip_fy - c_t * uty) * inv_kt : 0.0) : sy;
+      sz = slip ? (cs ? (slip_fz - c_t * utz) * inv_kt : 0.0) : sz;
+      ftx = slip ? slip_fx : ftx, fty = slip ? slip_fy : fty, ftz = slip ? slip_fz : ftz;
       B.shx[l] = sx, B.shy[l] = sy, B.shz[l] = sz;
       const double new2 = sx * sx + sy * sy + sz * sz;
-      B.held[l] += 0.5 * k_t * new2;
-      const double slip_loss = (ftx * B.ux[l] + fty * B.uy[l] + ftz * B.uz[l]) * dt + 0.5 * k_t * (old2 - new2);
+      B.held[l] = 0.5 * k_t * new2;
+      const double slip_loss = (ftx * B.ux[l] + fty * B.uy[l] + ftz * B.uz[l]) * dt + 0.5 * k_t * (B.old2[l] - new2);
       B.dissipated[l] += slip ? slip_loss : c_t * (utx * utx + uty * uty + utz * utz) * dt;
       B.fx[l] += ftx, B.fy[l] += fty, B.fz[l] += ftz;
       const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
       const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;  // n x F_t
-      B.tax[l] += B.la[l] * cx, B.tay[l] += B.la[l] * cy, B.taz[l] += B.la[l] * cz;
-      B.tbx[l] += B.lb[l] * cx, B.tby[l] += B.lb[l] * cy, B.tbz[l] += B.lb[l] * cz;
+      B.tax[l] = B.la[l] * cx, B.tay[l] = B.la[l] * cy, B.taz[l] = B.la[l] * cz;
+      B.tbx[l] = B.lb[l] * cx, B.tby[l] = B.lb[l] * cy, B.tbz[l] = B.lb[l] * cz;
     }
   }
 
@@ -413,23 +440,37 @@ inline void apply_law(const Constants& law, Block& B) {
       const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
       const double wrx = B.wxb[l] - B.wxa[l], wry = B.wyb[l] - B.wya[l], wrz = B.wzb[l] - B.wza[l];
       const double twist_rate = wrx * nx + wry * ny + wrz * nz;
-      const double br = beta_r * B.rstar[l];
-      const double k_r = k_n * br * br;
-      const double c_r = normal_damping * B.sqrt_mu[l] * br * br;
       const double corr = (B.lb[l] - B.la[l]) / (2.0 * B.la[l] * B.lb[l]);
       const double ncx = ny * B.uz[l] - nz * B.uy[l], ncy = nz * B.ux[l] - nx * B.uz[l], ncz = nx * B.uy[l] - ny * B.ux[l];
       const double rx = wrx - twist_rate * nx + corr * ncx;
       const double ry = wry - twist_rate * ny + corr * ncy;
       const double rz = wrz - twist_rate * nz + corr * ncz;
+      B.rrx[l] = rx, B.rry[l] = ry, B.rrz[l] = rz;
       double thx = B.rox[l], thy = B.roy[l], thz = B.roz[l];
-      const double old2 = thx * thx + thy * thy + thz * thz;
+      B.old2[l] = thx * thx + thy * thy + thz * thz;
       transport(B, l, thx, thy, thz);
-      thx += dt * rx, thy += dt * ry, thz += dt * rz;
+      B.rox[l] = thx + dt * rx, B.roy[l] = thy + dt * ry, B.roz[l] = thz + dt * rz;
+    }
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const double br = beta_r * B.rstar[l];
+      const double k_r = k_n * br * br, limit = mu_r * br * B.fn_size[l];
+      const double Mx = k_r * B.rox[l], My = k_r * B.roy[l], Mz = k_r * B.roz[l];  // as the next loop
+      const double size2 = Mx * Mx + My * My + Mz * Mz;
+      B.scale[l] = size2 > limit * limit ? limit / std::sqrt(size2) : 1.0;
+    }
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      const double wrx = B.wxb[l] - B.wxa[l], wry = B.wyb[l] - B.wya[l], wrz = B.wzb[l] - B.wza[l];
+      const double rx = B.rrx[l], ry = B.rry[l], rz = B.rrz[l];
+      const double br = beta_r * B.rstar[l];
+      const double k_r = k_n * br * br;
+      const double c_r = normal_damping * B.sqrt_mu[l] * br * br;
+      double thx = B.rox[l], thy = B.roy[l], thz = B.roz[l];
       double Mx = k_r * thx, My = k_r * thy, Mz = k_r * thz;
       const double limit = mu_r * br * B.fn_size[l];
-      const double size = std::sqrt(Mx * Mx + My * My + Mz * Mz);
-      const bool slip = size > limit;
-      const double scale = slip ? limit / size : 1.0;
+      const bool slip = Mx * Mx + My * My + Mz * Mz > limit * limit;
+      const double scale = B.scale[l];
       Mx = slip ? Mx * scale : Mx + c_r * rx;
       My = slip ? My * scale : My + c_r * ry;
       Mz = slip ? Mz * scale : Mz + c_r * rz;
@@ -439,7 +480,7 @@ inline void apply_law(const Constants& law, Block& B) {
       B.rox[l] = thx, B.roy[l] = thy, B.roz[l] = thz;
       const double new2 = thx * thx + thy * thy + thz * thz;
       B.held[l] += 0.5 * k_r * new2;
-      const double slip_loss = (Mx * wrx + My * wry + Mz * wrz) * dt + 0.5 * k_r * (old2 - new2);
+      const double slip_loss = (Mx * wrx + My * wry + Mz * wrz) * dt + 0.5 * k_r * (B.old2[l] - new2);
       B.dissipated[l] += slip ? slip_loss : c_r * (rx * wrx + ry * wry + rz * wrz) * dt;
       B.tax[l] += Mx, B.tay[l] += My, B.taz[l] += Mz;
       B.tbx[l] -= Mx, B.tby[l] -= My, B.tbz[l] -= Mz;
