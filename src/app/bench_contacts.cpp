@@ -80,8 +80,7 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
       clock.reset();
     }
     ++step;
-    integrate::kick(p, 0.5 * dt);
-    integrate::drift(p, dt);
+    forces.kick_drift(p, dt);
     forces.prepare(p, comm, dt, sync);
     forces.compute(p, comm, false, dt);
     integrate::kick(p, 0.5 * dt);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "gravel/contact/history_routing.hpp"
 #include "gravel/core/error.hpp"
@@ -111,19 +112,23 @@ void Ssdem::require_fields(particles::ParticleSet& p) {
   p.require({particles::Field::spin, particles::Field::spin_rate});
 }
 
+/// Whether body k at row r has moved, with the step dt to come, beyond its margin.
+bool Ssdem::beyond_margin(const particles::ParticleSet& p, std::size_t k, std::size_t r, double dt) const {
+  // Cheap first: both parts within half the margin need no square root.
+  const double half2 = 0.25 * margin_[k] * margin_[k];
+  const double moved2 = (p.position[r] - reference_[k]).squaredNorm(), ahead2 = p.velocity[r].squaredNorm() * dt * dt;
+  if (moved2 <= half2 && ahead2 <= half2) return false;
+  return std::sqrt(moved2) + std::sqrt(ahead2) > margin_[k];
+}
+
 bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {
   int due = rebuild_requested_ || !built_ || p.size() != bodies_.n_local;
-  if (!due) {
+  if (!due && predicted_) {
+    due = due_;
+  } else if (!due) {
     const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
 #pragma omp parallel for schedule(static) reduction(| : due) if (n > 20000)
-    for (std::ptrdiff_t k = 0; k < n; ++k) {
-      const std::size_t r = row(static_cast<std::size_t>(k));
-      // Cheap first: both parts within half the margin need no square root.
-      const double half2 = 0.25 * margin_[k] * margin_[k];
-      const double moved2 = (p.position[r] - reference_[k]).squaredNorm(), ahead2 = p.velocity[r].squaredNorm() * dt * dt;
-      if (moved2 <= half2 && ahead2 <= half2) continue;
-      due |= std::sqrt(moved2) + std::sqrt(ahead2) > margin_[k];
-    }
+    for (std::ptrdiff_t k = 0; k < n; ++k) due |= beyond_margin(p, static_cast<std::size_t>(k), row(static_cast<std::size_t>(k)), dt);
   }
   return comm.max(due) != 0;
 }
@@ -181,6 +186,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());
   travel_ = 0.0, moved2_ = 0.0;  // every pair's wake is 0: all are tested next
+  predicted_ = false;             // the bodies are new: predict() flags the fast ones again
   incidence_stale_ = true;  // built when several threads first need it (evaluate.cpp)
   built_ = true;
   rebuild_requested_ = false;
@@ -245,6 +251,7 @@ void Ssdem::build_incidence(int threads) {
 }
 
 void Ssdem::predict(const particles::ParticleSet& p, double dt) {
+  if (std::exchange(predicted_, false) && dt == predict_dt_) return;  // kick_drift_predict did it
   predict_dt_ = dt;
   fast_.resize(bodies_.state.size());
   const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
@@ -264,6 +271,35 @@ void Ssdem::predict(const particles::ParticleSet& p, double dt) {
   }
   any_local_fast_ = any != 0;
   moved2_ = std::max(moved2_, moved2);
+}
+
+bool Ssdem::kick_drift_predict(particles::ParticleSet& p, double h, double dt) {
+  if (!built_ || p.size() != bodies_.n_local) return false;
+  predict_dt_ = dt;
+  fast_.resize(bodies_.state.size());
+  const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
+  int any = 0, due = 0;
+  double moved2 = 0.0;
+  // As integrate::kick and drift, element by element (the same bits), then predict and the margin test.
+#pragma omp parallel for schedule(static) reduction(| : any, due) reduction(max : moved2) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const std::size_t r = row(static_cast<std::size_t>(k));
+    p.velocity[r] += h * p.acceleration[r];
+    p.spin[r] += h * p.spin_rate[r];
+    p.position[r] += dt * p.velocity[r];
+    BodyState& s = bodies_.state[k];
+    const Vec3 before = s.position;
+    set_motion(s, p, r, dt);
+    moved2 = std::max(moved2, (s.position - before).squaredNorm());
+    fast_[k] = is_fast(s, dt);
+    any |= fast_[k];
+    due |= beyond_margin(p, static_cast<std::size_t>(k), r, dt);
+  }
+  any_local_fast_ = any != 0;
+  moved2_ = std::max(moved2_, moved2);
+  due_ = due != 0;
+  predicted_ = true;
+  return true;
 }
 
 bool Ssdem::flag_fast(std::size_t begin, std::size_t end, double dt) {

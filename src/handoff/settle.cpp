@@ -104,8 +104,10 @@ double kinetic_energy(const particles::ParticleSet& p) {
 template <class Gravity>
 void step(particles::ParticleSet& p, contact::Ssdem& contacts, Gravity& gravity,
           const parallel::Communicator& comm, double dt, double drag, double& gravity_seconds) {
-  integrate::kick(p, 0.5 * dt);
-  integrate::drift(p, dt);
+  if (!contacts.kick_drift_predict(p, 0.5 * dt, dt)) {
+    integrate::kick(p, 0.5 * dt);
+    integrate::drift(p, dt);
+  }
   if (contacts.rebuild_due(p, dt, comm)) contacts.rebuild(p, dt, contacts.histories(), comm);
   contacts.predict(p, dt);  // from a_n, before evaluate overwrites it
   contacts.evaluate(p, dt, comm);

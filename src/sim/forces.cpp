@@ -9,6 +9,12 @@ void Forces::require_fields(particles::ParticleSet& p) const {
   if (contacts_) contact::Ssdem::require_fields(p);
 }
 
+void Forces::kick_drift(particles::ParticleSet& p, double dt) {
+  if (contacts_ && contacts_->kick_drift_predict(p, 0.5 * dt, dt)) return;
+  integrate::kick(p, 0.5 * dt);
+  integrate::drift(p, dt);
+}
+
 void Forces::prepare(particles::ParticleSet& p, const parallel::Communicator& comm, double dt,
                      const std::function<void()>& sync) {
   if (!contacts_) {
@@ -42,8 +48,7 @@ void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& co
 
 void kdk_step(particles::ParticleSet& p, Forces& forces, const parallel::Communicator& comm, double dt,
               bool with_potential) {
-  integrate::kick(p, 0.5 * dt);
-  integrate::drift(p, dt);
+  forces.kick_drift(p, dt);
   forces.prepare(p, comm, dt, [] {});
   forces.compute(p, comm, with_potential, dt);
   integrate::kick(p, 0.5 * dt);

@@ -51,8 +51,7 @@ void Simulation::step() {
   next.advance();
   {
     auto t = timers_.scope("integrate");
-    integrate::kick(particles_, 0.5 * clock_.dt);
-    integrate::drift(particles_, clock_.dt);
+    forces_.kick_drift(particles_, clock_.dt);
   }
   {
     auto t = timers_.scope("domain");

@@ -103,6 +103,11 @@ class Ssdem {
   /// §1: the velocities are v_{n+1/2}, the accelerations still a_n). Call before evaluate() overwrites
   /// the accelerations.
   void predict(const particles::ParticleSet& p, double dt);
+  /// The first half of a step in one pass over the local particles: the half kick v += h a, w += h dw/dt,
+  /// the drift x += dt v, and then what predict(p, dt) and rebuild_due's test of the margins would find
+  /// (the same bits as the four passes; the next rebuild_due and predict use them). Does nothing and
+  /// returns false unless the pair list holds exactly the local particles (then kick and drift apart).
+  bool kick_drift_predict(particles::ParticleSet& p, double h, double dt);
   /// Collective: evaluates every contact at the current positions (after predict()) and sets the
   /// accelerations to force / m and the spin rates to torque / I (I = 2/5 m R^2), overwriting them: the
   /// other forces add theirs afterwards, and no pass has to zero them first. dt = 0 (the force evaluation
@@ -162,6 +167,8 @@ class Ssdem {
   [[nodiscard]] std::size_t chunk_end(std::size_t c) const {
     return std::min(c < owned_chunks() ? pairs_.owned() : pairs_.size(), chunk_begin(c) + kChunkPairs);
   }
+  /// Whether local body k (at row r of the particles) has moved, with the step dt to come, beyond its margin.
+  [[nodiscard]] bool beyond_margin(const particles::ParticleSet& p, std::size_t k, std::size_t r, double dt) const;
   /// fast_ for bodies [begin, end) with the step dt; whether any is fast.
   bool flag_fast(std::size_t begin, std::size_t end, double dt);
   void collect_stats(const parallel::Communicator& comm);
@@ -172,6 +179,8 @@ class Ssdem {
   dem::Law law_;
   Boundaries boundaries_;
   double predict_dt_ = 0.0;
+  bool predicted_ = false;  // kick_drift_predict ran since the last predict: its state and due_ hold
+  bool due_ = false;        // some local body beyond its margin (kick_drift_predict)
   bool rebuild_requested_ = true;
   bool built_ = false;
   bool reproducible_ = false;

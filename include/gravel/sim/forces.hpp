@@ -24,6 +24,11 @@ class Forces {
   /// Fields the force modules need on every particle.
   void require_fields(particles::ParticleSet& p) const;
 
+  /// The half kick and the drift that open a step of dt: with contacts in one pass with their
+  /// prediction (Ssdem::kick_drift_predict) when their list holds the particles, else integrate::kick
+  /// and drift (the same bits).
+  void kick_drift(particles::ParticleSet& p, double dt);
+
   /// Collective, after the drift and before compute(): if the contacts need a new pair list, carries
   /// their histories through `sync` (the domain sync, which may move particles between ranks) and
   /// rebuilds it; without contacts, just calls `sync`. dt: the step being taken.
