@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <omp.h>
+#include <utility>
 
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/timer.hpp"
@@ -74,9 +75,7 @@ void Ssdem::pair_pass(double dt) {
     out.force_stride = PairResults::kDoubles;
     out.shared = pair_shared_.data();
   }
-  const auto n_bodies = static_cast<std::ptrdiff_t>(loads_.size());
-#pragma omp parallel for schedule(static) if (n_bodies > 20000)
-  for (std::ptrdiff_t i = 0; i < n_bodies; ++i) loads_[i] = Load{};
+  if (!std::exchange(loads_zero_, false)) std::fill(loads_.begin(), loads_.end(), Load{});
   out.loads = loads_.data();
 #pragma omp parallel num_threads(threaded ? threads : 1)
   {
@@ -212,12 +211,16 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
   }
   stats_.exchange_seconds += clock.seconds();
   const Inverse* inverse = inverse_.data();
+  // Each load zeroed once read, so that the next pair pass needs no pass of its own to zero them.
 #pragma omp parallel for schedule(static) if (n > 20000)
   for (std::size_t k = 0; k < n; ++k) {
     const std::size_t r = row(k);
     p.acceleration[r] = loads_[k].force * inverse[k].mass;
     p.spin_rate[r] = loads_[k].torque * inverse[k].inertia;
+    loads_[k] = Load{};
   }
+  std::fill(loads_.begin() + static_cast<std::ptrdiff_t>(n), loads_.end(), Load{});  // the ghosts' (sent back)
+  loads_zero_ = true;
   collect_stats(comm);
 }
 
