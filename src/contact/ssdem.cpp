@@ -278,22 +278,40 @@ bool Ssdem::kick_drift_predict(particles::ParticleSet& p, double h, double dt) {
   predict_dt_ = dt;
   fast_.resize(bodies_.state.size());
   const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
+  // Plain pointers: through the members, every store into a particle would make the compiler load them
+  // again (they might alias).
+  Vec3* __restrict x = p.position.data();
+  Vec3* __restrict v = p.velocity.data();
+  Vec3* __restrict w = p.spin.data();
+  const Vec3* __restrict a = p.acceleration.data();
+  const Vec3* __restrict dw = p.spin_rate.data();
+  BodyState* __restrict state = bodies_.state.data();
+  const Vec3* __restrict reference = reference_.data();
+  const double* __restrict margin = margin_.data();
+  std::uint8_t* __restrict fast = fast_.data();
+  const std::uint32_t* rows = row_of_body_.empty() ? nullptr : row_of_body_.data();
   int any = 0, due = 0;
   double moved2 = 0.0;
-  // As integrate::kick and drift, element by element (the same bits), then predict and the margin test.
+  // As integrate::kick and drift, element by element (the same bits), then set_motion, is_fast and the
+  // margin test of rebuild_due.
 #pragma omp parallel for schedule(static) reduction(| : any, due) reduction(max : moved2) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const std::size_t r = row(static_cast<std::size_t>(k));
-    p.velocity[r] += h * p.acceleration[r];
-    p.spin[r] += h * p.spin_rate[r];
-    p.position[r] += dt * p.velocity[r];
-    BodyState& s = bodies_.state[k];
-    const Vec3 before = s.position;
-    set_motion(s, p, r, dt);
-    moved2 = std::max(moved2, (s.position - before).squaredNorm());
-    fast_[k] = is_fast(s, dt);
-    any |= fast_[k];
-    due |= beyond_margin(p, static_cast<std::size_t>(k), r, dt);
+    const std::size_t r = rows != nullptr ? rows[k] : static_cast<std::size_t>(k);
+    const Vec3 half_spin = w[r] += h * dw[r];
+    const Vec3 velocity = v[r] += h * a[r];
+    const Vec3 position = x[r] += dt * velocity;
+    BodyState& s = state[k];
+    moved2 = std::max(moved2, (position - s.position).squaredNorm());
+    s.position = position;
+    s.velocity = velocity + (0.5 * dt) * a[r];
+    s.spin = half_spin + (0.5 * dt) * dw[r];
+    s.half_spin = half_spin;
+    fast[k] = is_fast(s, dt);
+    any |= fast[k];
+    // beyond_margin, inline.
+    const double half2 = 0.25 * margin[k] * margin[k];
+    const double from2 = (position - reference[k]).squaredNorm(), ahead2 = velocity.squaredNorm() * dt * dt;
+    if (from2 > half2 || ahead2 > half2) due |= std::sqrt(from2) + std::sqrt(ahead2) > margin[k];
   }
   any_local_fast_ = any != 0;
   moved2_ = std::max(moved2_, moved2);
