@@ -23,11 +23,25 @@ double margin_of(const BodyState& s, const Vec3& velocity, double skin, double d
 
 /// The fields of a body's record that change every step: its position, predicted velocity and spin, and
 /// half-step spin.
+inline void set_motion(BodyState& s, const Vec3& position, const Vec3& velocity, const Vec3& acceleration,
+                       const Vec3& spin, const Vec3& spin_rate, double dt) {
+  s.position = position;
+  s.velocity = velocity + (0.5 * dt) * acceleration;
+  s.spin = spin + (0.5 * dt) * spin_rate;
+  s.half_spin = spin;
+}
 void set_motion(BodyState& s, const particles::ParticleSet& p, std::size_t r, double dt) {
-  s.position = p.position[r];
-  s.velocity = p.velocity[r] + (0.5 * dt) * p.acceleration[r];
-  s.spin = p.spin[r] + (0.5 * dt) * p.spin_rate[r];
-  s.half_spin = p.spin[r];
+  set_motion(s, p.position[r], p.velocity[r], p.acceleration[r], p.spin[r], p.spin_rate[r], dt);
+}
+
+/// Whether a body at `position` (at `reference` when the list was built), moving at `velocity`, has
+/// moved, with the step dt to come, beyond its margin.
+inline bool beyond_margin(const Vec3& position, const Vec3& reference, const Vec3& velocity, double margin, double dt) {
+  // Cheap first: both parts within half the margin need no square root.
+  const double half2 = 0.25 * margin * margin;
+  const double moved2 = (position - reference).squaredNorm(), ahead2 = velocity.squaredNorm() * dt * dt;
+  if (moved2 <= half2 && ahead2 <= half2) return false;
+  return std::sqrt(moved2) + std::sqrt(ahead2) > margin;
 }
 
 BodyState state_of(const particles::ParticleSet& p, std::size_t r, double dt) {
@@ -112,15 +126,6 @@ void Ssdem::require_fields(particles::ParticleSet& p) {
   p.require({particles::Field::spin, particles::Field::spin_rate});
 }
 
-/// Whether body k at row r has moved, with the step dt to come, beyond its margin.
-bool Ssdem::beyond_margin(const particles::ParticleSet& p, std::size_t k, std::size_t r, double dt) const {
-  // Cheap first: both parts within half the margin need no square root.
-  const double half2 = 0.25 * margin_[k] * margin_[k];
-  const double moved2 = (p.position[r] - reference_[k]).squaredNorm(), ahead2 = p.velocity[r].squaredNorm() * dt * dt;
-  if (moved2 <= half2 && ahead2 <= half2) return false;
-  return std::sqrt(moved2) + std::sqrt(ahead2) > margin_[k];
-}
-
 bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {
   int due = rebuild_requested_ || !built_ || p.size() != bodies_.n_local;
   if (!due && predicted_) {
@@ -128,7 +133,10 @@ bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parall
   } else if (!due) {
     const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
 #pragma omp parallel for schedule(static) reduction(| : due) if (n > 20000)
-    for (std::ptrdiff_t k = 0; k < n; ++k) due |= beyond_margin(p, static_cast<std::size_t>(k), row(static_cast<std::size_t>(k)), dt);
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const std::size_t r = row(static_cast<std::size_t>(k));
+      due |= beyond_margin(p.position[r], reference_[k], p.velocity[r], margin_[k], dt);
+    }
   }
   return comm.max(due) != 0;
 }
@@ -292,8 +300,7 @@ bool Ssdem::kick_drift_predict(particles::ParticleSet& p, double h, double dt) {
   const std::uint32_t* rows = row_of_body_.empty() ? nullptr : row_of_body_.data();
   int any = 0, due = 0;
   double moved2 = 0.0;
-  // As integrate::kick and drift, element by element (the same bits), then set_motion, is_fast and the
-  // margin test of rebuild_due.
+  // As integrate::kick and drift, element by element (the same bits), then as predict and rebuild_due.
 #pragma omp parallel for schedule(static) reduction(| : any, due) reduction(max : moved2) if (n > 20000)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     const std::size_t r = rows != nullptr ? rows[k] : static_cast<std::size_t>(k);
@@ -302,16 +309,10 @@ bool Ssdem::kick_drift_predict(particles::ParticleSet& p, double h, double dt) {
     const Vec3 position = x[r] += dt * velocity;
     BodyState& s = state[k];
     moved2 = std::max(moved2, (position - s.position).squaredNorm());
-    s.position = position;
-    s.velocity = velocity + (0.5 * dt) * a[r];
-    s.spin = half_spin + (0.5 * dt) * dw[r];
-    s.half_spin = half_spin;
+    set_motion(s, position, velocity, a[r], half_spin, dw[r], dt);
     fast[k] = is_fast(s, dt);
     any |= fast[k];
-    // beyond_margin, inline.
-    const double half2 = 0.25 * margin[k] * margin[k];
-    const double from2 = (position - reference[k]).squaredNorm(), ahead2 = velocity.squaredNorm() * dt * dt;
-    if (from2 > half2 || ahead2 > half2) due |= std::sqrt(from2) + std::sqrt(ahead2) > margin[k];
+    due |= beyond_margin(position, reference[k], velocity, margin[k], dt);
   }
   any_local_fast_ = any != 0;
   moved2_ = std::max(moved2_, moved2);

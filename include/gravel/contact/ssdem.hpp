@@ -167,8 +167,6 @@ class Ssdem {
   [[nodiscard]] std::size_t chunk_end(std::size_t c) const {
     return std::min(c < owned_chunks() ? pairs_.owned() : pairs_.size(), chunk_begin(c) + kChunkPairs);
   }
-  /// Whether local body k (at row r of the particles) has moved, with the step dt to come, beyond its margin.
-  [[nodiscard]] bool beyond_margin(const particles::ParticleSet& p, std::size_t k, std::size_t r, double dt) const;
   /// fast_ for bodies [begin, end) with the step dt; whether any is fast.
   bool flag_fast(std::size_t begin, std::size_t end, double dt);
   void collect_stats(const parallel::Communicator& comm);
