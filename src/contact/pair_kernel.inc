@@ -360,15 +360,20 @@ inline void apply_law(const Constants& law, Block& B) {
       const double inv_m = mn2 > 0.0 ? 1.0 / std::sqrt(mn2) : 0.0;
       mx *= inv_m, my *= inv_m, mz *= inv_m;
       const double angle = 0.5 * dt * ((B.hxa[l] + B.hxb[l]) * mx + (B.hya[l] + B.hyb[l]) * my + (B.hza[l] + B.hzb[l]) * mz);
-      double c, s;
-      cos_sin(angle, c, s);
-      B.mx[l] = mx, B.my[l] = my, B.mz[l] = mz, B.cos1[l] = c, B.sin1[l] = s;
+      B.mx[l] = mx, B.my[l] = my, B.mz[l] = mz, B.sin1[l] = angle;  // cos and sin in the next loop
       const bool fresh = ox == 0.0 && oy == 0.0 && oz == 0.0;  // a new contact: nothing to carry
       B.kx[l] = oy * nz - oz * ny, B.ky[l] = oz * nx - ox * nz, B.kz[l] = ox * ny - oy * nx;
       const double c2 = ox * nx + oy * ny + oz * nz;
       B.c2[l] = fresh ? 1.0 : c2;
       const double one_plus = 1.0 + c2;
       B.inv1c[l] = one_plus > 1e-12 ? 1.0 / one_plus : 0.0;
+    }
+    // The polynomials' long chains in a short loop of their own (many lanes in flight).
+#pragma omp simd
+    for (int l = 0; l < count; ++l) {
+      double c, s;
+      cos_sin(B.sin1[l], c, s);
+      B.cos1[l] = c, B.sin1[l] = s;
     }
   }
 
