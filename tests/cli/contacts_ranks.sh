@@ -6,7 +6,7 @@
 #     runs differ in round-off only (other essential trees, other pair orders), which the granular flow
 #     amplifies, so only statistics can agree. The contact count of a jammed pile of 1000 spheres is the
 #     noisiest of the three: at rest (step 10000 on), three round-off realisations (1, 2 and 4 ranks,
-#     2026-12-21) held 1609, 1627 and 1597 contacts, 1.1 % above and 0.7 % below 1 rank, while their
+#     2026-12-22) held 1609, 1627 and 1596 contacts, 1.1 % above and 0.8 % below 1 rank, while their
 #     packing fractions and radii agreed to 0.06 %; 1 % would fail on chance alone (part 3 is the
 #     rank-count-independent answer). A larger pile does not help: 4000 spheres
 #     (max_speed 0.244 m/s, 24000 steps, at rest from step 20000) held 6285, 6318 and 6385 contacts on 1, 2
