@@ -1,0 +1,77 @@
+// A step with contacts opens with one pass over the particles (Ssdem::kick_drift_predict): the half kick,
+// the drift, the predicted velocities and the margin test of the pair list. It must give the bits of the
+// separate passes it replaces, through rebuilds, step after step.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include "contact_scenes.hpp"
+#include "gravel/contact/ssdem.hpp"
+
+namespace gravel::contact {
+namespace {
+
+void half_kick(particles::ParticleSet& p, double h) {
+  for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += h * p.acceleration[i], p.spin[i] += h * p.spin_rate[i];
+}
+
+void drift(particles::ParticleSet& p, double dt) {
+  for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += dt * p.velocity[i];
+}
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+TEST(KickDriftPredict, GivesTheBitsOfTheSeparatePasses) {
+  // A pressed cluster springing apart at up to 1 m/s: contacts end and begin, and the list is rebuilt.
+  particles::ParticleSet p = test::pressed_cluster(2000, 1000, 11, 0.985);
+  particles::ParticleSet q = p;
+  parallel::Communicator self(MPI_COMM_SELF);
+  const config::Ssdem law = test::all_slots_law();
+  Ssdem separate(law, contact_timing(law, p, self)), fused(law, contact_timing(law, q, self));
+  const double dt = separate.timing().max_dt, h = 0.5 * dt;
+  // The forces before the first step, as a run evaluates them.
+  for (auto [s, x] : {std::pair{&separate, &p}, std::pair{&fused, &q}}) {
+    s->rebuild(*x, dt, {}, self);
+    s->predict(*x, 0.0);
+    s->evaluate(*x, 0.0, self);
+  }
+  int fused_steps = 0;
+  const int steps = 120;
+  for (int step = 0; step < steps; ++step) {
+    half_kick(p, h);
+    drift(p, dt);
+    if (separate.rebuild_due(p, dt, self)) separate.rebuild(p, dt, separate.histories(), self);
+    separate.predict(p, dt);
+    separate.evaluate(p, dt, self);
+    half_kick(p, h);
+
+    if (fused.kick_drift_predict(q, h, dt)) {
+      ++fused_steps;
+    } else {
+      half_kick(q, h);
+      drift(q, dt);
+    }
+    if (fused.rebuild_due(q, dt, self)) fused.rebuild(q, dt, fused.histories(), self);
+    fused.predict(q, dt);
+    fused.evaluate(q, dt, self);
+    half_kick(q, h);
+
+    ASSERT_TRUE(same_bits(p.position, q.position)) << "positions differ at step " << step;
+    ASSERT_TRUE(same_bits(p.velocity, q.velocity)) << "velocities differ at step " << step;
+    ASSERT_TRUE(same_bits(p.spin, q.spin)) << "spins differ at step " << step;
+    ASSERT_EQ(separate.stats().touching, fused.stats().touching) << "step " << step;
+    ASSERT_EQ(separate.stats().rebuilds, fused.stats().rebuilds) << "step " << step;
+    ASSERT_EQ(separate.stats().dissipated, fused.stats().dissipated) << "step " << step;
+  }
+  std::printf("%d of %d steps fused, %llu rebuilds, %llu contacts at the end\n", fused_steps, steps,
+              static_cast<unsigned long long>(fused.stats().rebuilds),
+              static_cast<unsigned long long>(fused.stats().touching));
+  EXPECT_EQ(fused_steps, steps) << "the list holds the particles after the first build: every step fuses";
+  EXPECT_GE(fused.stats().rebuilds, 3u) << "the margin test must have called for rebuilds, or it is untested";
+}
+
+}  // namespace
+}  // namespace gravel::contact
