@@ -38,26 +38,26 @@ TEST(KickDriftPredict, GivesTheBitsOfTheSeparatePasses) {
     s->predict(*x, 0.0);
     s->evaluate(*x, 0.0, self);
   }
+  // The rest of a step, the same for both: the list rebuilt if due, the contacts, the second half kick.
+  const auto finish_step = [&](Ssdem& s, particles::ParticleSet& x) {
+    if (s.rebuild_due(x, dt, self)) s.rebuild(x, dt, s.histories(), self);
+    s.predict(x, dt);
+    s.evaluate(x, dt, self);
+    half_kick(x, h);
+  };
   int fused_steps = 0;
   const int steps = 120;
   for (int step = 0; step < steps; ++step) {
     half_kick(p, h);
     drift(p, dt);
-    if (separate.rebuild_due(p, dt, self)) separate.rebuild(p, dt, separate.histories(), self);
-    separate.predict(p, dt);
-    separate.evaluate(p, dt, self);
-    half_kick(p, h);
-
+    finish_step(separate, p);
     if (fused.kick_drift_predict(q, h, dt)) {
       ++fused_steps;
     } else {
       half_kick(q, h);
       drift(q, dt);
     }
-    if (fused.rebuild_due(q, dt, self)) fused.rebuild(q, dt, fused.histories(), self);
-    fused.predict(q, dt);
-    fused.evaluate(q, dt, self);
-    half_kick(q, h);
+    finish_step(fused, q);
 
     ASSERT_TRUE(same_bits(p.position, q.position)) << "positions differ at step " << step;
     ASSERT_TRUE(same_bits(p.velocity, q.velocity)) << "velocities differ at step " << step;
