@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <omp.h>
-#include <utility>
 
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/timer.hpp"
@@ -75,8 +74,7 @@ void Ssdem::pair_pass(double dt) {
     out.force_stride = PairResults::kDoubles;
     out.shared = pair_shared_.data();
   }
-  if (!std::exchange(loads_zero_, false)) std::fill(loads_.begin(), loads_.end(), Load{});
-  out.loads = loads_.data();
+  out.loads = loads_.data();  // all zero: evaluate zeroes each load as it reads it
 #pragma omp parallel num_threads(threaded ? threads : 1)
   {
     // Thread t takes the chunks build_incidence gave it; a smaller team than asked for (OMP_DYNAMIC)
@@ -220,7 +218,6 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
     loads_[k] = Load{};
   }
   std::fill(loads_.begin() + static_cast<std::ptrdiff_t>(n), loads_.end(), Load{});  // the ghosts' (sent back)
-  loads_zero_ = true;
   collect_stats(comm);
 }
 

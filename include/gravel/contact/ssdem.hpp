@@ -190,8 +190,8 @@ class Ssdem {
   std::vector<double> margin_;            // per body: how far it may move before the list is rebuilt [m]
   std::vector<Vec3> reference_;           // per local body: position at the rebuild
   std::vector<std::uint32_t> row_of_body_;  // local body -> particle row (empty: the identity)
-  HugeVector<Load> loads_;                // per body (ghosts too), this step
-  bool loads_zero_ = false;               // every load is zero (evaluate zeroes them once used)
+  HugeVector<Load> loads_;                // per body (ghosts too), this step; zero between evaluates,
+                                          // which zero them as they read them
   /// Per local body, from the last rebuild: 1 / m and 1 / I (I = 2/5 m R^2), which turn its load into
   /// accelerations. Apart from the bodies, whose second line evaluate would otherwise read for them alone.
   struct Inverse {
