@@ -168,38 +168,7 @@ inline void compress4(__m128i values, unsigned mask, std::uint32_t* list, int& n
 }
 #endif
 
-#if defined(__AVX512F__)
-/// Four registers of two 4-double records each (q[j] = record j, then record j + 4) as four columns,
-/// c[f] = field f of records 0..7; applied to 8-double rows, c[f] holds fields f (low half) and f + 4
-/// (high half) of rows 0..3.
-inline void transpose4(const __m512d* q, __m512d* c) {
-  const __m512d t0 = _mm512_unpacklo_pd(q[0], q[1]), t1 = _mm512_unpackhi_pd(q[0], q[1]);
-  const __m512d t2 = _mm512_unpacklo_pd(q[2], q[3]), t3 = _mm512_unpackhi_pd(q[2], q[3]);
-  const __m512i even = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), odd = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  c[0] = _mm512_permutex2var_pd(t0, even, t2), c[2] = _mm512_permutex2var_pd(t0, odd, t2);
-  c[1] = _mm512_permutex2var_pd(t1, even, t3), c[3] = _mm512_permutex2var_pd(t1, odd, t3);
-}
-
-/// c[f] = (r[0][f], ..., r[7][f]): eight rows of eight doubles as eight columns (its own inverse).
-inline void transpose8(const __m512d* r, __m512d* c) {
-  __m512d u[4], v[4];  // rows 0-3 and 4-7: fields f and f + 4 in each
-  transpose4(r, u);
-  transpose4(r + 4, v);
-  for (int f = 0; f < 4; ++f)
-    c[f] = _mm512_shuffle_f64x2(u[f], v[f], 0x44), c[f + 4] = _mm512_shuffle_f64x2(u[f], v[f], 0xEE);
-}
-
-/// Eight doubles from offset `at` of eight records (row j at base + stride * index[j] + at), as columns
-/// stored to out[f] + l for the fields f with out[f] != nullptr.
-inline void gather8(const double* base, std::size_t stride, const std::uint32_t* index, int at, __mmask8 fields,
-                    double* const* out, int l) {
-  __m512d row[8], col[8];
-  for (int j = 0; j < 8; ++j) row[j] = _mm512_maskz_loadu_pd(fields, base + stride * index[j] + at);
-  transpose8(row, col);
-  for (int f = 0; f < 8; ++f)
-    if (out[f] != nullptr) _mm512_store_pd(out[f] + l, col[f]);
-}
-#elif defined(__AVX2__)
+#if defined(__AVX2__)
 /// Four doubles from offset `at` of four records (row j at base + stride * index[j] + at), as columns
 /// stored to c0 + l, ..., c3 + l (c2 and c3 may be null: not stored). Always inlined, so that the
 /// null tests fold away.
@@ -228,29 +197,11 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
                    const std::uint32_t* __restrict pb, const std::uint32_t* idx, int count) {
   using namespace gravel::contact;
   int first = 0;
-#if defined(__AVX512F__)
-  // Eight lanes at a time, each record read as whole lines and turned into columns (vgatherdpd, one
-  // element per load, measured slower).
-  static_assert(kBodyDoubles == 16);  // two lines per body
-  double* const body_a[2][8] = {{B.xa, B.ya, B.za, B.ra, B.vxa, B.vya, B.vza, B.ma},
-                                {B.wxa, B.wya, B.wza, B.hxa, B.hya, B.hza, nullptr, nullptr}};
-  double* const body_b[2][8] = {{B.xb, B.yb, B.zb, B.rb, B.vxb, B.vyb, B.vzb, B.mb},
-                                {B.wxb, B.wyb, B.wzb, B.hxb, B.hyb, B.hzb, nullptr, nullptr}};
-  double* const history[2][8] = {{B.shx, B.shy, B.shz, B.nox, B.noy, B.noz, B.rox, B.roy},
-                                 {B.roz, B.twist, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr}};
-  for (; first + 8 <= count; first += 8) {
-    std::uint32_t ia[8], ib[8], is[8];
-    for (int j = 0; j < 8; ++j) ia[j] = pa[idx[first + j]], ib[j] = pb[idx[first + j]], is[j] = slot[idx[first + j]];
-    for (int line = 0; line < 2; ++line) {
-      gather8(bodies, kBodyDoubles, ia, 8 * line, 0xFF, body_a[line], first);
-      gather8(bodies, kBodyDoubles, ib, 8 * line, 0xFF, body_b[line], first);
-    }
-    gather8(records, kHistoryDoubles, is, 0, 0xFF, history[0], first);
-    gather8(records, kHistoryDoubles, is, 8, 0x03, history[1], first);
-  }
-#elif defined(__AVX2__)
+#if defined(__AVX2__)
   // Four lanes at a time, each record read as 4-double rows and turned into columns (vgatherdpd is slow
-  // on AMD, and the compiler's scalar gathers insert one element at a time).
+  // on AMD, and the compiler's scalar gathers insert one element at a time). The AVX-512 build too: eight
+  // lanes of whole-line masked loads transposed by permutes, and scalar sums and stores in finish, cost it
+  // 52 against 39.5 ns per contact-step at 10^5 spheres (2026-12-23, AMD EPYC family 26, medians of 3).
   static_assert(kBodyDoubles == 16 && kNormalX == 3 && kRollZ == 8);
   for (; first + 4 <= count; first += 4) {
     std::uint32_t ia[4], ib[4], is[4];
@@ -581,7 +532,7 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
     }
   } else if (loads != nullptr) {
     int l = 0;
-#if defined(__AVX2__) && !defined(__AVX512F__)
+#if defined(__AVX2__)
     // Four lanes at a time, each side's six sums as a 4- and a 2-double add (a Load is six doubles: force,
     // then torque); lane by lane, a before b, so each body's sums are added in the same order as below.
     static_assert(sizeof(Load) == 6 * sizeof(double));
@@ -606,7 +557,7 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
     for (int l = 0; l < count; ++l) write_pair(l);
   }
   int l = 0;
-#if defined(__AVX2__) && !defined(__AVX512F__)
+#if defined(__AVX2__)
   // Four lanes at a time: the columns turned back into rows, stored four fields at a time.
   static_assert(kNormalX == 3 && kRollZ == 8 && kEnergy == 10 && kHistoryDoubles == 11);
   for (; l + 4 <= count; l += 4) {
