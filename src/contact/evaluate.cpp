@@ -35,6 +35,14 @@ void Ssdem::pair_pass(double dt) {
   ContactArrays& P = pairs_.contacts();
   const std::size_t n_pairs = P.size();
   Extreme overlap, tunnel;
+  // A contact that began since the records were arranged has its record among those of the pairs apart,
+  // outside the stream the sweep reads. Once such contacts are a tenth of all, and a hundredth of the
+  // candidates (arranging passes over every candidate), the records are arranged again: at 10^5 spheres of
+  // the dense cluster every ~45 steps, for 38 against 40 ns per contact-step (bench contacts, medians of 5).
+  if (started_since_arranged_ > step_.touching / 10 + n_pairs / 100) {
+    P.arrange_contacts();
+    started_since_arranged_ = 0;
+  }
 
   // A pair could pass through its partner if it closes by more than a fraction f of R_a + R_b in one
   // step; that needs |v_a - v_b| dt > f (R_a + R_b), so at least one body with |v| dt > f R: without one,
@@ -154,6 +162,7 @@ void Ssdem::pair_pass(double dt) {
       }
     }
   }
+  for (const SweepResult& sweep_result : chunk_sweeps_) started_since_arranged_ += sweep_result.started;
   std::uint64_t touching = n_touching;
 
   // Walls and fixed spheres (validation scenes only): the reference law, one body at a time.

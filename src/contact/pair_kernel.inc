@@ -653,13 +653,13 @@ inline double wake_of(double travel, double distance, double radii) {
 
 /// Tests the candidates test[i], i in [first, first + m) of the n_test: those that touch appended to
 /// list[n...] and their ages counted up; the others' ages set to 0 and their wakes marked, and those of
-/// them that were touching appended to ended[n_ended...]. No branch on the outcome; the lists may be
-/// written up to 16 entries past their ends.
+/// them that were touching appended to ended[n_ended...]; the contacts that begin counted in n_started. No
+/// branch on the outcome; the lists may be written up to 16 entries past their ends.
 inline void touch_candidates(const double* __restrict bodies, const std::uint32_t* __restrict pa,
                              const std::uint32_t* __restrict pb, std::uint32_t* __restrict age, double* __restrict wake,
                              double travel, const std::uint32_t* __restrict test, std::size_t first, int m,
                              std::size_t n_test, std::uint32_t* __restrict list, int& n, std::uint32_t* __restrict ended,
-                             int& n_ended) {
+                             int& n_ended, int& n_started) {
   using gravel::contact::kBodyDoubles;
   int i = 0;
 #if defined(__AVX2__)
@@ -697,6 +697,7 @@ inline void touch_candidates(const double* __restrict bodies, const std::uint32_
     for (int j = 0; j < 8; ++j) {
       const std::uint32_t t = (touching >> j) & 1u, old_age = age[k[j]];
       gone |= static_cast<unsigned>(t == 0 && old_age > 0) << j;
+      n_started += static_cast<int>(t != 0 && old_age == 0);
       age[k[j]] = t != 0 ? old_age + 1 : 0;
       wake[k[j]] = marks[j];  // a pair in contact is tested whatever its wake
     }
@@ -724,6 +725,7 @@ inline void touch_candidates(const double* __restrict bodies, const std::uint32_
     n += static_cast<int>(t);
     ended[n_ended] = k;
     n_ended += static_cast<int>(t == 0 && old_age > 0);
+    n_started += static_cast<int>(t != 0 && old_age == 0);
     age[k] = t != 0 ? old_age + 1 : 0;
     wake[k] = wake_of(travel, std::sqrt(d2), sum);
   }
@@ -767,8 +769,9 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
   };
   for (std::size_t s = 0; s < n_test; s += kSpan) {
     const int m = static_cast<int>(std::min<std::size_t>(kSpan, n_test - s));
-    int n = pending, n_ended = 0;
-    touch_candidates(bodies, pa, pb, age, wake, travel, test.data(), s, m, n_test, list, n, ended, n_ended);
+    int n = pending, n_ended = 0, n_started = 0;
+    touch_candidates(bodies, pa, pb, age, wake, travel, test.data(), s, m, n_test, list, n, ended, n_ended, n_started);
+    result.started += static_cast<std::size_t>(n_started);
     for (int e = 0; e < n_ended; ++e) {
       // What the ended contact's friction springs held is dissipated (the limits vanish with the normal
       // force), and the pair starts afresh.

@@ -194,6 +194,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());
   travel_ = 0.0, moved2_ = 0.0;  // every pair's wake is 0: all are tested next
+  started_since_arranged_ = 0;   // the pair list arranged its records
   predicted_ = false;             // the bodies are new: predict() flags the fast ones again
   incidence_stale_ = true;  // built when several threads first need it (evaluate.cpp)
   built_ = true;

@@ -51,6 +51,7 @@ struct PairTotals {
 struct SweepResult {
   std::size_t touching = 0;  // candidates in contact
   std::size_t tested = 0;    // candidates tested (the others' wakes lay ahead of the travel)
+  std::size_t started = 0;   // contacts that began (apart at the last test, touching now)
   double ended = 0.0;        // J: what the springs of the contacts that ended held
 };
 

@@ -55,6 +55,25 @@ struct ContactArrays {
       if (age[k] == 0) place[k] = next++;
     place_records(place);
   }
+  /// arrange() where every pair apart (age 0) holds an empty history, as between the pair passes (a
+  /// contact that ends is cleared): only the contacts' records move, through a copy of them alone, and
+  /// the pairs apart take the free positions in pair order, all zero. The same slots and histories as
+  /// arrange(), for a fraction of its time (its cycles visit every record, at random).
+  void arrange_contacts() {
+    std::size_t n_touching = 0;
+    for (std::size_t k = 0; k < size(); ++k) n_touching += age[k] > 0;
+    moving_.resize(n_touching * kHistoryDoubles);
+    double* out = moving_.data();
+    for (std::size_t k = 0; k < size(); ++k) {
+      if (age[k] == 0) continue;
+      double* r = at(slot[k]);
+      out = std::copy_n(r, kHistoryDoubles, out);
+      if (slot[k] >= n_touching) std::fill_n(r, kHistoryDoubles, 0.0);  // freed for a pair apart
+    }
+    std::copy(moving_.begin(), moving_.end(), records.begin());
+    std::uint32_t next_touching = 0, next_apart = static_cast<std::uint32_t>(n_touching);
+    for (std::size_t k = 0; k < size(); ++k) slot[k] = age[k] > 0 ? next_touching++ : next_apart++;
+  }
   [[nodiscard]] double* record(std::size_t k) { return at(slot[k]); }
   [[nodiscard]] const double* record(std::size_t k) const { return at(slot[k]); }
   [[nodiscard]] double energy(std::size_t k) const { return record(k)[kEnergy]; }
@@ -80,6 +99,7 @@ struct ContactArrays {
   }
 
  private:
+  HugeVector<double> moving_;  // arrange_contacts()'s copy of the contacts' records, kept for the next
   double* at(std::size_t position) { return records.data() + position * kHistoryDoubles; }
   [[nodiscard]] const double* at(std::size_t position) const { return records.data() + position * kHistoryDoubles; }
   /// Moves pair k's record to position place[k] (a permutation), in place, one cycle at a time: a

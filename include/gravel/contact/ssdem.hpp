@@ -205,6 +205,7 @@ class Ssdem {
   // (ContactArrays::wake).
   double travel_ = 0.0;
   double moved2_ = 0.0;  // the largest squared displacement of a body since the last pair pass
+  std::size_t started_since_arranged_ = 0;  // contacts begun since the records were arranged (evaluate.cpp)
   // For the per-body sums on several threads (evaluate.cpp): a body whose pairs all fall to one thread
   // has its forces added by that thread; the others' ("shared") are gathered after the sweep, from their
   // candidate pairs in pair order (k << 1 | 1 when the body is the pair's b).

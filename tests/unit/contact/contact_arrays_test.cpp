@@ -1,5 +1,6 @@
-// ContactArrays keeps each pair's history whatever the order of the records: arrange() puts the records
-// of the pairs in contact first (in pair order) and resize() keeps the pairs it keeps.
+// ContactArrays keeps each pair's history whatever the order of the records: arrange() and
+// arrange_contacts() put the records of the pairs in contact first (in pair order) and resize() keeps the
+// pairs it keeps.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -87,6 +88,34 @@ TEST(ContactArrays, ResizeAfterArrangeKeepsTheKeptPairsAndStartsNewOnesFresh) {
   f.pairs.resize(200);
   ASSERT_EQ(f.pairs.size(), 200u);
   for (std::size_t k = 0; k < 200; ++k) EXPECT_TRUE(same_bits(f.pairs.history(k), f.set[k])) << "pair " << k;
+}
+
+// What the pair pass runs between rebuilds: where every pair apart holds an empty history (a contact that
+// ends is cleared), arrange_contacts() gives the slots and histories of arrange(), and leaves every record
+// after the contacts' zero (free for the pairs apart), also after contacts have ended and begun.
+TEST(ContactArrays, ArrangeContactsGivesArrangesSlotsWhenThePairsApartAreEmpty) {
+  std::mt19937_64 rng(21);
+  const auto contact_or_empty = [&] {
+    const dem::History h = made_up(rng);
+    return h.age > 0 ? h : dem::History{};
+  };
+  Filled f = filled(900, 5);
+  for (std::size_t k = 0; k < f.set.size(); ++k) f.set[k] = contact_or_empty(), f.pairs.set_history(k, f.set[k]);
+  for (int round = 0; round < 3; ++round) {
+    ContactArrays reference = f.pairs;
+    reference.arrange();
+    f.pairs.arrange_contacts();
+    std::size_t touching = 0;
+    for (std::size_t k = 0; k < f.set.size(); ++k) {
+      touching += f.set[k].age > 0;
+      EXPECT_EQ(f.pairs.slot[k], reference.slot[k]) << "round " << round << ", pair " << k;
+      EXPECT_TRUE(same_bits(f.pairs.history(k), f.set[k])) << "round " << round << ", pair " << k;
+    }
+    ASSERT_GT(touching, 100u);
+    for (std::size_t i = touching * kHistoryDoubles; i < f.pairs.records.size(); ++i)
+      ASSERT_EQ(f.pairs.records[i], 0.0) << "round " << round << ", record double " << i;
+    for (std::size_t k = round; k < f.set.size(); k += 4) f.set[k] = contact_or_empty(), f.pairs.set_history(k, f.set[k]);
+  }
 }
 
 }  // namespace
