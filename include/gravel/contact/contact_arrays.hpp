@@ -1,9 +1,10 @@
 // contact: the candidate pairs and their histories. The pair indices are arrays of their own (the narrow
 // phase streams through them); a pair's history is one record of consecutive doubles, because the pair
 // loop reaches the touching pairs by index: one or two cache lines per pair instead of one per field
-// (measured at 10^5 spheres, where the histories no longer fit in the cache). After a rebuild the records
-// of the pairs in contact come first, in pair order (arrange): contacts last many steps, so until the next
-// rebuild the pair loop reads most of its records as one stream instead of one in three.
+// (measured at 10^5 spheres, where the histories no longer fit in the cache). After a rebuild, and again
+// once enough contacts have begun since (Ssdem::pair_pass), the records of the pairs in contact come
+// first, in pair order (arrange, arrange_contacts): contacts last many steps, so the pair loop reads most
+// of its records as one stream instead of one in three.
 #pragma once
 
 #include <algorithm>
