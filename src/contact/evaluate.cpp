@@ -38,7 +38,8 @@ void Ssdem::pair_pass(double dt) {
   // A contact that began since the records were arranged has its record among those of the pairs apart,
   // outside the stream the sweep reads. Once such contacts are a tenth of all, and a hundredth of the
   // candidates (arranging passes over every candidate), the records are arranged again: at 10^5 spheres of
-  // the dense cluster every ~45 steps, for 38 against 40 ns per contact-step (bench contacts, medians of 5).
+  // the dense cluster every ~45 steps, for 39 against 41 ns per contact-step on one thread and 33 against 36
+  // on two ranks (bench contacts, medians of 3).
   if (started_since_arranged_ > step_.touching / 10 + n_pairs / 100) {
     P.arrange_contacts();
     started_since_arranged_ = 0;

@@ -100,7 +100,7 @@ struct ContactArrays {
   }
 
  private:
-  HugeVector<double> moving_;  // arrange_contacts()'s copy of the contacts' records, kept for the next
+  HugeVector<double> moving_;  // arrange_contacts()'s copy of the contacts' records, kept for its next call
   double* at(std::size_t position) { return records.data() + position * kHistoryDoubles; }
   [[nodiscard]] const double* at(std::size_t position) const { return records.data() + position * kHistoryDoubles; }
   /// Moves pair k's record to position place[k] (a permutation), in place, one cycle at a time: a
