@@ -166,9 +166,7 @@ inline void compress4(__m128i values, unsigned mask, std::uint32_t* list, int& n
   _mm_storeu_si128(reinterpret_cast<__m128i*>(list + n), _mm_shuffle_epi8(values, pattern));
   n += __builtin_popcount(mask);
 }
-#endif
 
-#if defined(__AVX2__)
 /// Four doubles from offset `at` of four records (row j at base + stride * index[j] + at), as columns
 /// stored to c0 + l, ..., c3 + l (c2 and c3 may be null: not stored). Always inlined, so that the
 /// null tests fold away.

@@ -48,13 +48,8 @@ struct ContactArrays {
   }
   /// The records of the pairs in contact (age > 0) first, in pair order, then the others'.
   void arrange() {
-    std::vector<std::uint32_t> place(size());
-    std::uint32_t next = 0;
-    for (std::size_t k = 0; k < size(); ++k)
-      if (age[k] > 0) place[k] = next++;
-    for (std::size_t k = 0; k < size(); ++k)
-      if (age[k] == 0) place[k] = next++;
-    place_records(place);
+    std::size_t n_touching = 0;
+    place_records(contacts_first(n_touching));
   }
   /// arrange() where every pair apart (age 0) holds an empty history, as between the pair passes (a
   /// contact that ends is cleared): only the contacts' records move, through a copy of them alone, and
@@ -62,7 +57,7 @@ struct ContactArrays {
   /// arrange(), for a fraction of its time (its cycles visit every record, at random).
   void arrange_contacts() {
     std::size_t n_touching = 0;
-    for (std::size_t k = 0; k < size(); ++k) n_touching += age[k] > 0;
+    const std::vector<std::uint32_t> place = contacts_first(n_touching);
     moving_.resize(n_touching * kHistoryDoubles);
     double* out = moving_.data();
     for (std::size_t k = 0; k < size(); ++k) {
@@ -72,8 +67,7 @@ struct ContactArrays {
       if (slot[k] >= n_touching) std::fill_n(r, kHistoryDoubles, 0.0);  // freed for a pair apart
     }
     std::copy(moving_.begin(), moving_.end(), records.begin());
-    std::uint32_t next_touching = 0, next_apart = static_cast<std::uint32_t>(n_touching);
-    for (std::size_t k = 0; k < size(); ++k) slot[k] = age[k] > 0 ? next_touching++ : next_apart++;
+    slot.assign(place.begin(), place.end());
   }
   [[nodiscard]] double* record(std::size_t k) { return at(slot[k]); }
   [[nodiscard]] const double* record(std::size_t k) const { return at(slot[k]); }
@@ -100,6 +94,16 @@ struct ContactArrays {
   }
 
  private:
+  /// Each pair's position with the contacts' (age > 0) first, in pair order, then the others', in pair
+  /// order; n_touching set to the contacts' count.
+  [[nodiscard]] std::vector<std::uint32_t> contacts_first(std::size_t& n_touching) const {
+    n_touching = 0;
+    for (std::size_t k = 0; k < size(); ++k) n_touching += age[k] > 0;
+    std::vector<std::uint32_t> place(size());
+    std::uint32_t next_touching = 0, next_apart = static_cast<std::uint32_t>(n_touching);
+    for (std::size_t k = 0; k < size(); ++k) place[k] = age[k] > 0 ? next_touching++ : next_apart++;
+    return place;
+  }
   HugeVector<double> moving_;  // arrange_contacts()'s copy of the contacts' records, kept for its next call
   double* at(std::size_t position) { return records.data() + position * kHistoryDoubles; }
   [[nodiscard]] const double* at(std::size_t position) const { return records.data() + position * kHistoryDoubles; }
