@@ -57,8 +57,10 @@ void Ssdem::pair_pass(double dt) {
   // pairs), the histories of contacts that ended. In chunks of a fixed size whose sums are added in
   // order, and each body's forces summed in pair order, so that the bits are the same for any thread
   // count: one thread adds the forces per body as it goes; on several, each takes a contiguous run of
-  // chunks and adds those of the bodies whose pairs are all its own, and writes the others' per pair, to
-  // be gathered per body afterwards.
+  // chunks and adds those of the bodies whose first pair is in its run, and lists the others' in pair
+  // order, to be added after the sweep, thread after thread. (Until 2026-12-24 each pair of a body on
+  // the seams wrote its forces at its place in an array of all candidates, gathered per body afterwards:
+  // 43.1 against 39.6 ns per contact-step at 10^5 spheres on 2 threads, medians of interleaved runs.)
   const std::size_t n_chunks = chunk_count();
   chunk_totals_.assign(n_chunks, PairTotals{});
   chunk_sweeps_.assign(n_chunks, SweepResult{});
@@ -71,17 +73,22 @@ void Ssdem::pair_pass(double dt) {
   const int threads = omp_get_max_threads();
   // Reproducible: every body's forces gathered (by partner id), on several threads only when worth it.
   const bool threaded = threads > 1 && n_pairs > kThreadedPairs;
-  const bool gather = reproducible_ || threaded;
   PairResults& r = results_;
   detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
                            nullptr, nullptr, nullptr};
-  if (gather) {
+  if (reproducible_ || threaded) {
     if (incidence_stale_ || incidence_threads_ != threads) build_incidence(threads);
+    out.shared = pair_shared_.data();
+  }
+  if (reproducible_) {
     r.resize(n_pairs);
     double* f = r.records.data();
     out = {f, f + 1, f + 2, f + 3, f + 4, f + 5, f + 6, f + 7, f + 8, nullptr, nullptr, nullptr};
     out.force_stride = PairResults::kDoubles;
-    out.shared = pair_shared_.data();
+    out.shared = pair_shared_.data();  // (the assignment above reset it)
+  } else if (threaded) {
+    deferred_.resize(static_cast<std::size_t>(threads));
+    for (auto& list : deferred_) list.clear();
   }
   out.loads = loads_.data();  // all zero: evaluate zeroes each load as it reads it
 #pragma omp parallel num_threads(threaded ? threads : 1)
@@ -98,12 +105,17 @@ void Ssdem::pair_pass(double dt) {
       const std::size_t begin = chunk_begin(c), end = chunk_end(c);
       detail::KernelOutput mine = out;
       mine.totals = &chunk_totals_[c];
+      if (threaded && !reproducible_) mine.deferred = &deferred_[static_cast<std::size_t>(t)];
       chunk_sweeps_[c] = sweep(law, flat, P, begin, end, travel_, fast, &fast_pairs_[c], mine);
     }
   }
-  if (gather) {
-    // The shared bodies' pairs in pair order (reproducible: partner id order); a pair touches this step if
-    // its age is > 0.
+  if (threaded && !reproducible_) {
+    // Every list holds its sides in pair order, and a body's sides on later threads come later in it.
+    for (const auto& list : deferred_)
+      for (const DeferredLoad& d : list) d.add_to(loads_[d.body]);
+  }
+  if (reproducible_) {
+    // Each body's pairs in partner id order; a pair touches this step if its age is > 0.
     const std::uint32_t* offset = incidence_offset_.data();
     const std::uint32_t* incidence = incidence_.data();
     const std::uint32_t* age = P.age.data();

@@ -43,10 +43,12 @@ struct KernelOutput {
   /// and fx..tbz are not written. The force and torque arrays written, then summed per body in the same
   /// order, give the same bits.
   Load* loads = nullptr;
-  /// Set with loads and fx..tbz (several threads): bit 1 of shared[k] marks pair k's a, bit 2 its b, as a
-  /// body whose pairs fall to more than one thread. Those sides are not added to the loads; a pair with
-  /// either bit has its force and torques written to fx..tbz, to be summed per body afterwards.
+  /// Set with loads: bit 1 of shared[k] marks pair k's a, bit 2 its b, as a side not added to the loads.
+  /// With `deferred` (several threads): such a side's body had its first pairs on an earlier thread, and
+  /// the side is appended to *deferred in pair order. Without (domain.reproducible): a pair with either bit
+  /// has its force and torques written to fx..tbz, to be summed per body afterwards.
   const std::uint8_t* shared = nullptr;
+  std::vector<DeferredLoad>* deferred = nullptr;
   /// Set: the call's sums of dissipated, stored and the deepest overlap go here, and the three per-pair
   /// arrays are not written.
   PairTotals* totals = nullptr;

@@ -521,12 +521,23 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
     out.tax[o] = B.tax[l], out.tay[o] = B.tay[l], out.taz[o] = B.taz[l];
     out.tbx[o] = B.tbx[l], out.tby[o] = B.tby[l], out.tbz[o] = B.tbz[l];
   };
-  if (Load* loads = out.loads; loads != nullptr && out.shared != nullptr) {
+  unsigned any_shared = 0;
+  if (out.loads != nullptr && out.shared != nullptr) {
+    for (int l = 0; l < count; ++l) any_shared |= out.shared[idx[l]];
+  }
+  if (Load* loads = out.loads; any_shared != 0) {
     for (int l = 0; l < count; ++l) {
       const std::uint8_t shared = out.shared[idx[l]];
       if ((shared & 1u) == 0) add_to_a(loads[pa[idx[l]]], l);
       if ((shared & 2u) == 0) add_to_b(loads[pb[idx[l]]], l);
-      if (shared != 0) write_pair(l);
+      if (shared == 0) continue;
+      if (out.deferred == nullptr) {
+        write_pair(l);
+        continue;
+      }
+      const gravel::Vec3 force(B.fx[l], B.fy[l], B.fz[l]);
+      if (shared & 1u) out.deferred->push_back({pa[idx[l]], false, {force, gravel::Vec3(B.tax[l], B.tay[l], B.taz[l])}});
+      if (shared & 2u) out.deferred->push_back({pb[idx[l]], true, {force, gravel::Vec3(B.tbx[l], B.tby[l], B.tbz[l])}});
     }
   } else if (loads != nullptr) {
     int l = 0;

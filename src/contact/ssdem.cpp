@@ -208,32 +208,32 @@ void Ssdem::build_incidence(int threads) {
   const std::size_t n_local = bodies_.n_local;
   pair_shared_.resize(P.size());
   shared_bodies_.clear();
-  if (reproducible_) {
-    // Every local body gathers all its pairs (a ghost's side is added in the sweep, and never used).
-    for (std::size_t k = 0; k < P.size(); ++k)
-      pair_shared_[k] = static_cast<std::uint8_t>((P.a[k] < n_local ? 1u : 0u) | (P.b[k] < n_local ? 2u : 0u));
-    for (std::size_t i = 0; i < n_local; ++i) shared_bodies_.push_back(static_cast<std::uint32_t>(i));
-  } else {
+  incidence_offset_.clear();
+  incidence_.clear();
+  incidence_stale_ = false;
+  incidence_threads_ = threads;
+  if (!reproducible_) {
+    // The thread whose run of chunks holds each body's first pair; a side on a later thread is deferred.
     const std::size_t n_chunks = chunk_count();
-    // The thread each body's pairs fall to: none yet, one, or several (more threads than fit a byte: all
-    // shared).
-    constexpr std::uint8_t kNone = 0xFE, kShared = 0xFF;
-    std::vector<std::uint8_t> owner(bodies_.size(), threads < kNone ? kNone : kShared);
-    for (int t = 0; t < threads && threads < kNone; ++t) {
+    constexpr int kNone = -1;
+    std::vector<int> first_thread(bodies_.size(), kNone);
+    for (int t = 0; t < threads; ++t) {
       const std::size_t end = chunk_begin(first_chunk(n_chunks, t + 1, threads));
       for (std::size_t k = chunk_begin(first_chunk(n_chunks, t, threads)); k < end; ++k) {
-        for (const std::uint32_t i : {P.a[k], P.b[k]}) {
-          if (owner[i] == kNone) owner[i] = static_cast<std::uint8_t>(t);
-          else if (owner[i] != t) owner[i] = kShared;
-        }
+        if (first_thread[P.a[k]] == kNone) first_thread[P.a[k]] = t;
+        if (first_thread[P.b[k]] == kNone) first_thread[P.b[k]] = t;
+        pair_shared_[k] = static_cast<std::uint8_t>((first_thread[P.a[k]] != t ? 1u : 0u) |
+                                                    (first_thread[P.b[k]] != t ? 2u : 0u));
       }
     }
-    for (std::size_t k = 0; k < P.size(); ++k)
-      pair_shared_[k] = static_cast<std::uint8_t>((owner[P.a[k]] == kShared ? 1u : 0u) | (owner[P.b[k]] == kShared ? 2u : 0u));
-    for (std::size_t i = 0; i < bodies_.size(); ++i)
-      if (owner[i] == kShared) shared_bodies_.push_back(static_cast<std::uint32_t>(i));
+    return;
   }
-  // The shared bodies' pairs, k ascending: each body's list is in pair order.
+  // Reproducible: every local body gathers all its pairs (a ghost's side is added in the sweep, and
+  // never used), reordered by the partner's id, which no rank count changes (a body meets each partner
+  // in one pair).
+  for (std::size_t k = 0; k < P.size(); ++k)
+    pair_shared_[k] = static_cast<std::uint8_t>((P.a[k] < n_local ? 1u : 0u) | (P.b[k] < n_local ? 2u : 0u));
+  for (std::size_t i = 0; i < n_local; ++i) shared_bodies_.push_back(static_cast<std::uint32_t>(i));
   incidence_offset_.assign(bodies_.size() + 1, 0);
   for (std::size_t k = 0; k < P.size(); ++k) {
     if (pair_shared_[k] & 1u) ++incidence_offset_[P.a[k] + 1];
@@ -247,16 +247,11 @@ void Ssdem::build_incidence(int threads) {
     if (pair_shared_[k] & 1u) incidence_[next[P.a[k]]++] = code;
     if (pair_shared_[k] & 2u) incidence_[next[P.b[k]]++] = code | 1u;
   }
-  if (reproducible_) {
-    // Reordered by the partner's id, which no rank count changes (a body meets each partner in one pair).
-    const auto& id = bodies_.id;
-    const auto partner_id = [&](std::uint32_t code) { return id[(code & 1u) ? P.a[code >> 1] : P.b[code >> 1]]; };
-    for (std::size_t i = 0; i < n_local; ++i)
-      std::sort(incidence_.begin() + incidence_offset_[i], incidence_.begin() + incidence_offset_[i + 1],
-                [&](std::uint32_t x, std::uint32_t y) { return partner_id(x) < partner_id(y); });
-  }
-  incidence_stale_ = false;
-  incidence_threads_ = threads;
+  const auto& id = bodies_.id;
+  const auto partner_id = [&](std::uint32_t code) { return id[(code & 1u) ? P.a[code >> 1] : P.b[code >> 1]]; };
+  for (std::size_t i = 0; i < n_local; ++i)
+    std::sort(incidence_.begin() + incidence_offset_[i], incidence_.begin() + incidence_offset_[i + 1],
+              [&](std::uint32_t x, std::uint32_t y) { return partner_id(x) < partner_id(y); });
 }
 
 void Ssdem::predict(const particles::ParticleSet& p, double dt) {

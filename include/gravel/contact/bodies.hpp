@@ -38,6 +38,19 @@ struct Load {
   }
 };
 
+/// A side of a pair whose force one thread of the sweep leaves to be added after it (evaluate.cpp): the
+/// body's first pairs fell to an earlier thread, and its sum must go on from that one's, in pair order.
+struct DeferredLoad {
+  std::uint32_t body;
+  bool is_b;  // the pair's b: its force is subtracted (as in the sweep, for the same bits)
+  Load load;  // the force on the pair's a, and this side's torque
+  void add_to(Load& sum) const {
+    if (is_b) sum.force -= load.force;
+    else sum.force += load.force;
+    sum.torque += load.torque;
+  }
+};
+
 /// Sums over a run of touching pairs (one call of the pair kernel), each in pair order.
 struct PairTotals {
   double dissipated = 0.0;  // J this step

@@ -144,9 +144,9 @@ class Ssdem {
  private:
   /// The narrow phase, the law for every touching pair and the sums per body (evaluate.cpp).
   void pair_pass(double dt);
-  /// For `threads` threads sharing the sweep: which bodies have pairs on more than one thread
-  /// (pair_shared_, shared_bodies_), and those bodies' candidate pairs (after a rebuild). Reproducible:
-  /// every local body, its pairs in the order of the partners' ids.
+  /// For `threads` threads sharing the sweep: which sides of the pairs are deferred (pair_shared_: the
+  /// body's first pair is on an earlier thread), after a rebuild. Reproducible: every local side, and
+  /// every local body's pairs in the order of the partners' ids.
   void build_incidence(int threads);
   /// Thread t of `threads` sweeps chunks [first_chunk(t), first_chunk(t + 1)) of the candidates.
   [[nodiscard]] static std::size_t first_chunk(std::size_t n_chunks, int t, int threads) {
@@ -206,15 +206,17 @@ class Ssdem {
   double travel_ = 0.0;
   double moved2_ = 0.0;  // the largest squared displacement of a body since the last pair pass
   std::size_t started_since_arranged_ = 0;  // contacts begun since the records were arranged (evaluate.cpp)
-  // For the per-body sums on several threads (evaluate.cpp): a body whose pairs all fall to one thread
-  // has its forces added by that thread; the others' ("shared") are gathered after the sweep, from their
-  // candidate pairs in pair order (k << 1 | 1 when the body is the pair's b).
-  std::vector<std::uint8_t> pair_shared_;       // per candidate: 1 its a is shared, 2 its b
-  std::vector<std::uint32_t> shared_bodies_;
-  std::vector<std::uint32_t> incidence_offset_, incidence_;  // of the shared bodies only
+  // For the per-body sums on several threads (evaluate.cpp): the thread with a body's first pair adds
+  // its forces as it sweeps; a later thread lists its sides of that body (deferred_), added after the
+  // sweep. Reproducible: every local body's forces gathered after the sweep from its candidate pairs in
+  // partner id order (k << 1 | 1 when the body is the pair's b).
+  std::vector<std::uint8_t> pair_shared_;  // per candidate: 1 its a's side is not added in the sweep, 2 its b's
+  std::vector<std::vector<DeferredLoad>> deferred_;  // per thread, this step
+  std::vector<std::uint32_t> shared_bodies_;  // reproducible: the local bodies
+  std::vector<std::uint32_t> incidence_offset_, incidence_;  // reproducible: their pairs
   bool incidence_stale_ = true;  // the pair list changed since they were built
   int incidence_threads_ = 0;    // the thread count they were built for
-  PairResults results_;                         // per candidate pair, this step (several threads)
+  PairResults results_;          // reproducible: per candidate pair, this step
   std::vector<PairTotals> chunk_totals_;            // per chunk of candidates, this step (evaluate.cpp)
   std::vector<SweepResult> chunk_sweeps_;
   std::vector<std::vector<std::uint32_t>> fast_pairs_;  // per chunk: the candidates with a fast body
