@@ -28,6 +28,22 @@ struct KernelLaw {
 };
 [[nodiscard]] KernelLaw flatten(const dem::Law& law, double dt);
 
+/// The energy a contact's friction springs hold (dem::History::energy as dem::contact_response leaves it),
+/// from the springs, for reduced radius r_star: the records keep only the springs (ContactArrays).
+[[nodiscard]] inline double held_energy(const KernelLaw& law, const dem::History& h, double r_star) {
+  double held = 0.0;
+  if (law.tangential) held += 0.5 * law.k_t * h.shear.squaredNorm();
+  if (law.rolling) {
+    const double br = law.beta_r * r_star;
+    held += 0.5 * (law.k_n * br * br) * h.roll.squaredNorm();
+  }
+  if (law.twisting) {
+    const double bt = law.beta_t * r_star;
+    held += 0.5 * (2.0 * law.k_t * bt * bt) * h.twist * h.twist;
+  }
+  return held;
+}
+
 /// Per touching pair results (arrays of the touching count), or their sums.
 struct KernelOutput {
   double *fx, *fy, *fz;        // force on a

@@ -568,19 +568,16 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
   int l = 0;
 #if defined(__AVX2__)
   // Four lanes at a time: the columns turned back into rows, stored four fields at a time.
-  static_assert(kNormalX == 3 && kRollZ == 8 && kEnergy == 10 && kHistoryDoubles == 11);
+  static_assert(kNormalX == 3 && kRollZ == 8 && kTwist == 9 && kHistoryDoubles == 10);
   for (; l + 4 <= count; l += 4) {
-    __m256d first[4], second[4], last[4];  // fields 0-3, 4-7 and 8-10 of the four records
+    __m256d first[4], second[4];  // fields 0-3 and 4-7 of the four records
     rows4(B.shx, B.shy, B.shz, B.nx, l, first);
     rows4(B.ny, B.nz, B.rox, B.roy, l, second);
-    rows4(B.roz, B.twist, B.held, B.held, l, last);
     for (int j = 0; j < 4; ++j) {
       double* h = records + static_cast<std::size_t>(slot[idx[l + j]]) * kHistoryDoubles;
       _mm256_storeu_pd(h, first[j]);
       _mm256_storeu_pd(h + 4, second[j]);
-      // three fields left: four would overwrite the next record's first
-      _mm_storeu_pd(h + kRollZ, _mm256_castpd256_pd128(last[j]));
-      _mm_store_sd(h + kEnergy, _mm256_extractf128_pd(last[j], 1));
+      h[kRollZ] = B.roz[l + j], h[kTwist] = B.twist[l + j];  // two fields left: four would overwrite the next record's
     }
   }
 #endif
@@ -589,7 +586,7 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
     h[kShearX] = B.shx[l], h[kShearY] = B.shy[l], h[kShearZ] = B.shz[l];
     h[kNormalX] = B.nx[l], h[kNormalY] = B.ny[l], h[kNormalZ] = B.nz[l];
     h[kRollX] = B.rox[l], h[kRollY] = B.roy[l], h[kRollZ] = B.roz[l];
-    h[kTwist] = B.twist[l], h[kEnergy] = B.held[l];
+    h[kTwist] = B.twist[l];
   }
 }
 
@@ -784,7 +781,9 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
     for (int e = 0; e < n_ended; ++e) {
       // What the ended contact's friction springs held is dissipated (the limits vanish with the normal
       // force), and the pair starts afresh.
-      result.ended += P.energy(ended[e]);
+      const double ra = bodies[kBodyDoubles * static_cast<std::size_t>(pa[ended[e]]) + 3];
+      const double rb = bodies[kBodyDoubles * static_cast<std::size_t>(pb[ended[e]]) + 3];
+      result.ended += gravel::contact::detail::held_energy(kernel_law, P.history(ended[e]), ra * rb / (ra + rb));
       P.set_history(ended[e], gravel::dem::History{});
     }
     result.touching += static_cast<std::size_t>(n - pending);

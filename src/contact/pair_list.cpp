@@ -4,6 +4,8 @@
 #include <cmath>
 #include <omp.h>
 
+#include "pair_kernel.hpp"
+
 namespace gravel::contact {
 namespace {
 
@@ -177,10 +179,16 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
   contacts_.arrange();
 }
 
-std::vector<Entry> PairList::touching(const Bodies& bodies) const {
+std::vector<Entry> PairList::touching(const Bodies& bodies, const detail::KernelLaw& law) const {
   std::vector<Entry> out;
-  for (std::size_t k = 0; k < owned_; ++k)
-    if (contacts_.age[k] > 0) out.push_back(Entry{bodies.id[contacts_.a[k]], bodies.id[contacts_.b[k]], contacts_.history(k)});
+  for (std::size_t k = 0; k < owned_; ++k) {
+    if (contacts_.age[k] == 0) continue;
+    const std::uint32_t a = contacts_.a[k], b = contacts_.b[k];
+    dem::History h = contacts_.history(k);
+    const double ra = bodies.state[a].radius, rb = bodies.state[b].radius;
+    h.energy = detail::held_energy(law, h, ra * rb / (ra + rb));
+    out.push_back(Entry{bodies.id[a], bodies.id[b], h});
+  }
   return out;
 }
 

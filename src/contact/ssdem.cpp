@@ -9,6 +9,7 @@
 #include "gravel/contact/history_routing.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/timer.hpp"
+#include "pair_kernel.hpp"
 
 namespace gravel::contact {
 namespace {
@@ -143,7 +144,7 @@ bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parall
 
 std::vector<Entry> Ssdem::histories() const {
   if (!built_) return seeded_;
-  std::vector<Entry> out = pairs_.touching(bodies_);
+  std::vector<Entry> out = pairs_.touching(bodies_, detail::flatten(law_, 0.0));
   const std::vector<Entry> walls = boundaries_.touching(bodies_);
   out.insert(out.end(), walls.begin(), walls.end());
   return out;

@@ -11,7 +11,8 @@
 namespace gravel::contact {
 namespace {
 
-/// A history with every field distinct, touching (age > 0) or not at random.
+/// A history with every field it keeps distinct (all but the energy, which follows from the springs),
+/// touching (age > 0) or not at random.
 dem::History made_up(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   dem::History h;
@@ -19,16 +20,15 @@ dem::History made_up(std::mt19937_64& rng) {
   h.normal_old = Vec3(u(rng), u(rng), u(rng));
   h.roll = Vec3(u(rng), u(rng), u(rng));
   h.twist = u(rng);
-  h.energy = u(rng);
   h.age = rng() % 3 == 0 ? 0u : static_cast<std::uint32_t>(1 + rng() % 100);
   return h;
 }
 
 bool same_bits(const dem::History& x, const dem::History& y) {
   const double a[] = {x.shear.x(), x.shear.y(), x.shear.z(), x.normal_old.x(), x.normal_old.y(), x.normal_old.z(),
-                      x.roll.x(), x.roll.y(), x.roll.z(), x.twist, x.energy};
+                      x.roll.x(), x.roll.y(), x.roll.z(), x.twist};
   const double b[] = {y.shear.x(), y.shear.y(), y.shear.z(), y.normal_old.x(), y.normal_old.y(), y.normal_old.z(),
-                      y.roll.x(), y.roll.y(), y.roll.z(), y.twist, y.energy};
+                      y.roll.x(), y.roll.y(), y.roll.z(), y.twist};
   return std::memcmp(a, b, sizeof a) == 0 && x.age == y.age;
 }
 

@@ -203,7 +203,6 @@ Pairs random_pairs(std::size_t n_pairs, std::uint64_t seed, bool grid = true) {
       h.roll = rng.uniform(0.0, 2.0) * r.mu_r * br * f_n / k_r * random_perpendicular(rng, h.normal_old);
       const double bt = q.beta * r_star, k_q = 2.0 * t.k_t * bt * bt;
       h.twist = rng.uniform(-2.0, 2.0) * q.mu_t * t.mu_s * bt * f_n / k_q;
-      h.energy = rng.uniform(0.0, 1.0) * 0.5 * kKn * overlap * overlap;
       h.age = 1 + static_cast<std::uint32_t>(100.0 * rng.uniform());
     }
     s.pairs.set_history(k, h);
@@ -396,7 +395,9 @@ void compare(const dem::Law& law, double dt, const Pairs& s, const std::vector<d
     e.normal = std::max(e.normal, rel(h.normal_old, ref.history.normal_old, 1.0));
     e.roll = std::max(e.roll, rel(h.roll, ref.history.roll, sc.roll));
     e.twist = std::max(e.twist, rel(h.twist, ref.history.twist, sc.twist));
-    e.energy = std::max(e.energy, rel(h.energy, ref.history.energy, sc.energy));
+    // The records keep the springs, not their energy: it follows from them.
+    const double held = contact::detail::held_energy(k, h, A.radius * B.radius / (A.radius + B.radius));
+    e.energy = std::max(e.energy, rel(held, ref.history.energy, sc.energy));
     e.stored = std::max(e.stored, rel(out.stored[t], r.stored, sc.energy));
     e.dissipated = std::max(e.dissipated, rel(out.dissipated[t], ref.dissipated, sc.dissipated));
     e.overlap_ratio = std::max(e.overlap_ratio, rel(out.overlap_ratio[t], ref.overlap_ratio, sc.overlap_ratio));
@@ -630,8 +631,12 @@ TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
       BodyState& B = s.bodies[s.pairs.b[p]];
       if (!is_listed[p]) {  // apart by a tenth of the radii (each body belongs to one pair only)
         B.position = A.position + 1.1 * (A.radius + B.radius) * (B.position - A.position).normalized();
+        // The springs' energy: 1/2 k_t |s|^2 + 1/2 k_r |theta_r|^2 + 1/2 k_q theta_t^2 (PHYSICS.md §2.3-2.4).
         const dem::History h = s.pairs.history(p);
-        if (h.age > 0) ended_expected += h.energy, ++ended_count;
+        const double r_star = A.radius * B.radius / (A.radius + B.radius);
+        const double k_r = k.k_n * std::pow(k.beta_r * r_star, 2), k_q = 2.0 * k.k_t * std::pow(k.beta_t * r_star, 2);
+        const double held = 0.5 * (k.k_t * h.shear.squaredNorm() + k_r * h.roll.squaredNorm() + k_q * h.twist * h.twist);
+        if (h.age > 0) ended_expected += held, ++ended_count;
       }
       if (p % 97 == 3) fast[s.pairs.b[p]] = 1, fast_expected.push_back(p);
     }
