@@ -19,8 +19,8 @@ namespace gravel::contact {
 
 /// The doubles of dem::History in a record, in this order: all but its age, and but the energy the springs
 /// hold, which follows from them (detail::held_energy). Without it a record is 80 bytes instead of 88, and
-/// the pair loop reads fewer lines: 37.8 against 34.5 ns per contact-step at 10^5 spheres on one thread
-/// (2026-12-24, medians of 5 interleaved runs).
+/// the pair loop reads fewer lines: 39.6 against 36.9 ns per contact-step at 10^5 spheres on one thread
+/// (2026-12-24, medians of 5 interleaved runs; 38.9 against 37.8 on two threads, medians of 5).
 enum HistoryField : int {
   kShearX, kShearY, kShearZ, kNormalX, kNormalY, kNormalZ, kRollX, kRollY, kRollZ, kTwist, kHistoryDoubles
 };
@@ -56,19 +56,22 @@ struct ContactArrays {
   /// arrange() where every pair apart (age 0) holds an empty history, as between the pair passes (a
   /// contact that ends is cleared): only the contacts' records move, through a copy of them alone, and
   /// the pairs apart take the free positions in pair order, all zero. The same slots and histories as
-  /// arrange(), for a fraction of its time (its cycles visit every record, at random).
+  /// arrange(), for a fraction of its time (its cycles visit every record, at random). On all threads: the
+  /// sweep waits for it (at 10^5 spheres on 2 threads, 4-6 against 8.4 ms a call, every ~45 steps).
   void arrange_contacts() {
     std::size_t n_touching = 0;
     const std::vector<std::uint32_t> place = contacts_first(n_touching);
     moving_.resize(n_touching * kHistoryDoubles);
-    double* out = moving_.data();
+    const bool many = size() > 20000;  // else not worth a team
+#pragma omp parallel for schedule(static) if (many)
     for (std::size_t k = 0; k < size(); ++k) {
       if (age[k] == 0) continue;
       double* r = at(slot[k]);
-      out = std::copy_n(r, kHistoryDoubles, out);
+      std::copy_n(r, kHistoryDoubles, moving_.data() + std::size_t{place[k]} * kHistoryDoubles);
       if (slot[k] >= n_touching) std::fill_n(r, kHistoryDoubles, 0.0);  // freed for a pair apart
     }
-    std::copy(moving_.begin(), moving_.end(), records.begin());
+#pragma omp parallel for schedule(static) if (many)
+    for (std::size_t i = 0; i < moving_.size(); ++i) records[i] = moving_[i];
     slot.assign(place.begin(), place.end());
   }
   [[nodiscard]] double* record(std::size_t k) { return at(slot[k]); }
