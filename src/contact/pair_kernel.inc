@@ -577,7 +577,7 @@ inline void finish(const Constants& law, const Block& B, int count, const std::u
       double* h = records + static_cast<std::size_t>(slot[idx[l + j]]) * kHistoryDoubles;
       _mm256_storeu_pd(h, first[j]);
       _mm256_storeu_pd(h + 4, second[j]);
-      h[kRollZ] = B.roz[l + j], h[kTwist] = B.twist[l + j];  // two fields left: four would overwrite the next record's
+      h[kRollZ] = B.roz[l + j], h[kTwist] = B.twist[l + j];  // two left: a 4-double store would reach the next record
     }
   }
 #endif
