@@ -17,7 +17,7 @@
 
 namespace gravel::contact {
 
-/// The doubles of dem::History in a record, in this order: all but its age, and but the energy the springs
+/// The doubles of dem::History in a record, in this order: all but its age and the energy its springs
 /// hold, which follows from them (detail::held_energy). Without it a record is 80 bytes instead of 88, and
 /// the pair loop reads fewer lines: 39.6 against 36.9 ns per contact-step at 10^5 spheres on one thread
 /// (2026-12-24, medians of 5 interleaved runs; 38.9 against 37.8 on two threads, medians of 5).

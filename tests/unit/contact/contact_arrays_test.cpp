@@ -99,7 +99,7 @@ TEST(ContactArrays, ArrangeContactsGivesArrangesSlotsWhenThePairsApartAreEmpty) 
     const dem::History h = made_up(rng);
     return h.age > 0 ? h : dem::History{};
   };
-  Filled f = filled(30000, 5);  // more than 20000 pairs: arrange_contacts() on the threads there are
+  Filled f = filled(30000, 5);  // over 20000 pairs: arrange_contacts() copies on all threads
   for (std::size_t k = 0; k < f.set.size(); ++k) f.set[k] = contact_or_empty(), f.pairs.set_history(k, f.set[k]);
   for (int round = 0; round < 3; ++round) {
     ContactArrays reference = f.pairs;
