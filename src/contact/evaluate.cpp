@@ -76,19 +76,19 @@ void Ssdem::pair_pass(double dt) {
   PairResults& r = results_;
   detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
                            nullptr, nullptr, nullptr};
-  if (reproducible_ || threaded) {
-    if (incidence_stale_ || incidence_threads_ != threads) build_incidence(threads);
-    out.shared = pair_shared_.data();
-  }
+  const bool deferring = threaded && !reproducible_;  // the seam bodies' later sides listed (deferred_)
   if (reproducible_) {
     r.resize(n_pairs);
     double* f = r.records.data();
     out = {f, f + 1, f + 2, f + 3, f + 4, f + 5, f + 6, f + 7, f + 8, nullptr, nullptr, nullptr};
     out.force_stride = PairResults::kDoubles;
-    out.shared = pair_shared_.data();  // (the assignment above reset it)
-  } else if (threaded) {
+  } else if (deferring) {
     deferred_.resize(static_cast<std::size_t>(threads));
     for (auto& list : deferred_) list.clear();
+  }
+  if (reproducible_ || threaded) {
+    if (incidence_stale_ || incidence_threads_ != threads) build_incidence(threads);
+    out.shared = pair_shared_.data();
   }
   out.loads = loads_.data();  // all zero: evaluate zeroes each load as it reads it
 #pragma omp parallel num_threads(threaded ? threads : 1)
@@ -105,11 +105,11 @@ void Ssdem::pair_pass(double dt) {
       const std::size_t begin = chunk_begin(c), end = chunk_end(c);
       detail::KernelOutput mine = out;
       mine.totals = &chunk_totals_[c];
-      if (threaded && !reproducible_) mine.deferred = &deferred_[static_cast<std::size_t>(t)];
+      if (deferring) mine.deferred = &deferred_[static_cast<std::size_t>(t)];
       chunk_sweeps_[c] = sweep(law, flat, P, begin, end, travel_, fast, &fast_pairs_[c], mine);
     }
   }
-  if (threaded && !reproducible_) {
+  if (deferring) {
     // Every list holds its sides in pair order, and a body's sides on later threads come later in it.
     for (const auto& list : deferred_)
       for (const DeferredLoad& d : list) d.add_to(loads_[d.body]);
@@ -120,10 +120,9 @@ void Ssdem::pair_pass(double dt) {
     const std::uint32_t* incidence = incidence_.data();
     const std::uint32_t* age = P.age.data();
     Load* loads = loads_.data();
-    const auto n_shared = static_cast<std::ptrdiff_t>(shared_bodies_.size());
+    const auto n_local = static_cast<std::ptrdiff_t>(bodies_.n_local);
 #pragma omp parallel for schedule(static) if (threaded)
-    for (std::ptrdiff_t j = 0; j < n_shared; ++j) {
-      const std::uint32_t i = shared_bodies_[j];
+    for (std::ptrdiff_t i = 0; i < n_local; ++i) {
       Load sum;
       for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e) {
         const std::uint32_t k = incidence[e] >> 1;

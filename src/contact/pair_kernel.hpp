@@ -29,8 +29,9 @@ struct KernelLaw {
 [[nodiscard]] KernelLaw flatten(const dem::Law& law, double dt);
 
 /// The energy a contact's friction springs hold (dem::History::energy as dem::contact_response leaves it),
-/// from the springs, for reduced radius r_star: the records keep only the springs (ContactArrays).
-[[nodiscard]] inline double held_energy(const KernelLaw& law, const dem::History& h, double r_star) {
+/// from the springs, for bodies of radii ra and rb: the records keep only the springs (ContactArrays).
+[[nodiscard]] inline double held_energy(const KernelLaw& law, const dem::History& h, double ra, double rb) {
+  const double r_star = ra * rb / (ra + rb);
   double held = 0.0;
   if (law.tangential) held += 0.5 * law.k_t * h.shear.squaredNorm();
   if (law.rolling) {

@@ -783,7 +783,7 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
       // force), and the pair starts afresh.
       const double ra = bodies[kBodyDoubles * static_cast<std::size_t>(pa[ended[e]]) + 3];
       const double rb = bodies[kBodyDoubles * static_cast<std::size_t>(pb[ended[e]]) + 3];
-      result.ended += gravel::contact::detail::held_energy(kernel_law, P.history(ended[e]), ra * rb / (ra + rb));
+      result.ended += gravel::contact::detail::held_energy(kernel_law, P.history(ended[e]), ra, rb);
       P.set_history(ended[e], gravel::dem::History{});
     }
     result.touching += static_cast<std::size_t>(n - pending);

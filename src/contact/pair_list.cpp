@@ -185,8 +185,7 @@ std::vector<Entry> PairList::touching(const Bodies& bodies, const detail::Kernel
     if (contacts_.age[k] == 0) continue;
     const std::uint32_t a = contacts_.a[k], b = contacts_.b[k];
     dem::History h = contacts_.history(k);
-    const double ra = bodies.state[a].radius, rb = bodies.state[b].radius;
-    h.energy = detail::held_energy(law, h, ra * rb / (ra + rb));
+    h.energy = detail::held_energy(law, h, bodies.state[a].radius, bodies.state[b].radius);
     out.push_back(Entry{bodies.id[a], bodies.id[b], h});
   }
   return out;

@@ -208,7 +208,6 @@ void Ssdem::build_incidence(int threads) {
   const ContactArrays& P = pairs_.contacts();
   const std::size_t n_local = bodies_.n_local;
   pair_shared_.resize(P.size());
-  shared_bodies_.clear();
   incidence_offset_.clear();
   incidence_.clear();
   incidence_stale_ = false;
@@ -234,7 +233,6 @@ void Ssdem::build_incidence(int threads) {
   // in one pair).
   for (std::size_t k = 0; k < P.size(); ++k)
     pair_shared_[k] = static_cast<std::uint8_t>((P.a[k] < n_local ? 1u : 0u) | (P.b[k] < n_local ? 2u : 0u));
-  for (std::size_t i = 0; i < n_local; ++i) shared_bodies_.push_back(static_cast<std::uint32_t>(i));
   incidence_offset_.assign(bodies_.size() + 1, 0);
   for (std::size_t k = 0; k < P.size(); ++k) {
     if (pair_shared_[k] & 1u) ++incidence_offset_[P.a[k] + 1];

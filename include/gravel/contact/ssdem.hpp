@@ -212,8 +212,7 @@ class Ssdem {
   // partner id order (k << 1 | 1 when the body is the pair's b).
   std::vector<std::uint8_t> pair_shared_;  // per candidate: 1 its a's side is not added in the sweep, 2 its b's
   std::vector<std::vector<DeferredLoad>> deferred_;  // per thread, this step
-  std::vector<std::uint32_t> shared_bodies_;  // reproducible: the local bodies
-  std::vector<std::uint32_t> incidence_offset_, incidence_;  // reproducible: their pairs
+  std::vector<std::uint32_t> incidence_offset_, incidence_;  // reproducible: the local bodies' pairs
   bool incidence_stale_ = true;  // the pair list changed since they were built
   int incidence_threads_ = 0;    // the thread count they were built for
   PairResults results_;          // reproducible: per candidate pair, this step

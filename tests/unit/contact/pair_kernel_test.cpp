@@ -396,7 +396,7 @@ void compare(const dem::Law& law, double dt, const Pairs& s, const std::vector<d
     e.roll = std::max(e.roll, rel(h.roll, ref.history.roll, sc.roll));
     e.twist = std::max(e.twist, rel(h.twist, ref.history.twist, sc.twist));
     // The records keep the springs, not their energy: it follows from them.
-    const double held = contact::detail::held_energy(k, h, A.radius * B.radius / (A.radius + B.radius));
+    const double held = contact::detail::held_energy(k, h, A.radius, B.radius);
     e.energy = std::max(e.energy, rel(held, ref.history.energy, sc.energy));
     e.stored = std::max(e.stored, rel(out.stored[t], r.stored, sc.energy));
     e.dissipated = std::max(e.dissipated, rel(out.dissipated[t], ref.dissipated, sc.dissipated));
