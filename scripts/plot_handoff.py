@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """Plots of a gravel handoff (SPH end state -> N-body spheres) from DIR/handoff_plot_data.h5.
 
-usage: plot_handoff.py DIR        (writes DIR/handoff_speeds.png and DIR/handoff_views.png)
+usage: plot_handoff.py DIR   (writes DIR/handoff_speeds.png, handoff_materials.png, handoff_spectrum.png and
+                             handoff_views.png)
 
 `gravel handoff CONFIG -o IC.h5 --plot DIR` (or handoff.plot_dir in a run) writes the data file and runs
-this script. Speeds are |v - V_core|, V_core the SPH core's centre-of-mass velocity: the speeds whose
-mass-weighted distributions the handoff report's KS distance (ks_speed) compares.
+this script. Speeds are |v - V_com|, V_com the SPH input's centre-of-mass velocity (which the output keeps):
+the speeds whose mass-weighted distributions the handoff report's KS distances (ks_speed, and per material)
+compare. The spectrum compares the masses of the SPH groups (the core and the friends-of-friends groups of
+the rest) with those of the output's bodies (its spheres grouped by the group they were made from).
 """
 import os
 import sys
@@ -25,7 +28,8 @@ WIDTHS = {"input": 2.6, "output": 1.3}  # the input drawn wider, so that it show
 
 def load(path):
     with h5py.File(path, "r") as f:
-        data = {side: {key: f[f"{side}_{key}"][()] for key in ("position", "speed", "mass", "radius", "is_core")}
+        data = {side: {key: f[f"{side}_{key}"][()]
+                       for key in ("position", "speed", "mass", "radius", "is_core", "material")}
                 for side in SIDES}
         data["attrs"] = {key: f.attrs[key] for key in f.attrs}
     for side in SIDES:
@@ -75,7 +79,7 @@ def weighted_quantile(values, weights, q):
 def label(side, d):
     n, n_core = d["mass"].size, int(d["is_core"].sum())
     what = "SPH particles" if side == "input" else "spheres"
-    return f"{side}: {n:,} {what}\n({n_core:,} core, {n - n_core:,} ejecta)"
+    return f"{side}: {n:,} {what}\n({n_core:,} core, {n - n_core:,} not)"
 
 
 def plot_speeds(data, path):
@@ -96,17 +100,74 @@ def plot_speeds(data, path):
     cdf.vlines(max(at, low), min(fa, fb), max(fa, fb), color="k", lw=3, label="largest difference")
     cdf.annotate(f"KS distance {ks:.4f}\nat {at:.3g} m/s", xy=(max(at, low), (fa + fb) / 2), xytext=(30, -40),
                  textcoords="offset points", fontsize=8, arrowprops={"arrowstyle": "->", "lw": 0.8})
-    hist.set(xscale="log", yscale="log", xlabel="speed |v - V_core| [m/s]", ylabel="mass fraction per bin",
+    hist.set(xscale="log", yscale="log", xlabel="speed |v - V_com| [m/s]", ylabel="mass fraction per bin",
              title="Mass-weighted speed distribution")
     hist.legend(fontsize=8, loc="upper right")
-    cdf.set(xscale="log", xlabel="speed |v - V_core| [m/s]", ylabel="cumulative mass fraction", ylim=(0, 1.02),
-            title=f"Cumulative: KS = {attrs['ks_speed']:.4f} (core alone {attrs['ks_speed_core']:.4f})")
+    cdf.set(xscale="log", xlabel="speed |v - V_com| [m/s]", ylabel="cumulative mass fraction", ylim=(0, 1.02),
+            title=f"Cumulative: KS = {attrs['ks_speed']:.4f} (core alone, in its frame, {attrs['ks_speed_core']:.4f})")
     cdf.legend(fontsize=8, loc="upper left")
     for ax in (hist, cdf):
         ax.grid(alpha=0.3, which="both")
     source = attrs.get("source", "")
-    fig.suptitle(f"Handoff speeds, relative to the SPH core's centre of mass — {os.path.basename(str(source))}",
+    fig.suptitle(f"Handoff speeds, relative to the centre of mass — {os.path.basename(str(source))}",
                  fontsize=10)
+    fig.tight_layout()
+    save(fig, path)
+
+
+def plot_materials(data, path):
+    """One panel per material: the mass-weighted cumulative speed distributions, input against output."""
+    ids = [int(k) for k in data["attrs"]["material_ids"]]
+    ks = dict(zip(ids, data["attrs"]["material_ks"]))
+    columns = min(len(ids), 3)
+    rows = (len(ids) + columns - 1) // columns
+    fig, axes = plt.subplots(rows, columns, figsize=(4.2 * columns, 3.6 * rows), squeeze=False)
+    low, top = speed_range(data)
+    for ax, k in zip(axes.flat, ids):
+        for side in SIDES:
+            d = data[side]
+            sel = d["material"] == k
+            if not sel.any():
+                continue
+            s, F = weighted_cdf(d["speed"][sel], d["mass"][sel])
+            share = d["mass"][sel].sum() / d["mass"].sum()
+            ax.step(np.clip(s, low, None), F, where="post", lw=WIDTHS[side], color=COLOURS[side],
+                    label=f"{side}: {sel.sum():,} ({share:.1%} of the mass)")
+        ax.set(xscale="log", xlabel="speed |v - V_com| [m/s]", ylabel="cumulative mass fraction", ylim=(0, 1.02),
+               title=f"material {k}: KS = {ks[k]:.4f}")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="upper left")
+    for ax in list(axes.flat)[len(ids):]:
+        ax.set_visible(False)
+    fig.suptitle("Speeds per material (the material ids of the SPH file)", fontsize=10)
+    fig.tight_layout()
+    save(fig, path)
+
+
+def plot_spectrum(data, path):
+    """The fragment mass spectrum: groups of the SPH end state against bodies of the output, as the
+    cumulative number N(>= m) and the cumulative mass, heaviest first."""
+    attrs = data["attrs"]
+    groups, bodies = np.asarray(attrs["sph_group_masses"]), np.asarray(attrs["body_masses"])
+    total = data["input"]["mass"].sum()
+    fig, (count, mass) = plt.subplots(1, 2, figsize=(11, 4.3))
+    for name, masses, side in (("SPH groups", groups, "input"), ("output bodies", bodies, "output")):
+        m = np.sort(masses)[::-1] / total
+        n = np.arange(1, m.size + 1)
+        count.step(m, n, where="post", lw=WIDTHS[side], color=COLOURS[side], label=f"{name}: {m.size:,}")
+        mass.step(n, np.cumsum(m), where="post", lw=WIDTHS[side], color=COLOURS[side], label=name)
+    top = min(10, groups.size)
+    g, b = np.sort(groups)[::-1][:top], np.r_[np.sort(bodies)[::-1], np.zeros(top)][:top]
+    worst = np.max(np.abs(b - g) / g) if top else 0.0
+    count.set(xscale="log", yscale="log", xlabel="mass / total mass", ylabel="N (>= mass)",
+              title=f"Number; the ten heaviest agree within {worst:.2%}")
+    mass.set(xscale="log", xlabel="the n heaviest", ylabel="their mass / total mass",
+             title=f"Mass; the heaviest: {g[0] / total:.1%} in, {b[0] / total:.1%} out" if top else "")
+    for ax in (count, mass):
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    fig.suptitle("Fragment spectrum: SPH groups (the core, the friends-of-friends groups of the rest) "
+                 "against the output's bodies (spheres by the group they were made from)", fontsize=9)
     fig.tight_layout()
     save(fig, path)
 
@@ -168,10 +229,11 @@ def plot_views(data, path):
             if kind == "projection":
                 ax.set_title(f"{side}: {n}, x-y projection", fontsize=10)
             else:
-                ax.set_title(f"{side}: slab |z| < {slab / 2:.0f} m through the centre ({keep.sum():,} shown)",
+                half_slab = f"{slab / 2e3:.0f} km" if slab > 2e4 else f"{slab / 2:.0f} m"
+                ax.set_title(f"{side}: slab |z| < {half_slab} through the centre ({keep.sum():,} shown)",
                              fontsize=10)
     bar = fig.add_axes([0.905, 0.12, 0.022, 0.76])
-    fig.colorbar(sc, cax=bar, label="speed |v - V_core| [m/s] (same scale in every panel)")
+    fig.colorbar(sc, cax=bar, label="speed |v - V_com| [m/s] (same scale in every panel)")
     fig.suptitle(f"Handoff: SPH end state (left) and N-body initial conditions (right); "
                  f"KS distance of the speeds {data['attrs']['ks_speed']:.4f}", fontsize=11)
     save(fig, path)
@@ -179,11 +241,12 @@ def plot_views(data, path):
 
 def main(directory):
     data = load(os.path.join(directory, "handoff_plot_data.h5"))
-    speeds = os.path.join(directory, "handoff_speeds.png")
-    views = os.path.join(directory, "handoff_views.png")
-    plot_speeds(data, speeds)
-    plot_views(data, views)
-    for png in (speeds, views):
+    pngs = {name: os.path.join(directory, f"handoff_{name}.png") for name in ("speeds", "materials", "spectrum", "views")}
+    plot_speeds(data, pngs["speeds"])
+    plot_materials(data, pngs["materials"])
+    plot_spectrum(data, pngs["spectrum"])
+    plot_views(data, pngs["views"])
+    for png in pngs.values():
         print(f"plot: {png}")
 
 

@@ -26,18 +26,22 @@ namespace {
 constexpr const char* kHelp = R"(usage: gravel handoff CONFIG -o IC.h5 [--json] [--shape-out FILE.off|FILE.ply] [--plot DIR] [--set key=value ...]
 
 Turns the SPH end state named in CONFIG's [handoff] section into N-body initial conditions
-(PHYSICS.md §5.3): core/ejecta split, alpha shape of the core, a fresh non-overlapping aggregate carved
-from it, the SPH velocity field remapped onto it with momentum and angular momentum kept exactly, and
-every ejecta SPH particle added as a sphere, overlaps merged. Writes IC.h5 (a gravel snapshot, with an
-XDMF sidecar; ids 0..n_core-1 are the core) and prints the report: counts, overlaps, conservation errors
-against the SPH input, the KS distance of the speed distributions, timings. The report values are also
-root attributes of IC.h5, named handoff_<key>. Only [handoff] is read (README, section "Handoff").
+(PHYSICS.md §5.3): core/ejecta split; the coherent fragments of the rest found by friends-of-friends; the
+core and every fragment resampled (alpha shape, a fresh non-overlapping aggregate carved from it, masses
+from the SPH mass around each sphere, velocities from the SPH particles, each fragment's mass per
+material, centre of mass, momentum and angular momentum kept exactly); the rest, the spray, one sphere per
+SPH particle at its material's density (thinned if n_out asks for it), overlaps resolved. Writes IC.h5 (a
+gravel snapshot, with an XDMF sidecar; ids 0..n_core-1 are the core; colour = material, origin = the SPH
+row labelling the group a sphere came from) and prints the report: counts, overlaps, the ledgers about the
+centre of mass and per material, the KS distances of the speeds, densities, the fragment spectrum,
+timings. The report values are also root attributes of IC.h5, named handoff_<key>. Only [handoff] is read
+(README, section "Handoff").
 
   --json           print the report as one JSON object
   --shape-out F    write the core's surface mesh (overrides handoff.shape.out)
-  --plot DIR       draw the speed distributions (histogram + CDF, input vs output, KS distance) and views
-                   of input and output coloured by speed into DIR/*.png (overrides handoff.plot_dir;
-                   needs Debian's python3-matplotlib and python3-h5py)
+  --plot DIR       draw the speed distributions (histogram + CDF, input vs output, KS distance; and per
+                   material), the fragment spectrum and views of input and output coloured by speed into
+                   DIR/*.png (overrides handoff.plot_dir; needs Debian's python3-matplotlib and python3-h5py)
   --set k=v        override a config key, e.g. --set handoff.aggregate.n_out=20000
 
 The stages run on rank 0 (the others wait); the snapshot is written by every rank.
@@ -60,23 +64,33 @@ std::vector<std::pair<std::string, double>> attributes_of(const handoff::Pipelin
   return {{"handoff_n_sph", d(r.n_sph)},
           {"handoff_n_core_sph", d(r.n_core_sph)},
           {"handoff_n_ejecta_sph", d(r.n_ejecta_sph)},
+          {"handoff_n_fragments", d(r.n_fragments)},
+          {"handoff_n_spray_sph", d(r.n_spray_sph)},
           {"handoff_n_core", d(r.n_core)},
+          {"handoff_n_fragment", d(r.n_fragment)},
+          {"handoff_n_spray", d(r.n_spray)},
           {"handoff_n_ejecta", d(r.n_ejecta)},
           {"handoff_n_out", d(r.n_out)},
+          {"handoff_n_thinned", d(r.n_thinned)},
           {"handoff_n_merges", d(r.n_merges)},
-          {"handoff_n_absorbed", d(r.n_absorbed)},
           {"handoff_n_overlaps", d(r.n_overlaps)},
           {"handoff_min_gap", r.min_gap},
           {"handoff_mass_rel_error", r.mass_rel_error},
+          {"handoff_material_mass_rel_error", r.material_mass_rel_error},
           {"handoff_momentum_rel_error", r.momentum_rel_error},
+          {"handoff_com_shift", r.com_shift},
+          {"handoff_angular_momentum_com_rel_error", r.angular_momentum_com_rel_error},
           {"handoff_angular_momentum_rel_error", r.angular_momentum_rel_error},
           {"handoff_ks_speed", r.ks_speed},
           {"handoff_ks_speed_core", r.ks_speed_core},
+          {"handoff_max_density_ratio", r.max_density_ratio},
+          {"handoff_largest_body_mass_fraction", r.largest_body_mass_fraction},
+          {"handoff_heaviest_sphere_mass_fraction", r.heaviest_sphere_mass_fraction},
           {"handoff_spacing", r.spacing},
           {"handoff_alpha_radius", r.alpha_radius},
           {"handoff_shape_volume", r.shape_volume},
           {"handoff_packing_fraction", r.packing_fraction},
-          {"handoff_particle_density", r.particle_density},
+          {"handoff_sphere_radius", r.sphere_radius},
           {"handoff_total_s", r.total_s}};
 }
 
@@ -129,7 +143,7 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
   meta.scalars = attributes_of(report);
   meta.scalars.emplace_back("handoff_sph_time", sph.time);
   particles::ParticleSet& local = result.particles;
-  if (!comm.is_root()) local.require(particles::Field::spin);
+  if (!comm.is_root()) local.require({particles::Field::spin, particles::Field::color, particles::Field::origin});
   try {
     io::write_snapshot(*output, local, meta, comm);
   } catch (...) {
@@ -159,8 +173,11 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
     BenchReport printed = report_of(report, h.input, *output);
     if (!plot_dir.empty()) printed.add("plot_dir", plot_dir).add("plot_s", plot_s);
     printed.print(json);
-    if (!json)
+    if (!json) {
+      print_handoff_spectrum(report);
       for (const std::string& png : plots) std::printf("plot: %s\n", png.c_str());
+    }
+    for (const std::string& note : report.notes) std::fprintf(stderr, "gravel handoff: note: %s\n", note.c_str());
   }
   return 0;
 }

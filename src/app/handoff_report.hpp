@@ -11,4 +11,7 @@ namespace gravel::app {
 /// Adds every field of the report (counts, overlaps, M/P/L errors, KS distances, stage results, timings).
 void add_handoff_report(BenchReport& out, const handoff::PipelineReport& r);
 
+/// The ten heaviest SPH groups against the output's bodies, as a text table on stdout.
+void print_handoff_spectrum(const handoff::PipelineReport& r);
+
 }  // namespace gravel::app

@@ -53,6 +53,10 @@ void read_split(Section& s, Handoff& h) {
                                     with_unit(h.reference_density, units::density));
   h.max_damage = s.number("max_damage", h.max_damage);
   if (!(h.max_damage > 0.0)) s.fail("max_damage", "must be > 0 (>= 1 = no damage threshold), got " + format_double(h.max_damage));
+  h.min_fragment_sph = s.integer("min_fragment_sph", h.min_fragment_sph);
+  if (h.min_fragment_sph < 4)
+    s.fail("min_fragment_sph", "must be >= 4 (a shape needs four points not in a plane), got " +
+                                   std::to_string(h.min_fragment_sph));
   s.reject_unknown_keys();
 }
 
@@ -147,12 +151,13 @@ void read_handoff(Section& s, Handoff& h) {
   read_aggregate(aggregate, h);
   Section remap = s.sub("remap");
   read_remap(remap, h);
-  Section ejecta = s.sub("ejecta");
-  h.ejecta_density = ejecta.optional_quantity("density", units::density);
-  if (h.ejecta_density && !(*h.ejecta_density > 0.0))
-    ejecta.fail("density", "must be > 0 (or absent: the material's density), got " +
-                               with_unit(*h.ejecta_density, units::density));
-  ejecta.reject_unknown_keys();
+  Section spray = s.sub("spray");
+  h.spray_density = spray.optional_quantity("density", units::density);
+  if (h.spray_density && !(*h.spray_density > 0.0))
+    spray.fail("density", "must be > 0 (or absent: each material's density), got " +
+                              with_unit(*h.spray_density, units::density));
+  h.spray_thin = spray.choice("thin", {"auto", "always", "never"}, h.spray_thin);
+  spray.reject_unknown_keys();
 }
 
 }  // namespace gravel::config

@@ -1,9 +1,11 @@
-// handoff: the stages of PHYSICS.md §5.3 in order, and the verification of the result against the input.
+// handoff: the stages in order — groups, shapes, one packing carved into every fragment at one sphere
+// size, the spray, mass placement and the momentum remap per fragment — and the verification.
 #include "gravel/handoff/pipeline.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -11,49 +13,28 @@
 
 #include "gravel/core/compensated_sum.hpp"
 #include "gravel/core/error.hpp"
+#include "gravel/core/rng.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
-#include "gravel/handoff/ks.hpp"
-#include "gravel/merge/merge.hpp"
+#include "gravel/handoff/groups.hpp"
+#include "gravel/handoff/mass_placement.hpp"
+#include "gravel/handoff/packing.hpp"
+#include "gravel/handoff/spray.hpp"
+#include "point_kdtree.hpp"
+#include "verify.hpp"
 
 namespace gravel::handoff {
 namespace {
 
-/// Mass, momentum and angular momentum about the origin (spins as (2/5) m R^2 omega), compensated, with
-/// the scales sum m |v| and sum m |x| |v| for relative errors.
-struct Totals {
-  double mass = 0.0;
-  Vec3 momentum = Vec3::Zero();
-  Vec3 angular_momentum = Vec3::Zero();
-  double momentum_scale = 0.0;
-  double angular_momentum_scale = 0.0;
-};
+using particles::Field;
+using particles::ParticleSet;
 
-Totals totals(std::span<const Vec3> x, std::span<const Vec3> v, std::span<const double> m,
-              std::span<const double> radius, std::span<const Vec3> spin) {
-  CompensatedSum mass, p_scale, l_scale;
-  std::array<CompensatedSum, 3> p, l;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    mass.add(m[i]);
-    const Vec3 mv = m[i] * v[i];
-    Vec3 li = x[i].cross(mv);
-    if (!spin.empty()) li += 0.4 * m[i] * radius[i] * radius[i] * spin[i];
-    for (int k = 0; k < 3; ++k) p[k].add(mv[k]), l[k].add(li[k]);
-    p_scale.add(mv.norm());
-    l_scale.add(x[i].norm() * mv.norm() +
-                (spin.empty() ? 0.0 : 0.4 * m[i] * radius[i] * radius[i] * spin[i].norm()));
-  }
-  Totals t;
-  t.mass = mass.value();
-  for (int k = 0; k < 3; ++k) t.momentum[k] = p[k].value(), t.angular_momentum[k] = l[k].value();
-  t.momentum_scale = p_scale.value();
-  t.angular_momentum_scale = l_scale.value();
-  return t;
-}
-
-double relative(const Vec3& out, const Vec3& in, double scale) {
-  const double denominator = in.norm() >= 1e-3 * scale ? in.norm() : scale;
-  return denominator > 0.0 ? (out - in).norm() / denominator : (out - in).norm();
-}
+/// A fragment with fewer spheres than this (after the overlaps with others are left out) is spray: its
+/// inertia tensor could be degenerate and its shape is not resolved.
+constexpr std::size_t kMinFragmentSpheres = 4;
+constexpr double kCountTolerance = 0.005;  // relative, of n_out (or n_core)
+constexpr int kMaxSizings = 6;
+constexpr std::int32_t kMaxMaterial = 65535;
 
 double median(std::vector<double> values) {
   const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
@@ -61,263 +42,538 @@ double median(std::vector<double> values) {
   return *mid;
 }
 
-/// Density of the ejecta spheres and of the bodies merged from them [kg/m^3]: the configured one, else the
-/// grain density when the core is built of grains of a given density (every output sphere the same
-/// material), else the median SPH density of the core — the solid material the SPH run modelled
-/// (PHYSICS.md §5.1: the target material's density, as pkdgrav hand-offs used; §3.3: merging at a fixed
-/// density). Not each particle's own SPH density: equal-volume spheres at that density reach 0.62 of the
-/// particle's own spacing (m / rho)^(1/3), so they overlap their SPH neighbours however far a stream has
-/// thinned out, and merging them (volume kept) runs through the whole stream (§5.1's overlap problem). At
-/// the material density rho0 a sphere has radius 0.62 d0, d0 = (m / rho0)^(1/3): ejecta thinned to below
-/// rho0 / 1.9 (spacing > 1.24 d0) stay apart, and a coherent clump at rho0 merges into one body of the
-/// clump's own volume, not more.
-double ejecta_density(const ic::SphState& sph, const SplitResult& split, const PipelineParams& params) {
-  if (params.ejecta_density) return *params.ejecta_density;
-  if (params.aggregate.density_rule == BulkDensityRule::grain_density) return params.aggregate.grain_density;
-  std::vector<double> core_density;
-  core_density.reserve(split.n_core);
+/// A fragment on its way to spheres.
+struct Fragment {
+  SphGroup group;
+  std::optional<Shape> shape;
+  double spacing = 0.0;     // m: median (m / rho)^(1/3)
+  double sph_volume = 0.0;  // m^3: sum m / rho
+  double scale = 1.0;       // grain-density rule: the carve is scaled by this about the centre of mass
+  Vec3 centre = Vec3::Zero();   // where the packing is anchored (box centre; settled: the points' centroid)
+  Vec3 offset = Vec3::Zero();   // of the anchor, in lattice periods or tiles
+  double bounding_radius = 0.0;  // m: the shape lies within this of `centre`
+  bool spray = false;            // made spray (cannot be shaped, or too few spheres)
+  ParticleSet spheres;           // the current sizing's carve, then the kept spheres
+};
+
+/// Material ids in [0, kMaxMaterial], named in one sentence otherwise.
+void check_materials(const ic::SphState& sph) {
   for (std::size_t i = 0; i < sph.size(); ++i)
-    if (split.is_core[i]) core_density.push_back(sph.density[i]);
-  return median(std::move(core_density));
+    if (sph.material[i] < 0 || sph.material[i] > kMaxMaterial)
+      throw ConfigError("handoff: SPH particle " + std::to_string(i) + (sph.source.empty() ? "" : " of " + sph.source) +
+                        " has material id " + std::to_string(sph.material[i]) + "; ids must be 0 to " +
+                        std::to_string(kMaxMaterial));
 }
 
-}  // namespace
-
-PipelineParams pipeline_params(const config::Handoff& h) {
-  PipelineParams p;
-  p.split.scale = h.split_scale == "smoothing_length" ? LinkingScale::smoothing_length : LinkingScale::spacing;
-  p.split.linking_factor = h.linking_factor;
-  p.split.rule = h.split_rule == "add_only" ? BoundnessRule::add_only : BoundnessRule::add_remove;
-  p.split.connected_only = h.connected_only;
-  p.split.density_fraction = h.density_fraction;
-  p.split.reference_density = h.reference_density;
-  p.split.max_damage = h.max_damage;
-  p.alpha_multiple = h.alpha_multiple;
-  p.aggregate.kind = h.aggregate_kind == "random"    ? AggregateKind::random
-                     : h.aggregate_kind == "settled" ? AggregateKind::settled
-                                                     : AggregateKind::hcp;
-  p.aggregate.settle.mu_s = h.settle_mu_s;
-  p.aggregate.settle.mu_r = h.settle_mu_r;
-  p.aggregate.settle.eps_n = p.aggregate.settle.eps_t = h.settle_eps_n;
-  p.aggregate.settle.max_steps = h.settle_max_steps;
-  p.aggregate.settle_max_n = h.settle_max_n;
-  p.aggregate.packing_fraction = h.packing_fraction;
-  p.aggregate.density_rule =
-      h.density_rule == "grain_density" ? BulkDensityRule::grain_density : BulkDensityRule::mass_consistent;
-  p.aggregate.grain_density = h.grain_density;
-  p.n_core = h.n_core.value_or(0);
-  p.n_out = h.n_out.value_or(0);
-  p.remap.interpolation = h.interpolation == "nearest"  ? VelocityInterpolation::nearest
-                          : h.interpolation == "linear" ? VelocityInterpolation::linear
-                                                        : VelocityInterpolation::shepard;
-  p.remap.spin = h.spins == "curl" ? SpinEstimate::curl : SpinEstimate::none;
-  p.remap.n_neighbours = static_cast<int>(h.neighbours);
-  p.remap.kernel_support = h.kernel_support;
-  p.ejecta_density = h.ejecta_density;
-  p.seed = h.seed;
-  return p;
-}
-
-io::SphReadOptions sph_read_options(const config::Handoff& h) {
-  io::SphReadOptions o;
-  o.format = io::sph_format_from_name(h.format).value_or(io::SphFormat::automatic);
-  o.units = {h.length_unit, h.mass_unit, h.time_unit};
-  if (h.columns) {
-    const auto& c = *h.columns;
-    const auto u = [](std::int64_t k) { return static_cast<std::size_t>(k); };
-    io::SphColumnNumbers n;
-    n.x = u(c.x), n.y = u(c.y), n.z = u(c.z), n.vx = u(c.vx), n.vy = u(c.vy), n.vz = u(c.vz);
-    n.mass = u(c.mass), n.density = u(c.density), n.smoothing_length = u(c.smoothing_length);
-    if (c.material) n.material = u(*c.material);
-    if (c.damage) n.damage = u(*c.damage);
-    o.columns = n;
+/// Density [kg/m^3] of the spray spheres by material id: the configured one, the grain density under
+/// the grain-density rule, else the median SPH density of the material's particles in fragments (its
+/// coherent, uncompressed-by-expansion state), or of all its particles if it is only spray.
+std::vector<double> spray_densities(const ic::SphState& sph, const std::vector<Fragment>& fragments,
+                                    const PipelineParams& params) {
+  std::int32_t top = 0;
+  for (const std::int32_t m : sph.material) top = std::max(top, m);
+  std::vector<double> out(static_cast<std::size_t>(top) + 1, 0.0);
+  if (params.spray_density || params.aggregate.density_rule == BulkDensityRule::grain_density) {
+    std::fill(out.begin(), out.end(),
+              params.spray_density ? *params.spray_density : params.aggregate.grain_density);
+    return out;
   }
-  return o;
-}
-
-OverlapCount count_overlaps(std::span<const Vec3> x, std::span<const double> radius) {
-  OverlapCount out;
-  const std::size_t n = x.size();
-  if (n < 2) return out;
-  const double r_max = *std::max_element(radius.begin(), radius.end());
-  Vec3 lo = x[0], hi = x[0];
-  for (const Vec3& p : x) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  // Cells of edge >= 2.5 r_max (so overlapping and touching pairs, e.g. two exactly touching spheres of the
-  // largest radius, are in neighbouring cells and inside the cut below), at most ~n cells.
-  const double reach = 2.5 * r_max;
-  double edge = std::max(reach, 1e-300);
-  const Vec3 extent = hi - lo;
-  while ((std::floor(extent.x() / edge) + 1) * (std::floor(extent.y() / edge) + 1) *
-             (std::floor(extent.z() / edge) + 1) > 4.0 * static_cast<double>(n))
-    edge *= 1.5;
-  std::array<std::int64_t, 3> dims{};
-  for (int k = 0; k < 3; ++k) dims[k] = static_cast<std::int64_t>(extent[k] / edge) + 1;
-  const auto cell_of = [&](const Vec3& p, int k) {
-    return std::min<std::int64_t>(dims[k] - 1, static_cast<std::int64_t>((p[k] - lo[k]) / edge));
-  };
-  std::vector<std::pair<std::int64_t, std::uint32_t>> keyed(n);
-  for (std::size_t i = 0; i < n; ++i)
-    keyed[i] = {(cell_of(x[i], 2) * dims[1] + cell_of(x[i], 1)) * dims[0] + cell_of(x[i], 0),
-                static_cast<std::uint32_t>(i)};
-  std::sort(keyed.begin(), keyed.end());
-  std::vector<std::int64_t> keys(n);
-  for (std::size_t i = 0; i < n; ++i) keys[i] = keyed[i].first;
-  for (std::size_t a = 0; a < n; ++a) {
-    const std::uint32_t i = keyed[a].second;
-    const std::int64_t cx = cell_of(x[i], 0), cy = cell_of(x[i], 1), cz = cell_of(x[i], 2);
-    for (std::int64_t dz = -1; dz <= 1; ++dz)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          const std::int64_t qx = cx + dx, qy = cy + dy, qz = cz + dz;
-          if (qx < 0 || qy < 0 || qz < 0 || qx >= dims[0] || qy >= dims[1] || qz >= dims[2]) continue;
-          const std::int64_t key = (qz * dims[1] + qy) * dims[0] + qx;
-          auto it = std::lower_bound(keys.begin(), keys.end(), key);
-          for (std::size_t b = static_cast<std::size_t>(it - keys.begin()); b < n && keys[b] == key; ++b) {
-            const std::uint32_t j = keyed[b].second;
-            if (j <= i) continue;  // each pair once
-            const double distance = (x[i] - x[j]).norm();
-            if (distance >= reach) continue;
-            const double gap = distance - (radius[i] + radius[j]);
-            out.min_gap = std::min(out.min_gap, gap);
-            if (gap < 0.0) ++out.n_overlaps;
-          }
-        }
+  std::vector<std::vector<double>> coherent(out.size()), all(out.size());
+  for (std::size_t i = 0; i < sph.size(); ++i) all[static_cast<std::size_t>(sph.material[i])].push_back(sph.density[i]);
+  for (const Fragment& f : fragments)
+    for (const std::uint32_t i : f.group.rows) coherent[static_cast<std::size_t>(sph.material[i])].push_back(sph.density[i]);
+  for (std::size_t m = 0; m < out.size(); ++m) {
+    if (!coherent[m].empty()) out[m] = median(std::move(coherent[m]));
+    else if (!all[m].empty()) out[m] = median(std::move(all[m]));
   }
   return out;
 }
+
+/// Builds a fragment's shape; a fragment other than the core that cannot be shaped is made spray, noted.
+void shape_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& params, std::size_t index,
+                    PipelineReport& report) {
+  std::vector<Vec3> points;
+  std::vector<double> spacings;
+  CompensatedSum volume;
+  points.reserve(f.group.rows.size());
+  for (const std::uint32_t i : f.group.rows) {
+    points.push_back(sph.position[i]);
+    spacings.push_back(std::cbrt(sph.mass[i] / sph.density[i]));
+    volume.add(sph.mass[i] / sph.density[i]);
+  }
+  f.spacing = median(std::move(spacings));
+  f.sph_volume = volume.value();
+  ShapeParams shape_params;
+  shape_params.spacing = f.spacing;
+  shape_params.alpha_multiple = params.alpha_multiple;
+  shape_params.volume = f.sph_volume;
+  try {
+    f.shape.emplace(Shape::build(points, shape_params));
+  } catch (const PhysicsError& e) {
+    if (f.group.is_core) throw;
+    f.spray = true;
+    report.notes.push_back("fragment of " + std::to_string(f.group.rows.size()) + " SPH particles (first row " +
+                           std::to_string(f.group.label()) + ") cannot be shaped, made spray: " + e.what());
+    return;
+  }
+  // Anchor: the box centre (tilings); the points' centroid (settled ball), with a radius that holds the
+  // surface (the wrap lies within its offset of the points) and one spacing more.
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  double farthest = 0.0;
+  for (const Vec3& p : points) farthest = std::max(farthest, (p - centroid).norm());
+  f.bounding_radius = farthest + f.shape->surface_offset() + f.spacing;
+  f.centre = params.aggregate.kind == AggregateKind::settled ? centroid : Vec3(0.5 * (f.shape->lo() + f.shape->hi()));
+  Rng rng = Rng::stream(params.seed ^ 0xa66e6a7eull, index);
+  f.offset = Vec3(rng.uniform(), rng.uniform(), rng.uniform());
+}
+
+/// The packing the aggregate kind asks for. Settled: a ball big enough that every fragment's bounding
+/// ball fits its interior at the sphere size `length_estimate` (packing units: radius 1).
+Packing make_packing(const PipelineParams& params, const std::vector<Fragment>& fragments, double box_spheres,
+                     double length_estimate) {
+  const AggregateParams& a = params.aggregate;
+  if (a.kind == AggregateKind::hcp) return Packing::hcp(a.hcp_separation);
+  if (a.kind == AggregateKind::random) {
+    ic::RandomPacking rp;
+    rp.n = static_cast<std::int64_t>(std::min<double>(static_cast<double>(a.packing_cell), std::max(2000.0, box_spheres)));
+    rp.radii = a.radii;
+    rp.packing_fraction = a.packing_fraction;
+    return Packing::random(rp, params.seed);
+  }
+  double reach = 0.0;  // interior radius needed, in sphere radii
+  for (const Fragment& f : fragments)
+    if (!f.spray) reach = std::max(reach, f.scale * f.bounding_radius / length_estimate);
+  SettleParams settle = a.settle;
+  const double outer = reach * (1.0 + a.settle_margin) + kSettleSkin;
+  settle.n = std::max<std::int64_t>(500, static_cast<std::int64_t>(std::ceil(0.6 * outer * outer * outer)));
+  if (settle.n > a.settle_max_n)
+    throw ConfigError("handoff.aggregate.settle_max_n: a settled aggregate of this resolution needs " +
+                      std::to_string(settle.n) + " settled spheres, more than settle_max_n = " +
+                      std::to_string(a.settle_max_n) + "; raise it (the settling time grows as n^(4/3)) or use "
+                      "kind = \"random\"");
+  return Packing::settled(settle, params.seed);
+}
+
+/// Resampled spheres that overlap spheres of another set: a k-d tree over the resampled centres.
+class ResampledIndex {
+ public:
+  explicit ResampledIndex(std::vector<Fragment>& fragments) : fragments_(fragments) {
+    for (std::uint32_t f = 0; f < fragments.size(); ++f) {
+      if (fragments[f].spray) continue;
+      const ParticleSet& s = fragments[f].spheres;
+      for (std::uint32_t k = 0; k < s.size(); ++k) {
+        centre_.push_back(s.position[k]);
+        owner_.push_back({f, k});
+        r_max_ = std::max(r_max_, s.radius[k]);
+      }
+    }
+    kept_.assign(centre_.size(), 1);
+    cloud_ = detail::PointCloud{centre_};
+    tree_.emplace(3, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  }
+
+  /// Leaves out each fragment's spheres that overlap a kept sphere of an earlier fragment; returns the count.
+  std::size_t drop_across_fragments() {
+    std::size_t dropped = 0;
+    std::vector<std::pair<std::uint32_t, double>> found;
+    for (std::uint32_t q = 0; q < centre_.size(); ++q) {
+      const auto [f, k] = owner_[q];
+      if (f == 0) continue;
+      const double r = radius(q);
+      visit(centre_[q], r + r_max_, found);
+      for (const auto& [o, unused] : found)
+        if (owner_[o].first < f && kept_[o] && overlaps(q, o)) {
+          kept_[q] = 0;
+          ++dropped;
+          break;
+        }
+    }
+    return dropped;
+  }
+
+  /// Leaves out the kept spheres that overlap one of `spheres`; returns the count.
+  std::size_t drop_overlapping(const ParticleSet& spheres) {
+    std::size_t dropped = 0;
+    std::vector<std::pair<std::uint32_t, double>> found;
+    for (std::size_t i = 0; i < spheres.size(); ++i) {
+      visit(spheres.position[i], spheres.radius[i] + r_max_, found);
+      for (const auto& [o, unused] : found) {
+        if (!kept_[o]) continue;
+        const double reach = spheres.radius[i] + radius(o);
+        if ((centre_[o] - spheres.position[i]).squaredNorm() < reach * reach) kept_[o] = 0, ++dropped;
+      }
+    }
+    return dropped;
+  }
+
+  /// Kept spheres of fragment f.
+  [[nodiscard]] std::size_t kept_of(std::uint32_t f) const {
+    std::size_t n = 0;
+    for (std::uint32_t q = 0; q < centre_.size(); ++q) n += owner_[q].first == f && kept_[q];
+    return n;
+  }
+  /// The kept spheres of fragment f.
+  [[nodiscard]] ParticleSet kept_set(std::uint32_t f) const {
+    std::vector<std::uint8_t> remove(fragments_[f].spheres.size(), 1);
+    for (std::uint32_t q = 0; q < centre_.size(); ++q)
+      if (owner_[q].first == f && kept_[q]) remove[owner_[q].second] = 0;
+    ParticleSet s = fragments_[f].spheres;
+    s.erase_if(remove);
+    return s;
+  }
+  /// Every fragment's spheres cut down to the kept ones.
+  void apply() {
+    std::vector<std::vector<std::uint8_t>> remove(fragments_.size());
+    for (std::uint32_t f = 0; f < fragments_.size(); ++f) remove[f].assign(fragments_[f].spheres.size(), 0);
+    for (std::uint32_t q = 0; q < centre_.size(); ++q) remove[owner_[q].first][owner_[q].second] = !kept_[q];
+    for (std::uint32_t f = 0; f < fragments_.size(); ++f)
+      if (!fragments_[f].spray) fragments_[f].spheres.erase_if(remove[f]);
+  }
+  void forget(std::uint32_t f) {
+    for (std::uint32_t q = 0; q < centre_.size(); ++q)
+      if (owner_[q].first == f) kept_[q] = 0;
+  }
+
+ private:
+  [[nodiscard]] double radius(std::uint32_t q) const { return fragments_[owner_[q].first].spheres.radius[owner_[q].second]; }
+  [[nodiscard]] bool overlaps(std::uint32_t a, std::uint32_t b) const {
+    const double reach = radius(a) + radius(b);
+    return (centre_[a] - centre_[b]).squaredNorm() < reach * reach;
+  }
+  void visit(const Vec3& x, double reach, std::vector<std::pair<std::uint32_t, double>>& found) const {
+    found.clear();
+    if (centre_.empty()) return;
+    const double query[3] = {x.x(), x.y(), x.z()};
+    tree_->radiusSearch(query, reach * reach, found, nanoflann::SearchParams(32, 0.0f, false));
+  }
+
+  std::vector<Fragment>& fragments_;
+  std::vector<Vec3> centre_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> owner_;  // (fragment, sphere)
+  std::vector<std::uint8_t> kept_;
+  double r_max_ = 0.0;
+  detail::PointCloud cloud_;
+  std::optional<detail::KdTree> tree_;
+};
+
+/// The masses and materials of a fragment's spheres (mass_placement.hpp).
+MassParams mass_params(const PipelineParams& params) {
+  MassParams m;
+  m.rule = params.aggregate.density_rule == BulkDensityRule::grain_density ? MassRule::uniform : MassRule::sph_density;
+  m.n_neighbours = params.remap.n_neighbours;
+  m.kernel_support = params.remap.kernel_support;
+  return m;
+}
+
+PlacedMasses place_fragment_masses(const ic::SphState& sph, Fragment& f, const PipelineParams& params) {
+  ParticleSet& s = f.spheres;
+  s.require({Field::spin, Field::color});
+  PlacedMasses placed = place_masses(sph, f.group, s.position, s.radius, mass_params(params));
+  s.mass = placed.mass;
+  s.color = placed.material;
+  return placed;
+}
+
+/// One sizing: every fragment carved at `length`, the overlaps between fragments and with the spray left
+/// out, the spray made (thinned as asked). Fragments left with too few spheres become spray.
+struct Assembly {
+  Spray spray;
+  std::size_t n_resampled = 0, n_core = 0;
+  std::size_t n_dropped_fragment = 0, n_dropped_spray = 0;
+  double target_mass = 0.0;
+};
+
+Assembly assemble(const ic::SphState& sph, const Groups& groups, std::vector<Fragment>& fragments,
+                  const Packing& packing, double length, const PipelineParams& params, const SprayParams& spray_base,
+                  PipelineReport& report) {
+  Assembly a;
+  for (Fragment& f : fragments) {
+    if (f.spray) continue;
+    f.spheres = packing.carve(*f.shape, length / f.scale, f.centre, f.offset);
+    if (f.scale != 1.0)
+      for (std::size_t k = 0; k < f.spheres.size(); ++k) {
+        f.spheres.position[k] = f.group.position + f.scale * (f.spheres.position[k] - f.group.position);
+        f.spheres.radius[k] *= f.scale;
+      }
+  }
+  if (fragments.front().spheres.empty())
+    throw PhysicsError("handoff: no sphere centre fell inside the core's shape (sphere radius " +
+                       format_double(length) + " m)");
+  ResampledIndex index(fragments);
+  a.n_dropped_fragment = index.drop_across_fragments();
+  const auto too_small = [&](std::uint32_t f, const char* why) {
+    if (f == 0 || fragments[f].spray || index.kept_of(f) >= kMinFragmentSpheres) return false;
+    fragments[f].spray = true;
+    index.forget(f);
+    report.notes.push_back("fragment of " + std::to_string(fragments[f].group.rows.size()) +
+                           " SPH particles (first row " + std::to_string(fragments[f].group.label()) + ") has " +
+                           "fewer than " + std::to_string(kMinFragmentSpheres) + " spheres " + why + ", made spray");
+    return true;
+  };
+  for (std::uint32_t f = 0; f < fragments.size(); ++f) too_small(f, "at this resolution");
+
+  for (;;) {
+    std::vector<SphGroup> spray_groups(groups.spray.begin(), groups.spray.end());
+    double resampled_mass = 0.0, spray_mass = 0.0;
+    std::size_t n_resampled = 0;
+    for (std::uint32_t f = 0; f < fragments.size(); ++f) {
+      if (fragments[f].spray) spray_groups.push_back(fragments[f].group);
+      else resampled_mass += fragments[f].group.mass, n_resampled += index.kept_of(f);
+    }
+    for (const SphGroup& g : spray_groups) spray_mass += g.mass;
+    // Thinning: to the resampled spheres' mean mass, when asked or (automatic) when one sphere per spray
+    // particle would make the spray spheres lighter on average than those (the spray would take more of
+    // n_out than its share of the mass).
+    SprayParams sp = spray_base;
+    a.spray = make_spray(sph, spray_groups, sp);
+    const double resampled_mean = resampled_mass / static_cast<double>(std::max<std::size_t>(n_resampled, 1));
+    const bool thin = params.thin == SprayThinning::always ||
+                      (params.thin == SprayThinning::automatic && !a.spray.spheres.empty() &&
+                       spray_mass / static_cast<double>(a.spray.spheres.size()) < resampled_mean);
+    a.target_mass = 0.0;
+    if (thin && !spray_groups.empty()) {
+      sp.target_mass = a.target_mass = resampled_mean;
+      a.spray = make_spray(sph, spray_groups, sp);
+    }
+    a.n_dropped_spray = index.drop_overlapping(a.spray.spheres);
+    bool changed = false;
+    for (std::uint32_t f = 0; f < fragments.size(); ++f) changed |= too_small(f, "beside the spray");
+    if (changed) continue;
+    // A fragment whose spheres cannot hold its centre of mass without moving mass across it (the mass
+    // placement's correction limited: a small or thin one) is spray too.
+    for (std::uint32_t f = 1; f < fragments.size(); ++f) {
+      if (fragments[f].spray) continue;
+      const ParticleSet kept = index.kept_set(f);
+      if (!place_masses(sph, fragments[f].group, kept.position, kept.radius, mass_params(params)).limited) continue;
+      fragments[f].spray = true;
+      index.forget(f);
+      changed = true;
+      report.notes.push_back("fragment of " + std::to_string(fragments[f].group.rows.size()) +
+                             " SPH particles (first row " + std::to_string(fragments[f].group.label()) +
+                             "): its spheres cannot hold its centre of mass, made spray");
+    }
+    if (!changed) break;
+  }
+  index.apply();
+  for (const Fragment& f : fragments)
+    if (!f.spray) a.n_resampled += f.spheres.size();
+  a.n_core = fragments.front().spheres.size();
+  return a;
+}
+
+/// The fragment's SPH particles as a state of their own (rows in the fragment's order).
+ic::SphState fragment_state(const ic::SphState& sph, const SphGroup& g) {
+  ic::SphState out;
+  out.resize(g.rows.size(), false);
+  for (std::size_t a = 0; a < g.rows.size(); ++a) {
+    const std::uint32_t i = g.rows[a];
+    out.position[a] = sph.position[i];
+    out.velocity[a] = sph.velocity[i];
+    out.mass[a] = sph.mass[i];
+    out.density[a] = sph.density[i];
+    out.smoothing_length[a] = sph.smoothing_length[i];
+    out.material[a] = sph.material[i];
+  }
+  return out;
+}
+
+/// Velocities and spins of one fragment's spheres from its SPH particles of each sphere's material, then
+/// its momentum and angular momentum about its centre of mass made exact.
+void remap_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& params, PipelineReport& report) {
+  ParticleSet& s = f.spheres;
+  const ic::SphState own = fragment_state(sph, f.group);
+  std::map<std::int32_t, std::vector<std::size_t>> spheres_of;
+  for (std::size_t k = 0; k < s.size(); ++k) spheres_of[s.color[k]].push_back(k);
+  std::vector<std::uint8_t> mask(own.size(), 0);
+  for (const auto& [material, members] : spheres_of) {
+    std::size_t n_sph = 0;
+    for (std::size_t a = 0; a < own.size(); ++a) n_sph += mask[a] = own.material[a] == material;
+    if (n_sph == 0) std::fill(mask.begin(), mask.end(), 1);  // relabelled spheres of a lost material
+    std::vector<Vec3> points(members.size());
+    for (std::size_t a = 0; a < members.size(); ++a) points[a] = s.position[members[a]];
+    const FieldSample field = sample_velocity(own, mask, points, params.remap);
+    report.remap_fallbacks += field.n_fallback;
+    for (std::size_t a = 0; a < members.size(); ++a) {
+      s.velocity[members[a]] = field.velocity[a];
+      s.spin[members[a]] = field.spin.empty() ? Vec3::Zero() : field.spin[a];
+    }
+  }
+  const Moments target = sph_core_moments(own, {});
+  conserve_momenta(s.position, s.mass, s.radius, s.spin, s.velocity, target.momentum, target.angular_momentum,
+                   target.position);
+  // What an orbit cannot carry (a fragment of collinear spheres) goes into the spins, equally.
+  const Moments now = sphere_moments(s.position, s.velocity, s.mass, s.radius, s.spin, target.position);
+  const Vec3 residual = target.angular_momentum - now.angular_momentum;
+  if (residual.norm() > 1e-13 * std::max(target.angular_momentum_scale, now.angular_momentum_scale)) {
+    double inertia = 0.0;
+    for (std::size_t k = 0; k < s.size(); ++k) inertia += 0.4 * s.mass[k] * s.radius[k] * s.radius[k];
+    for (Vec3& w : s.spin) w += residual / inertia;
+  }
+}
+
+}  // namespace
 
 PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& params) {
   Stopwatch total;
   PipelineResult result;
   PipelineReport& report = result.report;
   report.n_sph = sph.size();
+  if ((params.n_core > 0) == (params.n_out > 0))
+    throw ConfigError("handoff.aggregate: give exactly one of n_out and n_core");
+  check_materials(sph);
 
-  // 1. Split.
+  // 1. Split, groups.
   Stopwatch clock;
   const SplitResult split = split_core(sph, params.split);
   report.n_core_sph = split.n_core;
   report.n_ejecta_sph = split.n_ejecta;
   report.split_iterations = split.iterations;
   report.split_converged = split.converged;
+  const Groups groups = find_groups(sph, split, params.split, params.min_fragment_sph);
   report.split_s = clock.seconds();
 
-  // 6a. Ejecta: one sphere per SPH particle, their mutual overlaps merged first, so that the count that
-  // n_out asks for is known before the aggregate is built. Every ejecta sphere and every body merged from
-  // them is solid material of one density (ejecta_density()), not of its SPH particle's density.
+  // 2. Shapes.
   clock.reset();
-  const double density = ejecta_density(sph, split, params);
-  particles::ParticleSet ejecta;
-  ejecta.require(particles::Field::spin);
-  ejecta.resize(split.n_ejecta);
-  std::size_t e = 0;
-  for (std::size_t i = 0; i < sph.size(); ++i) {
-    if (split.is_core[i]) continue;
-    ejecta.id[e] = e;
-    ejecta.mass[e] = sph.mass[i];
-    ejecta.radius[e] = std::cbrt(3.0 * sph.mass[i] / (4.0 * std::numbers::pi * density));
-    ejecta.position[e] = sph.position[i];
-    ejecta.velocity[e] = sph.velocity[i];
-    ++e;
+  std::vector<Fragment> fragments(groups.fragments.size());
+  for (std::size_t f = 0; f < fragments.size(); ++f) {
+    fragments[f].group = groups.fragments[f];
+    shape_fragment(sph, fragments[f], params, f, report);
   }
-  merge::MergeParams merge_params;
-  merge_params.density = density;
-  const merge::MergeReport ejecta_merged = merge::resolve_overlaps(ejecta, 0, merge_params);
-  report.n_merges = ejecta_merged.n_merges;
-  report.ejecta_s = clock.seconds();
-
-  std::int64_t n_core = params.n_core;
-  if (n_core <= 0) {
-    n_core = params.n_out - static_cast<std::int64_t>(ejecta.size());
-    if (n_core < 1)
-      throw ConfigError("handoff.aggregate.n_out = " + std::to_string(params.n_out) + " must exceed the " +
-                        std::to_string(ejecta.size()) + " ejecta spheres (from " +
-                        std::to_string(split.n_ejecta) + " ejecta SPH particles); raise it or give n_core.");
-  }
-
-  // 2. Shape of the core.
-  clock.reset();
-  std::vector<Vec3> core_points;
-  std::vector<double> core_spacings;
-  core_points.reserve(split.n_core);
-  core_spacings.reserve(split.n_core);
-  CompensatedSum core_mass, core_volume;
-  for (std::size_t i = 0; i < sph.size(); ++i) {
-    if (!split.is_core[i]) continue;
-    core_points.push_back(sph.position[i]);
-    core_spacings.push_back(std::cbrt(sph.mass[i] / sph.density[i]));
-    core_mass.add(sph.mass[i]);
-    core_volume.add(sph.mass[i] / sph.density[i]);
-  }
-  ShapeParams shape_params;
-  shape_params.spacing = median(core_spacings);
-  shape_params.alpha_multiple = params.alpha_multiple;
-  shape_params.volume = core_volume.value();
-  Shape shape = Shape::build(core_points, shape_params);
-  report.spacing = shape_params.spacing;
-  report.sph_core_volume = shape_params.volume;
-  report.alpha_radius = shape.alpha_radius();
-  report.shape_volume = shape.volume();
+  const Shape& core_shape = *fragments.front().shape;
+  report.spacing = fragments.front().spacing;
+  report.sph_core_volume = fragments.front().sph_volume;
+  report.alpha_radius = core_shape.alpha_radius();
+  report.shape_volume = core_shape.volume();
   report.shape_s = clock.seconds();
 
-  // 3-4. Aggregate, carved.
+  // 3-4. One packing, carved into every shape at one sphere size; the spray; sized to n_out (or n_core).
   clock.reset();
-  AggregateParams aggregate_params = params.aggregate;
-  aggregate_params.n_core = n_core;
-  aggregate_params.core_mass = core_mass.value();
-  Aggregate aggregate = build_aggregate(shape, aggregate_params, params.seed);
-  report.packing_fraction = aggregate.report.effective_packing_fraction;
-  report.particle_density = aggregate.report.particle_density;
+  const bool grain = params.aggregate.density_rule == BulkDensityRule::grain_density;
+  // Grain-density rule: each fragment's carve is scaled about its centre of mass so that its bulk density
+  // is phi rho_grain, phi the packing's (estimated here: the settled ball's is known only once settled;
+  // the masses are made exact per material anyway, so this only sets the spheres' mean density).
+  const double phi_guess = params.aggregate.kind == AggregateKind::hcp ? 0.7405 : 0.6;
+  for (Fragment& f : fragments)
+    if (!f.spray && grain)
+      f.scale = std::cbrt(f.group.mass / (phi_guess * params.aggregate.grain_density * f.shape->volume()));
+  double volume = 0.0, box_volume = 0.0, resampled_mass = 0.0;  // of the (scaled) shapes
+  for (const Fragment& f : fragments)
+    if (!f.spray) {
+      const double s3 = f.scale * f.scale * f.scale;
+      volume += s3 * f.shape->volume();
+      box_volume += s3 * (f.shape->hi() - f.shape->lo()).prod();
+      resampled_mass += f.group.mass;
+    }
+  SprayParams spray_base;
+  spray_base.material_density = spray_densities(sph, fragments, params);
+  std::vector<SphGroup> all_spray(groups.spray.begin(), groups.spray.end());
+  for (const Fragment& f : fragments)
+    if (f.spray) all_spray.push_back(f.group);
+  const std::size_t spray_unthinned = make_spray(sph, all_spray, spray_base).spheres.size();
+  // The first guess of the resampled spheres wanted; the sizing loop below corrects it with the spray
+  // count it actually gets. Thinned, the spray takes about its share of the mass.
+  const double wanted = static_cast<double>(params.n_out > 0 ? params.n_out : params.n_core);
+  double resampled_wanted = wanted;
+  if (params.n_out > 0) {
+    resampled_wanted = wanted - static_cast<double>(spray_unthinned);
+    if (params.thin == SprayThinning::never) {
+      if (resampled_wanted < 1.0)
+        throw ConfigError("handoff.aggregate.n_out = " + std::to_string(params.n_out) + " must exceed the " +
+                          std::to_string(spray_unthinned) + " spray spheres (handoff.spray.thin = \"never\"); raise "
+                          "it or let the spray be thinned");
+    } else {
+      resampled_wanted = std::max(resampled_wanted, wanted * resampled_mass / (split.core_mass + split.ejecta_mass));
+    }
+  }
+  // Spheres carved ~ phi V / (v length^3), v the packing's mean sphere volume in its units (radius 1 for
+  // hcp and settled); the settled ball is sized with the estimate phi_guess.
+  const double core_volume = std::pow(fragments.front().scale, 3) * core_shape.volume();
+  const double sized_volume = params.n_core > 0 ? core_volume : volume;
+  const double length_guess = std::cbrt(phi_guess * sized_volume / (4.0 / 3.0 * std::numbers::pi * resampled_wanted));
+  const Packing packing = make_packing(params, fragments, resampled_wanted * box_volume / volume, length_guess);
+  double length =
+      std::cbrt(packing.bulk_fraction() * sized_volume / (packing.mean_sphere_volume() * resampled_wanted));
+  double smallest = 0.0;  // settled: the fragments must fit the ball's interior
+  for (const Fragment& f : fragments)
+    if (!f.spray) smallest = std::max(smallest, f.scale * f.bounding_radius / packing.reach());
+  Assembly assembly;
+  for (int sizing = 0;; ++sizing) {
+    length = std::max(length, smallest);
+    assembly = assemble(sph, groups, fragments, packing, length, params, spray_base, report);
+    const double got = static_cast<double>(params.n_core > 0 ? assembly.n_core
+                                                             : assembly.n_resampled + assembly.spray.spheres.size());
+    if (std::abs(got - wanted) <= kCountTolerance * wanted || sizing + 1 >= kMaxSizings) break;
+    const double spray = params.n_core > 0 ? 0.0 : static_cast<double>(assembly.spray.spheres.size());
+    const double resampled = static_cast<double>(params.n_core > 0 ? assembly.n_core : assembly.n_resampled);
+    if (wanted - spray < 1.0)
+      throw ConfigError("handoff.aggregate.n_out = " + std::to_string(params.n_out) + " is not above the " +
+                        std::to_string(assembly.spray.spheres.size()) + " spray spheres left after thinning; raise it");
+    const double next = std::max(smallest, length * std::cbrt(resampled / (wanted - spray)));
+    if (next == length) break;
+    length = next;
+  }
   report.aggregate_s = clock.seconds();
 
-  // 5. Momentum remap.
+  // 5. Masses (the other fragments' were placed by the sizing), velocities per fragment.
   clock.reset();
-  particles::ParticleSet& out = aggregate.particles;
-  const Remapped remapped =
-      remap_momentum(sph, split.is_core, out.position, out.mass, out.radius, params.remap);
-  out.require(particles::Field::spin);
-  out.position = remapped.position;
-  out.velocity = remapped.velocity;
-  if (!remapped.spin.empty()) out.spin = remapped.spin;
-  report.ks_speed_core = remapped.report.speed_ks;
-  report.remap_fallbacks = remapped.report.n_fallback;
+  for (Fragment& f : fragments) {
+    if (f.spray) continue;
+    const PlacedMasses placed = place_fragment_masses(sph, f, params);
+    report.n_limited_corrections += placed.limited;  // the core only: the others would have been made spray
+    report.max_mass_correction = std::max(report.max_mass_correction, placed.max_correction);
+  }
+  report.n_dropped_fragment = assembly.n_dropped_fragment;
+  report.n_dropped_spray = assembly.n_dropped_spray;
+  report.target_mass = assembly.target_mass;
+  report.sphere_radius = length * std::cbrt(packing.mean_sphere_volume() / (4.0 / 3.0 * std::numbers::pi));
+  {
+    double sphere_volume = 0.0;
+    for (const double r : fragments.front().spheres.radius) sphere_volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    report.packing_fraction = sphere_volume / (std::pow(fragments.front().scale, 3) * core_shape.volume());
+  }
+  for (Fragment& f : fragments)
+    if (!f.spray) remap_fragment(sph, f, params, report);
   report.remap_s = clock.seconds();
 
-  // 6b. The ejecta spheres added to the core; those overlapping core spheres are absorbed by them.
-  clock.reset();
-  for (std::size_t k = 0; k < ejecta.size(); ++k) ejecta.id[k] = out.size() + k;
-  const merge::MergeReport merged = merge::add_ejecta(out, ejecta, merge_params);
-  for (std::size_t i = 0; i < out.size(); ++i) out.id[i] = i;
-  report.n_core = merged.n_core;
+  // The output: fragments in order (the core first), then the spray.
+  Spray& spray = assembly.spray;
+  ParticleSet& out = result.particles;
+  out.require({Field::spin, Field::color, Field::origin});
+  for (Fragment& f : fragments) {
+    if (f.spray) continue;
+    f.spheres.require(Field::origin);
+    std::fill(f.spheres.origin.begin(), f.spheres.origin.end(), f.group.label());
+    for (std::size_t k = 0; k < f.spheres.size(); ++k) out.append(f.spheres, k);
+    if (f.group.is_core) report.n_core = f.spheres.size();
+    else ++report.n_fragments, report.n_fragment_sph += f.group.rows.size(), report.n_fragment += f.spheres.size();
+  }
+  for (std::size_t k = 0; k < spray.spheres.size(); ++k) out.append(spray.spheres, k);
+  for (std::size_t i = 0; i < out.size(); ++i) out.id[i] = i, out.acceleration[i] = Vec3::Zero();
+  report.n_spray_sph = spray.n_sph;
+  report.n_spray = spray.spheres.size();
+  report.n_thinned = spray.n_thinned;
+  report.n_merges = spray.n_group_merges + spray.n_merges;
+  report.n_pushed = spray.n_pushed;
+  report.n_shrunk = spray.n_shrunk;
+  report.n_fallback_fragments = 0;
+  for (const Fragment& f : fragments) report.n_fallback_fragments += f.spray;
   report.n_out = out.size();
-  report.n_ejecta = report.n_out - report.n_core;
-  report.n_merges += merged.n_merges;
-  report.n_absorbed = merged.n_absorbed;
-  report.ejecta_s += clock.seconds();
+  report.n_ejecta = report.n_fragment + report.n_spray;
 
-  // 7. Verify against the input.
+  // 6. Verify against the input.
   clock.reset();
-  const OverlapCount overlaps = count_overlaps(out.position, out.radius);
-  report.n_overlaps = overlaps.n_overlaps;
-  report.min_gap = overlaps.min_gap;
-  report.min_radius = *std::min_element(out.radius.begin(), out.radius.end());
-  report.max_radius = *std::max_element(out.radius.begin(), out.radius.end());
-  const Totals in = totals(sph.position, sph.velocity, sph.mass, {}, {});
-  const Totals now = totals(out.position, out.velocity, out.mass, out.radius, out.spin);
-  report.mass_rel_error = std::abs(now.mass - in.mass) / in.mass;
-  report.momentum_rel_error = relative(now.momentum, in.momentum, in.momentum_scale);
-  report.angular_momentum_rel_error =
-      relative(now.angular_momentum, in.angular_momentum, in.angular_momentum_scale);
-  std::vector<double> speed_in(sph.size()), speed_out(out.size());
-  for (std::size_t i = 0; i < sph.size(); ++i) speed_in[i] = (sph.velocity[i] - split.core_velocity).norm();
-  for (std::size_t i = 0; i < out.size(); ++i) speed_out[i] = (out.velocity[i] - split.core_velocity).norm();
-  report.ks_speed = ks_distance(speed_in, sph.mass, speed_out, out.mass);
+  std::vector<std::pair<std::uint64_t, double>> sph_groups;
+  for (const SphGroup& g : groups.fragments) sph_groups.emplace_back(g.label(), g.mass);
+  for (const SphGroup& g : groups.spray) sph_groups.emplace_back(g.label(), g.mass);
+  const detail::VerifyInput verify_input{sph, out, sph_groups, split.is_core, split.core_velocity};
+  result.frame_velocity = detail::verify(verify_input, report);
   report.verify_s = clock.seconds();
 
   report.total_s = total.seconds();
-  result.particles = std::move(out);
-  result.shape.emplace(std::move(shape));
+  result.shape = std::move(fragments.front().shape);
   result.sph_is_core = split.is_core;
-  result.core_velocity = split.core_velocity;
   return result;
 }
 

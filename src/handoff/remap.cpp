@@ -14,6 +14,7 @@
 #include "gravel/core/compensated_sum.hpp"
 #include "gravel/core/error.hpp"
 #include "point_kdtree.hpp"
+#include "sph_kernel.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/handoff/ks.hpp"
 
@@ -22,6 +23,7 @@ namespace {
 
 using detail::KdTree;
 using detail::PointCloud;
+using detail::kernel;
 
 struct Sum3 {
   CompensatedSum c[3];
@@ -30,15 +32,6 @@ struct Sum3 {
   }
   [[nodiscard]] Vec3 value() const { return {c[0].value(), c[1].value(), c[2].value()}; }
 };
-
-/// M4 cubic spline shape of q = r / support in [0, 1), times 1/support^3 so that particles with
-/// different smoothing lengths are weighted consistently (the constant normalisation cancels).
-double kernel(double r, double support) {
-  const double q = r / support;
-  if (q >= 1.0) return 0.0;
-  const double f = q < 0.5 ? 1.0 - 6.0 * q * q + 6.0 * q * q * q : 2.0 * (1.0 - q) * (1.0 - q) * (1.0 - q);
-  return f / (support * support * support);
-}
 
 /// The SPH core gathered into contiguous arrays.
 struct Core {

@@ -28,26 +28,6 @@ Body merge_pair(const Body& a, const Body& b, double density) {
   return out;
 }
 
-Body absorb(const Body& host, const Body& guest) {
-  const double m = host.mass + guest.mass;
-  if (!(m > 0.0)) throw std::invalid_argument("absorb: the total mass must be > 0, got " + std::to_string(m));
-  const double fh = host.mass / m, fg = guest.mass / m;
-  Body out;
-  out.mass = m;
-  out.radius = host.radius;
-  out.position = host.position;
-  out.velocity = fh * host.velocity + fg * guest.velocity;
-  out.acceleration = fh * host.acceleration + fg * guest.acceleration;
-  // Angular momentum about the host's centre (which the product keeps): the guest's orbit there plus both
-  // spins. Equal to the change of sum m r x v about the origin, so L about every fixed point is conserved.
-  const Vec3 orbital = guest.mass * (guest.position - host.position).cross(guest.velocity);
-  const Vec3 spin_am = 0.4 * host.mass * host.radius * host.radius * host.spin +
-                       0.4 * guest.mass * guest.radius * guest.radius * guest.spin;
-  const double inertia = 0.4 * m * host.radius * host.radius;
-  out.spin = inertia > 0.0 ? Vec3((orbital + spin_am) / inertia) : Vec3::Zero();
-  return out;
-}
-
 Body body_of(const particles::ParticleSet& set, std::size_t i) {
   Body b;
   b.mass = set.mass[i];

@@ -18,6 +18,7 @@ void ParticleSet::require(Field field) {
     case Field::color: color.assign(n, 0); break;
     case Field::potential: potential.assign(n, 0.0); break;
     case Field::work: work.assign(n, 0.0); break;
+    case Field::origin: origin.assign(n, 0); break;
     case Field::count_: break;
   }
 }
@@ -85,6 +86,7 @@ void ParticleSet::append(const ParticleSet& other, std::size_t i) {
   if (has(Field::color)) color.push_back(other.color[i]);
   if (has(Field::potential)) potential.push_back(other.potential[i]);
   if (has(Field::work)) work.push_back(other.work[i]);
+  if (has(Field::origin)) origin.push_back(other.origin[i]);
 }
 
 void ParticleSet::erase_if(std::span<const std::uint8_t> remove) {
@@ -102,6 +104,7 @@ std::string_view ParticleSet::name_of(Field field) {
     case Field::color: return "color";
     case Field::potential: return "potential";
     case Field::work: return "work";
+    case Field::origin: return "origin";
     case Field::count_: break;
   }
   return "";

@@ -36,11 +36,23 @@ particles::ParticleSet from_handoff(const config::Handoff& h, const parallel::Co
     });
   const handoff::PipelineReport& r = result.report;
   summary = "handoff " + h.input + ": " + std::to_string(r.n_sph) + " SPH particles -> " +
-            std::to_string(r.n_out) + " (" + std::to_string(r.n_core) + " core, " + std::to_string(r.n_ejecta) +
-            " ejecta), " + std::to_string(r.n_overlaps) + " overlaps, KS distance of the speeds " +
+            std::to_string(r.n_out) + " (" + std::to_string(r.n_core) + " core, " + std::to_string(r.n_fragment) +
+            " in " + std::to_string(r.n_fragments) + " fragments, " + std::to_string(r.n_spray) + " spray), " +
+            std::to_string(r.n_overlaps) + " overlaps, KS distance of the speeds " +
             format_double(r.ks_speed) + ", " + format_double(r.total_s) + " s" +
             (h.plot_dir.empty() ? "" : "; plots in " + h.plot_dir);
+  for (const std::string& note : r.notes) summary += "\nhandoff note: " + note;
   return std::move(result.particles);
+}
+
+/// Every rank allocates the optional fields any rank's initial particles carry (the handoff's, all on rank
+/// 0, carry colour and origin), so that the first migration packs one layout everywhere.
+void carry_the_same_fields(particles::ParticleSet& p, const parallel::Communicator& comm) {
+  std::uint32_t mask = 0;
+  for (const particles::Field f : p.fields()) mask |= 1u << static_cast<unsigned>(f);
+  for (const std::uint32_t m : comm.all_gather_v<std::uint32_t>(std::span<const std::uint32_t>(&mask, 1)))
+    for (unsigned f = 0; f < static_cast<unsigned>(particles::Field::count_); ++f)
+      if (m & (1u << f)) p.require(static_cast<particles::Field>(f));
 }
 
 /// Initial particles from [initial], each rank its share (the handoff's all on rank 0).
@@ -81,6 +93,7 @@ void Simulation::start_fresh(bool overwrite) {
   output_.check_fresh(overwrite);
   std::string handoff_summary;
   particles_ = initial_particles(config_, comm_, clock_.time, handoff_summary);
+  carry_the_same_fields(particles_, comm_);
   clock_.step = 0;
   clock_.dt = config_.run.dt;
   setup_contacts(std::nullopt);  // may refuse the step: before anything is written

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # gravel handoff --plot DIR: valid PNGs of a sensible size, and a data file whose speeds give the report's
-# KS distance (recomputed here, mass-weighted, from the data file) and are |v - V_core| of the SPH input
-# and of IC.h5; a missing plot script or a failing python gives one sentence, a non-zero exit and a valid IC.
+# KS distance (recomputed here, mass-weighted, from the data file) and are |v - V_com| of the SPH input
+# and of IC.h5, with the materials and the spectrum; a missing plot script or a failing python gives one sentence, a non-zero exit and a valid IC.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
 small_handoff_scene
 "$GRAVEL" handoff handoff.toml -o ic.h5 --json --plot plots > report.json || fail "gravel handoff --plot failed"
-for png in plots/handoff_speeds.png plots/handoff_views.png; do
+for png in plots/handoff_speeds.png plots/handoff_materials.png plots/handoff_spectrum.png plots/handoff_views.png; do
   [ -s "$png" ] || { fail "$png was not written"; continue; }
 done
 $PY - report.json plots ic.h5 sph.h5 <<'PY' || fail "plot files / data check"
@@ -16,7 +16,7 @@ report, plots, ic, sph = sys.argv[1:]
 r = json.load(open(report))
 assert r["plot_dir"] == plots, r.get("plot_dir")
 # Valid PNGs: the signature, an IHDR chunk first, a sensible size in pixels and bytes, an IEND chunk last.
-for name in ("handoff_speeds.png", "handoff_views.png"):
+for name in ("handoff_speeds.png", "handoff_materials.png", "handoff_spectrum.png", "handoff_views.png"):
     blob = open(os.path.join(plots, name), "rb").read()
     assert blob[:8] == b"\x89PNG\r\n\x1a\n", name
     assert blob[12:16] == b"IHDR", name
@@ -34,13 +34,15 @@ def ks(a, wa, b, wb):
 
 with h5py.File(os.path.join(plots, "handoff_plot_data.h5"), "r") as f:
     d = {k: f[k][()] for k in f}
-    V = f.attrs["core_velocity"]
+    V = f.attrs["frame_velocity"]
+    attrs = dict(f.attrs)
 with h5py.File(sph, "r") as s:  # miluphcuda layout
     X, v_in, M, rho = s["x"][()], s["v"][()], s["m"][()], s["rho"][()]
+    mat_in = s["material_type"][()]
 with h5py.File(ic, "r") as s:
     order = np.argsort(s["id"][()])
-    x, v_out, m, radius, ids = (s[k][()][order] for k in ("position", "velocity", "mass", "radius", "id"))
-# The data file holds the input and output as they are, speeds relative to V_core.
+    x, v_out, m, radius, ids, colour = (s[k][()][order] for k in ("position", "velocity", "mass", "radius", "id", "color"))
+# The data file holds the input and output as they are, speeds relative to V_com.
 assert np.array_equal(d["input_position"], X) and np.array_equal(d["input_mass"], M)
 assert np.allclose(d["input_speed"], np.linalg.norm(v_in - V, axis=1), rtol=1e-14, atol=0)
 assert np.allclose(d["input_radius"], np.cbrt(3 * M / (4 * np.pi * rho)), rtol=1e-14, atol=0)
@@ -49,9 +51,16 @@ assert np.array_equal(d["output_radius"], radius)
 assert np.allclose(d["output_speed"], np.linalg.norm(v_out - V, axis=1), rtol=1e-14, atol=0)
 assert d["input_is_core"].sum() == r["n_core_sph"], (d["input_is_core"].sum(), r["n_core_sph"])
 assert np.array_equal(d["output_is_core"], (ids < r["n_core"]).astype(np.int32))
-# V_core is the SPH core's centre-of-mass velocity.
-core = d["input_is_core"] == 1
-assert np.allclose(V, (M[core, None] * v_in[core]).sum(0) / M[core].sum(), rtol=1e-12, atol=1e-12 * np.abs(v_in).max())
+# V_com is the SPH input's centre-of-mass velocity.
+assert np.allclose(V, (M[:, None] * v_in).sum(0) / M.sum(), rtol=1e-12, atol=1e-12 * np.abs(v_in).max())
+assert np.array_equal(d["input_material"], mat_in) and np.array_equal(d["output_material"], colour)
+# Per material, the KS distances of the report; the spectrum's masses sum to the total on both sides.
+for k, D_k in zip(attrs["material_ids"], attrs["material_ks"]):
+    a, b = d["input_material"] == k, d["output_material"] == k
+    assert abs(ks(d["input_speed"][a], d["input_mass"][a], d["output_speed"][b], d["output_mass"][b]) - D_k) < 1e-9, k
+    assert abs(r[f"material_{k}_ks_speed"] - D_k) < 1e-12, k
+for key in ("sph_group_masses", "body_masses"):
+    assert abs(attrs[key].sum() - M.sum()) < 1e-10 * M.sum(), key
 # The report's KS distance from the data file alone.
 D = ks(d["input_speed"], d["input_mass"], d["output_speed"], d["output_mass"])
 assert abs(D - r["ks_speed"]) < 1e-9, (D, r["ks_speed"])

@@ -202,6 +202,7 @@ struct Handoff {
   double density_fraction = 0.0;        // 0 = off
   double reference_density = 0.0;       // kg/m^3, 0 = the median SPH density
   double max_damage = 1.0;              // >= 1 = off
+  std::int64_t min_fragment_sph = 10;   // groups of the rest this large are resampled like the core
   // [handoff.shape]
   double alpha_multiple = 2.0;
   std::string shape_out;                // "" = not written
@@ -218,12 +219,13 @@ struct Handoff {
   std::int64_t settle_max_n = 10000;    // settled only: most spheres it may settle
   std::int64_t settle_max_steps = 100000;
   // [handoff.remap]
-  std::string interpolation = "shepard";  // nearest | shepard | linear
+  std::string interpolation = "nearest";  // nearest | shepard | linear
   std::int64_t neighbours = 32;
   double kernel_support = 2.0;          // in smoothing lengths
   std::string spins = "none";           // none | curl
-  // [handoff.ejecta]
-  std::optional<double> ejecta_density;  // kg/m^3; absent: grain density or the SPH core's (handoff::PipelineParams)
+  // [handoff.spray]
+  std::optional<double> spray_density;  // kg/m^3, all materials; absent: each material's (handoff::PipelineParams)
+  std::string spray_thin = "auto";      // auto | always | never
 };
 
 /// One key as it was resolved, for `gravel check` (value in TOML syntax, SI).

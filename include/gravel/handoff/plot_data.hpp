@@ -8,9 +8,10 @@
 
 namespace gravel::handoff {
 
-/// Positions, masses, core flags and speeds |v - V_core| (V_core = result.core_velocity, the frame of the
-/// report's ks_speed) of both sides; the input's radii are the equal-volume (3 m / (4 pi rho))^(1/3), the
-/// output's its spheres; output ids [0, n_core) are the core.
+/// Positions, masses, materials, core flags and speeds |v - V_com| (V_com = result.frame_velocity, the
+/// frame of the report's ks_speed) of both sides, the per-material KS distances and the spectrum; the
+/// input's radii are the equal-volume (3 m / (4 pi rho))^(1/3), the output's its spheres; output ids
+/// [0, n_core) are the core.
 [[nodiscard]] io::HandoffPlotData plot_data(const ic::SphState& sph, const PipelineResult& result);
 
 }  // namespace gravel::handoff

@@ -16,10 +16,13 @@ namespace gravel::handoff {
 
 /// How a new particle's velocity is read off the SPH core.
 enum class VelocityInterpolation : std::uint8_t {
-  /// The nearest SPH particle's velocity (the seed's "nearest-neighbour search").
+  /// The nearest SPH particle's velocity (the seed's "nearest-neighbour search"). Default: it keeps the
+  /// particle-to-particle spread of a real end state's velocities, which any average over neighbours
+  /// narrows (the miluphcuda giant collision of ../shared/data, 5e4 spheres: KS distance of the speeds
+  /// 0.004 nearest, 0.08 Shepard, 0.06 linear; core alone 0.005, 0.31, 0.23).
   nearest,
   /// Shepard: sum_j V_j v_j W_j / sum_j V_j W_j over the k nearest, V_j = m_j / rho_j, W_j the M4 cubic
-  /// spline of |x - x_j| with support kernel_support h_j. Exact for a uniform velocity only. Default.
+  /// spline of |x - x_j| with support kernel_support h_j. Exact for a uniform velocity only.
   shepard,
   /// Shepard plus a least-squares linear correction (the weighted fit v = a + J (x - x_bar) over the same
   /// neighbours and weights, evaluated at x): exact, to round-off, for every linear field, e.g. a rigid
@@ -33,7 +36,7 @@ enum class SpinEstimate : std::uint8_t {
 };
 
 struct RemapParams {
-  VelocityInterpolation interpolation = VelocityInterpolation::shepard;
+  VelocityInterpolation interpolation = VelocityInterpolation::nearest;
   SpinEstimate spin = SpinEstimate::none;
   int n_neighbours = 32;        // k for shepard, linear and curl; >= 4
   double kernel_support = 2.0;  // support radius of W in smoothing lengths: 2 for Monaghan's h (W(r, h)

@@ -1,10 +1,11 @@
 // merge: perfect merging of hard spheres with mass, linear and angular momentum conserved (PHYSICS.md §3.3),
-// and the removal of every overlap from a set of spheres by merging (handoff ejecta, PHYSICS.md §5.3 step 6).
+// and the removal of every overlap from a set of spheres by merging (the handoff's spray, PHYSICS.md §5.3 step 6).
 // Knows particles only: no gravity, no tree, no MPI (callers gather the spheres on one rank first).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "gravel/core/vec3.hpp"
 #include "gravel/particles/particle_set.hpp"
@@ -29,59 +30,48 @@ struct Body {
 /// is not. Requires m_a + m_b > 0.
 [[nodiscard]] Body merge_pair(const Body& a, const Body& b, double density = 0.0);
 
-/// `guest` absorbed by `host`, which keeps its position and radius (so it cannot start overlapping its
-/// neighbours): M = m_h + m_g, M v = m_h v_h + m_g v_g, and the spin takes the angular momentum the merged
-/// body does not carry in its orbit, w = [m_g (r_g - r_h) x v_g + I_h w_h + I_g w_g] / ((2/5) M R_h^2), so
-/// M, momentum and angular momentum about every fixed point are conserved. Not conserved: the centre of
-/// mass jumps by m_g (r_h - r_g) / (total mass), and the host's density rises by m_g / m_h.
-[[nodiscard]] Body absorb(const Body& host, const Body& guest);
-
-/// What happens when a sphere that is not core overlaps a core sphere.
-enum class CoreOverlap : std::uint8_t {
-  /// Absorb it into the core sphere (absorb() above): core spheres keep their number, ids, positions and
-  /// radii, so a densely packed core (the carved aggregate, gaps ~1e-6 radius) never cascades. Default.
-  absorb,
-  /// Merge as between any two spheres (merge_pair, lower id survives; the product is core). A grown core
-  /// sphere then overlaps its touching neighbours, which merge in turn.
-  merge,
-};
-
-/// Order in which the non-core spheres are added.
+/// Order in which the spheres are added.
 enum class InsertionOrder : std::uint8_t {
   id,              // ascending id (default): the result does not depend on the storage order
   mass_descending, // heaviest first (ties: ascending id), so big fragments are placed before dust
 };
 
 struct MergeParams {
-  double density = 0.0;  // kg/m^3 bulk density of merged bodies; 0: merging keeps the total volume
-  CoreOverlap core_overlap = CoreOverlap::absorb;
+  /// Density [kg/m^3] of a merged body, by the colour (material id) it takes: material_density[colour]
+  /// if the set has colours and that entry exists and is > 0, else `density`; 0 keeps the total volume.
+  std::vector<double> material_density;
+  double density = 0.0;
   InsertionOrder order = InsertionOrder::id;
+  /// Merge only spheres alike: of one colour and, if the set has origins, one origin; overlaps between
+  /// others are left for the caller (the handoff keeps every material's and every group's mass exact).
+  bool alike_only = false;
+};
+
+/// One merge: the sphere with id `absorbed` went into the one with id `survivor` (the lower id).
+struct MergeEvent {
+  std::uint64_t survivor = 0;
+  std::uint64_t absorbed = 0;
 };
 
 struct MergeReport {
-  std::size_t n_merges = 0;    // merge_pair calls
-  std::size_t n_absorbed = 0;  // absorb calls (non-core into core)
-  std::size_t n_core = 0;      // core spheres left, at [0, n_core) of the set
-  std::size_t n_final = 0;     // spheres left
+  std::size_t n_merges = 0;  // merge_pair calls
+  std::size_t n_mixed = 0;   // of them between two colours (the product takes the heavier part's)
+  std::size_t n_final = 0;   // spheres left
+  std::vector<MergeEvent> events;  // every merge, in the order done
   double seconds = 0.0;
 };
 
-/// Removes every overlap (|r_i - r_j| < R_i + R_j; touching is allowed) by merging. Spheres [0, n_core) are
-/// the core; they are placed first (ascending id), then the others one by one in `params.order`. Each new
-/// sphere is merged with the lowest-id sphere already placed that it overlaps, the product is tested again
-/// (it is bigger and has moved), and so on until it overlaps nothing; a non-core sphere overlapping a core
-/// sphere is handled as `params.core_overlap` says (a core sphere is preferred as partner). The product of
-/// two spheres keeps the lower id, the colour and every other column of that survivor.
-/// After: no two spheres overlap; the survivors keep their relative order, core first ([0, n_core) of the
-/// report); spin is allocated; mass, momentum and angular momentum (orbit + spin, about any point) equal
-/// the input's to round-off. A hierarchical hash grid finds the overlaps: O(N) expected for spheres of
-/// similar size. Throws std::invalid_argument for duplicate ids, n_core > size, or a non-positive mass.
-MergeReport resolve_overlaps(particles::ParticleSet& set, std::size_t n_core, const MergeParams& params = {});
-
-/// Appends `ejecta` to `set` (all of whose spheres count as core) and resolve_overlaps(set, old size).
-/// Both sets end up with the union of their optional fields (zero-filled where missing).
-MergeReport add_ejecta(particles::ParticleSet& set, const particles::ParticleSet& ejecta,
-                       const MergeParams& params = {});
+/// Removes every overlap (|r_i - r_j| < R_i + R_j; touching is allowed) by merging. The spheres are placed
+/// one by one in `params.order`; each new sphere is merged with the lowest-id placed sphere it overlaps,
+/// the product is tested again (it is bigger and has moved), and so on until it overlaps nothing. The
+/// product of two spheres keeps the lower id and every column of that survivor but the colour, which is
+/// the heavier part's (ties: the survivor's), and its radius follows from the density of that colour.
+/// No sphere gains mass without its radius following (there is no absorption at a fixed radius).
+/// After: no two spheres overlap (with alike_only, no two alike); the survivors keep their relative order; spin is allocated; mass,
+/// momentum and angular momentum (orbit + spin, about any point) and the centre of mass equal the
+/// input's to round-off. A hierarchical hash grid finds the overlaps: O(N) expected for spheres of
+/// similar size. Throws std::invalid_argument for duplicate ids or a non-positive mass.
+MergeReport resolve_overlaps(particles::ParticleSet& set, const MergeParams& params = {});
 
 /// The sphere at index i of `set` (spin zero if the set has none), and writing one back.
 [[nodiscard]] Body body_of(const particles::ParticleSet& set, std::size_t i);

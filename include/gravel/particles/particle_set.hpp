@@ -20,6 +20,7 @@ enum class Field : std::uint8_t {
   color,      // material / display tag (pkdgrav colour)
   potential,  // specific gravitational potential [J/kg] (gravity diagnostics)
   work,       // cost of the particle's last force evaluation [interactions] (domain balancing)
+  origin,     // the handoff's: the SPH row labelling the group it was made from (the group's smallest row)
   count_
 };
 
@@ -50,6 +51,7 @@ class ParticleSet {
   std::vector<std::int32_t> color;   // pkdgrav colour / material id
   std::vector<double> potential;     // J/kg
   std::vector<double> work;          // interactions (relative cost)
+  std::vector<std::uint64_t> origin; // SPH row (Field::origin)
 
   [[nodiscard]] std::size_t size() const { return id.size(); }
   [[nodiscard]] bool empty() const { return id.empty(); }
@@ -94,6 +96,7 @@ class ParticleSet {
     if (has(Field::potential)) visit(ColumnInfo{"potential", "J/kg", Role::diagnostic}, potential);
     // State: the next decomposition is computed from it, so a restart must see the same numbers.
     if (has(Field::work)) visit(ColumnInfo{"work", "", Role::state}, work);
+    if (has(Field::origin)) visit(ColumnInfo{"origin", "", Role::state}, origin);
   }
   template <class Visitor>
   void for_each_column(Visitor&& visit) const {

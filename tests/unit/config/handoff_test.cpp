@@ -24,8 +24,8 @@ const std::string kMinimal = lines({"[handoff]", "input = \"sph.h5\"", "[handoff
 
 TEST(HandoffConfig, DefaultsAndUnits) {
   const Handoff h = parse_handoff(kMinimal + lines({"[handoff.units]", "length = \"1 km\"", "mass = 1e3",
-                                                    "time = \"1 h\"", "[handoff.ejecta]",
-                                                    "density = \"2.7 g/cm^3\""}),
+                                                    "time = \"1 h\"", "[handoff.spray]",
+                                                    "density = \"2.7 g/cm^3\"", "thin = \"never\""}),
                                   "h.toml");
   EXPECT_EQ(h.input, "sph.h5");
   EXPECT_EQ(h.format, "auto");
@@ -35,10 +35,12 @@ TEST(HandoffConfig, DefaultsAndUnits) {
   EXPECT_DOUBLE_EQ(h.length_unit, 1000.0);
   EXPECT_DOUBLE_EQ(h.mass_unit, 1000.0);
   EXPECT_DOUBLE_EQ(h.time_unit, 3600.0);
-  ASSERT_TRUE(h.ejecta_density);
-  EXPECT_DOUBLE_EQ(*h.ejecta_density, 2700.0);
+  ASSERT_TRUE(h.spray_density);
+  EXPECT_DOUBLE_EQ(*h.spray_density, 2700.0);
+  EXPECT_EQ(h.spray_thin, "never");
+  EXPECT_EQ(h.min_fragment_sph, 10);
   EXPECT_EQ(h.aggregate_kind, "hcp");
-  EXPECT_EQ(h.interpolation, "shepard");
+  EXPECT_EQ(h.interpolation, "nearest");
   EXPECT_DOUBLE_EQ(h.linking_factor, 1.5);
   EXPECT_FALSE(h.columns);
 }
@@ -80,6 +82,11 @@ TEST(HandoffConfig, ErrorsNameTheLineAndKey) {
   EXPECT_NE(handoff_error(kMinimal + lines({"[handoff.units]", "length = \"2 s\""})).find("handoff.units.length"),
             std::string::npos);
   EXPECT_NE(handoff_error(lines({"[run]", "dt = 1"})).find("handoff.input is required"), std::string::npos);
+  EXPECT_NE(handoff_error(kMinimal + lines({"[handoff.split]", "min_fragment_sph = 3"}))
+                .find("handoff.split.min_fragment_sph must be >= 4"),
+            std::string::npos);
+  EXPECT_NE(handoff_error(kMinimal + lines({"[handoff.spray]", "thin = \"sometimes\""})).find("handoff.spray.thin"),
+            std::string::npos);
 }
 
 TEST(HandoffConfig, RunConfigWithAHandoffSectionValidatesIt) {

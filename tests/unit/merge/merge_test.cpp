@@ -158,19 +158,6 @@ TEST(MergePair, OrderDoesNotMatterAndMomentaAreConserved) {
   }
 }
 
-TEST(Absorb, HandDerived) {
-  // Host m 3, R 1 at rest at the origin; guest m 1 at (1.5, 0, 0) moving +y at 2: M 4, v (0, 0.5, 0),
-  // L about the host's centre = 1 (1.5 x) x (2 y) = 3 z, I = (2/5) 4 1^2 = 1.6, w = 1.875 z.
-  const Body host{3.0, 1.0, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-  const Body guest{1.0, 0.7, Vec3(1.5, 0, 0), Vec3(0, 2, 0), Vec3::Zero(), Vec3::Zero()};
-  const Body m = absorb(host, guest);
-  EXPECT_EQ(m.mass, 4.0);
-  EXPECT_EQ(m.radius, 1.0);
-  EXPECT_EQ(m.position, Vec3::Zero());
-  EXPECT_NEAR((m.velocity - Vec3(0, 0.5, 0)).norm(), 0.0, 1e-15);
-  EXPECT_NEAR((m.spin - Vec3(0, 0, 1.875)).norm(), 0.0, 1e-15);
-}
-
 TEST(ResolveOverlaps, ChainOfTenBecomesNonOverlappingWithMomentaConserved) {
   // Ten spheres of radius 1 on a line 1.5 apart: every neighbour pair overlaps. Far from the origin, with
   // random masses, velocities and spins, and ids not in spatial order.
@@ -187,7 +174,7 @@ TEST(ResolveOverlaps, ChainOfTenBecomesNonOverlappingWithMomentaConserved) {
   }
   ASSERT_EQ(brute_force_overlaps(p), 9u);
   const Totals before = totals(p);
-  const MergeReport report = resolve_overlaps(p, 0);
+  const MergeReport report = resolve_overlaps(p);
   EXPECT_EQ(brute_force_overlaps(p), 0u);
   EXPECT_EQ(report.n_final, p.size());
   EXPECT_EQ(report.n_merges, 10 - p.size());
@@ -216,7 +203,7 @@ TEST(ResolveOverlaps, ChainAtFixedDensityConservesMomenta) {
   const Totals before = totals(p);
   MergeParams params;
   params.density = 3000.0;  // denser than the spheres: products shrink
-  resolve_overlaps(p, 0, params);
+  resolve_overlaps(p, params);
   EXPECT_EQ(brute_force_overlaps(p), 0u);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.mass[i] > 4.0 / 3.0 * pi * 2000.0 * 1.5) {  // a product: radius from the density
@@ -237,7 +224,7 @@ TEST(ResolveOverlaps, TouchingSpheresAreLeftAlone) {
     p.velocity[k] = Vec3(0, static_cast<double>(k), 0);
   }
   const ParticleSet copy = p;
-  const MergeReport report = resolve_overlaps(p, 0);
+  const MergeReport report = resolve_overlaps(p);
   EXPECT_EQ(report.n_merges, 0u);
   ASSERT_EQ(p.size(), 3u);
   EXPECT_EQ(p.position, copy.position);
@@ -249,7 +236,7 @@ TEST(ResolveOverlaps, RandomCloudOfTenThousand) {
   const std::size_t overlaps_before = brute_force_overlaps(p);
   ASSERT_GT(overlaps_before, 1000u);
   const Totals before = totals(p);
-  const MergeReport report = resolve_overlaps(p, 0);
+  const MergeReport report = resolve_overlaps(p);
   EXPECT_EQ(brute_force_overlaps(p), 0u);
   EXPECT_EQ(report.n_final, p.size());
   EXPECT_EQ(report.n_merges, 10000 - p.size());
@@ -270,7 +257,7 @@ TEST(ResolveOverlaps, FiftyThousandInWellUnderASecond) {
   ParticleSet p = random_cloud(50000, 0.2, 22);
   const Totals before = totals(p);
   const std::clock_t cpu = std::clock();
-  const MergeReport report = resolve_overlaps(p, 0);
+  const MergeReport report = resolve_overlaps(p);
   const double cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
   const Drift d = drift(before, totals(p));
   std::printf("random cloud 5e4: %zu left after %zu merges in %.3f s wall, %.3f s cpu; drift M %.2e P %.2e L %.2e\n",
@@ -282,7 +269,7 @@ TEST(ResolveOverlaps, FiftyThousandInWellUnderASecond) {
 TEST(ResolveOverlaps, ResultDependsOnIdsNotOnStorageOrder) {
   const ParticleSet p = random_cloud(3000, 0.3, 31);
   ParticleSet a = p;
-  resolve_overlaps(a, 0);
+  resolve_overlaps(a);
   // The same spheres stored in a shuffled order.
   std::vector<std::size_t> order(p.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
@@ -290,7 +277,7 @@ TEST(ResolveOverlaps, ResultDependsOnIdsNotOnStorageOrder) {
   for (std::size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[rng.next() % (i + 1)]);
   ParticleSet b = p;
   b.permute(std::span<const std::size_t>(order));
-  resolve_overlaps(b, 0);
+  resolve_overlaps(b);
   ASSERT_EQ(a.size(), b.size());
   std::vector<std::size_t> ia(a.size()), ib(b.size());
   std::iota(ia.begin(), ia.end(), std::size_t{0});
@@ -310,7 +297,7 @@ TEST(ResolveOverlaps, HeaviestFirstOrderAlsoRemovesEveryOverlap) {
   const Totals before = totals(p);
   MergeParams params;
   params.order = InsertionOrder::mass_descending;
-  resolve_overlaps(p, 0, params);
+  resolve_overlaps(p, params);
   EXPECT_EQ(brute_force_overlaps(p), 0u);
   const Drift d = drift(before, totals(p));
   EXPECT_LT(d.mass, 1e-14);
@@ -318,98 +305,86 @@ TEST(ResolveOverlaps, HeaviestFirstOrderAlsoRemovesEveryOverlap) {
   EXPECT_LT(d.angular, 1e-14);
 }
 
-/// A simple-cubic block of touching-but-separate spheres of radius 1 (gaps 2e-6), ids 0..n-1.
-ParticleSet cubic_core(int side) {
-  ParticleSet p = make_set(static_cast<std::size_t>(side * side * side));
-  std::size_t k = 0;
-  for (int x = 0; x < side; ++x)
-    for (int y = 0; y < side; ++y)
-      for (int z = 0; z < side; ++z, ++k) {
-        p.position[k] = 2.000002 * Vec3(x, y, z);
-        p.radius[k] = 1.0;
-        p.mass[k] = 10.0;
-        p.velocity[k] = Vec3(0.01 * y, -0.01 * x, 0.0);  // a slow rigid rotation about z
-      }
-  return p;
-}
-
-TEST(AddEjecta, EjectaOnACoreAreAbsorbedWithoutMovingTheCore) {
-  ParticleSet core = cubic_core(8);
-  const ParticleSet core_before = core;
-  ASSERT_EQ(brute_force_overlaps(core), 0u);
-  // Ejecta of radius 0.6 in a shell around the block (many touch the core, many touch each other).
-  Rng rng(8);
-  ParticleSet ejecta = make_set(2000);
-  ejecta.require(Field::color);
-  const Vec3 centre = Vec3::Constant(7.000007);
-  for (std::size_t i = 0; i < ejecta.size(); ++i) {
-    Vec3 dir;
-    do dir = random_vector(rng, 1.0);
-    while (dir.squaredNorm() > 1.0 || dir.squaredNorm() < 1e-6);
-    ejecta.position[i] = centre + dir.normalized() * rng.uniform(8.0, 16.0);
-    ejecta.radius[i] = 0.6;
-    ejecta.mass[i] = 0.5;
-    ejecta.velocity[i] = random_vector(rng, 0.5);
-    ejecta.id[i] = 100000 + i;
-    ejecta.color[i] = 3;
+TEST(ResolveOverlaps, ProductsTakeTheHeavierColourAndItsDensity) {
+  // Three spheres in a row, each overlapping the next: colour 0 (light), 1 (heavy), 0 (light). The product
+  // is one body of colour 1 (the heaviest part) whose radius follows colour 1's density; the log lists
+  // both merges, into the lowest id.
+  ParticleSet p = make_set(3);
+  p.require(Field::color);
+  const double masses[3] = {1.0, 5.0, 1.0};
+  for (std::size_t k = 0; k < 3; ++k) {
+    p.id[k] = 10 + k;
+    p.mass[k] = masses[k];
+    p.radius[k] = 1.0;
+    p.position[k] = Vec3(1.5 * static_cast<double>(k), 0, 0);
+    p.color[k] = k == 1 ? 1 : 0;
   }
-  ParticleSet all = core;
-  ParticleSet joined = core;  // the same input as one set, for the totals
-  for (std::size_t i = 0; i < ejecta.size(); ++i) {
-    joined.require(Field::color);
-    joined.append(ejecta, i);
-  }
-  const Totals before = totals(joined);
-  const MergeReport report = add_ejecta(all, ejecta);
-  EXPECT_EQ(brute_force_overlaps(all), 0u);
-  EXPECT_GT(report.n_absorbed, 0u);
-  EXPECT_GT(report.n_merges, 0u);
-  ASSERT_EQ(report.n_core, core_before.size());
-  ASSERT_TRUE(all.has(Field::color));
-  for (std::size_t i = 0; i < core_before.size(); ++i) {
-    EXPECT_EQ(all.id[i], core_before.id[i]);
-    EXPECT_EQ(all.position[i], core_before.position[i]);
-    EXPECT_EQ(all.radius[i], core_before.radius[i]);
-    EXPECT_EQ(all.color[i], 0);
-  }
-  for (std::size_t i = core_before.size(); i < all.size(); ++i) EXPECT_EQ(all.color[i], 3);
-  const Drift d = drift(before, totals(all));
-  std::printf("core 512 + 2000 ejecta: %zu absorbed, %zu merges, %zu left; drift M %.2e P %.2e L %.2e\n",
-              report.n_absorbed, report.n_merges, all.size(), d.mass, d.momentum, d.angular);
-  EXPECT_LT(d.mass, 1e-14);
-  EXPECT_LT(d.momentum, 1e-14);
-  EXPECT_LT(d.angular, 1e-14);
-}
-
-TEST(AddEjecta, MergeModeLetsTheCoreGrowAndKeepsTheLowerId) {
-  ParticleSet core = make_set(1);
-  core.id[0] = 50;
-  core.radius[0] = 1.0;
-  core.mass[0] = 8.0;
-  ParticleSet ejecta = make_set(1);
-  ejecta.id[0] = 7;
-  ejecta.radius[0] = 1.0;
-  ejecta.mass[0] = 8.0;
-  ejecta.position[0] = Vec3(1.0, 0, 0);
+  const Totals before = totals(p);
   MergeParams params;
-  params.core_overlap = CoreOverlap::merge;
-  const MergeReport report = add_ejecta(core, ejecta, params);
-  ASSERT_EQ(core.size(), 1u);
-  EXPECT_EQ(report.n_core, 1u);  // the product of a core sphere is core
-  EXPECT_EQ(core.id[0], 7u);
-  EXPECT_EQ(core.position[0], Vec3(0.5, 0, 0));
-  EXPECT_NEAR(core.radius[0], std::cbrt(2.0), 1e-15);
+  const double unit = 4.0 / 3.0 * pi;  // each sphere at its colour's density: 1 / unit and 5 / unit
+  params.material_density = {1.0 / unit, 5.0 / unit};
+  const MergeReport report = resolve_overlaps(p, params);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p.id[0], 10u);
+  EXPECT_EQ(p.color[0], 1);
+  EXPECT_EQ(report.n_mixed, 2u);
+  EXPECT_NEAR(p.radius[0], std::cbrt(7.0 / 5.0), 1e-15);
+  EXPECT_NEAR((p.position[0] - Vec3(1.5, 0, 0)).norm(), 0.0, 1e-14);  // the centre of mass
+  ASSERT_EQ(report.events.size(), 2u);
+  EXPECT_EQ(report.events[0].survivor, 10u);
+  EXPECT_EQ(report.events[0].absorbed, 11u);
+  EXPECT_EQ(report.events[1].survivor, 10u);
+  EXPECT_EQ(report.events[1].absorbed, 12u);
+  const Drift d = drift(before, totals(p));
+  EXPECT_LT(d.mass, 1e-15);
 }
 
-TEST(ResolveOverlaps, RejectsDuplicateIdsAndBadCounts) {
+TEST(ResolveOverlaps, AlikeOnlyLeavesOverlapsBetweenColoursAndOrigins) {
+  // Four spheres in a row 1.5 apart: colours 0, 0, 1, 1 and origins 7, 7, 7, 9. Only the first pair is
+  // alike (colour and origin), so it alone merges; the other overlaps are left for the caller.
+  ParticleSet p = make_set(4);
+  p.require({Field::color, Field::origin});
+  for (std::size_t k = 0; k < 4; ++k) {
+    p.mass[k] = 1.0;
+    p.radius[k] = 1.0;
+    p.position[k] = Vec3(1.5 * static_cast<double>(k), 0, 0);
+  }
+  p.color = {0, 0, 1, 1};
+  p.origin = {7, 7, 7, 9};
+  MergeParams params;
+  params.alike_only = true;
+  const MergeReport report = resolve_overlaps(p, params);
+  EXPECT_EQ(report.n_merges, 1u);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p.id[0], 0u);
+  EXPECT_EQ(p.mass[0], 2.0);
+  EXPECT_EQ(report.n_mixed, 0u);
+}
+
+TEST(ResolveOverlaps, WithoutAMaterialDensityTheVolumeIsKept) {
+  ParticleSet p = make_set(2);
+  p.require(Field::color);
+  p.mass = {8.0, 8.0};
+  p.radius = {1.0, 1.0};
+  p.position[1] = Vec3(1.0, 0, 0);
+  p.color = {3, 3};  // no density listed for colour 3
+  MergeParams params;
+  params.material_density = {1000.0};
+  const MergeReport report = resolve_overlaps(p, params);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(report.n_mixed, 0u);
+  EXPECT_EQ(p.color[0], 3);
+  EXPECT_NEAR(p.radius[0], std::cbrt(2.0), 1e-15);
+}
+
+TEST(ResolveOverlaps, RejectsDuplicateIdsAndBadMasses) {
   ParticleSet p = make_set(2);
   p.mass = {1.0, 1.0};
   p.id = {4, 4};
-  EXPECT_THROW(resolve_overlaps(p, 0), std::invalid_argument);
+  EXPECT_THROW(resolve_overlaps(p), std::invalid_argument);
   p.id = {4, 5};
-  EXPECT_THROW(resolve_overlaps(p, 3), std::invalid_argument);
   p.mass[1] = 0.0;
-  EXPECT_THROW(resolve_overlaps(p, 0), std::invalid_argument);
+  EXPECT_THROW(resolve_overlaps(p), std::invalid_argument);
 }
 
 }  // namespace
