@@ -380,6 +380,9 @@ SphImpactState sph_impact_sparse(const SphImpact& p, std::uint64_t seed) {
     s.smoothing_length[first_ejecta + k] = std::min(h_max, p.smoothing_factor * std::cbrt(mass / rho[k]));
   }
   s.time = p.age;
+  out.components.push_back({SphComponent::Kind::core, 0, out.n_core, true});
+  if (out.n_ejecta > 0)
+    out.components.push_back({SphComponent::Kind::spray, out.n_core, out.n_ejecta, false});
   return out;
 }
 

@@ -2,6 +2,7 @@
 // run, to test and benchmark the handoff without one. No I/O, no MPI.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -54,6 +55,17 @@ struct CoreShape {
   [[nodiscard]] bool contains(const Vec3& x) const noexcept { return level(x) < 0.0; }
 };
 
+/// One piece of the state: rows [first, first + count). `bound`: on a bound orbit about the core as a
+/// whole (two-body test of its centre of mass against the core's); the core itself is bound, the spray is
+/// not (some of its slow particles are, one by one).
+struct SphComponent {
+  enum class Kind : std::uint8_t { core, sheet, clump, group, spray };
+  Kind kind = Kind::core;
+  std::size_t first = 0;
+  std::size_t count = 0;
+  bool bound = false;
+};
+
 struct SphImpactState {
   SphState state;  // rows [0, n_core) the core, then the ejecta
   std::uint64_t n_core = 0;
@@ -62,6 +74,9 @@ struct SphImpactState {
   double spacing = 0.0;        // m: lattice spacing d; every particle has mass density * d^3
   double escape_speed = 0.0;   // m/s: sqrt(2 G M_core / R_eq), R_eq the core's equal-volume radius
   CoreShape shape;
+  /// What was made, for tests of the handoff: the core first, then the ejecta (the spray), every row in
+  /// exactly one, in row order; empty ones left out.
+  std::vector<SphComponent> components;
 };
 
 /// A deterministic function of (parameters, seed); the same on every machine. Construction:

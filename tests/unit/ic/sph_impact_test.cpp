@@ -333,6 +333,19 @@ TEST(SphImpact, MaterialsAndDamage) {
     }
 }
 
+TEST(SphImpact, ComponentsAreTheCoreThenTheSpray) {
+  const SphImpactState& s = small_impact();
+  ASSERT_EQ(s.components.size(), 2u);
+  EXPECT_EQ(s.components[0].kind, SphComponent::Kind::core);
+  EXPECT_EQ(s.components[0].first, 0u);
+  EXPECT_EQ(s.components[0].count, s.n_core);
+  EXPECT_TRUE(s.components[0].bound);
+  EXPECT_EQ(s.components[1].kind, SphComponent::Kind::spray);
+  EXPECT_EQ(s.components[1].first, s.n_core);
+  EXPECT_EQ(s.components[1].count, s.n_ejecta);
+  EXPECT_FALSE(s.components[1].bound);  // the slow curtain is partly bound, the jets are not
+}
+
 TEST(SphImpact, InvalidParametersNameTheKey) {
   SphImpact p;
   p.n = 10;
