@@ -122,6 +122,30 @@ bool SeparatedPoints::try_add(const Vec3& x) {
   return true;
 }
 
+double PointGrid::nearest(const Vec3& x) const {
+  double best = INFINITY;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = cells_.find(cell_key(x, cell_, dx, dy, dz));
+        if (it == cells_.end()) continue;
+        for (const Vec3& y : it->second) best = std::min(best, (x - y).squaredNorm());
+      }
+  return std::sqrt(best);
+}
+
+bool PointGrid::clear_of(const Vec3& x, double r) const {
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = cells_.find(cell_key(x, cell_, dx, dy, dz));
+        if (it == cells_.end()) continue;
+        for (const Vec3& y : it->second)
+          if ((x - y).squaredNorm() < r * r) return false;
+      }
+  return true;
+}
+
 std::vector<double> summation_density(std::span<const Vec3> points, double m, double h, std::span<const Vec3> at) {
   const double support = 2.0 * h;
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
@@ -219,7 +243,8 @@ std::pair<Vec3, Vec3> CraterFrame::launch_point(Rng& rng, double reach) const {
 
 std::vector<SprayParticle> draw_spray(const SphImpact& p, const CraterFrame& crater, const CoreMotion& motion,
                                       double d, double v_esc, std::uint64_t n_spray, std::uint64_t n_slow,
-                                      Rng& rng, const std::function<bool(const Vec3&)>& accept) {
+                                      bool slow_first, Rng& rng,
+                                      const std::function<bool(const Vec3&)>& accept) {
   struct Jet {
     Vec3 axis;
     double half_angle;
@@ -240,7 +265,7 @@ std::vector<SprayParticle> draw_spray(const SphImpact& p, const CraterFrame& cra
   spray.reserve(n_spray);
   const std::uint64_t n_fast = n_spray - n_slow;
   for (std::uint64_t e = 0; e < n_spray; ++e) {
-    const bool slow = e >= n_fast;
+    const bool slow = slow_first ? e < n_slow : e >= n_fast;
     Vec3 launch, direction, x;
     double speed = 0.0;
     for (int attempt = 0;; ++attempt) {
@@ -270,6 +295,8 @@ std::vector<SprayParticle> draw_spray(const SphImpact& p, const CraterFrame& cra
     const bool impactor = rng.uniform() < 0.3;
     spray.push_back({x, motion.at(launch) + speed * direction, impactor});
   }
+  if (slow_first)
+    std::rotate(spray.begin(), spray.begin() + static_cast<std::ptrdiff_t>(n_slow), spray.end());
   return spray;
 }
 
@@ -291,7 +318,7 @@ double CoreShape::level(const Vec3& x) const noexcept {
 
 namespace {
 
-/// sph_impact() steps 1-6.
+/// The sparse style: sph_impact() steps 1-6 of its first list.
 SphImpactState sph_impact_sparse(const SphImpact& p, std::uint64_t seed) {
   using namespace detail;
   SphImpactState out;
@@ -360,7 +387,7 @@ SphImpactState sph_impact_sparse(const SphImpact& p, std::uint64_t seed) {
   };
   const std::size_t first_ejecta = s.position.size();
   for (const SprayParticle& e :
-       draw_spray(p, crater, motion, d, v_esc, out.n_ejecta, out.n_slow, ejecta_rng, accept)) {
+       draw_spray(p, crater, motion, d, v_esc, out.n_ejecta, out.n_slow, false, ejecta_rng, accept)) {
     s.position.push_back(e.position);
     s.velocity.push_back(e.velocity);
     s.mass.push_back(mass);
@@ -406,7 +433,13 @@ SphImpactState sph_impact(const SphImpact& p, std::uint64_t seed) {
   require_parameter(p.age > 0.0 && std::isfinite(p.age), "age", "> 0", p.age);
   require_parameter(p.smoothing_factor >= 1.2 && p.smoothing_factor <= 2.0, "smoothing_factor", "in [1.2, 2]",
                     p.smoothing_factor);
-  return sph_impact_sparse(p, seed);
+  switch (p.style) {
+    case SphImpactStyle::sparse:
+      return sph_impact_sparse(p, seed);
+    case SphImpactStyle::coherent:
+      return detail::sph_impact_coherent(p, seed);
+  }
+  throw ConfigError("sph_impact.style must be sparse or coherent.");
 }
 
 }  // namespace gravel::ic

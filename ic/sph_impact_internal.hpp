@@ -1,6 +1,5 @@
-// ic (internal): the pieces of sph_impact that another style of end state can share — the shape and the
-// core's lattice, random directions, hash grids, the crater's frame, the sparse spray of ejecta. Only
-// ic/sph_impact*.cpp use it.
+// ic (internal): what the two styles of sph_impact share — the shape and the core's lattice, random
+// directions, hash grids, the crater's frame, the sparse spray of ejecta. Only ic/sph_impact*.cpp use it.
 #pragma once
 
 #include <cstdint>
@@ -51,6 +50,22 @@ class SeparatedPoints {
   std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
 };
 
+/// Points in a hash grid of cell edge `cell`, asked for the distance to the nearest of them.
+class PointGrid {
+ public:
+  explicit PointGrid(double cell) : cell_(cell) {}
+  void add(const Vec3& x) { cells_[cell_key(x, cell_)].push_back(x); }
+  /// Distance from x to the nearest point: exact if below the cell edge, else some value >= it (infinity
+  /// if no point is in the 27 cells around x).
+  [[nodiscard]] double nearest(const Vec3& x) const;
+  /// No point closer to x than r (r at most the cell edge); stops at the first one found.
+  [[nodiscard]] bool clear_of(const Vec3& x, double r) const;
+
+ private:
+  double cell_;
+  std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
+};
+
 /// SPH summation density rho(x) = sum_j m W(|x - x_j|, h) at each of `at`, over all `points` (each of
 /// mass m), with the cubic spline kernel of support 2 h (Monaghan 1992), W(0) = 1 / (pi h^3).
 std::vector<double> summation_density(std::span<const Vec3> points, double m, double h,
@@ -94,11 +109,15 @@ struct SprayParticle {
 };
 
 /// The sparse style's ejecta, sph_impact() steps 3-5: n_spray - n_slow in the jets, then n_slow in the
-/// curtain, all drawn from `rng`. A drawn position is kept if accept(x) (which records it), else redrawn;
+/// curtain, all drawn from `rng` (the curtain first if `slow_first`: it has the least room, by the crater;
+/// the rows stay jets first). A drawn position is kept if accept(x) (which records it), else redrawn;
 /// ConfigError after kMaxEjectaAttempts redraws.
 std::vector<SprayParticle> draw_spray(const SphImpact& p, const CraterFrame& crater, const CoreMotion& motion,
                                       double spacing, double escape_speed, std::uint64_t n_spray,
-                                      std::uint64_t n_slow, Rng& rng,
+                                      std::uint64_t n_slow, bool slow_first, Rng& rng,
                                       const std::function<bool(const Vec3&)>& accept);
+
+/// The coherent style (sph_impact() with style coherent); the checks common to both styles are done.
+SphImpactState sph_impact_coherent(const SphImpact& parameters, std::uint64_t seed);
 
 }  // namespace gravel::ic::detail

@@ -11,21 +11,44 @@
 
 namespace gravel::ic {
 
-/// Material ids of the synthetic state (miluphcuda numbers its materials from 0).
-inline constexpr std::int32_t kTargetMaterial = 0;
-inline constexpr std::int32_t kImpactorMaterial = 1;
+/// Material ids of the synthetic state (miluphcuda numbers its materials from 0). The sparse style has
+/// only the first two; the coherent style gives the target an iron inner core.
+inline constexpr std::int32_t kTargetMaterial = 0;    // basalt: the target's mantle
+inline constexpr std::int32_t kImpactorMaterial = 1;  // the impactor: lines the crater, ~30 % of the ejecta
+inline constexpr std::int32_t kIronMaterial = 2;      // the target's inner core (coherent style)
+
+/// sparse: ejecta all isolated particles, one density, equal masses — the first generator, kept bit for bit.
+/// coherent: what real end states hold and the handoff must cope with — three materials, unequal masses,
+/// a compressed and damaged core, ejecta sheets at material density that touch the core, bound clumps,
+/// small coherent groups, and a sparse spray like the sparse style's ejecta.
+enum class SphImpactStyle : std::uint8_t { sparse, coherent };
 
 struct SphImpact {
   std::uint64_t n = 400000;            // SPH particles, core and ejecta
   double core_radius = 25e3;           // m: radius of the undeformed core sphere
-  double density = 2700.0;             // kg/m^3: mean SPH density (basalt)
-  double ejecta_fraction = 0.05;       // share of the particles in the ejecta, [0, 0.5]
-  double slow_ejecta_fraction = 0.1;   // share of the ejecta that is slow, near the surface, [0, 1]
+  double density = 2700.0;             // kg/m^3: basalt (sparse: mean SPH density; coherent: material 0)
+  double ejecta_fraction = 0.05;       // share of the particles in the ejecta (coherent: spray), [0, 0.5]
+  double slow_ejecta_fraction = 0.1;   // share of the ejecta (coherent: of the spray) that is slow, [0, 1]
   double max_ejecta_speed = 1000.0;    // m/s: fastest ejecta (> 3 escape speeds)
   double spin_period = 6.0 * 3600.0;   // s: rigid rotation of the core; 0 = none
   double expansion_speed = 1.0;        // m/s: radial expansion speed at the core radius, >= 0
   double age = 120.0;                  // s since the impact: how far the ejecta have flown
   double smoothing_factor = 1.5;       // smoothing length / lattice spacing, [1.2, 2]
+
+  SphImpactStyle style = SphImpactStyle::sparse;
+  // The coherent style only (the sparse style ignores them):
+  double impactor_density = 1800.0;    // kg/m^3: reference density of material 1
+  double iron_density = 7800.0;        // kg/m^3: reference density of material 2
+  double iron_core_fraction = 0.35;    // iron where |x| < this x the surface radius along x, [0, 0.6]
+  double compression = 0.1;            // central overdensity: x (1 + compression (1 - (r/r_s)^2)), [0, 0.5]
+  double mass_spread = 0.2;            // mass rho0 d^3 (1 + mass_spread u), u uniform in [-0.5, 0.5], [0, 1)
+  double sheet_fraction = 0.2;         // share of the particles in the ejecta sheets, [0, 0.4]
+  std::uint32_t n_sheets = 3;          // [1, 8]
+  std::uint32_t sheet_layers = 3;      // particle layers across a sheet, [2, 4]
+  double sheet_root_speed = 1.3;       // slowest speed / escape speed at the point nearest the core, [1.1, 3]
+  double sheet_tip_speed = 4.0;        // fastest sheet speed / escape_speed, > sheet_root_speed
+  double clump_fraction = 0.03;        // share of the particles in each of the three clumps, [0, 0.08]
+  std::uint32_t n_groups = 40;         // small coherent groups of 3-40 particles, [0, 200]
 };
 
 /// The core's surface: the sphere of radius R deformed by low-order zonal harmonics about random axes,
@@ -67,19 +90,21 @@ struct SphComponent {
 };
 
 struct SphImpactState {
-  SphState state;  // rows [0, n_core) the core, then the ejecta
+  SphState state;              // rows [0, n_core) the core, then the ejecta
   std::uint64_t n_core = 0;
-  std::uint64_t n_ejecta = 0;  // n_fast + n_slow
-  std::uint64_t n_slow = 0;    // the slow near-surface ejecta, rows [n - n_slow, n)
-  double spacing = 0.0;        // m: lattice spacing d; every particle has mass density * d^3
-  double escape_speed = 0.0;   // m/s: sqrt(2 G M_core / R_eq), R_eq the core's equal-volume radius
+  std::uint64_t n_ejecta = 0;  // n - n_core (sparse: n_fast + n_slow; coherent: everything but the core)
+  std::uint64_t n_slow = 0;    // the slow near-surface ejecta (coherent: of the spray), rows [n - n_slow, n)
+  double spacing = 0.0;        // m: lattice spacing d; a particle has mass about rho0(material) d^3
+  double escape_speed = 0.0;   // m/s: sqrt(2 G M_core / R_eq), R_eq = (3 n_core d^3 / (4 pi))^(1/3)
   CoreShape shape;
-  /// What was made, for tests of the handoff: the core first, then the ejecta (the spray), every row in
-  /// exactly one, in row order; empty ones left out.
+  /// The core first, then (coherent) the clumps (touching, near, far), the sheets, the groups, and the
+  /// spray last; every row in exactly one, in row order; empty ones left out. Sparse: the core, the spray.
   std::vector<SphComponent> components;
 };
 
-/// A deterministic function of (parameters, seed); the same on every machine. Construction:
+/// A deterministic function of (parameters, seed); the same on every machine.
+///
+/// The sparse style. Construction:
 ///  1. Shape: lobes and craters drawn from the seed (CoreShape).
 ///  2. Core: a simple cubic lattice of spacing d through the origin, the sites inside the shape; d is
 ///     adjusted (Newton on the count ~ V / d^3) until at least n_core = n - n_ejecta sites are inside, and
@@ -107,13 +132,65 @@ struct SphImpactState {
 ///     or closer than 1.3 d to an ejecta particle already placed — an SPH code keeps its particles about a
 ///     spacing apart, expanding ejecta spread further, and equal-volume spheres at rho0 (radius 0.62 d)
 ///     then do not overlap. The redraws thin out the slowest jet ejecta, which crowd near the crater (at
-///     the defaults ~14 % of the fast ones stay below 100 m/s instead of ~60 %). If 100000 redraws find no place, ConfigError (too many ejecta for the room
-///     that `age` gives them; the defaults leave ample room at every n).
+///     the defaults ~14 % of the fast ones stay below 100 m/s instead of ~60 %). If 100000 redraws find
+///     no place, ConfigError (too many ejecta for the room that `age` gives them; the defaults leave
+///     ample room at every n).
 ///  6. What an SPH code would report for the thinned ejecta: smoothing length at the cap h_max = 2 d that
 ///     SPH codes put on h (below the 2.5 d clearance), and density the SPH sum sum_j m W(r_ij, h_max)
 ///     over every particle (cubic spline, support 2 h_max) — below rho0, m W(0, h_max) = m / (pi h_max^3)
 ///     for an isolated one; then h = min(h_max, smoothing_factor (m / rho)^(1/3)).
-/// Throws ConfigError "sph_impact.<key> must be ..." for invalid parameters (n < 1000 among them).
+///
+/// The coherent style: the hard cases of real end states (a miluphcuda giant-collision state; a 200 km
+/// basalt target hit at 1 km/s handed off 28 % of its particles as ejecta, mostly in sheets). Below,
+/// rho0(k) is material k's reference density (density, impactor_density, iron_density), u a uniform
+/// deviate in [-0.5, 0.5], N a standard normal one; every particle but the spray's has mass
+/// rho0 d^3 (1 + mass_spread u) — an SPH code sets up equal volumes, so iron is ~3x heavier than basalt —
+/// and SPH density rho0 C (1 - 0.05 D) (1 + 0.01 N): the smooth local density, not mass / d^3; C = 1
+/// outside the core. Smoothing length f d (1 + 0.02 N). Construction:
+///  1. Shape as in the sparse style (the same draws, so the same shape for a seed).
+///  2. Counts: n_spray = ejecta_fraction n, the sheets sheet_fraction n (split evenly), each clump
+///     clump_fraction n, the groups' sizes drawn in [3, 40]; the core is the rest (at least 40 %).
+///  3. Core: the sparse style's lattice (spacing d for n_core sites) and velocities. Material: iron where
+///     |x| < iron_core_fraction r_s(x) (an interface inside the body), else impactor within 0.12 b_0 of the
+///     impact crater's bowl (a lining), else basalt. C = 1 + compression (1 - min(1, |x|^2 / r_s(x)^2));
+///     damage D = max(exp(-(|x - c_0| - b_0) / (0.3 R)), exp(-(r_s(x) - |x|) / (0.05 R))) clipped to [0, 1]
+///     — high at the bowl and at the outer surface. M_core, X_core, V_core: its mass, centre of mass and
+///     mean velocity; the ejecta's velocities below are relative to V_core.
+///  4. Clumps, lattice balls (spacing d, 0.1 d jitter) of clump_fraction n particles, in directions
+///     80-100 (touching), 125-150 (near) and 95-120 (far) degrees from the crater's normal, 120 degrees
+///     apart about it: the touching clump slid along its direction until its particles' least distance to
+///     a core particle is 0.9 d (a friends-of-friends at 1.5 d joins it to the core), the near one until it
+///     is 2.2 d (just beyond 1.5 d: a separate group, but close), the far one 0.3 R from the surface.
+///     Materials: touching half impactor, half basalt; near iron inside 0.6 of its radius, basalt around;
+///     far iron. Damage 0.5 + 0.5 (r / r_clump)^2. Velocity relative to the core: touching co-rotating plus
+///     0.1 of the two-body escape speed sqrt(2 G (M_core + m) / distance) outward (at most 0.8 of it in
+///     all), near 0.3 of it in a random direction, far 0.6 of it across the line of centres (a bound
+///     eccentric orbit); plus its own spin, period 3-6 h about a random axis.
+///  5. Sheets: n_sheets sectors of a cone about the crater's normal leaning 35-50 degrees from it, each
+///     half the azimuth 2 pi / n_sheets wide, rooted on a circle 2 d outside the crater's rim (moved out
+///     while the sector's middle line would drop into the bowl: the lobes raise or lower the surface about
+///     the rim by several spacings), starting 3 d below where that middle line meets the core (and 2 d
+///     lower at a time until some particle is within 1.2 d of the core); sheet_layers layers d apart
+///     across it, rows d apart along it and particles at least d apart along each row (0.06 d jitter), so
+///     the material-density spheres of neighbours overlap. A site is dropped if it is inside the core
+///     (level < -0.3 d or in the bowl's hollow), within 0.8 d of a core or touching-clump particle or
+///     within 2.5 d of anything else; the rows go on outward until the sheet has its share. So each
+///     sheet's root lies on the core's surface particles, 0.8-1.2 d from the nearest. The inner layer
+///     (toward the axis) is impactor, the others basalt; damage 1. Speed along the sheet's line, growing
+///     linearly from v_root = sheet_root_speed sqrt(2 G M_core / r_min) at its lowest row (r_min its
+///     least distance to X_core: every particle unbound) to max(sheet_tip_speed v_esc, 1.5 v_root) at its
+///     tip — homologous, as if each row had left a common virtual origin below the root at one time.
+///  6. Groups (n_groups): each the lattice sites nearest a point, 3-40 of them, launched like the fast
+///     spray (within 0.7 rim radii of the axis, within 30 degrees of the normal, the spray's speed law,
+///     flight 0.5-1 age), redrawn unless all its particles are 2.5 d from the surface and from everything
+///     placed and its speed is above 1.3 two-body escape speeds; spin of period 0.5-2 h; 30 % of the groups
+///     impactor, the rest basalt; damage 1.
+///  7. Spray: the sparse style's fast jets and slow curtain (steps 3-5) with n_spray particles (the
+///     curtain drawn first: near the crater the sheets and groups leave it the least room), kept 2.5 d
+///     from everything coherent as well, mass rho0 d^3 (1 + mass_spread u), and step 6's summation
+///     density over every particle, the masses as they are.
+/// escape_speed uses M_core as it is. Throws ConfigError "sph_impact.<key> must be ..." for invalid
+/// parameters (n < 1000 among them; n < 10000 in the coherent style).
 [[nodiscard]] SphImpactState sph_impact(const SphImpact& parameters, std::uint64_t seed);
 
 }  // namespace gravel::ic
