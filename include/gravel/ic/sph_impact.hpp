@@ -143,10 +143,10 @@ struct SphImpactState {
 /// The coherent style: the hard cases of real end states (a miluphcuda giant-collision state; a 200 km
 /// basalt target hit at 1 km/s handed off 28 % of its particles as ejecta, mostly in sheets). Below,
 /// rho0(k) is material k's reference density (density, impactor_density, iron_density), u a uniform
-/// deviate in [-0.5, 0.5], N a standard normal one; every particle but the spray's has mass
-/// rho0 d^3 (1 + mass_spread u) — an SPH code sets up equal volumes, so iron is ~3x heavier than basalt —
-/// and SPH density rho0 C (1 - 0.05 D) (1 + 0.01 N): the smooth local density, not mass / d^3; C = 1
-/// outside the core. Smoothing length f d (1 + 0.02 N). Construction:
+/// deviate in [-0.5, 0.5], N a standard normal one. Every particle has mass rho0 d^3 (1 + mass_spread u)
+/// — an SPH code sets up equal volumes, so iron is ~3x heavier than basalt — and all but the spray's
+/// have SPH density rho0 C (1 - 0.05 D) (1 + 0.01 N), the smooth local density, not mass / d^3 (C = 1
+/// outside the core), and smoothing length f d (1 + 0.02 N). Construction:
 ///  1. Shape as in the sparse style (the same draws, so the same shape for a seed).
 ///  2. Counts: n_spray = ejecta_fraction n, the sheets sheet_fraction n (split evenly), each clump
 ///     clump_fraction n, the groups' sizes drawn in [3, 40]; the core is the rest (at least 40 %).
@@ -175,7 +175,7 @@ struct SphImpactState {
 ///     the material-density spheres of neighbours overlap. A site is dropped if it is inside the core
 ///     (level < -0.3 d or in the bowl's hollow), within 0.8 d of a core or touching-clump particle or
 ///     within 2.5 d of anything else; the rows go on outward until the sheet has its share. So each
-///     sheet's root lies on the core's surface particles, 0.8-1.2 d from the nearest. The inner layer
+///     sheet's root lies on the core's surface particles, its nearest 0.8-1.2 d from them. The inner layer
 ///     (toward the axis) is impactor, the others basalt; damage 1. Speed along the sheet's line, growing
 ///     linearly from v_root = sheet_root_speed sqrt(2 G M_core / r_min) at its lowest row (r_min its
 ///     least distance to X_core: every particle unbound) to max(sheet_tip_speed v_esc, 1.5 v_root) at its
@@ -187,8 +187,8 @@ struct SphImpactState {
 ///     impactor, the rest basalt; damage 1.
 ///  7. Spray: the sparse style's fast jets and slow curtain (steps 3-5) with n_spray particles (the
 ///     curtain drawn first: near the crater the sheets and groups leave it the least room), kept 2.5 d
-///     from everything coherent as well, mass rho0 d^3 (1 + mass_spread u), and step 6's summation
-///     density over every particle, the masses as they are.
+///     from everything coherent as well, and step 6's summation density over every particle, the masses
+///     as they are.
 /// escape_speed uses M_core as it is. Throws ConfigError "sph_impact.<key> must be ..." for invalid
 /// parameters (n < 1000 among them; n < 10000 in the coherent style).
 [[nodiscard]] SphImpactState sph_impact(const SphImpact& parameters, std::uint64_t seed);
