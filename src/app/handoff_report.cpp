@@ -16,6 +16,7 @@ void add_handoff_report(BenchReport& out, const handoff::PipelineReport& r) {
   out.add("n_thinned", r.n_thinned).add("n_merges", r.n_merges);
   out.add("n_pushed", r.n_pushed).add("n_shrunk", r.n_shrunk);
   out.add("n_dropped_fragment", r.n_dropped_fragment).add("n_dropped_spray", r.n_dropped_spray);
+  out.add("n_shifted_fragments", r.n_shifted_fragments);
   out.add("target_mass", r.target_mass);
   out.add("n_overlaps", r.n_overlaps).add("min_gap", r.min_gap);
   out.add("min_radius", r.min_radius).add("max_radius", r.max_radius).add("sphere_radius", r.sphere_radius);

@@ -35,6 +35,7 @@ constexpr std::size_t kMinFragmentSpheres = 4;
 constexpr double kCountTolerance = 0.005;  // relative, of n_out (or n_core)
 constexpr int kMaxSizings = 6;
 constexpr std::int32_t kMaxMaterial = 65535;
+constexpr double kMaxShapeVolume = 2.0;  // a fragment's shape over its SPH volume sum m / rho
 
 double median(std::vector<double> values) {
   const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
@@ -54,6 +55,7 @@ struct Fragment {
   double bounding_radius = 0.0;  // m: the shape lies within this of `centre`
   bool spray = false;            // made spray (cannot be shaped, or too few spheres)
   ParticleSet spheres;           // the current sizing's carve, then the kept spheres
+  Vec3 shift = Vec3::Zero();     // m: the kept spheres moved by this to hold the centre of mass
 };
 
 /// Material ids in [0, kMaxMaterial], named in one sentence otherwise.
@@ -109,9 +111,15 @@ void shape_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& 
   shape_params.volume = f.sph_volume;
   try {
     f.shape.emplace(Shape::build(points, shape_params));
+    // A few points that the one-component alpha spans with a wide alpha (a short chain) give a blob of
+    // several times their volume: no shape of them.
+    if (!f.group.is_core && !(f.shape->volume() < kMaxShapeVolume * f.sph_volume))
+      throw PhysicsError("its shape holds " + format_double(f.shape->volume() / f.sph_volume) +
+                         " times the particles' volume sum m / rho (more than " + format_double(kMaxShapeVolume) + ")");
   } catch (const PhysicsError& e) {
     if (f.group.is_core) throw;
     f.spray = true;
+    f.shape.reset();
     report.notes.push_back("fragment of " + std::to_string(f.group.rows.size()) + " SPH particles (first row " +
                            std::to_string(f.group.label()) + ") cannot be shaped, made spray: " + e.what());
     return;
@@ -231,6 +239,33 @@ class ResampledIndex {
     for (std::uint32_t f = 0; f < fragments_.size(); ++f)
       if (!fragments_[f].spray) fragments_[f].spheres.erase_if(remove[f]);
   }
+  /// True if fragment f's kept spheres, moved by `shift`, overlap no kept sphere of another fragment and
+  /// none of `spray`.
+  [[nodiscard]] bool fits(std::uint32_t f, const Vec3& shift, const ParticleSet& spray) const {
+    std::vector<std::pair<std::uint32_t, double>> found;
+    for (std::uint32_t q = 0; q < centre_.size(); ++q) {
+      if (owner_[q].first != f || !kept_[q]) continue;
+      const Vec3 x = centre_[q] + shift;
+      const double r = radius(q);
+      visit(x, r + r_max_, found);
+      for (const auto& [o, unused] : found) {
+        if (owner_[o].first == f || !kept_[o]) continue;
+        const double reach = r + radius(o);
+        if ((centre_[o] - x).squaredNorm() < reach * reach) return false;
+      }
+      for (std::size_t i = 0; i < spray.size(); ++i) {
+        const double reach = r + spray.radius[i];
+        if ((spray.position[i] - x).squaredNorm() < reach * reach) return false;
+      }
+    }
+    return true;
+  }
+  /// Moves fragment f's spheres in the index by `shift`.
+  void translate(std::uint32_t f, const Vec3& shift) {
+    for (std::uint32_t q = 0; q < centre_.size(); ++q)
+      if (owner_[q].first == f) centre_[q] += shift;
+    tree_.emplace(3, cloud_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  }
   void forget(std::uint32_t f) {
     for (std::uint32_t q = 0; q < centre_.size(); ++q)
       if (owner_[q].first == f) kept_[q] = 0;
@@ -282,6 +317,7 @@ struct Assembly {
   Spray spray;
   std::size_t n_resampled = 0, n_core = 0;
   std::size_t n_dropped_fragment = 0, n_dropped_spray = 0;
+  std::size_t n_shifted = 0;  // fragments moved to hold their centre of mass
   double target_mass = 0.0;
 };
 
@@ -291,6 +327,7 @@ Assembly assemble(const ic::SphState& sph, const Groups& groups, std::vector<Fra
   Assembly a;
   for (Fragment& f : fragments) {
     if (f.spray) continue;
+    f.shift = Vec3::Zero();
     f.spheres = packing.carve(*f.shape, length / f.scale, f.centre, f.offset);
     if (f.scale != 1.0)
       for (std::size_t k = 0; k < f.spheres.size(); ++k) {
@@ -342,23 +379,38 @@ Assembly assemble(const ic::SphState& sph, const Groups& groups, std::vector<Fra
     for (std::uint32_t f = 0; f < fragments.size(); ++f) changed |= too_small(f, "beside the spray");
     if (changed) continue;
     // A fragment whose spheres cannot hold its centre of mass without moving mass across it (the mass
-    // placement's correction limited: a small or thin one) is spray too.
+    // placement's correction limited: a small or thin one, a few spheres whose centroid is off the SPH
+    // centre of mass) is moved, as a whole, by what is left, if it then overlaps nothing; else it is spray.
     for (std::uint32_t f = 1; f < fragments.size(); ++f) {
-      if (fragments[f].spray) continue;
+      Fragment& frag = fragments[f];
+      if (frag.spray || frag.shift != Vec3::Zero()) continue;
       const ParticleSet kept = index.kept_set(f);
-      if (!place_masses(sph, fragments[f].group, kept.position, kept.radius, mass_params(params)).limited) continue;
-      fragments[f].spray = true;
+      const PlacedMasses placed = place_masses(sph, frag.group, kept.position, kept.radius, mass_params(params));
+      if (!placed.limited) continue;
+      Vec3 centre = Vec3::Zero();
+      for (std::size_t k = 0; k < kept.size(); ++k) centre += placed.mass[k] * kept.position[k];
+      const Vec3 shift = frag.group.position - centre / frag.group.mass;
+      if (index.fits(f, shift, a.spray.spheres)) {
+        frag.shift = shift;
+        index.translate(f, shift);
+        ++a.n_shifted;
+        continue;
+      }
+      frag.spray = true;
       index.forget(f);
       changed = true;
-      report.notes.push_back("fragment of " + std::to_string(fragments[f].group.rows.size()) +
-                             " SPH particles (first row " + std::to_string(fragments[f].group.label()) +
-                             "): its spheres cannot hold its centre of mass, made spray");
+      report.notes.push_back("fragment of " + std::to_string(frag.group.rows.size()) + " SPH particles (first row " +
+                             std::to_string(frag.group.label()) + "): its spheres cannot hold its centre of mass, " +
+                             "made spray");
     }
     if (!changed) break;
   }
   index.apply();
-  for (const Fragment& f : fragments)
-    if (!f.spray) a.n_resampled += f.spheres.size();
+  for (Fragment& f : fragments) {
+    if (f.spray) continue;
+    for (Vec3& x : f.spheres.position) x += f.shift;
+    a.n_resampled += f.spheres.size();
+  }
   a.n_core = fragments.front().spheres.size();
   return a;
 }
@@ -525,6 +577,7 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
     report.max_mass_correction = std::max(report.max_mass_correction, placed.max_correction);
   }
   report.n_dropped_fragment = assembly.n_dropped_fragment;
+  report.n_shifted_fragments = assembly.n_shifted;
   report.n_dropped_spray = assembly.n_dropped_spray;
   report.target_mass = assembly.target_mass;
   report.sphere_radius = length * std::cbrt(packing.mean_sphere_volume() / (4.0 / 3.0 * std::numbers::pi));
@@ -561,6 +614,17 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
   for (const Fragment& f : fragments) report.n_fallback_fragments += f.spray;
   report.n_out = out.size();
   report.n_ejecta = report.n_fragment + report.n_spray;
+  {
+    double spray_mass = 0.0, total_mass = 0.0;
+    for (const double m : out.mass) total_mass += m;
+    for (const double m : spray.spheres.mass) spray_mass += m;
+    const double particle_share = static_cast<double>(report.n_spray) / static_cast<double>(report.n_out);
+    if (particle_share > 2.0 * spray_mass / total_mass && particle_share > 0.25)
+      report.notes.push_back("the spray takes " + format_double(100.0 * particle_share) + " % of the particles for " +
+                             format_double(100.0 * spray_mass / total_mass) +
+                             " % of the mass: its isolated particles cannot be thinned (only groups are); the "
+                             "core has " + std::to_string(report.n_core) + " spheres, raise n_out for more");
+  }
 
   // 6. Verify against the input.
   clock.reset();

@@ -89,6 +89,7 @@ struct PipelineReport {
   std::size_t n_shrunk = 0;             // spray spheres shrunk to touch another group's or material's
   std::size_t n_dropped_fragment = 0;   // resampled spheres left out: they overlapped an earlier fragment's
   std::size_t n_dropped_spray = 0;      // resampled spheres left out: they overlapped a spray sphere
+  std::size_t n_shifted_fragments = 0;  // fragments moved as a whole to hold their SPH centre of mass
   double target_mass = 0.0;             // kg: the thinning target (0: not thinned)
   std::size_t n_overlaps = 0;     // overlapping pairs in the output (|x_i - x_j| < R_i + R_j): must be 0
   double min_gap = std::numeric_limits<double>::infinity();  // m, smallest surface gap of the output
@@ -156,7 +157,8 @@ struct PipelineResult {
 ///     that cannot be shaped becomes spray (noted);
 ///  3. one packing (hcp, random or settled) carved into every shape at one sphere size, sized so that the
 ///     output has n_out particles; a fragment's spheres that overlap an earlier (heavier) fragment's are
-///     left out, and a fragment left with fewer than 4 spheres becomes spray;
+///     left out, and a fragment left with fewer than 4 spheres becomes spray; one whose spheres cannot hold
+///     its centre of mass by their masses alone is moved by what is left, or made spray if it then overlaps;
 ///  4. the spray (spray.hpp), thinned if params.thin says so; resampled spheres that overlap a spray
 ///     sphere are left out;
 ///  5. per fragment: materials and masses from its SPH particles (mass_placement.hpp: each material's

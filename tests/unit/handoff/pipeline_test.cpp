@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "gravel/core/error.hpp"
@@ -42,7 +44,9 @@ void expect_acceptance(const HandoffFigures& f, bool check_density = true) {
   EXPECT_LE(f.angular_momentum_com_rel_error, 1e-10);
   EXPECT_LE(f.ks_speed, ks_limit);
   EXPECT_LE(f.max_material_ks, ks_limit);
-  if (check_density) EXPECT_LE(f.max_density_ratio, 3.0);
+  if (check_density) {
+    EXPECT_LE(f.max_density_ratio, 3.0);
+  }
   EXPECT_EQ(f.n_overlaps, 0u);
   EXPECT_LE(f.spectrum_top10_rel_error, 0.05);
   EXPECT_LE(f.fragments_mass_rel_error, 0.02);
@@ -222,6 +226,141 @@ TEST(Pipeline, SheetOnTheCoreIsResampledNotPouredIntoOneSphere) {
   EXPECT_LT(f.heaviest_sphere_fraction, 1e-3);
   EXPECT_GE(result.report.n_fragment_sph, n_sheet);
   expect_acceptance(f);
+}
+
+/// The coherent synthetic end states (ic::sph_impact, coherent style): sheets at material density rising
+/// from the core, bound clumps touching and nearly touching it, small coherent groups, sparse spray, three
+/// materials of different density, unequal masses, a compressed and damaged core. Before fragments were
+/// resampled, the sheets' spheres merged into bodies of 8 % of the mass each, and at 4e5 particles one was
+/// poured into a core sphere then 2,500 times denser than the median SPH particle, with the angular
+/// momentum about the centre of mass off by 6 %.
+struct Coherent {
+  ic::SphImpactState impact;
+  PipelineResult result;
+  HandoffFigures figures;
+};
+
+/// The coherent end state of n particles (computed once per n and seed: the tests share them).
+const ic::SphImpactState& coherent_state(std::uint64_t n, std::uint64_t seed) {
+  static std::map<std::pair<std::uint64_t, std::uint64_t>, ic::SphImpactState> states;
+  auto it = states.find({n, seed});
+  if (it == states.end()) {
+    ic::SphImpact parameters;
+    parameters.n = n;
+    parameters.style = ic::SphImpactStyle::coherent;
+    it = states.emplace(std::make_pair(n, seed), ic::sph_impact(parameters, seed)).first;
+  }
+  return it->second;
+}
+
+Coherent coherent_handoff(std::uint64_t n, std::int64_t n_out, std::uint64_t seed, const char* tag,
+                          SprayThinning thin = SprayThinning::automatic) {
+  Coherent c{coherent_state(n, seed), {}, {}};
+  PipelineParams params;
+  params.n_out = n_out;
+  params.thin = thin;
+  c.result = run_pipeline(c.impact.state, params);
+  c.figures = measure_handoff(c.impact.state, c.result.particles, default_link(c.impact.state));
+  print(tag, c.result.report, c.figures);
+  return c;
+}
+
+/// Every row's mass is in the output, attributed to the group it was in: the sheets, which a
+/// friends-of-friends links to the core but which are unbound, are fragments of their own, each output
+/// with its SPH mass.
+void expect_sheets_resampled(const Coherent& c) {
+  const auto& p = c.result.particles;
+  for (const ic::SphComponent& k : c.impact.components) {
+    if (k.kind != ic::SphComponent::Kind::sheet) continue;
+    double sph = 0.0, out = 0.0;
+    for (std::size_t i = k.first; i < k.first + k.count; ++i) sph += c.impact.state.mass[i];
+    // The output spheres whose origin row lies in the sheet.
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.origin[i] >= k.first && p.origin[i] < k.first + k.count) out += p.mass[i];
+    EXPECT_NEAR(out / sph, 1.0, 1e-9) << "sheet at row " << k.first;
+  }
+}
+
+TEST(CoherentPipeline, FiftyThousandSphParticlesToFiftyThousandSpheres) {
+  const Coherent c = coherent_handoff(50000, 50000, 1, "coherent 5e4 -> 5e4");
+  expect_acceptance(c.figures);
+  expect_sheets_resampled(c);
+  EXPECT_LT(c.figures.heaviest_sphere_fraction, 1e-3);
+  EXPECT_GE(c.result.report.n_fragments, 4u);  // three sheets, the near and the far clump, groups
+  EXPECT_NEAR(static_cast<double>(c.result.report.n_out), 50000.0, 0.01 * 50000.0);
+}
+
+TEST(CoherentPipeline, FourHundredThousandSphParticlesToFiftyThousandSpheres) {
+  const Coherent c = coherent_handoff(400000, 50000, 2, "coherent 4e5 -> 5e4");
+  expect_acceptance(c.figures);
+  expect_sheets_resampled(c);
+  EXPECT_LT(c.figures.heaviest_sphere_fraction, 1e-3);
+  EXPECT_GT(c.result.report.n_thinned, 0u);  // the spray thinned to the resampled spheres' mass
+  EXPECT_NEAR(static_cast<double>(c.result.report.n_out), 50000.0, 0.01 * 50000.0);
+}
+
+TEST(CoherentPipeline, NOutBelowTheSprayCountIsMetByThinning) {
+  // 18,000 spray particles (the sparse spray, groups that carve too few spheres) and n_out 15,000: only
+  // thinning within the groups can fit them.
+  const Coherent c = coherent_handoff(400000, 15000, 2, "coherent 4e5 -> 1.5e4");
+  ASSERT_LT(15000u, c.result.report.n_spray_sph);
+  EXPECT_GT(c.result.report.n_thinned, 0u);
+  expect_acceptance(c.figures);
+  expect_sheets_resampled(c);
+  EXPECT_NEAR(static_cast<double>(c.result.report.n_out), 15000.0, 0.01 * 15000.0);
+  // Never thinning, the same n_out is refused in one sentence naming the key.
+  PipelineParams params;
+  params.n_out = 15000;
+  params.thin = SprayThinning::never;
+  try {
+    (void)run_pipeline(c.impact.state, params);
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("handoff.spray.thin"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Pipeline, AGroupThatCannotBeShapedIsSprayAndNoted) {
+  // A core, and far from it a flat square of 16 particles at material density: a group of more than
+  // min_fragment_sph particles whose points all lie in one plane, so no alpha shape.
+  ic::SphState s;
+  Rng rng(9);
+  const double d = 100.0;
+  add_ball(s, Vec3::Zero(), 12 * d, d, 2700.0, 0, Vec3::Zero(), Vec3(0, 0, 1e-4), rng);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      s.position.push_back(Vec3(40 * d + i * d, j * d, 0.0));
+      s.velocity.push_back(Vec3(20.0, 0, 0));
+      s.mass.push_back(2700.0 * d * d * d);
+      s.density.push_back(2700.0);
+      s.smoothing_length.push_back(1.5 * d);
+      s.material.push_back(0);
+    }
+  PipelineParams params;
+  params.n_out = 8000;
+  const PipelineResult result = run_pipeline(s, params);
+  const HandoffFigures f = measure_handoff(s, result.particles, default_link(s));
+  print("flat group", result.report, f);
+  EXPECT_EQ(result.report.n_fragments, 0u);
+  EXPECT_EQ(result.report.n_spray_sph, 16u);
+  ASSERT_EQ(result.report.notes.size(), 1u);
+  EXPECT_NE(result.report.notes[0].find("cannot be shaped"), std::string::npos) << result.report.notes[0];
+  expect_acceptance(f);
+}
+
+TEST(Pipeline, AMaterialIdOutOfRangeIsRefusedNamingTheParticle) {
+  ic::SphImpact parameters;
+  parameters.n = 2000;
+  auto impact = ic::sph_impact(parameters, 3);
+  impact.state.material[17] = -2;
+  PipelineParams params;
+  params.n_out = 500;
+  try {
+    (void)run_pipeline(impact.state, params);
+    ADD_FAILURE() << "no ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("SPH particle 17"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
