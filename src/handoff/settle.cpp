@@ -178,14 +178,28 @@ std::vector<std::array<std::uint32_t, 2>> close_pairs(const std::vector<Vec3>& x
 }
 
 /// Removes the overlaps of unit spheres left at rest by pushing each overlapping pair apart along its line
-/// of centres, each by half its overlap (and 1e-9 more), in Gauss-Seidel sweeps until none is left (the
-/// overlaps are ~1 % of a radius, so the pairs within 2.1 radii are all that can meet). Returns the
-/// sweeps, or -1 if some overlap is left after max_sweeps. Unlike scaling the whole ball by the worst
-/// overlap (a force chain squeezed ~5x the mean), this moves grains by about their own overlaps, so phi is
-/// that of the contact network unloaded.
-int push_apart(std::vector<Vec3>& x, int max_sweeps) {
-  const auto pairs = close_pairs(x, 2.1);
+/// of centres, each by half its overlap (and 1e-9 more), in Gauss-Seidel sweeps until a sweep finds none.
+/// The pairs come from a Verlet list of reach 2 + 2 kPushMargin, rebuilt whenever a sphere has moved
+/// kPushMargin from where it was at the last build: a pair not in the list is then still at least 2 apart,
+/// so a sweep that finds no overlap in the list leaves none at all. (The push moves grains by far more
+/// than their own overlaps: unloading a ball of ~2 % overlaps dilates it, and a sphere near the surface
+/// moves by the sum of the strains below it, ~0.01 R_out. With a list built once, of reach 2.1, the pairs
+/// that closed in from beyond it were never seen, and the whole ball was scaled for them: by 1.017 at
+/// 9,000 spheres and 1.067 at 18,000, which was phi falling with size.) Returns the sweeps, or -1 if an
+/// overlap is left after max_sweeps; `rebuilds` counts the lists built.
+int push_apart(std::vector<Vec3>& x, int max_sweeps, int& rebuilds) {
+  constexpr double kPushMargin = 0.05;
+  std::vector<std::array<std::uint32_t, 2>> pairs;
+  std::vector<Vec3> reference;
+  bool stale = true;
+  rebuilds = 0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
+    if (stale) {
+      pairs = close_pairs(x, 2.0 + 2.0 * kPushMargin);
+      reference = x;
+      stale = false;
+      ++rebuilds;
+    }
     bool moved = false;
     for (const auto& [i, j] : pairs) {
       const Vec3 d = x[j] - x[i];
@@ -196,7 +210,8 @@ int push_apart(std::vector<Vec3>& x, int max_sweeps) {
       x[j] += push;
       moved = true;
     }
-    if (!moved) return sweep;
+    for (std::size_t i = 0; i < x.size() && !stale; ++i) stale = (x[i] - reference[i]).squaredNorm() >= kPushMargin * kPushMargin;
+    if (!moved && !stale) return sweep;
   }
   return -1;
 }
@@ -281,7 +296,8 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
   // of radius 1 overlapping by x are 2 - x apart, and a scaling of 2 / (2 - x) (and a hair more against
   // rounding) separates the worst pair and so every pair.
   report.rest_overlap = std::max(0.0, -min_gap(p.position, p.radius));
-  report.push_sweeps = push_apart(p.position, 10000);
+  const std::vector<Vec3> at_rest = p.position;
+  report.push_sweeps = push_apart(p.position, 10000, report.push_lists);
   for (int attempt = 0; attempt < 4; ++attempt) {
     const double gap = min_gap(p.position, p.radius);
     if (gap >= 0.0) break;
@@ -314,10 +330,13 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
 
   report.outer_radius = std::cbrt(2.0) * distance[order[n / 2]];
   report.interior_radius = std::max(0.0, report.outer_radius - kSettleSkin);
-  double inside = 0.0;
-  for (std::size_t k = 0; k < n; ++k) inside += sphere_in_ball(1.0, report.interior_radius, ball.position[k].norm());
-  report.interior_packing_fraction =
-      report.interior_radius > 0.0 ? inside / (4.0 / 3.0 * pi * std::pow(report.interior_radius, 3)) : 0.0;
+  auto interior_fraction = [&](const std::vector<Vec3>& x) {
+    double inside = 0.0;
+    for (const Vec3& q : x) inside += sphere_in_ball(1.0, report.interior_radius, q.norm());
+    return report.interior_radius > 0.0 ? inside / (4.0 / 3.0 * pi * std::pow(report.interior_radius, 3)) : 0.0;
+  };
+  report.interior_packing_fraction = interior_fraction(ball.position);
+  report.rest_packing_fraction = interior_fraction(at_rest);
   report.seconds = clock.seconds();
   out.particles = std::move(ball);
   return out;

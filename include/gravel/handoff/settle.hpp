@@ -38,11 +38,14 @@ struct SettleReport {
   double largest_overlap = 0.0;       // / radius, over every step
   double rest_overlap = 0.0;          // / radius: the largest overlap at rest
   int push_sweeps = 0;                // sweeps that pushed the overlapping pairs apart (-1: did not finish)
+  int push_lists = 0;                 // pair lists the push built (a new one when a sphere moved 0.05)
   double expansion = 1.0;             // a position scaling after that if overlaps were left (1: none)
   double outer_radius = 0.0;          // R_out: 2^(1/3) x the median centre distance (the ball's radius if
                                       // it were uniform; robust against a few spheres rolled off the top)
   double interior_radius = 0.0;       // R_out - skin: the part with the bulk packing fraction
   double interior_packing_fraction = 0.0;  // exact sphere volume inside the interior ball / its volume
+  double rest_packing_fraction = 0.0;      // the same at rest, before the overlaps were removed (overlap
+                                           // volumes counted twice: ~1e-4 at 2 % overlaps)
   std::uint64_t rebuilds = 0;         // of the contacts' pair list
   double contact_seconds = 0.0;       // broad phase and pair loop
   double gravity_seconds = 0.0;
