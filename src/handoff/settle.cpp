@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -178,20 +179,28 @@ std::vector<std::array<std::uint32_t, 2>> close_pairs(const std::vector<Vec3>& x
 }
 
 /// Removes the overlaps of unit spheres left at rest by pushing each overlapping pair apart along its line
-/// of centres, each by half its overlap (and 1e-9 more), in Gauss-Seidel sweeps until a sweep finds none.
+/// of centres, in Gauss-Seidel sweeps until a sweep finds none. Each sphere of a pair moves by half the
+/// overlap (and 1e-9 more), times kOverRelaxation once the largest overlap of the last sweep is below
+/// kOverRelaxFrom: the slow part of the push is the dilation of the whole ball (each push squeezes the
+/// neighbours, and the excess travels out to the surface), where the overlaps decay by ~1 % per sweep;
+/// over-relaxed, the tail takes 5x fewer sweeps (40,000 spheres: 742 instead of 3,647) and the interior
+/// phi is the same to 1e-4, as the gaps it opens are below 1e-2 of a radius (from the start, it opened
+/// gaps of several 1e-3 and phi fell by 0.003).
 /// The pairs come from a Verlet list of reach 2 + 2 kPushMargin, rebuilt whenever a sphere has moved
 /// kPushMargin from where it was at the last build: a pair not in the list is then still at least 2 apart,
-/// so a sweep that finds no overlap in the list leaves none at all. (The push moves grains by far more
-/// than their own overlaps: unloading a ball of ~2 % overlaps dilates it, and a sphere near the surface
-/// moves by the sum of the strains below it, ~0.01 R_out. With a list built once, of reach 2.1, the pairs
-/// that closed in from beyond it were never seen, and the whole ball was scaled for them: by 1.017 at
-/// 9,000 spheres and 1.067 at 18,000, which was phi falling with size.) Returns the sweeps, or -1 if an
-/// overlap is left after max_sweeps; `rebuilds` counts the lists built.
+/// so a sweep that finds no overlap in the list leaves none at all. (A sphere near the surface moves by
+/// the sum of the strains below it, ~0.01 R_out. With a list built once, of reach 2.1, the pairs that
+/// closed in from beyond it were never seen, and the whole ball was scaled for them: by 1.017 at 9,000
+/// spheres and 1.067 at 18,000, which was phi falling with size.) Returns the sweeps, or -1 if an overlap
+/// is left after max_sweeps; `rebuilds` counts the lists built.
 int push_apart(std::vector<Vec3>& x, int max_sweeps, int& rebuilds) {
   constexpr double kPushMargin = 0.05;
+  constexpr double kOverRelaxation = 1.9;
+  constexpr double kOverRelaxFrom = 1e-2;
   std::vector<std::array<std::uint32_t, 2>> pairs;
   std::vector<Vec3> reference;
   bool stale = true;
+  double last_worst = std::numeric_limits<double>::infinity();
   rebuilds = 0;
   for (int sweep = 0; sweep < max_sweeps; ++sweep) {
     if (stale) {
@@ -200,18 +209,21 @@ int push_apart(std::vector<Vec3>& x, int max_sweeps, int& rebuilds) {
       stale = false;
       ++rebuilds;
     }
-    bool moved = false;
+    const double half = last_worst < kOverRelaxFrom ? 0.5 * kOverRelaxation : 0.5;
+    double worst = 0.0;
     for (const auto& [i, j] : pairs) {
       const Vec3 d = x[j] - x[i];
       const double dist = d.norm();
       if (dist >= 2.0) continue;
-      const Vec3 push = (0.5 * (2.0 - dist) + 1e-9) / dist * d;
+      worst = std::max(worst, 2.0 - dist);
+      const Vec3 push = (half * (2.0 - dist) + 1e-9) / dist * d;
       x[i] -= push;
       x[j] += push;
-      moved = true;
     }
-    for (std::size_t i = 0; i < x.size() && !stale; ++i) stale = (x[i] - reference[i]).squaredNorm() >= kPushMargin * kPushMargin;
-    if (!moved && !stale) return sweep;
+    last_worst = worst;
+    for (std::size_t i = 0; i < x.size() && !stale; ++i)
+      stale = (x[i] - reference[i]).squaredNorm() >= kPushMargin * kPushMargin;
+    if (worst == 0.0 && !stale) return sweep;
   }
   return -1;
 }
@@ -239,6 +251,7 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
   cloud.density = 1.0;
   cloud.packing_fraction = params.cloud_packing_fraction;
   particles::ParticleSet p = ic::sphere_cloud(cloud, seed, ic::whole(static_cast<std::uint64_t>(params.n)));
+  report.cloud_seconds = clock.seconds();
   contact::Ssdem::require_fields(p);
 
   // k_n from the static rule (PHYSICS.md §2.8) for the ball once settled: g = G M / R^2, H = R.
@@ -297,6 +310,7 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
   // rounding) separates the worst pair and so every pair.
   report.rest_overlap = std::max(0.0, -min_gap(p.position, p.radius));
   const std::vector<Vec3> at_rest = p.position;
+  const Stopwatch push_clock;
   report.push_sweeps = push_apart(p.position, 10000, report.push_lists);
   for (int attempt = 0; attempt < 4; ++attempt) {
     const double gap = min_gap(p.position, p.radius);
@@ -305,6 +319,7 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
     for (Vec3& x : p.position) x *= factor;
     report.expansion *= factor;
   }
+  report.push_seconds = push_clock.seconds();
   if (!(min_gap(p.position, p.radius) >= 0.0))
     throw PhysicsError("handoff aggregate: the settled ball still overlaps after scaling (internal error)");
 

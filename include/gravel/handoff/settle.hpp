@@ -47,8 +47,10 @@ struct SettleReport {
   double rest_packing_fraction = 0.0;      // the same at rest, before the overlaps were removed (overlap
                                            // volumes counted twice: ~1e-4 at 2 % overlaps)
   std::uint64_t rebuilds = 0;         // of the contacts' pair list
+  double cloud_seconds = 0.0;         // the start (ic::sphere_cloud)
   double contact_seconds = 0.0;       // broad phase and pair loop
   double gravity_seconds = 0.0;
+  double push_seconds = 0.0;          // removing the overlaps left at rest
   double seconds = 0.0;
 };
 
@@ -76,9 +78,12 @@ inline constexpr double kSettleSkin = 3.0;
 /// structure is still made by the contacts: the drag never stops a grain the contacts would move.
 /// Stepped with kick-drift-kick until the kinetic energy (with spins) is below kinetic_fraction of its
 /// peak, checked every step, or max_steps (then report.settled is false; the ball is still returned).
-/// The overlaps left at rest (up to ~5 max_overlap on force chains) are removed by pushing each
-/// overlapping pair apart by its overlap, in sweeps until none is left (then, should any remain, by scaling
-/// all positions about the centre of mass by 2 / (2 - x_max): report.expansion).
+/// The overlaps left at rest (~2 % of a radius at the centre, up to ~5 % on force chains) are removed by
+/// pushing each overlapping pair apart by its overlap, in sweeps over a pair list that is rebuilt as the
+/// spheres move, until none is left. Unloading the contacts dilates the ball a little, the same at any
+/// size: interior phi 0.649-0.651 at rest, 0.639-0.640 after, from 4,000 to 40,000 spheres. (Should the
+/// sweeps not finish, the overlaps left are removed by scaling all positions about the centre of mass by
+/// 2 / (2 - x_max): report.expansion, 1 in every measured run.)
 /// Throws ConfigError (naming the handoff.aggregate key) for invalid parameters; PhysicsError if the
 /// contact guards trip (an overlap above half a radius).
 [[nodiscard]] SettledBall settle_ball(const SettleParams& p, std::uint64_t seed);
