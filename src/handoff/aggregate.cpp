@@ -273,9 +273,10 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
                         " settled spheres, more than settle_max_n = " + std::to_string(p.settle_max_n) +
                         "; raise it (the settling time grows as n^(4/3)) or use kind = \"random\"");
     ball = settle_ball(settle, seed);
-    // A ball that did not come to rest, or whose interior is looser than a random loose packing (the
-    // settled fraction falls with the ball's size: 0.641 for 5e3 spheres, 0.561 for 9e3, 0.527 for 1.3e4,
-    // 0.44 for 1.8e4, not understood yet), would carve an aggregate that is not a settled pile: refuse it.
+    // A ball that did not come to rest, or whose interior is looser than a random loose packing, would
+    // carve an aggregate that is not a settled pile: refuse it. (Interior phi is 0.639-0.640 from 4e3 to
+    // 4e4 spheres; it used to fall with size, 0.61 at 9e3 and 0.53 at 1.8e4, when settle_ball's removal of
+    // the overlaps at rest missed pairs and scaled the whole ball instead.)
     const SettleReport& settled = ball.report;
     if (!settled.settled || !(settled.interior_packing_fraction >= 0.55 && settled.interior_packing_fraction < 0.7))
       throw PhysicsError("handoff.aggregate.kind = \"settled\": the ball of " + std::to_string(settle.n) +

@@ -1,8 +1,10 @@
 // handoff: the SSDEM-settled aggregate of a ball, against answers known without the code: the kinetic
 // energy fell below 1e-6 of its peak, no overlaps by an independent x-sorted sweep, the exact core mass,
 // the requested count, a packing fraction in the band of random packings of equal spheres (PHYSICS.md
-// §7.1: random loose 0.55 .. random close 0.64, with a little room for the pressure of the pile), the same
-// bits for the same seed, and a clear error for a ball too large to settle.
+// §7.1: random loose 0.55 .. random close 0.636-0.649 by protocol), the same packing fraction for a ball
+// of a quarter the size, the same bits for the same seed, and a clear error for a ball too large to
+// settle. n_core = 5,000 settles ~8,700 spheres: large enough that the removal of the overlaps at rest
+// once inflated the ball (interior phi 0.608 there; 0.640 at 4,000 spheres).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -29,7 +31,7 @@ using test::sweep_min_gap;
 
 constexpr double d = 1000.0;                 // m: SPH spacing of the point cloud
 constexpr double ball_radius = 12 * d;       // the shape: a ball of ~7200 SPH points
-constexpr std::int64_t n_core = 2000;
+constexpr std::int64_t n_core = 5000;
 constexpr double core_mass = 1e16;           // kg
 
 Shape ball_shape() {
@@ -65,12 +67,13 @@ class SettledAggregate : public testing::Test {
     first_ = new Aggregate(build_aggregate(*shape_, settled_params(), 7));
     const AggregateReport& r = first_->report;
     std::printf("settled aggregate: %lld settled spheres, %lld steps (%.2f s; contacts %.2f s, gravity %.2f s), "
-                "kinetic/peak %.2e, largest overlap %.3f, at rest %.4f, push sweeps %d, expansion %.6f; interior phi %.4f; "
+                "kinetic/peak %.2e, largest overlap %.3f, at rest %.4f, push sweeps %d, expansion %.6f; interior phi %.4f "
+                "(at rest %.4f); "
                 "carved %lld (first %lld, %d corrections) of %lld, phi_eff %.4f; total %.2f s\n",
                 static_cast<long long>(r.n_settled), static_cast<long long>(r.settle.steps), r.settle.seconds,
                 r.settle.contact_seconds, r.settle.gravity_seconds, r.settle.final_kinetic / r.settle.peak_kinetic,
                 r.settle.largest_overlap, r.settle.rest_overlap, r.settle.push_sweeps, r.settle.expansion,
-                r.bulk_packing_fraction, static_cast<long long>(r.n_carved), static_cast<long long>(r.n_first_carve),
+                r.bulk_packing_fraction, r.settle.rest_packing_fraction, static_cast<long long>(r.n_carved), static_cast<long long>(r.n_first_carve),
                 r.n_corrections, static_cast<long long>(r.n_requested), r.effective_packing_fraction,
                 clock.seconds());
   }
@@ -91,6 +94,8 @@ TEST_F(SettledAggregate, CameToRestWithoutOverlaps) {
   EXPECT_LT(r.settle.final_kinetic, 1e-6 * r.settle.peak_kinetic);
   EXPECT_GT(r.settle.peak_kinetic, 0.0);  // the cloud really fell
   EXPECT_GE(r.settle.push_sweeps, 0);
+  // The overlaps were pushed apart pair by pair, not removed by scaling the whole ball.
+  EXPECT_EQ(r.settle.expansion, 1.0);
   EXPECT_GE(sweep_min_gap(first_->particles), 0.0);
   EXPECT_GE(r.min_gap, 0.0);
 }
@@ -109,7 +114,10 @@ TEST_F(SettledAggregate, MassCountAndPackingFraction) {
   const double spheres = static_cast<double>(s.size()) * ball_volume(s.radius[0]);
   EXPECT_NEAR(r.effective_packing_fraction, spheres / shape_->volume(), 1e-12);
   EXPECT_GT(r.effective_packing_fraction, 0.55);
-  EXPECT_LT(r.effective_packing_fraction, 0.66);
+  EXPECT_LT(r.effective_packing_fraction, 0.65);
+  // Unloading the contacts (overlaps ~2 % at the centre) dilates the ball by about 1.5 x the mean overlap,
+  // ~0.01 in phi; the interior must not have lost more than that against the ball at rest.
+  EXPECT_GT(r.bulk_packing_fraction, r.settle.rest_packing_fraction - 0.02);
   // The interior (no carved skin): the exact sphere volume inside a ball of 0.75 R about the centre.
   const double R = 0.75 * ball_radius;
   double inside = 0.0;
@@ -117,7 +125,21 @@ TEST_F(SettledAggregate, MassCountAndPackingFraction) {
   const double interior = inside / ball_volume(R);
   std::printf("interior phi of the carved aggregate (r < 0.75 R): %.4f\n", interior);
   EXPECT_GT(interior, 0.55);
-  EXPECT_LT(interior, 0.66);
+  EXPECT_LT(interior, 0.65);
+}
+
+// A self-gravitating pile of frictional spheres does not settle looser as it grows (its pressure rises;
+// k_n rises with it, so the overlaps stay the same): a ball of 2,000 spheres has the interior phi of the
+// ~8,700 settled for the aggregate, to 0.01.
+TEST_F(SettledAggregate, PackingFractionDoesNotFallWithSize) {
+  SettleParams small;
+  small.n = 2000;
+  const SettledBall ball = settle_ball(small, 7);
+  ASSERT_TRUE(ball.report.settled);
+  std::printf("interior phi: %lld spheres %.4f, %lld spheres %.4f\n", static_cast<long long>(small.n),
+              ball.report.interior_packing_fraction, static_cast<long long>(first_->report.n_settled),
+              first_->report.bulk_packing_fraction);
+  EXPECT_NEAR(first_->report.bulk_packing_fraction, ball.report.interior_packing_fraction, 0.01);
 }
 
 TEST_F(SettledAggregate, SameSeedSameBits) {
@@ -131,7 +153,7 @@ TEST_F(SettledAggregate, SameSeedSameBits) {
 
 TEST_F(SettledAggregate, TooManySpheresToSettleIsAClearError) {
   AggregateParams p = settled_params();
-  p.settle_max_n = 1000;  // the ball needs about twice that
+  p.settle_max_n = 1000;  // the ball needs about nine times that
   try {
     (void)build_aggregate(*shape_, p, 7);
     FAIL() << "expected a ConfigError";
