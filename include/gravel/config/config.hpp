@@ -215,7 +215,7 @@ struct Handoff {
   double settle_mu_s = 0.5;             // settled only: friction of the settling run (handoff::SettleParams)
   double settle_mu_r = 0.5;
   double settle_eps_n = 0.3;
-  std::int64_t settle_max_n = 10000;    // settled only: most spheres it may settle
+  std::int64_t settle_max_n = 250000;   // settled only: most spheres it may settle (a bound on the time)
   std::int64_t settle_max_steps = 100000;
   // [handoff.remap]
   std::string interpolation = "shepard";  // nearest | shepard | linear

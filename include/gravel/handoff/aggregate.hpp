@@ -20,8 +20,8 @@ namespace gravel::handoff {
 enum class AggregateKind : std::uint8_t {
   hcp,     // the HCP lattice (equal spheres, phi = pi / (3 sqrt 2) / (1 + separation)^3)
   random,  // a random close packing of a periodic cube (ic::random_close_packing), tiled over the shape's box
-  settled,  // equal spheres settled under self-gravity with our SSDEM (settle_ball; friction-dependent phi
-            // ~0.55-0.64), its interior scaled so that it holds the shape
+  settled,  // equal spheres settled under self-gravity with our SSDEM (settle_ball; interior phi 0.639-0.640
+            // at any size with the default start and friction), its interior scaled so that it holds the shape
 };
 
 /// Which density is held fixed (PHYSICS.md §5.3 step 4).
@@ -53,8 +53,9 @@ struct AggregateParams {
   // settled: friction and damping of the settling run (settle.n is set from n_core, see build_aggregate);
   // equal spheres only (radii is not used)
   SettleParams settle;
-  std::int64_t settle_max_n = 10000;  // refuse (ConfigError) to settle more spheres than this (larger
-                                      // balls settle looser and looser: not understood yet)
+  std::int64_t settle_max_n = 250000;  // refuse (ConfigError) to settle more spheres than this: a bound on
+                                       // the time, which grows as n^(4/3) (130,942 spheres, the ball for
+                                       // n_core 50,000 in an ellipsoid 1 : 0.8 : 0.6, took 115 s on 2 cores)
   double settle_margin = 0.02;          // settle this fraction more than the sizing estimate needs
 
   // sizing: after the first carve, one more with the length scale times (n_carved / n_core)^(1/3) if the
