@@ -275,7 +275,7 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
     ball = settle_ball(settle, seed);
     // A ball that did not come to rest, or whose interior is looser than a random loose packing, would
     // carve an aggregate that is not a settled pile: refuse it. (Interior phi is 0.639-0.640 from 4e3 to
-    // 4e4 spheres; it used to fall with size, 0.61 at 9e3 and 0.53 at 1.8e4, when settle_ball's removal of
+    // 1.3e5 spheres; it used to fall with size, 0.61 at 9e3 and 0.53 at 1.8e4, when settle_ball's removal of
     // the overlaps at rest missed pairs and scaled the whole ball instead.)
     const SettleReport& settled = ball.report;
     if (!settled.settled || !(settled.interior_packing_fraction >= 0.55 && settled.interior_packing_fraction < 0.7))

@@ -345,10 +345,11 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
 
   report.outer_radius = std::cbrt(2.0) * distance[order[n / 2]];
   report.interior_radius = std::max(0.0, report.outer_radius - kSettleSkin);
+  const double interior_volume = 4.0 / 3.0 * pi * std::pow(report.interior_radius, 3);
   auto interior_fraction = [&](const std::vector<Vec3>& x) {
     double inside = 0.0;
     for (const Vec3& q : x) inside += sphere_in_ball(1.0, report.interior_radius, q.norm());
-    return report.interior_radius > 0.0 ? inside / (4.0 / 3.0 * pi * std::pow(report.interior_radius, 3)) : 0.0;
+    return report.interior_radius > 0.0 ? inside / interior_volume : 0.0;
   };
   report.interior_packing_fraction = interior_fraction(ball.position);
   report.rest_packing_fraction = interior_fraction(at_rest);

@@ -20,8 +20,9 @@ namespace gravel::handoff {
 enum class AggregateKind : std::uint8_t {
   hcp,     // the HCP lattice (equal spheres, phi = pi / (3 sqrt 2) / (1 + separation)^3)
   random,  // a random close packing of a periodic cube (ic::random_close_packing), tiled over the shape's box
-  settled,  // equal spheres settled under self-gravity with our SSDEM (settle_ball; interior phi 0.639-0.640
-            // at any size with the default start and friction), its interior scaled so that it holds the shape
+  settled,  // equal spheres settled under self-gravity with our SSDEM (settle_ball; interior phi
+            // 0.639-0.640 at any size with the default start and friction), its interior scaled so that it
+            // holds the shape
 };
 
 /// Which density is held fixed (PHYSICS.md §5.3 step 4).

@@ -81,7 +81,7 @@ inline constexpr double kSettleSkin = 3.0;
 /// The overlaps left at rest (~2 % of a radius at the centre, up to ~5 % on force chains) are removed by
 /// pushing each overlapping pair apart by its overlap, in sweeps over a pair list that is rebuilt as the
 /// spheres move, until none is left. Unloading the contacts dilates the ball a little, the same at any
-/// size: interior phi 0.649-0.651 at rest, 0.639-0.640 after, from 4,000 to 40,000 spheres. (Should the
+/// size: interior phi 0.648-0.651 at rest, 0.639-0.640 after, from 4,000 to 131,000 spheres. (Should the
 /// sweeps not finish, the overlaps left are removed by scaling all positions about the centre of mass by
 /// 2 / (2 - x_max): report.expansion, 1 in every measured run.)
 /// Throws ConfigError (naming the handoff.aggregate key) for invalid parameters; PhysicsError if the

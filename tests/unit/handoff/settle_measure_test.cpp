@@ -15,18 +15,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "aggregate_checks.hpp"
 #include "gravel/core/rng.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/handoff/aggregate.hpp"
 #include "gravel/handoff/settle.hpp"
-#include "aggregate_checks.hpp"
 
 namespace gravel::handoff {
 namespace {
@@ -65,11 +65,14 @@ SettleParams env_settle_params() {
   p.mu_s = env_number("GRAVEL_SETTLE_MU_S", p.mu_s);
   p.mu_r = env_number("GRAVEL_SETTLE_MU_R", p.mu_r);
   p.kinetic_fraction = env_number("GRAVEL_SETTLE_KINETIC_FRACTION", p.kinetic_fraction);
-  p.max_steps = static_cast<std::int64_t>(env_number("GRAVEL_SETTLE_MAX_STEPS", static_cast<double>(p.max_steps)));
+  p.max_steps =
+      static_cast<std::int64_t>(env_number("GRAVEL_SETTLE_MAX_STEPS", static_cast<double>(p.max_steps)));
   return p;
 }
 
-std::uint64_t env_seed() { return static_cast<std::uint64_t>(env_number("GRAVEL_SETTLE_SEED", 7)); }
+std::uint64_t env_seed() {
+  return static_cast<std::uint64_t>(env_number("GRAVEL_SETTLE_SEED", 7));
+}
 
 TEST(SettleMeasure, DISABLED_BallsBySize) {
   for (const std::int64_t n : env_sizes("4000,9000,18000,40000")) {
@@ -91,15 +94,21 @@ TEST(SettleMeasure, DISABLED_BallsBySize) {
       shells += item;
     }
     const double gap = min_gap(s.position, s.radius);
-    std::printf("{\"n\":%lld,\"settled\":%s,\"steps\":%lld,\"seconds\":%.2f,\"cpu_seconds\":%.2f,\"contact_seconds\":%.2f,"
-                "\"gravity_seconds\":%.2f,\"cloud_seconds\":%.2f,\"push_seconds\":%.2f,\"k_n\":%.6g,\"dt\":%.6g,\"damping_time\":%.6g,\"kinetic_ratio\":%.3e,"
-                "\"largest_overlap\":%.5f,\"rest_overlap\":%.5f,\"push_sweeps\":%d,\"push_lists\":%d,\"expansion\":%.6f,"
-                "\"outer_radius\":%.3f,\"interior_radius\":%.3f,\"rest_phi\":%.4f,\"interior_phi\":%.4f,\"min_gap\":%.3e,"
-                "\"shells_2r\":[%s]}\n",
-                static_cast<long long>(n), r.settled ? "true" : "false", static_cast<long long>(r.steps), r.seconds, cpu_seconds,
-                r.contact_seconds, r.gravity_seconds, r.cloud_seconds, r.push_seconds, r.k_n, r.dt, r.damping_time, r.final_kinetic / r.peak_kinetic,
-                r.largest_overlap, r.rest_overlap, r.push_sweeps, r.push_lists, r.expansion, r.outer_radius,
-                r.interior_radius, r.rest_packing_fraction, r.interior_packing_fraction, gap, shells.c_str());
+    std::printf(
+        "{\"n\":%lld,\"settled\":%s,\"steps\":%lld,\"seconds\":%.2f,\"cpu_seconds\":%.2f,\"contact_seconds\":"
+        "%.2f,"
+        "\"gravity_seconds\":%.2f,\"cloud_seconds\":%.2f,\"push_seconds\":%.2f,\"k_n\":%.6g,\"dt\":%.6g,"
+        "\"damping_time\":%.6g,\"kinetic_ratio\":%.3e,"
+        "\"largest_overlap\":%.5f,\"rest_overlap\":%.5f,\"push_sweeps\":%d,\"push_lists\":%d,\"expansion\":%."
+        "6f,"
+        "\"outer_radius\":%.3f,\"interior_radius\":%.3f,\"rest_phi\":%.4f,\"interior_phi\":%.4f,\"min_gap\":%"
+        ".3e,"
+        "\"shells_2r\":[%s]}\n",
+        static_cast<long long>(n), r.settled ? "true" : "false", static_cast<long long>(r.steps), r.seconds,
+        cpu_seconds, r.contact_seconds, r.gravity_seconds, r.cloud_seconds, r.push_seconds, r.k_n, r.dt,
+        r.damping_time, r.final_kinetic / r.peak_kinetic, r.largest_overlap, r.rest_overlap, r.push_sweeps,
+        r.push_lists, r.expansion, r.outer_radius, r.interior_radius, r.rest_packing_fraction,
+        r.interior_packing_fraction, gap, shells.c_str());
     std::fflush(stdout);
     EXPECT_GE(gap, 0.0);
   }
@@ -144,19 +153,20 @@ TEST(SettleMeasure, DISABLED_CarvedBySize) {
     const AggregateReport& r = a.report;
     const SettleReport& t = r.settle;
     const double sweep_gap = test::sweep_min_gap(a.particles);
-    std::printf("{\"shape\":\"%s\",\"n_core\":%lld,\"n_settled\":%lld,\"n_carved\":%lld,\"steps\":%lld,"
-                "\"settle_seconds\":%.2f,\"seconds\":%.2f,\"cpu_seconds\":%.2f,\"contact_seconds\":%.2f,"
-                "\"gravity_seconds\":%.2f,\"cloud_seconds\":%.2f,\"push_seconds\":%.2f,\"k_n\":%.6g,\"dt\":%.6g,\"kinetic_ratio\":%.3e,"
-                "\"largest_overlap\":%.5f,\"rest_overlap\":%.5f,\"push_sweeps\":%d,\"expansion\":%.6f,"
-                "\"rest_phi\":%.4f,\"interior_phi\":%.4f,\"phi_eff\":%.4f,\"min_gap_over_r\":%.3e,"
-                "\"sweep_gap_over_r\":%.3e}\n",
-                shape_name.c_str(), static_cast<long long>(n_core), static_cast<long long>(r.n_settled),
-                static_cast<long long>(r.n_carved), static_cast<long long>(t.steps), t.seconds, seconds, cpu_seconds,
-                t.contact_seconds, t.gravity_seconds, t.cloud_seconds, t.push_seconds, t.k_n,
-                t.dt,
-                t.final_kinetic / t.peak_kinetic, t.largest_overlap, t.rest_overlap, t.push_sweeps, t.expansion,
-                t.rest_packing_fraction, t.interior_packing_fraction, r.effective_packing_fraction,
-                r.min_gap / r.radius_max, sweep_gap / r.radius_max);
+    std::printf(
+        "{\"shape\":\"%s\",\"n_core\":%lld,\"n_settled\":%lld,\"n_carved\":%lld,\"steps\":%lld,"
+        "\"settle_seconds\":%.2f,\"seconds\":%.2f,\"cpu_seconds\":%.2f,\"contact_seconds\":%.2f,"
+        "\"gravity_seconds\":%.2f,\"cloud_seconds\":%.2f,\"push_seconds\":%.2f,\"k_n\":%.6g,\"dt\":%.6g,"
+        "\"kinetic_ratio\":%.3e,"
+        "\"largest_overlap\":%.5f,\"rest_overlap\":%.5f,\"push_sweeps\":%d,\"expansion\":%.6f,"
+        "\"rest_phi\":%.4f,\"interior_phi\":%.4f,\"phi_eff\":%.4f,\"min_gap_over_r\":%.3e,"
+        "\"sweep_gap_over_r\":%.3e}\n",
+        shape_name.c_str(), static_cast<long long>(n_core), static_cast<long long>(r.n_settled),
+        static_cast<long long>(r.n_carved), static_cast<long long>(t.steps), t.seconds, seconds, cpu_seconds,
+        t.contact_seconds, t.gravity_seconds, t.cloud_seconds, t.push_seconds, t.k_n, t.dt,
+        t.final_kinetic / t.peak_kinetic, t.largest_overlap, t.rest_overlap, t.push_sweeps, t.expansion,
+        t.rest_packing_fraction, t.interior_packing_fraction, r.effective_packing_fraction,
+        r.min_gap / r.radius_max, sweep_gap / r.radius_max);
     std::fflush(stdout);
     EXPECT_GE(sweep_gap, 0.0);
   }

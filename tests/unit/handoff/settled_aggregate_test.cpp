@@ -67,15 +67,15 @@ class SettledAggregate : public testing::Test {
     first_ = new Aggregate(build_aggregate(*shape_, settled_params(), 7));
     const AggregateReport& r = first_->report;
     std::printf("settled aggregate: %lld settled spheres, %lld steps (%.2f s; contacts %.2f s, gravity %.2f s), "
-                "kinetic/peak %.2e, largest overlap %.3f, at rest %.4f, push sweeps %d, expansion %.6f; interior phi %.4f "
-                "(at rest %.4f); "
+                "kinetic/peak %.2e, largest overlap %.3f, at rest %.4f, push sweeps %d, expansion %.6f; "
+                "interior phi %.4f (at rest %.4f); "
                 "carved %lld (first %lld, %d corrections) of %lld, phi_eff %.4f; total %.2f s\n",
                 static_cast<long long>(r.n_settled), static_cast<long long>(r.settle.steps), r.settle.seconds,
                 r.settle.contact_seconds, r.settle.gravity_seconds, r.settle.final_kinetic / r.settle.peak_kinetic,
                 r.settle.largest_overlap, r.settle.rest_overlap, r.settle.push_sweeps, r.settle.expansion,
-                r.bulk_packing_fraction, r.settle.rest_packing_fraction, static_cast<long long>(r.n_carved), static_cast<long long>(r.n_first_carve),
-                r.n_corrections, static_cast<long long>(r.n_requested), r.effective_packing_fraction,
-                clock.seconds());
+                r.bulk_packing_fraction, r.settle.rest_packing_fraction, static_cast<long long>(r.n_carved),
+                static_cast<long long>(r.n_first_carve), r.n_corrections,
+                static_cast<long long>(r.n_requested), r.effective_packing_fraction, clock.seconds());
   }
   static void TearDownTestSuite() {
     delete first_;
