@@ -3,8 +3,9 @@
 // the requested count, a packing fraction in the band of random packings of equal spheres (PHYSICS.md
 // §7.1: random loose 0.55 .. random close 0.636-0.649 by protocol), the same packing fraction for a ball
 // of a quarter the size, the same bits for the same seed, and a clear error for a ball too large to
-// settle. n_core = 5,000 settles ~8,700 spheres: large enough that the removal of the overlaps at rest
-// once inflated the ball (interior phi 0.608 there; 0.640 at 4,000 spheres).
+// settle. n_core = 5,000 settles 8,698 spheres. The removal of the overlaps at rest once missed pairs and
+// scaled the whole ball for them, by an amount that grew with the ball and varied with n and seed (here
+// 1.0005; 1.017 for a ball of 9,000, 1.067 of 18,000): hence "expansion is 1" rather than a phi band alone.
 #include <gtest/gtest.h>
 
 #include <algorithm>
