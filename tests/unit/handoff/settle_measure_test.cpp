@@ -1,8 +1,10 @@
 // handoff: measurements of the settled ball and aggregate by size (not run by default: the cases are
 // DISABLED_). One JSON line per ball or aggregate on stdout. Run:
 //
-//   build/tests/handoff_unit --gtest_also_run_disabled_tests --gtest_filter='SettleMeasure.Balls*'
-//   build/tests/handoff_unit --gtest_also_run_disabled_tests --gtest_filter='SettleMeasure.Carved*'
+//   cd build && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ./tests/handoff_unit
+//       --gtest_also_run_disabled_tests --gtest_filter='SettleMeasure.*Balls*'      (one line)
+//
+// or --gtest_filter='SettleMeasure.*Carved*' (the DISABLED_ prefix is part of the names: '*Balls*').
 //
 // BallsBySize: settle_ball alone, its report, and phi in shells of two radii from the returned ball (sphere
 // volumes inside balls, exact). CarvedBySize: build_aggregate of a shape of jittered lattice points (a ball,
