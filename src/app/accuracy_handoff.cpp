@@ -1,6 +1,7 @@
 // gravel accuracy handoff: the error-against-run-time table of the handoff stage — the whole stage
 // (handoff::run_pipeline, as `gravel handoff` runs it) repeated for several output counts and aggregate
 // kinds on one SPH end state read once, so a user can choose the resolution.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -31,21 +32,22 @@ handoff.aggregate.kind and handoff.aggregate.n_out replaced (an n_core in CONFIG
 other key as CONFIG and --set give it. Each row equals `gravel handoff CONFIG --set
 handoff.aggregate.kind=K --set handoff.aggregate.n_out=N` (times aside). Per row:
   n_out wanted and obtained, kind;
-  KS distance of the mass-weighted speed distributions, SPH input against output, all particles and
-    the core alone;
-  relative errors of mass, momentum and angular momentum against the SPH input;
-  overlapping pairs (must be 0) and the smallest surface gap [m];
+  KS distance of the mass-weighted speed distributions about the centre of mass, SPH input against
+    output: all particles, the worst material, and the core alone (in its own frame);
+  the largest relative error of a material's mass, the centre of mass's shift over the rms radius, the
+    relative error of the angular momentum about the centre of mass (spins included);
+  the densest sphere over its material's median SPH density, and the overlapping pairs (must be 0);
   shape-volume error |V_shape - V_sph| / V_sph, V_sph = sum m / rho of the SPH core, and phi_eff, the
     packing fraction of the carved core (sum of sphere volumes / V_shape);
-  seconds per stage (split, shape, aggregate, remap, ejecta, verify) and their total (reading excluded:
-    it is done once and printed above the table).
+  seconds per stage (split and groups, shapes, aggregate and spray, masses and remap, verify) and their
+    total (reading excluded: it is done once and printed above the table).
 
   --n-out LIST   output counts, default 10000,25000,50000,100000
-  --kinds LIST   aggregate kinds, default hcp,random (every kind that is built)
+  --kinds LIST   aggregate kinds: hcp, random, settled; default hcp,random
   --json         one JSON object: the input's numbers and "rows", an array with one object per row
   --set k=v      override a config key, e.g. --set handoff.input=sph.h5
 
-A row whose parameters the stage refuses for this input (n_out not above the number of ejecta spheres,
+A row whose parameters the stage refuses for this input (n_out not above the number of spray spheres,
 a kind's size limit) is skipped: the table says why, and so do one line each on stderr at the end and,
 with --json, the array "skipped". If no row can be run, that is an error.
 
@@ -53,9 +55,10 @@ The stages run on rank 0 (the others wait), as in gravel handoff.
 )";
 
 constexpr std::int64_t kDefaultNOut[] = {10000, 25000, 50000, 100000};
-// The kinds a config can ask the stage for. Not "settled" yet: build_aggregate is being given
-// AggregateKind::settled, but handoff.aggregate.kind and pipeline_params do not offer it; add it here then.
-const std::vector<std::string> kBuiltKinds = {"hcp", "random"};
+// The kinds a config can ask the stage for; the default --kinds leaves out "settled" (it settles a ball
+// of spheres first: a minute or more at 5e4 core spheres).
+const std::vector<std::string> kBuiltKinds = {"hcp", "random", "settled"};
+const std::vector<std::string> kDefaultKinds = {"hcp", "random"};
 
 struct Row {
   std::string kind;
@@ -104,7 +107,7 @@ std::vector<std::int64_t> n_out_list(const std::optional<std::string>& text) {
 }
 
 std::vector<std::string> kind_list(const std::optional<std::string>& text) {
-  if (!text) return kBuiltKinds;
+  if (!text) return kDefaultKinds;
   std::vector<std::string> kinds = comma_list("--kinds", *text);
   for (const std::string& kind : kinds) {
     bool built = false;
@@ -130,25 +133,31 @@ std::string json_of(const Row& row) {
   return b.json();
 }
 
+double worst_material_ks(const handoff::PipelineReport& r) {
+  double worst = 0.0;
+  for (const handoff::MaterialReport& m : r.materials) worst = std::max(worst, m.ks_speed);
+  return worst;
+}
+
 void print_header() {
-  std::printf("%8s %8s %-6s | %7s %7s | %8s %8s %8s | %4s %9s | %8s %6s | %6s %6s %6s %6s %6s %6s %7s\n",
-              "n_out", "got", "kind", "KS all", "KS core", "M err", "P err", "L err", "ovl", "min_gap",
-              "V err", "phi", "split", "shape", "aggr", "remap", "ejecta", "verify", "total");
-  std::printf("%8s %8s %-6s | %7s %7s | %8s %8s %8s | %4s %9s | %8s %6s |", "", "", "", "", "", "", "", "",
-              "", "[m]", "", "");
-  for (int k = 0; k < 6; ++k) std::printf(" %6s", "[s]");
+  std::printf("%8s %8s %-7s | %7s %7s %7s | %8s %8s %8s | %5s %4s | %8s %6s | %6s %6s %6s %6s %6s %7s\n",
+              "n_out", "got", "kind", "KS all", "KS mat", "KS core", "M_mat", "COM", "L_com", "dens", "ovl",
+              "V err", "phi", "split", "shape", "aggr", "remap", "verify", "total");
+  std::printf("%8s %8s %-7s | %7s %7s %7s | %8s %8s %8s | %5s %4s | %8s %6s |", "", "", "", "", "worst", "",
+              "err", "shift", "err", "max", "", "", "");
+  for (int k = 0; k < 5; ++k) std::printf(" %6s", "[s]");
   std::printf(" %7s\n", "[s]");
 }
 
 void print_row(const Row& row) {
   const handoff::PipelineReport& r = row.report;
   std::printf(
-      "%8lld %8zu %-6s | %7.4f %7.4f | %8.1e %8.1e %8.1e | %4zu %9.3g | %8.2e %6.4f | "
-      "%6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %7.2f\n",
-      static_cast<long long>(row.n_out_requested), r.n_out, row.kind.c_str(), r.ks_speed, r.ks_speed_core,
-      r.mass_rel_error, r.momentum_rel_error, r.angular_momentum_rel_error, r.n_overlaps, r.min_gap,
-      shape_volume_error(r), r.packing_fraction, r.split_s, r.shape_s, r.aggregate_s, r.remap_s, r.ejecta_s,
-      r.verify_s, r.total_s);
+      "%8lld %8zu %-7s | %7.4f %7.4f %7.4f | %8.1e %8.1e %8.1e | %5.2f %4zu | %8.2e %6.4f | "
+      "%6.2f %6.2f %6.2f %6.2f %6.2f %7.2f\n",
+      static_cast<long long>(row.n_out_requested), r.n_out, row.kind.c_str(), r.ks_speed, worst_material_ks(r),
+      r.ks_speed_core, r.material_mass_rel_error, r.com_shift, r.angular_momentum_com_rel_error,
+      r.max_density_ratio, r.n_overlaps, shape_volume_error(r), r.packing_fraction, r.split_s, r.shape_s,
+      r.aggregate_s, r.remap_s, r.verify_s, r.total_s);
   std::fflush(stdout);  // rows take seconds to minutes each: show them as they come
 }
 

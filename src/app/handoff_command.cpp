@@ -143,7 +143,8 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
   meta.scalars = attributes_of(report);
   meta.scalars.emplace_back("handoff_sph_time", sph.time);
   particles::ParticleSet& local = result.particles;
-  if (!comm.is_root()) local.require({particles::Field::spin, particles::Field::color, particles::Field::origin});
+  if (!comm.is_root())
+    local.require({particles::Field::spin, particles::Field::color, particles::Field::origin});
   try {
     io::write_snapshot(*output, local, meta, comm);
   } catch (...) {
@@ -177,7 +178,8 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
       print_handoff_spectrum(report);
       for (const std::string& png : plots) std::printf("plot: %s\n", png.c_str());
     }
-    for (const std::string& note : report.notes) std::fprintf(stderr, "gravel handoff: note: %s\n", note.c_str());
+    for (const std::string& note : report.notes)
+      std::fprintf(stderr, "gravel handoff: note: %s\n", note.c_str());
   }
   return 0;
 }

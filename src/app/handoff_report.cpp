@@ -56,13 +56,15 @@ void add_handoff_report(BenchReport& out, const handoff::PipelineReport& r) {
 void print_handoff_spectrum(const handoff::PipelineReport& r) {
   double total = 0.0;
   for (const double m : r.sph_group_masses) total += m;
-  std::printf("fragment spectrum, heaviest first: SPH groups (the core, the friends-of-friends groups of the rest) "
-              "against output bodies (spheres by the group they came from)\n");
-  std::printf("  %3s  %14s %9s  %14s %9s  %9s\n", "#", "SPH group [kg]", "share", "body [kg]", "share", "diff");
+  std::printf(
+      "fragment spectrum, heaviest first: SPH groups (the core, the friends-of-friends groups of the rest) "
+      "against output bodies (spheres by the group they came from)\n");
+  std::printf("  %3s  %14s %9s  %14s %9s  %9s\n", "#", "SPH group [kg]", "share", "body [kg]", "share",
+              "diff");
   for (std::size_t k = 0; k < std::min<std::size_t>(10, r.sph_group_masses.size()); ++k) {
     const double g = r.sph_group_masses[k], b = k < r.body_masses.size() ? r.body_masses[k] : 0.0;
-    std::printf("  %3zu  %14.6e %8.4f%%  %14.6e %8.4f%%  %+8.2e\n", k + 1, g, 100.0 * g / total, b, 100.0 * b / total,
-                (b - g) / g);
+    std::printf("  %3zu  %14.6e %8.4f%%  %14.6e %8.4f%%  %+8.2e\n", k + 1, g, 100.0 * g / total, b,
+                100.0 * b / total, (b - g) / g);
   }
 }
 

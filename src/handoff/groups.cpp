@@ -48,7 +48,8 @@ Groups find_groups(const ic::SphState& sph, const SplitResult& split, const Spli
     lengths.resize(rest.size());
     for (std::size_t k = 0; k < rest.size(); ++k) lengths[k] = all_lengths[rest[k]];
   }
-  const std::vector<std::uint32_t> label = rest.empty() ? std::vector<std::uint32_t>{} : friends_of_friends(x, lengths);
+  const std::vector<std::uint32_t> label =
+      rest.empty() ? std::vector<std::uint32_t>{} : friends_of_friends(x, lengths);
   // label[k] is the smallest k of its group, so members come in ascending row order group by group.
   std::vector<std::vector<std::uint32_t>> members(rest.size());
   for (std::size_t k = 0; k < rest.size(); ++k) members[label[k]].push_back(rest[k]);

@@ -23,6 +23,11 @@ namespace {
 using detail::KdTree;
 using detail::PointCloud;
 
+/// The largest relative change of a sphere's mass the centre-of-mass correction may make. The core's is a
+/// few per cent; a fragment of a few spheres whose centroid is off needs more, and is moved instead (the
+/// pipeline), so that no sphere is made much denser than its neighbours.
+constexpr double kMaxTilt = 0.25;
+
 /// The fragment's SPH particles of one material, in contiguous arrays, with a k-d tree over them.
 struct MaterialCloud {
   std::vector<Vec3> position;
@@ -94,7 +99,8 @@ PlacedMasses place_masses(const ic::SphState& sph, const SphGroup& fragment, std
   for (const auto& [unused, id] : by_mass) {
     if (count[id] > 0) continue;
     const MaterialCloud& c = clouds.at(id);
-    const Vec3 heaviest = c.position[static_cast<std::size_t>(std::max_element(c.mass.begin(), c.mass.end()) - c.mass.begin())];
+    const Vec3 heaviest =
+        c.position[static_cast<std::size_t>(std::max_element(c.mass.begin(), c.mass.end()) - c.mass.begin())];
     std::size_t best = n;
     for (std::size_t k = 0; k < n; ++k)
       if (count[out.material[k]] > 1 &&
@@ -120,7 +126,8 @@ PlacedMasses place_masses(const ic::SphState& sph, const SphGroup& fragment, std
       w[k] = 4.0 / 3.0 * constants::pi * r[k] * r[k] * r[k];
       if (params.rule == MassRule::sph_density) {
         const MaterialCloud& c = clouds.at(out.material[k]);
-        w[k] *= density_at(c, x[k], std::min(k_max, c.position.size()), params.kernel_support, index, distance2);
+        w[k] *=
+            density_at(c, x[k], std::min(k_max, c.position.size()), params.kernel_support, index, distance2);
       }
     }
   }
@@ -137,7 +144,8 @@ PlacedMasses place_masses(const ic::SphState& sph, const SphGroup& fragment, std
   std::vector<double> target(ids.size());
   for (std::size_t u = 0; u < ids.size(); ++u) target[u] = clouds.at(ids[u]).total.value() / mass_unit;
   for (const auto& [id, c] : clouds)
-    if (count[id] == 0) target[static_cast<std::size_t>(column.at(by_mass.front().second))] += c.total.value() / mass_unit;
+    if (count[id] == 0)
+      target[static_cast<std::size_t>(column.at(by_mass.front().second))] += c.total.value() / mass_unit;
   const Vec3 centre = fragment.position;
   double size = 0.0;
   for (std::size_t k = 0; k < n; ++k) size = std::max(size, (x[k] - centre).norm());
@@ -171,13 +179,14 @@ PlacedMasses place_masses(const ic::SphState& sph, const SphGroup& fragment, std
       for (int b = 0; b < 3; ++b) A(nm + a, nm + b) = t[static_cast<std::size_t>(3 * a + b)].value();
     Eigen::VectorXd solution = A.fullPivLu().solve(rhs);
     // The linear term corrects the placement's surface error and round-off; it must not move mass across
-    // the body: if it would change a sphere's mass by more than half, keep only the per-material factors
+    // the body: if it would change a sphere's mass by more than kMaxTilt, keep only the per-material factors
     // (the centre of mass is then not exact).
     const Vec3 slope(solution(nm), solution(nm + 1), solution(nm + 2));
     double worst = 0.0;
     for (std::size_t k = 0; k < n; ++k)
-      worst = std::max(worst, std::abs(slope.dot((x[k] - centre) / size) / solution(column.at(out.material[k]))));
-    if (out.limited || worst > 0.5 || !solution.allFinite()) {
+      worst =
+          std::max(worst, std::abs(slope.dot((x[k] - centre) / size) / solution(column.at(out.material[k]))));
+    if (out.limited || worst > kMaxTilt || !solution.allFinite()) {
       out.limited = true;
       for (int u = 0; u < nm; ++u) solution(u) = target[static_cast<std::size_t>(u)] / A(u, u);
       solution.tail(3).setZero();

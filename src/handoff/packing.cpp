@@ -30,7 +30,8 @@ void keep_inside(const Shape& shape, particles::ParticleSet& set) {
 
 Packing Packing::hcp(double separation) {
   if (!(separation >= 0.0 && separation < 1.0))
-    throw ConfigError("handoff.aggregate.hcp_separation: must be in [0, 1), got " + format_double(separation));
+    throw ConfigError("handoff.aggregate.hcp_separation: must be in [0, 1), got " +
+                      format_double(separation));
   Packing p;
   p.kind_ = AggregateKind::hcp;
   p.separation_ = separation;

@@ -7,7 +7,8 @@ namespace gravel::handoff {
 
 PipelineParams pipeline_params(const config::Handoff& h) {
   PipelineParams p;
-  p.split.scale = h.split_scale == "smoothing_length" ? LinkingScale::smoothing_length : LinkingScale::spacing;
+  p.split.scale =
+      h.split_scale == "smoothing_length" ? LinkingScale::smoothing_length : LinkingScale::spacing;
   p.split.linking_factor = h.linking_factor;
   p.split.rule = h.split_rule == "add_only" ? BoundnessRule::add_only : BoundnessRule::add_remove;
   p.split.connected_only = h.connected_only;

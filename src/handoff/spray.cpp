@@ -43,8 +43,8 @@ void bisect(const ic::SphState& sph, std::vector<std::uint32_t>& rows, std::size
   }
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
-  std::sort(rows.begin() + static_cast<std::ptrdiff_t>(begin), rows.begin() + static_cast<std::ptrdiff_t>(end),
-            [&](std::uint32_t a, std::uint32_t b) {
+  std::sort(rows.begin() + static_cast<std::ptrdiff_t>(begin),
+            rows.begin() + static_cast<std::ptrdiff_t>(end), [&](std::uint32_t a, std::uint32_t b) {
               const double xa = sph.position[a][axis], xb = sph.position[b][axis];
               return xa != xb ? xa < xb : a < b;
             });
@@ -163,28 +163,39 @@ Spray make_spray(const ic::SphState& sph, std::span<const SphGroup> groups, cons
       std::size_t k = end - begin;
       if (params.target_mass > 0.0)
         k = std::clamp<std::size_t>(static_cast<std::size_t>(std::llround(mass / params.target_mass)), 1, k);
-      std::vector<std::pair<std::size_t, std::size_t>> clusters;
-      bisect(sph, rows, begin, end, k, clusters);
+      // A small coherent group (its particles' spheres overlap) is one small body: merged whole, never
+      // heavier than the group (one merge after another would move the parts apart and break it up).
+      // Larger groups (fragments that could not be resampled) and sparse ones keep their spheres,
+      // thinned to clusters of neighbours if asked.
       std::vector<merge::Body> bodies;
       std::vector<std::uint32_t> first_row;
-      for (const auto& [a, b] : clusters) {
-        std::sort(rows.begin() + static_cast<std::ptrdiff_t>(a), rows.begin() + static_cast<std::ptrdiff_t>(b));
-        merge::Body body = particle_body(sph, rows[a], density);
-        for (std::size_t c = a + 1; c < b; ++c) {
-          body = merge::merge_pair(body, particle_body(sph, rows[c], density), density);
-          ++out.n_thinned;
+      if (end - begin > 1 && end - begin <= params.max_merged_group) {
+        for (std::size_t c = begin; c < end; ++c) bodies.push_back(particle_body(sph, rows[c], density));
+        if (any_overlap(bodies)) {
+          for (std::size_t c = 1; c < bodies.size(); ++c)
+            bodies[0] = merge::merge_pair(bodies[0], bodies[c], density);
+          out.n_group_merges += bodies.size() - 1;
+          bodies.resize(1);
+          first_row.push_back(*std::min_element(rows.begin() + static_cast<std::ptrdiff_t>(begin),
+                                                rows.begin() + static_cast<std::ptrdiff_t>(end)));
+        } else {
+          bodies.clear();
         }
-        bodies.push_back(body);
-        first_row.push_back(rows[a]);
       }
-      // A coherent group whose spheres overlap is one small body: merged whole (one merge after another
-      // would move the parts' centres apart and break the group in two).
-      if (any_overlap(bodies)) {
-        for (std::size_t c = 1; c < bodies.size(); ++c) bodies[0] = merge::merge_pair(bodies[0], bodies[c], density);
-        out.n_group_merges += bodies.size() - 1;
-        bodies.resize(1);
-        first_row[0] = *std::min_element(first_row.begin(), first_row.end());
-        first_row.resize(1);
+      if (bodies.empty()) {
+        std::vector<std::pair<std::size_t, std::size_t>> clusters;
+        bisect(sph, rows, begin, end, k, clusters);
+        for (const auto& [a, b] : clusters) {
+          std::sort(rows.begin() + static_cast<std::ptrdiff_t>(a),
+                    rows.begin() + static_cast<std::ptrdiff_t>(b));
+          merge::Body body = particle_body(sph, rows[a], density);
+          for (std::size_t c = a + 1; c < b; ++c) {
+            body = merge::merge_pair(body, particle_body(sph, rows[c], density), density);
+            ++out.n_thinned;
+          }
+          bodies.push_back(body);
+          first_row.push_back(rows[a]);
+        }
       }
       for (std::size_t c = 0; c < bodies.size(); ++c) {
         const std::size_t i = s.size();
@@ -200,22 +211,25 @@ Spray make_spray(const ic::SphState& sph, std::span<const SphGroup> groups, cons
     out.n_sph += groups[g].rows.size();
   }
 
-  // Overlaps within one group and material are merged. Spheres of two groups or two materials that
-  // overlap are shrunk to touch (their masses stay, so every group's and every material's total is
-  // exact); if that would make them denser than 1 / kMinShrink^3 times their material, the pair is first
-  // pushed apart to kMinShrink of the sum of their radii, along its line of centres, by amounts inverse to
-  // the masses (the centre of mass and the momentum stay; the spins take the change of the orbital angular
-  // momentum), and another round runs.
+  // The overlaps left (sparse particles closer than their spheres, thinned clusters, two groups or two
+  // materials side by side) are resolved without moving mass between groups or materials: each pair
+  // closer than kMinShrink times the sum of its radii is pushed apart to that distance along its line of
+  // centres, by amounts inverse to the masses (the centre of mass and the momentum stay; the spins take
+  // the change of the orbital angular momentum), round after round; then every sphere still overlapping is
+  // shrunk to touch (its mass stays; its density rises by at most 1 / kMinShrink^3). Should pushing not
+  // settle within kMaxPushRounds, the spheres of one group and material still overlapping are merged
+  // (merge::resolve_overlaps) and the pushing goes on.
   merge::MergeParams merge_params;
   merge_params.material_density = params.material_density;
   merge_params.alike_only = true;
   for (int round = 0;; ++round) {
-    const merge::MergeReport merged = merge::resolve_overlaps(s, merge_params);
-    out.n_merges += merged.n_merges;
+    if (round > 0 && round % kMaxPushRounds == 0) {
+      const merge::MergeReport merged = merge::resolve_overlaps(s, merge_params);
+      out.n_merges += merged.n_merges;
+    }
     std::size_t pushed = 0;
-    if (round < kMaxPushRounds)
-      for (const auto& [i, j] : overlapping_pairs(s))
-        if ((s.color[i] != s.color[j] || s.origin[i] != s.origin[j]) && push_apart(s, i, j)) ++pushed;
+    if (round < 3 * kMaxPushRounds)
+      for (const auto& [i, j] : overlapping_pairs(s)) pushed += push_apart(s, i, j);
     out.n_pushed += pushed;
     if (pushed > 0) continue;
     const std::vector<double> factor = shrink_factors(s);

@@ -138,7 +138,8 @@ Vec3 verify(const VerifyInput& in, PipelineReport& report) {
   const Totals b = totals(out.position, out.velocity, out.mass, out.radius, out.spin);
   report.mass_rel_error = std::abs(b.mass - a.mass) / a.mass;
   report.momentum_rel_error = relative(b.momentum, a.momentum, a.momentum_scale);
-  report.angular_momentum_rel_error = relative(b.angular_momentum, a.angular_momentum, a.angular_momentum_scale);
+  report.angular_momentum_rel_error =
+      relative(b.angular_momentum, a.angular_momentum, a.angular_momentum_scale);
   report.com_shift = (b.position - a.position).norm() / a.rms_radius;
   report.angular_momentum_com_rel_error =
       relative(b.angular_momentum_com, a.angular_momentum_com, a.angular_momentum_com_scale);
@@ -198,7 +199,8 @@ Vec3 verify(const VerifyInput& in, PipelineReport& report) {
     if (!s_in.density.empty()) m.median_sph_density = median(s_in.density);
     if (m.n_sph > 0 && m.n_out > 0) {
       m.ks_speed = ks_distance(s_in.speed, s_in.mass, s_out.speed, s_out.mass);
-      for (const double rho : s_out.density) m.max_density_ratio = std::max(m.max_density_ratio, rho / m.median_sph_density);
+      for (const double rho : s_out.density)
+        m.max_density_ratio = std::max(m.max_density_ratio, rho / m.median_sph_density);
     } else {
       m.ks_speed = 1.0;
     }
@@ -224,10 +226,13 @@ Vec3 verify(const VerifyInput& in, PipelineReport& report) {
   for (std::size_t k = 0; k < top; ++k) {
     const double body = k < report.body_masses.size() ? report.body_masses[k] : 0.0;
     report.spectrum_top10_rel_error =
-        std::max(report.spectrum_top10_rel_error, std::abs(body - report.sph_group_masses[k]) / report.sph_group_masses[k]);
+        std::max(report.spectrum_top10_rel_error,
+                 std::abs(body - report.sph_group_masses[k]) / report.sph_group_masses[k]);
   }
-  const double rest_in = a.mass - report.sph_group_masses.front(), rest_out = b.mass - report.body_masses.front();
-  report.fragments_mass_rel_error = rest_in > 0.0 ? std::abs(rest_out - rest_in) / rest_in : std::abs(rest_out) / a.mass;
+  const double rest_in = a.mass - report.sph_group_masses.front(),
+               rest_out = b.mass - report.body_masses.front();
+  report.fragments_mass_rel_error =
+      rest_in > 0.0 ? std::abs(rest_out - rest_in) / rest_in : std::abs(rest_out) / a.mass;
   return frame;
 }
 

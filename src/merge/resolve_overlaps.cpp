@@ -114,9 +114,10 @@ class Resolver {
     return survivor;
   }
   [[nodiscard]] double density_of(std::int32_t colour) const {
-    if (set_.has(Field::color) && colour >= 0 && static_cast<std::size_t>(colour) < params_.material_density.size() &&
-        params_.material_density[static_cast<std::size_t>(colour)] > 0.0)
-      return params_.material_density[static_cast<std::size_t>(colour)];
+    const auto k = static_cast<std::size_t>(colour);
+    if (set_.has(Field::color) && colour >= 0 && k < params_.material_density.size() &&
+        params_.material_density[k] > 0.0)
+      return params_.material_density[k];
     return params_.density;
   }
   [[nodiscard]] bool may_merge(std::uint32_t i, std::uint32_t j) const {

@@ -76,6 +76,9 @@ std::vector<std::string> describe_modules(const config::Config& c) {
   particles::ParticleSet probe;
   Forces(solver).require_fields(probe);
   if (std::holds_alternative<config::Ssdem>(c.contacts)) contact::Ssdem::require_fields(probe);
+  // The handoff's particles carry their material and the SPH group they came from.
+  if (std::holds_alternative<config::FromHandoff>(c.initial))
+    probe.require({particles::Field::spin, particles::Field::color, particles::Field::origin});
   std::vector<std::string> fields;
   probe.for_each_column([&](const particles::ColumnInfo& info, const auto&) { fields.emplace_back(info.name); });
   out.push_back("particle fields: " + join(fields, ", "));

@@ -9,28 +9,38 @@ $PY - report.json ic.h5 <<'PY' || fail "report / snapshot check"
 import json, sys
 import h5py, numpy as np
 r = json.load(open(sys.argv[1]))
-keys = ["n_sph", "n_core_sph", "n_ejecta_sph", "n_core", "n_ejecta", "n_out", "n_overlaps", "min_gap",
-        "mass_rel_error", "momentum_rel_error", "angular_momentum_rel_error", "ks_speed", "split_s",
-        "shape_s", "aggregate_s", "remap_s", "ejecta_s", "total_s"]
+keys = ["n_sph", "n_core_sph", "n_ejecta_sph", "n_core", "n_fragment", "n_spray", "n_ejecta", "n_out",
+        "n_overlaps", "min_gap", "mass_rel_error", "material_mass_rel_error", "momentum_rel_error", "com_shift",
+        "angular_momentum_com_rel_error", "angular_momentum_rel_error", "ks_speed", "max_density_ratio",
+        "spectrum_top10_rel_error", "split_s", "shape_s", "aggregate_s", "remap_s", "ejecta_s", "total_s"]
 missing = [k for k in keys if k not in r]
 assert not missing, missing
 assert r["n_overlaps"] == 0, r["n_overlaps"]
 assert r["n_sph"] == 20000 and r["n_core_sph"] + r["n_ejecta_sph"] == 20000, r
-assert r["n_core"] + r["n_ejecta"] == r["n_out"], r
+assert r["n_core"] + r["n_ejecta"] == r["n_out"] and r["n_fragment"] + r["n_spray"] == r["n_ejecta"], r
 assert r["mass_rel_error"] < 1e-12 and r["momentum_rel_error"] < 1e-10 and r["angular_momentum_rel_error"] < 1e-10, r
+assert r["com_shift"] < 1e-10 and r["angular_momentum_com_rel_error"] < 1e-10 and r["material_mass_rel_error"] < 1e-10, r
 with h5py.File(sys.argv[2], "r") as f:
     n = f["id"].shape[0]
     assert n == r["n_out"], (n, r["n_out"])
     assert sorted(f["id"][()]) == list(range(n))
     assert f.attrs["handoff_n_overlaps"] == 0 and f.attrs["handoff_n_out"] == n
     m, x, v = f["mass"][()], f["position"][()], f["velocity"][()]
+    colour, origin = f["color"][()], f["origin"][()]
 with h5py.File("sph.h5", "r") as s:  # the miluphcuda layout: /m, /x, /v
-    M, X, V = s["m"][()], s["x"][()], s["v"][()]
+    M, X, V, mat = s["m"][()], s["x"][()], s["v"][()], s["material_type"][()]
+# colour is the SPH material; origin names an SPH row of that material's group
+assert set(np.unique(colour)) <= set(np.unique(mat)), (np.unique(colour), np.unique(mat))
+assert origin.min() >= 0 and origin.max() < len(M), (origin.min(), origin.max())
 assert abs(m.sum() - M.sum()) < 1e-11 * M.sum()
 P, p = (M[:, None] * V).sum(0), (m[:, None] * v).sum(0)
 assert np.linalg.norm(p - P) < 1e-9 * np.linalg.norm(P), (p, P)
 print("report + snapshot ok:", {k: r[k] for k in ("n_out", "n_overlaps", "ks_speed", "total_s")})
 PY
+# The independent check (scripts/check_handoff.py reads sph.h5 and ic.h5 itself): every acceptance number.
+$PY "$(dirname "$0")/../../scripts/check_handoff.py" handoff.toml ic.h5 > check.txt ||
+  { cat check.txt; fail "scripts/check_handoff.py finds a check that fails"; }
+grep -q "PASS  KS of the speeds, all" check.txt || { cat check.txt; fail "check_handoff.py printed no KS line"; }
 [ -s core.off ] || fail "no shape file"
 head -1 core.off | grep -q OFF || fail "core.off is not an OFF file"
 # The text report has the same values, aligned.

@@ -72,14 +72,18 @@ inline LongLedger long_ledger(std::span<const Vec3> x, std::span<const Vec3> v, 
 inline std::size_t count_overlapping_pairs(const particles::ParticleSet& p) {
   if (p.size() < 2) return 0;
   const double cell = 2.0 * *std::max_element(p.radius.begin(), p.radius.end());
-  const auto key = [&](long x, long y, long z) { return (x * 73856093L) ^ (y * 19349663L) ^ (z * 83492791L); };
+  const auto key = [&](long x, long y, long z) {
+    return (x * 73856093L) ^ (y * 19349663L) ^ (z * 83492791L);
+  };
   const auto coordinate = [&](double v) { return static_cast<long>(std::floor(v / cell)); };
   std::unordered_multimap<long, std::size_t> grid;
   for (std::size_t i = 0; i < p.size(); ++i)
-    grid.emplace(key(coordinate(p.position[i].x()), coordinate(p.position[i].y()), coordinate(p.position[i].z())), i);
+    grid.emplace(
+        key(coordinate(p.position[i].x()), coordinate(p.position[i].y()), coordinate(p.position[i].z())), i);
   std::size_t n = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const long cx = coordinate(p.position[i].x()), cy = coordinate(p.position[i].y()), cz = coordinate(p.position[i].z());
+    const long cx = coordinate(p.position[i].x()), cy = coordinate(p.position[i].y()),
+               cz = coordinate(p.position[i].z());
     std::vector<std::size_t> seen;
     for (long dx = -1; dx <= 1; ++dx)
       for (long dy = -1; dy <= 1; ++dy)
@@ -106,7 +110,9 @@ inline std::vector<std::size_t> fof_labels(std::span<const Vec3> x, double lengt
     return i;
   };
   const auto coordinate = [&](double v) { return static_cast<long>(std::floor(v / length)); };
-  const auto key = [&](long a, long b, long c) { return (a * 73856093L) ^ (b * 19349663L) ^ (c * 83492791L); };
+  const auto key = [&](long a, long b, long c) {
+    return (a * 73856093L) ^ (b * 19349663L) ^ (c * 83492791L);
+  };
   std::unordered_multimap<long, std::size_t> grid;
   for (std::size_t i = 0; i < x.size(); ++i)
     grid.emplace(key(coordinate(x[i].x()), coordinate(x[i].y()), coordinate(x[i].z())), i);
@@ -140,7 +146,8 @@ struct HandoffFigures {
   double spectrum_top10_rel_error = 0, fragments_mass_rel_error = 0;
 };
 
-inline HandoffFigures measure_handoff(const ic::SphState& sph, const particles::ParticleSet& out, double link) {
+inline HandoffFigures measure_handoff(const ic::SphState& sph, const particles::ParticleSet& out,
+                                      double link) {
   HandoffFigures f;
   const LongLedger a = long_ledger(sph.position, sph.velocity, sph.mass, sph.material);
   const LongLedger b = long_ledger(out.position, out.velocity, out.mass, out.color, out.radius, out.spin);
@@ -148,15 +155,19 @@ inline HandoffFigures measure_handoff(const ic::SphState& sph, const particles::
   for (const auto& [id, m] : a.material_mass) {
     const auto it = b.material_mass.find(id);
     const long double got = it == b.material_mass.end() ? 0 : it->second;
-    f.max_material_mass_rel_error = std::max(f.max_material_mass_rel_error, static_cast<double>(std::abs(got - m) / m));
+    f.max_material_mass_rel_error =
+        std::max(f.max_material_mass_rel_error, static_cast<double>(std::abs(got - m) / m));
   }
   f.com_shift = static_cast<double>(a.com.distance(b.com) / a.rms_radius);
   long double p_scale = 0;
   for (std::size_t i = 0; i < sph.size(); ++i) p_scale += sph.mass[i] * sph.velocity[i].norm();
-  f.momentum_rel_error = static_cast<double>(a.momentum.distance(b.momentum) / std::max(a.momentum.norm(), 1e-3L * p_scale));
-  f.angular_momentum_com_rel_error = static_cast<double>(a.angular_momentum.distance(b.angular_momentum) / a.angular_momentum.norm());
+  f.momentum_rel_error =
+      static_cast<double>(a.momentum.distance(b.momentum) / std::max(a.momentum.norm(), 1e-3L * p_scale));
+  f.angular_momentum_com_rel_error =
+      static_cast<double>(a.angular_momentum.distance(b.angular_momentum) / a.angular_momentum.norm());
 
-  const Vec3 frame(static_cast<double>(a.momentum.v[0] / a.mass), static_cast<double>(a.momentum.v[1] / a.mass),
+  const Vec3 frame(static_cast<double>(a.momentum.v[0] / a.mass),
+                   static_cast<double>(a.momentum.v[1] / a.mass),
                    static_cast<double>(a.momentum.v[2] / a.mass));
   std::map<std::int32_t, std::vector<double>> s_in, m_in, s_out, m_out, rho_in;
   std::vector<double> all_in, all_out;
@@ -177,7 +188,8 @@ inline HandoffFigures measure_handoff(const ic::SphState& sph, const particles::
       f.max_material_ks = 1.0;
       continue;
     }
-    f.max_material_ks = std::max(f.max_material_ks, handoff::ks_distance(speeds, m_in[id], s_out[id], m_out[id]));
+    f.max_material_ks =
+        std::max(f.max_material_ks, handoff::ks_distance(speeds, m_in[id], s_out[id], m_out[id]));
   }
   std::map<std::int32_t, double> median;
   for (auto& [id, rho] : rho_in) {
@@ -203,7 +215,8 @@ inline HandoffFigures measure_handoff(const ic::SphState& sph, const particles::
   std::sort(order.begin(), order.end());
   for (std::size_t k = 0; k < std::min<std::size_t>(10, order.size()); ++k) {
     const double m = -order[k].first;
-    f.spectrum_top10_rel_error = std::max(f.spectrum_top10_rel_error, std::abs(group_out[order[k].second] - m) / m);
+    f.spectrum_top10_rel_error =
+        std::max(f.spectrum_top10_rel_error, std::abs(group_out[order[k].second] - m) / m);
   }
   const double rest_in = static_cast<double>(a.mass) + order.front().first;
   const double rest_out = static_cast<double>(b.mass) - group_out[order.front().second];

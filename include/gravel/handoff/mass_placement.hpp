@@ -38,8 +38,8 @@ struct PlacedMasses {
   /// given to the fragment's heaviest material, so that material's total is off by it.
   std::size_t n_lost_materials = 0;
   /// The exact correction m_k = w_k (c_material + a . (x_k - X)): the largest relative change its linear
-  /// (centre-of-mass) term makes, |a . (x_k - X)| / c, and whether it had to be limited (then the centre
-  /// of mass is not exact).
+  /// (centre-of-mass) term makes, |a . (x_k - X)| / c, and whether it had to be limited (above 0.25: then
+  /// only the per-material factors are applied, and the centre of mass is not exact).
   double max_correction = 0.0;
   bool limited = false;
 };

@@ -62,7 +62,7 @@ struct PipelineParams {
 /// One material's ledger and fidelity, SPH input against output.
 struct MaterialReport {
   std::int32_t id = 0;
-  std::size_t n_sph = 0, n_out = 0;  // SPH particles, output spheres of the material
+  std::size_t n_sph = 0, n_out = 0;       // SPH particles, output spheres of the material
   double sph_mass = 0.0, out_mass = 0.0;  // kg
   double mass_rel_error = 0.0;            // |out - sph| / sph
   double median_sph_density = 0.0;        // kg/m^3, over all its SPH particles
@@ -71,62 +71,62 @@ struct MaterialReport {
 };
 
 struct PipelineReport {
-  std::size_t n_sph = 0;          // SPH particles read
-  std::size_t n_core_sph = 0;     // of them in the core (split_core)
-  std::size_t n_ejecta_sph = 0;   // and not (fragments and spray)
-  std::size_t n_fragments = 0;    // fragments resampled besides the core
-  std::size_t n_fragment_sph = 0; // SPH particles in them
+  std::size_t n_sph = 0;                 // SPH particles read
+  std::size_t n_core_sph = 0;            // of them in the core (split_core)
+  std::size_t n_ejecta_sph = 0;          // and not (fragments and spray)
+  std::size_t n_fragments = 0;           // fragments resampled besides the core
+  std::size_t n_fragment_sph = 0;        // SPH particles in them
   std::size_t n_fallback_fragments = 0;  // groups of >= min_fragment_sph too small to shape: made spray
-  std::size_t n_spray_sph = 0;    // SPH particles in the spray
-  std::size_t n_core = 0;         // core spheres in the output (ids [0, n_core))
-  std::size_t n_fragment = 0;     // spheres of the other resampled fragments (ids [n_core, n_core + n_fragment))
-  std::size_t n_spray = 0;        // spray spheres (the rest of the ids)
-  std::size_t n_ejecta = 0;       // n_fragment + n_spray (n_core + n_ejecta = n_out)
-  std::size_t n_out = 0;          // particles written
-  std::size_t n_thinned = 0;      // spray merges made by thinning
-  std::size_t n_merges = 0;       // spray merges made to remove overlaps (whole groups, then the rest)
-  std::size_t n_pushed = 0;             // spray pairs of two groups or materials pushed apart (overlapping)
-  std::size_t n_shrunk = 0;             // spray spheres shrunk to touch another group's or material's
+  std::size_t n_spray_sph = 0;           // SPH particles in the spray
+  std::size_t n_core = 0;                // core spheres in the output (ids [0, n_core))
+  std::size_t n_fragment = 0;  // spheres of the other resampled fragments (ids [n_core, n_core + n_fragment))
+  std::size_t n_spray = 0;     // spray spheres (the rest of the ids)
+  std::size_t n_ejecta = 0;    // n_fragment + n_spray (n_core + n_ejecta = n_out)
+  std::size_t n_out = 0;       // particles written
+  std::size_t n_thinned = 0;   // spray merges made by thinning
+  std::size_t n_merges = 0;    // spray merges made to remove overlaps (whole groups, then the rest)
+  std::size_t n_pushed = 0;    // spray pairs of two groups or materials pushed apart (overlapping)
+  std::size_t n_shrunk = 0;    // spray spheres shrunk to touch another group's or material's
   std::size_t n_dropped_fragment = 0;   // resampled spheres left out: they overlapped an earlier fragment's
   std::size_t n_dropped_spray = 0;      // resampled spheres left out: they overlapped a spray sphere
   std::size_t n_shifted_fragments = 0;  // fragments moved as a whole to hold their SPH centre of mass
   double target_mass = 0.0;             // kg: the thinning target (0: not thinned)
-  std::size_t n_overlaps = 0;     // overlapping pairs in the output (|x_i - x_j| < R_i + R_j): must be 0
+  std::size_t n_overlaps = 0;  // overlapping pairs in the output (|x_i - x_j| < R_i + R_j): must be 0
   double min_gap = std::numeric_limits<double>::infinity();  // m, smallest surface gap of the output
-  double min_radius = 0.0, max_radius = 0.0;                  // m
+  double min_radius = 0.0, max_radius = 0.0;                 // m
   // Output against the SPH input, every particle, spins included as (2/5) m R^2 omega.
-  double mass_rel_error = 0.0;              // |M_out - M_in| / M_in
-  double material_mass_rel_error = 0.0;     // the largest over the materials
-  double momentum_rel_error = 0.0;          // |P_out - P_in| / |P_in| (sum m |v| if |P_in| < 1e-3 of it)
-  double com_shift = 0.0;                   // |X_out - X_in| / the SPH rms radius about X_in
+  double mass_rel_error = 0.0;                  // |M_out - M_in| / M_in
+  double material_mass_rel_error = 0.0;         // the largest over the materials
+  double momentum_rel_error = 0.0;              // |P_out - P_in| / |P_in| (sum m |v| if |P_in| < 1e-3 of it)
+  double com_shift = 0.0;                       // |X_out - X_in| / the SPH rms radius about X_in
   double angular_momentum_com_rel_error = 0.0;  // |L_out(X_out) - L_in(X_in)| / |L_in(X_in)|, about the COMs
   double angular_momentum_rel_error = 0.0;  // the same about the origin (sum m |x| |v| if |L_in| is small)
   /// Two-sample KS distance of the mass-weighted distributions of |v - V_com| (V_com the SPH input's
   /// centre-of-mass velocity, which the output keeps), SPH input against output, all particles.
   double ks_speed = 0.0;
-  double ks_speed_core = 0.0;  // the core alone (|v - V_core|, V_core the SPH core's COM velocity)
-  double max_density_ratio = 0.0;  // densest sphere over its material's median SPH density
+  double ks_speed_core = 0.0;             // the core alone (|v - V_core|, V_core the SPH core's COM velocity)
+  double max_density_ratio = 0.0;         // densest sphere over its material's median SPH density
   std::vector<MaterialReport> materials;  // ascending id
   // Fragment spectrum: masses of the SPH groups (the core and the friends-of-friends groups of the rest)
   // and of the output's bodies (its spheres grouped by the SPH group they were made from, their origin:
   // each resampled fragment one body, each spray group's spheres one body), heaviest first. Mass that
   // moved from one group into another (a merge across groups) shows here.
   std::vector<double> sph_group_masses, body_masses;
-  double largest_body_mass_fraction = 0.0;      // output: the heaviest body / M
+  double largest_body_mass_fraction = 0.0;       // output: the heaviest body / M
   double sph_largest_group_mass_fraction = 0.0;  // input: the heaviest group / M
-  double heaviest_sphere_mass_fraction = 0.0;   // the heaviest output sphere / M
+  double heaviest_sphere_mass_fraction = 0.0;    // the heaviest output sphere / M
   double spectrum_top10_rel_error = 0.0;  // the largest |m_body - m_group| / m_group over the ten heaviest
   double fragments_mass_rel_error = 0.0;  // |mass outside the heaviest, output - input| / input's
   // Mass placement over the fragments.
-  double max_mass_correction = 0.0;  // the exact correction's largest relative change of a sphere's mass
+  double max_mass_correction = 0.0;       // the exact correction's largest relative change of a sphere's mass
   std::size_t n_limited_corrections = 0;  // fragments whose centre-of-mass correction had to be limited
   // Stage results worth printing (the core's).
-  double spacing = 0.0;                // m: median (m / rho)^(1/3) of the SPH core
-  double alpha_radius = 0.0;           // m
-  double shape_volume = 0.0;           // m^3
-  double sph_core_volume = 0.0;        // m^3: sum m / rho of the SPH core
-  double packing_fraction = 0.0;       // phi_eff of the carved core: sum of sphere volumes / shape volume
-  double sphere_radius = 0.0;          // m: of the resampled spheres (the mean, for a random packing)
+  double spacing = 0.0;           // m: median (m / rho)^(1/3) of the SPH core
+  double alpha_radius = 0.0;      // m
+  double shape_volume = 0.0;      // m^3
+  double sph_core_volume = 0.0;   // m^3: sum m / rho of the SPH core
+  double packing_fraction = 0.0;  // phi_eff of the carved core: sum of sphere volumes / shape volume
+  double sphere_radius = 0.0;     // m: of the resampled spheres (the mean, for a random packing)
   int split_iterations = 0;
   bool split_converged = false;
   std::size_t remap_fallbacks = 0;

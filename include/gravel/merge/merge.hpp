@@ -1,5 +1,5 @@
 // merge: perfect merging of hard spheres with mass, linear and angular momentum conserved (PHYSICS.md §3.3),
-// and the removal of every overlap from a set of spheres by merging (the handoff's spray, PHYSICS.md §5.3 step 6).
+// and the removal of every overlap from a set of spheres by merging (the handoff's spray, PHYSICS.md §5.3.6).
 // Knows particles only: no gravity, no tree, no MPI (callers gather the spheres on one rank first).
 #pragma once
 
@@ -67,10 +67,10 @@ struct MergeReport {
 /// product of two spheres keeps the lower id and every column of that survivor but the colour, which is
 /// the heavier part's (ties: the survivor's), and its radius follows from the density of that colour.
 /// No sphere gains mass without its radius following (there is no absorption at a fixed radius).
-/// After: no two spheres overlap (with alike_only, no two alike); the survivors keep their relative order; spin is allocated; mass,
-/// momentum and angular momentum (orbit + spin, about any point) and the centre of mass equal the
-/// input's to round-off. A hierarchical hash grid finds the overlaps: O(N) expected for spheres of
-/// similar size. Throws std::invalid_argument for duplicate ids or a non-positive mass.
+/// After: no two spheres overlap (with alike_only, no two alike); the survivors keep their relative order;
+/// spin is allocated; mass, momentum and angular momentum (orbit + spin, about any point) and the centre of
+/// mass equal the input's to round-off. A hierarchical hash grid finds the overlaps: O(N) expected for
+/// spheres of similar size. Throws std::invalid_argument for duplicate ids or a non-positive mass.
 MergeReport resolve_overlaps(particles::ParticleSet& set, const MergeParams& params = {});
 
 /// The sphere at index i of `set` (spin zero if the set has none), and writing one back.

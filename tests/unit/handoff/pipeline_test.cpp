@@ -24,13 +24,14 @@ using testing_util::HandoffFigures;
 using testing_util::measure_handoff;
 
 void print(const char* tag, const PipelineReport& r, const HandoffFigures& f) {
-  std::printf("[%s] %zu SPH -> %zu (core %zu, %zu in %zu fragments, spray %zu from %zu SPH, thinned %zu, merged "
-              "%zu, pushed %zu, shrunk %zu); dM %.1e, dM_mat %.1e, COM %.1e, dP %.1e, dL_com %.1e; KS %.4f "
-              "(worst material %.4f); densest %.2f; heaviest sphere %.2e; overlaps %zu; spectrum %.1e; %.1f s\n",
-              tag, r.n_sph, r.n_out, r.n_core, r.n_fragment, r.n_fragments, r.n_spray, r.n_spray_sph, r.n_thinned,
-              r.n_merges, r.n_pushed, r.n_shrunk, f.mass_rel_error, f.max_material_mass_rel_error, f.com_shift,
-              f.momentum_rel_error, f.angular_momentum_com_rel_error, f.ks_speed, f.max_material_ks,
-              f.max_density_ratio, f.heaviest_sphere_fraction, f.n_overlaps, f.spectrum_top10_rel_error, r.total_s);
+  std::printf(
+      "[%s] %zu SPH -> %zu (core %zu, %zu in %zu fragments, spray %zu from %zu SPH, thinned %zu, merged "
+      "%zu, pushed %zu, shrunk %zu); dM %.1e, dM_mat %.1e, COM %.1e, dP %.1e, dL_com %.1e; KS %.4f "
+      "(worst material %.4f); densest %.2f; heaviest sphere %.2e; overlaps %zu; spectrum %.1e; %.1f s\n",
+      tag, r.n_sph, r.n_out, r.n_core, r.n_fragment, r.n_fragments, r.n_spray, r.n_spray_sph, r.n_thinned,
+      r.n_merges, r.n_pushed, r.n_shrunk, f.mass_rel_error, f.max_material_mass_rel_error, f.com_shift,
+      f.momentum_rel_error, f.angular_momentum_com_rel_error, f.ks_speed, f.max_material_ks,
+      f.max_density_ratio, f.heaviest_sphere_fraction, f.n_overlaps, f.spectrum_top10_rel_error, r.total_s);
   for (const std::string& note : r.notes) std::printf("[%s]   note: %s\n", tag, note.c_str());
 }
 
@@ -53,7 +54,9 @@ void expect_acceptance(const HandoffFigures& f, bool check_density = true) {
 }
 
 /// The split's linking length of the defaults: 1.5 times the median (m / rho)^(1/3).
-double default_link(const ic::SphState& s) { return 1.5 * median_spacing(s); }
+double default_link(const ic::SphState& s) {
+  return 1.5 * median_spacing(s);
+}
 
 class SparsePipeline : public ::testing::Test {
  protected:
@@ -141,7 +144,8 @@ TEST_F(SparsePipeline, CoreSpheresSitInTheSyntheticCoreShape) {
   const auto& p = result_->particles;
   const double d = impact_->spacing;
   std::size_t outside = 0;
-  for (std::size_t i = 0; i < result_->report.n_core; ++i) outside += impact_->shape.level(p.position[i]) > 1.0 * d;
+  for (std::size_t i = 0; i < result_->report.n_core; ++i)
+    outside += impact_->shape.level(p.position[i]) > 1.0 * d;
   EXPECT_EQ(outside, 0u);
 }
 
@@ -163,7 +167,8 @@ void add_ball(ic::SphState& s, const Vec3& centre, double radius, double d, doub
   for (int i = -m; i <= m; ++i)
     for (int j = -m; j <= m; ++j)
       for (int k = -m; k <= m; ++k) {
-        const Vec3 r = d * Vec3(i, j, k) + 0.1 * d * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        const Vec3 r =
+            d * Vec3(i, j, k) + 0.1 * d * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
         if (r.norm() > radius) continue;
         s.position.push_back(centre + r);
         s.velocity.push_back(velocity + spin.cross(r));
@@ -300,17 +305,17 @@ TEST(CoherentPipeline, FourHundredThousandSphParticlesToFiftyThousandSpheres) {
 }
 
 TEST(CoherentPipeline, NOutBelowTheSprayCountIsMetByThinning) {
-  // 18,000 spray particles (the sparse spray, groups that carve too few spheres) and n_out 15,000: only
-  // thinning within the groups can fit them.
-  const Coherent c = coherent_handoff(400000, 15000, 2, "coherent 4e5 -> 1.5e4");
-  ASSERT_LT(15000u, c.result.report.n_spray_sph);
+  // About 20,900 spray particles (the sparse spray, and groups that carve too few spheres at this
+  // resolution) and n_out 20,000: only thinning within the groups can fit them.
+  const Coherent c = coherent_handoff(400000, 20000, 2, "coherent 4e5 -> 2e4");
+  ASSERT_LT(20000u, c.result.report.n_spray_sph);
   EXPECT_GT(c.result.report.n_thinned, 0u);
   expect_acceptance(c.figures);
   expect_sheets_resampled(c);
-  EXPECT_NEAR(static_cast<double>(c.result.report.n_out), 15000.0, 0.01 * 15000.0);
+  EXPECT_NEAR(static_cast<double>(c.result.report.n_out), 20000.0, 0.01 * 20000.0);
   // Never thinning, the same n_out is refused in one sentence naming the key.
   PipelineParams params;
-  params.n_out = 15000;
+  params.n_out = 20000;
   params.thin = SprayThinning::never;
   try {
     (void)run_pipeline(c.impact.state, params);
@@ -318,6 +323,23 @@ TEST(CoherentPipeline, NOutBelowTheSprayCountIsMetByThinning) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("handoff.spray.thin"), std::string::npos) << e.what();
   }
+}
+
+TEST(CoherentPipeline, SettledCoreOfFiveThousandSpheres) {
+  // kind = "settled": the core and every fragment carved from one ball settled under its own gravity
+  // (fragments wider than the ball from a random packing), 5,000 core spheres.
+  PipelineParams params;
+  params.n_core = 5000;
+  params.aggregate.kind = AggregateKind::settled;
+  const ic::SphImpactState& impact = coherent_state(50000, 1);
+  const PipelineResult result = run_pipeline(impact.state, params);
+  const HandoffFigures f = measure_handoff(impact.state, result.particles, default_link(impact.state));
+  print("coherent 5e4, settled n_core 5e3", result.report, f);
+  expect_acceptance(f);
+  EXPECT_NEAR(static_cast<double>(result.report.n_core), 5000.0, 0.01 * 5000.0);
+  // A settled frictional packing (PHYSICS.md §7.1: 0.55-0.64; ours settles at 0.64), not a lattice.
+  EXPECT_GT(result.report.packing_fraction, 0.60);
+  EXPECT_LT(result.report.packing_fraction, 0.66);
 }
 
 TEST(Pipeline, AGroupThatCannotBeShapedIsSprayAndNoted) {
