@@ -46,6 +46,7 @@ void add_handoff_report(BenchReport& out, const handoff::PipelineReport& r) {
   out.add("spacing", r.spacing).add("alpha_radius", r.alpha_radius);
   out.add("shape_volume", r.shape_volume).add("sph_core_volume", r.sph_core_volume);
   out.add("packing_fraction", r.packing_fraction);
+  if (r.n_settled > 0) out.add("n_settled", r.n_settled).add("settle_s", r.settle_s);
   out.add("split_iterations", r.split_iterations).add("split_converged", r.split_converged ? 1 : 0);
   out.add("remap_fallbacks", r.remap_fallbacks);
   out.add("read_s", r.read_s).add("split_s", r.split_s).add("shape_s", r.shape_s);

@@ -267,7 +267,7 @@ Assembly assemble(const ic::SphState& sph, const Groups& groups, std::vector<Fra
       sp.target_mass = a.target_mass = resampled_mean;
       a.spray = make_spray(sph, spray_groups, sp);
     }
-    a.n_dropped_spray = index.drop_overlapping(a.spray.spheres);
+    a.n_dropped_spray += index.drop_overlapping(a.spray.spheres);
     bool changed = false;
     for (std::uint32_t f = 0; f < fragments.size(); ++f) changed |= too_small(f, "beside the spray");
     if (changed) continue;

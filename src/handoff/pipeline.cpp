@@ -122,8 +122,8 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
       if (resampled_wanted < 1.0)
         throw ConfigError("handoff.aggregate.n_out = " + std::to_string(params.n_out) + " must exceed the " +
                           std::to_string(spray_unthinned) +
-                          " spray spheres (handoff.spray.thin = \"never\"); raise "
-                          "it or let the spray be thinned");
+                          " spray spheres (handoff.spray.thin = \"never\"); raise it or let the spray be "
+                          "thinned");
     } else {
       resampled_wanted =
           std::max(resampled_wanted, wanted * resampled_mass / (split.core_mass + split.ejecta_mass));
@@ -167,7 +167,8 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
   }
   report.aggregate_s = clock.seconds();
 
-  // 5. Masses (the other fragments' were placed by the sizing), velocities per fragment.
+  // 5. Masses and velocities per fragment, on its final spheres (the sizing checked that every fragment
+  // but the core holds its centre of mass).
   clock.reset();
   for (Fragment& f : fragments) {
     if (f.spray) continue;
@@ -179,7 +180,9 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
     if (!f.spray && f.wide)
       report.notes.push_back("fragment of " + std::to_string(f.group.rows.size()) +
                              " SPH particles (first row " + std::to_string(f.group.label()) +
-                             ") is wider than the settled ball: carved from a " + "random packing");
+                             ") is wider than the settled ball: carved from a random packing");
+  report.n_settled = packing.n_settled();
+  report.settle_s = packing.kind() == AggregateKind::settled ? packing.settle_report().seconds : 0.0;
   report.n_dropped_fragment = assembly.n_dropped_fragment;
   report.n_shifted_fragments = assembly.n_shifted;
   report.n_dropped_spray = assembly.n_dropped_spray;
@@ -204,11 +207,13 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
     f.spheres.require(Field::origin);
     std::fill(f.spheres.origin.begin(), f.spheres.origin.end(), f.group.label());
     for (std::size_t k = 0; k < f.spheres.size(); ++k) out.append(f.spheres, k);
-    if (f.group.is_core)
+    if (f.group.is_core) {
       report.n_core = f.spheres.size();
-    else
-      ++report.n_fragments, report.n_fragment_sph += f.group.rows.size(),
-          report.n_fragment += f.spheres.size();
+    } else {
+      ++report.n_fragments;
+      report.n_fragment_sph += f.group.rows.size();
+      report.n_fragment += f.spheres.size();
+    }
   }
   for (std::size_t k = 0; k < spray.spheres.size(); ++k) out.append(spray.spheres, k);
   for (std::size_t i = 0; i < out.size(); ++i) out.id[i] = i, out.acceleration[i] = Vec3::Zero();
@@ -228,12 +233,10 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
     for (const double m : spray.spheres.mass) spray_mass += m;
     const double particle_share = static_cast<double>(report.n_spray) / static_cast<double>(report.n_out);
     if (particle_share > 2.0 * spray_mass / total_mass && particle_share > 0.25)
-      report.notes.push_back(
-          "the spray takes " + format_double(100.0 * particle_share) + " % of the particles for " +
-          format_double(100.0 * spray_mass / total_mass) +
-          " % of the mass: its isolated particles cannot be thinned (only groups are); the "
-          "core has " +
-          std::to_string(report.n_core) + " spheres, raise n_out for more");
+      report.notes.push_back("the spray takes " + format_double(100.0 * particle_share) +
+                             " % of the particles for " + format_double(100.0 * spray_mass / total_mass) +
+                             " % of the mass: its isolated particles cannot be thinned (only groups are); the "
+                             "core has " + std::to_string(report.n_core) + " spheres, raise n_out for more");
   }
 
   // 6. Verify against the input.

@@ -36,6 +36,8 @@ class Packing {
   /// Infinite for the tilings.
   [[nodiscard]] double reach() const { return reach_; }
   [[nodiscard]] const SettleReport& settle_report() const { return settled_.report; }
+  /// Settled: the spheres of the ball (0 for the tilings).
+  [[nodiscard]] std::size_t n_settled() const { return settled_.particles.size(); }
   [[nodiscard]] const ic::PeriodicPacking& periodic() const { return periodic_; }
 
   /// The spheres of the packing scaled by `length` [m per packing unit] whose centre `shape` contains;

@@ -127,6 +127,8 @@ struct PipelineReport {
   double sph_core_volume = 0.0;   // m^3: sum m / rho of the SPH core
   double packing_fraction = 0.0;  // phi_eff of the carved core: sum of sphere volumes / shape volume
   double sphere_radius = 0.0;     // m: of the resampled spheres (the mean, for a random packing)
+  std::size_t n_settled = 0;      // settled kind: spheres of the settled ball (0 otherwise)
+  double settle_s = 0.0;          // settled kind: seconds settling it (within aggregate_s)
   int split_iterations = 0;
   bool split_converged = false;
   std::size_t remap_fallbacks = 0;
