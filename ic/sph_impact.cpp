@@ -146,33 +146,6 @@ bool PointGrid::clear_of(const Vec3& x, double r) const {
   return true;
 }
 
-std::vector<double> summation_density(std::span<const Vec3> points, double m, double h, std::span<const Vec3> at) {
-  const double support = 2.0 * h;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
-  for (std::size_t j = 0; j < points.size(); ++j)
-    cells[cell_key(points[j], support)].push_back(static_cast<std::uint32_t>(j));
-  const double norm = m / (constants::pi * h * h * h);
-  std::vector<double> rho(at.size(), 0.0);
-  for (std::size_t i = 0; i < at.size(); ++i) {
-    double sum = 0.0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells.find(cell_key(at[i], support, dx, dy, dz));
-          if (it == cells.end()) continue;
-          for (const std::uint32_t j : it->second) {
-            const double q = (at[i] - points[j]).norm() / h;
-            if (q < 1.0)
-              sum += 1.0 - 1.5 * q * q + 0.75 * q * q * q;
-            else if (q < 2.0)
-              sum += 0.25 * (2.0 - q) * (2.0 - q) * (2.0 - q);
-          }
-        }
-    rho[i] = norm * sum;
-  }
-  return rho;
-}
-
 CoreShape draw_shape(double radius, Rng& rng) {
   CoreShape shape;
   shape.radius = radius;
@@ -401,7 +374,8 @@ SphImpactState sph_impact_sparse(const SphImpact& p, std::uint64_t seed) {
   // density of every particle, core and ejecta, within the kernel's support 2 h.
   const double h_max = kMaxSmoothing * d;
   const std::vector<double> rho =
-      summation_density(s.position, mass, h_max, std::span(s.position).subspan(first_ejecta));
+      summation_density(s.position, [](std::size_t) { return 1.0; }, mass, h_max,
+                        std::span(s.position).subspan(first_ejecta));
   for (std::size_t k = 0; k < rho.size(); ++k) {
     s.density[first_ejecta + k] = rho[k];
     s.smoothing_length[first_ejecta + k] = std::min(h_max, p.smoothing_factor * std::cbrt(mass / rho[k]));

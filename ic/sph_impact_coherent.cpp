@@ -395,34 +395,6 @@ void build_groups(Scene& sc, const std::vector<std::uint32_t>& sizes, double v_e
   }
 }
 
-/// sum_j m_j W(|x - x_j|, h) at each of `at` over all `points`: summation_density() with unequal masses.
-std::vector<double> summation_density_of(std::span<const Vec3> points, std::span<const double> masses,
-                                         double h, std::span<const Vec3> at) {
-  const double support = 2.0 * h;
-  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
-  for (std::size_t j = 0; j < points.size(); ++j)
-    cells[cell_key(points[j], support)].push_back(static_cast<std::uint32_t>(j));
-  std::vector<double> rho(at.size(), 0.0);
-  for (std::size_t i = 0; i < at.size(); ++i) {
-    double sum = 0.0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto it = cells.find(cell_key(at[i], support, dx, dy, dz));
-          if (it == cells.end()) continue;
-          for (const std::uint32_t j : it->second) {
-            const double q = (at[i] - points[j]).norm() / h;
-            if (q < 1.0)
-              sum += masses[j] * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-            else if (q < 2.0)
-              sum += masses[j] * 0.25 * (2.0 - q) * (2.0 - q) * (2.0 - q);
-          }
-        }
-    rho[i] = sum / (constants::pi * h * h * h);
-  }
-  return rho;
-}
-
 /// The sparse spray, kept clear of everything coherent; densities by summation over every particle.
 void build_spray(Scene& sc, const CoreMotion& motion, double v_esc, std::uint64_t n_spray,
                  std::uint64_t n_slow, std::uint64_t seed) {
@@ -448,7 +420,8 @@ void build_spray(Scene& sc, const CoreMotion& motion, double v_esc, std::uint64_
   }
   const double h_max = kMaxSmoothing * d;
   const std::vector<double> rho =
-      summation_density_of(sc.s.position, sc.s.mass, h_max, std::span(sc.s.position).subspan(first));
+      summation_density(sc.s.position, [&](std::size_t j) { return sc.s.mass[j]; }, 1.0, h_max,
+                        std::span(sc.s.position).subspan(first));
   for (std::size_t k = 0; k < rho.size(); ++k) {
     sc.s.density[first + k] = rho[k];
     sc.s.smoothing_length[first + k] =

@@ -66,10 +66,37 @@ class PointGrid {
   std::unordered_map<std::uint64_t, std::vector<Vec3>> cells_;
 };
 
-/// SPH summation density rho(x) = sum_j m W(|x - x_j|, h) at each of `at`, over all `points` (each of
-/// mass m), with the cubic spline kernel of support 2 h (Monaghan 1992), W(0) = 1 / (pi h^3).
-std::vector<double> summation_density(std::span<const Vec3> points, double m, double h,
-                                      std::span<const Vec3> at);
+/// SPH summation density rho(x) = sum_j m_j W(|x - x_j|, h) at each of `at`, over all `points`, with the
+/// cubic spline kernel of support 2 h (Monaghan 1992), W(0) = 1 / (pi h^3): m_j = mass(j) * unit_mass
+/// (the sparse style's equal masses: mass(j) = 1, unit_mass = m).
+template <class Mass>
+std::vector<double> summation_density(std::span<const Vec3> points, Mass mass, double unit_mass, double h,
+                                      std::span<const Vec3> at) {
+  const double support = 2.0 * h;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+  for (std::size_t j = 0; j < points.size(); ++j)
+    cells[cell_key(points[j], support)].push_back(static_cast<std::uint32_t>(j));
+  const double norm = unit_mass / (constants::pi * h * h * h);
+  std::vector<double> rho(at.size(), 0.0);
+  for (std::size_t i = 0; i < at.size(); ++i) {
+    double sum = 0.0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = cells.find(cell_key(at[i], support, dx, dy, dz));
+          if (it == cells.end()) continue;
+          for (const std::uint32_t j : it->second) {
+            const double q = (at[i] - points[j]).norm() / h;
+            if (q < 1.0)
+              sum += mass(j) * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+            else if (q < 2.0)
+              sum += mass(j) * (0.25 * (2.0 - q) * (2.0 - q) * (2.0 - q));
+          }
+        }
+    rho[i] = norm * sum;
+  }
+  return rho;
+}
 
 CoreShape draw_shape(double radius, Rng& rng);
 

@@ -1,12 +1,13 @@
-// The fresh aggregate of the core (PHYSICS.md §5.3 steps 3-4): size a packing, carve it by centre with the
-// Shape's batch inside test, check the gaps, assign masses. No CGAL here: Shape's public interface only.
-// The settled packing itself is made in settle.cpp.
+// The fresh aggregate of one shape (PHYSICS.md §5.3 steps 3-4): size a packing (packing.hpp), carve it,
+// check the gaps, assign equal-density masses. No CGAL here: Shape's public interface only. The pipeline
+// carves many shapes at one sphere size and places the masses from the SPH particles instead.
 #include "gravel/handoff/aggregate.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -16,15 +17,14 @@
 #include "gravel/core/rng.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
+#include "gravel/handoff/packing.hpp"
 #include "gravel/ic/exact_sum.hpp"
-#include "gravel/ic/hcp.hpp"
 #include "gravel/ic/packing.hpp"
 
 namespace gravel::handoff {
 namespace {
 
 constexpr double pi = constants::pi;
-constexpr double hcp_fraction = 0.74048048969306104;  // pi / (3 sqrt 2)
 
 void require(bool ok, const char* key, const std::string& what) {
   if (!ok) throw ConfigError(std::string("handoff.aggregate.") + key + ": " + what);
@@ -58,45 +58,6 @@ void validate(const AggregateParams& p) {
           "must be >= 0, got " + format_double(p.count_tolerance));
 }
 
-/// Keeps the spheres of `set` whose centre the shape contains; ids renumbered 0..m-1 in the order kept.
-void keep_inside(const Shape& shape, particles::ParticleSet& set) {
-  std::vector<std::uint8_t> inside(set.size());
-  shape.contains(set.position, inside);
-  for (auto& flag : inside) flag = flag ? 0 : 1;  // now "remove"
-  set.erase_if(inside);
-  for (std::size_t k = 0; k < set.size(); ++k) set.id[k] = k;
-}
-
-particles::ParticleSet carve_hcp(const Shape& shape, const AggregateParams& p, const Vec3& offset,
-                                 double radius) {
-  ic::HcpLattice lattice;
-  lattice.radius = radius;
-  lattice.separation = p.hcp_separation;
-  const double d = 2.0 * radius * (1.0 + p.hcp_separation);
-  // A lattice period is d along x, two rows along y, two layers along z.
-  const Vec3 period(d, d * std::sqrt(3.0), 2.0 * d * std::sqrt(2.0 / 3.0));
-  lattice.origin = 0.5 * (shape.lo() + shape.hi()) + offset.cwiseProduct(period);
-  particles::ParticleSet set =
-      ic::hcp_fill(lattice, shape.lo(), shape.hi(), [](const Vec3&, double) { return true; });
-  keep_inside(shape, set);
-  return set;
-}
-
-/// The periodic packing in its own units is mapped to the shape by x = centre + length (x_p - offset box).
-particles::ParticleSet carve_random(const Shape& shape, const ic::PeriodicPacking& packing,
-                                    const Vec3& offset, double length) {
-  const Vec3 centre = 0.5 * (shape.lo() + shape.hi());
-  const Vec3 anchor = offset * packing.box;
-  const Vec3 lo = (shape.lo() - centre) / length + anchor, hi = (shape.hi() - centre) / length + anchor;
-  particles::ParticleSet set = ic::carve(packing, lo, hi, [](const Vec3&, double) { return true; });
-  for (std::size_t k = 0; k < set.size(); ++k) {
-    set.position[k] = centre + length * (set.position[k] - anchor);
-    set.radius[k] *= length;
-  }
-  keep_inside(shape, set);
-  return set;
-}
-
 /// The shape's centroid and a radius about it within which the whole shape lies, from inside tests at the
 /// cell centres of a 64^3 grid over its box (~0.3 M tests, about a second): the farthest inside centre plus
 /// half a cell diagonal, capped by the farthest box corner (which bounds the shape exactly). A part of the
@@ -123,7 +84,8 @@ BoundingBall bounding_ball(const Shape& shape) {
       for (int a = 0; a < 3; ++a) sum[a].add(points[q][a]);
       ++count;
     }
-  if (count == 0) throw PhysicsError("handoff aggregate: no grid point of the shape's box is inside the shape");
+  if (count == 0)
+    throw PhysicsError("handoff aggregate: no grid point of the shape's box is inside the shape");
   BoundingBall b;
   b.centre = Vec3(sum[0].value(), sum[1].value(), sum[2].value()) / static_cast<double>(count);
   double farthest = 0.0;
@@ -151,21 +113,6 @@ std::int64_t spheres_to_settle(std::int64_t n_core, double volume_ratio, double 
     n = interior * std::pow(outer / inner, 3);
   }
   return std::max<std::int64_t>(static_cast<std::int64_t>(std::ceil(n)), 500);
-}
-
-/// The settled ball scaled by `length` (metres per sphere radius) and centred on b.centre, carved.
-particles::ParticleSet carve_settled(const Shape& shape, const particles::ParticleSet& ball,
-                                     const BoundingBall& b, double length) {
-  particles::ParticleSet set;
-  set.reserve(ball.size());
-  for (std::size_t k = 0; k < ball.size(); ++k) {
-    if (length * ball.position[k].norm() > b.radius) continue;  // its centre cannot be in the shape
-    set.append(ball, k);
-    set.position.back() = b.centre + length * ball.position[k];
-    set.radius.back() = length * ball.radius[k];
-  }
-  keep_inside(shape, set);
-  return set;
 }
 
 }  // namespace
@@ -255,8 +202,7 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
   const Vec3 offset(rng.uniform(), rng.uniform(), rng.uniform());
 
   Stopwatch clock;
-  ic::PeriodicPacking packing;
-  SettledBall ball;
+  std::optional<Packing> packing;
   BoundingBall bound;
   double length = 0.0;  // hcp: the sphere radius [m]; random: metres per packing unit; settled: per radius
   double smallest_length = 0.0;  // settled: below this the shape reaches into the ball's surface skin
@@ -272,25 +218,16 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
                         std::to_string(p.n_core) + " in this shape needs " + std::to_string(settle.n) +
                         " settled spheres, more than settle_max_n = " + std::to_string(p.settle_max_n) +
                         "; raise it (the settling time grows as n^(4/3)) or use kind = \"random\"");
-    ball = settle_ball(settle, seed);
-    // A ball that did not come to rest, or whose interior is looser than a random loose packing, would
-    // carve an aggregate that is not a settled pile: refuse it. (Interior phi is 0.639-0.640 from 4e3 to
-    // 1.3e5 spheres; it used to fall with size, 0.61 at 9e3 and 0.53 at 1.8e4, when settle_ball's removal of
-    // the overlaps at rest missed pairs and scaled the whole ball instead.)
-    const SettleReport& settled = ball.report;
-    if (!settled.settled || !(settled.interior_packing_fraction >= 0.55 && settled.interior_packing_fraction < 0.7))
-      throw PhysicsError("handoff.aggregate.kind = \"settled\": the ball of " + std::to_string(settle.n) +
-                         " spheres " + (settled.settled ? "came to rest" : "did not come to rest") + " after " +
-                         std::to_string(settled.steps) + " steps with an interior packing fraction of " +
-                         format_double(settled.interior_packing_fraction) +
-                         " (a settled packing has 0.55-0.64); use kind = \"random\", or fewer spheres");
+    // Refused if it did not come to rest or is looser than a random loose packing (Packing::settled).
+    packing.emplace(Packing::settled(settle, seed));
     report.n_settled = settle.n;
-    report.settle = ball.report;
-    report.bulk_packing_fraction = ball.report.interior_packing_fraction;
-    smallest_length = bound.radius / ball.report.interior_radius;
+    report.settle = packing->settle_report();
+    report.bulk_packing_fraction = packing->bulk_fraction();
+    smallest_length = bound.radius / packing->reach();
     length = smallest_length;
   } else if (p.kind == AggregateKind::hcp) {
-    report.bulk_packing_fraction = hcp_fraction / std::pow(1.0 + p.hcp_separation, 3);
+    packing.emplace(Packing::hcp(p.hcp_separation));
+    report.bulk_packing_fraction = packing->bulk_fraction();
     length = sizing_radius(report.bulk_packing_fraction, shape_volume, p.n_core);
   } else {
     // Only as many spheres as cover the shape's box once (a smaller cell is tiled: PHYSICS.md §5.3 step 3).
@@ -300,22 +237,20 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
         std::min<double>(static_cast<double>(p.packing_cell), std::max(2000.0, n_box)));
     rp.radii = p.radii;
     rp.packing_fraction = p.packing_fraction;
-    packing = ic::random_close_packing(rp, seed);
-    report.bulk_packing_fraction = packing.packing_fraction;
-    report.reached_target = packing.reached_target;
+    packing.emplace(Packing::random(rp, seed));
+    const ic::PeriodicPacking& periodic = packing->periodic();
+    report.bulk_packing_fraction = packing->bulk_fraction();
+    report.reached_target = periodic.reached_target;
     // Number density n_cell / (length box)^3 = n_core / V.
-    length = std::cbrt(static_cast<double>(packing.particles.size()) * shape_volume /
+    length = std::cbrt(static_cast<double>(periodic.particles.size()) * shape_volume /
                        static_cast<double>(p.n_core)) /
-             packing.box;
+             periodic.box;
   }
   report.packing_seconds = clock.seconds();
 
   clock.reset();
-  auto carve = [&](double at) {
-    if (p.kind == AggregateKind::hcp) return carve_hcp(shape, p, offset, at);
-    if (p.kind == AggregateKind::random) return carve_random(shape, packing, offset, at);
-    return carve_settled(shape, ball.particles, bound, at);
-  };
+  const Vec3 centre = p.kind == AggregateKind::settled ? bound.centre : Vec3(0.5 * (shape.lo() + shape.hi()));
+  auto carve = [&](double at) { return packing->carve(shape, at, centre, offset); };
   particles::ParticleSet set = carve(length);
   report.n_first_carve = static_cast<std::int64_t>(set.size());
   auto count_ratio = [&] { return static_cast<double>(set.size()) / static_cast<double>(p.n_core); };
@@ -331,7 +266,7 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
     ++report.n_corrections;
   }
   if (p.kind == AggregateKind::settled)
-    report.reached_target = ball.report.settled && count_ratio() >= 1.0 - std::max(p.count_tolerance, 0.01);
+    report.reached_target = report.settle.settled && count_ratio() >= 1.0 - std::max(p.count_tolerance, 0.01);
   report.carve_seconds = clock.seconds();
   report.n_carved = static_cast<std::int64_t>(set.size());
   if (set.empty())

@@ -50,36 +50,28 @@ double median(std::vector<double> values) {
 /// coherent, uncompressed-by-expansion state), or of all its particles if it is only spray.
 std::vector<double> spray_densities(const ic::SphState& sph, const std::vector<Fragment>& fragments,
                                     const PipelineParams& params) {
-  std::int32_t top = 0;
-  for (const std::int32_t m : sph.material) top = std::max(top, m);
-  std::vector<double> out(static_cast<std::size_t>(top) + 1, 0.0);
+  std::vector<double> all = median_densities(sph);
   if (params.spray_density || params.aggregate.density_rule == BulkDensityRule::grain_density) {
-    std::fill(out.begin(), out.end(),
+    std::fill(all.begin(), all.end(),
               params.spray_density ? *params.spray_density : params.aggregate.grain_density);
-    return out;
+    return all;
   }
-  std::vector<std::vector<double>> coherent(out.size()), all(out.size());
-  for (std::size_t i = 0; i < sph.size(); ++i)
-    all[static_cast<std::size_t>(sph.material[i])].push_back(sph.density[i]);
+  std::vector<std::uint8_t> in_fragment(sph.size(), 0);
   for (const Fragment& f : fragments)
-    for (const std::uint32_t i : f.group.rows)
-      coherent[static_cast<std::size_t>(sph.material[i])].push_back(sph.density[i]);
-  for (std::size_t m = 0; m < out.size(); ++m) {
-    if (!coherent[m].empty())
-      out[m] = median(std::move(coherent[m]));
-    else if (!all[m].empty())
-      out[m] = median(std::move(all[m]));
-  }
-  return out;
+    for (const std::uint32_t i : f.group.rows) in_fragment[i] = 1;
+  std::vector<double> coherent = median_densities(sph, in_fragment);
+  for (std::size_t m = 0; m < coherent.size(); ++m)
+    if (!(coherent[m] > 0.0)) coherent[m] = all[m];
+  return coherent;
 }
 
-/// The median SPH density of each material's particles [kg/m^3], by material id.
-std::vector<double> median_densities(const ic::SphState& sph) {
+std::vector<double> median_densities(const ic::SphState& sph, std::span<const std::uint8_t> selected) {
   std::int32_t top = 0;
   for (const std::int32_t m : sph.material) top = std::max(top, m);
   std::vector<std::vector<double>> by(static_cast<std::size_t>(top) + 1);
   for (std::size_t i = 0; i < sph.size(); ++i)
-    by[static_cast<std::size_t>(sph.material[i])].push_back(sph.density[i]);
+    if (selected.empty() || selected[i])
+      by[static_cast<std::size_t>(sph.material[i])].push_back(sph.density[i]);
   std::vector<double> out(by.size(), 0.0);
   for (std::size_t m = 0; m < by.size(); ++m)
     if (!by[m].empty()) out[m] = median(std::move(by[m]));

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "gravel/handoff/groups.hpp"
@@ -40,8 +42,9 @@ struct Fragment {
 std::vector<double> spray_densities(const ic::SphState& sph, const std::vector<Fragment>& fragments,
                                     const PipelineParams& params);
 
-/// The median SPH density of each material's particles [kg/m^3], by material id.
-std::vector<double> median_densities(const ic::SphState& sph);
+/// The median SPH density of each material's particles [kg/m^3] (those `selected`, all if it is empty), by
+/// material id; 0 for a material without one.
+std::vector<double> median_densities(const ic::SphState& sph, std::span<const std::uint8_t> selected = {});
 
 /// Builds a fragment's shape; a fragment other than the core that cannot be shaped is made spray, noted.
 void shape_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& params, std::size_t index,

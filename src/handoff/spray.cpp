@@ -1,11 +1,11 @@
-// handoff: the spray as spheres at material density, thinned within groups, overlaps merged.
+// handoff: the spray as spheres at material density: small coherent groups merged whole, the rest thinned
+// within groups if asked, the overlaps left pushed apart and shrunk to touch.
 #include "gravel/handoff/spray.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
-#include <unordered_map>
 
 #include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"

@@ -19,6 +19,8 @@
 #include "gravel/core/error.hpp"
 #include "gravel/ic/sph_impact.hpp"
 
+#include "fof.hpp"
+
 namespace gravel::ic {
 namespace {
 
@@ -138,27 +140,10 @@ std::vector<std::size_t> rows(std::size_t first, std::size_t count) {
   return r;
 }
 
-/// Friends-of-friends with linking length b (union-find): a group label per point.
-std::vector<std::size_t> friends_of_friends(const std::vector<Vec3>& points, double b) {
-  std::vector<std::size_t> parent(points.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  const CellList cells(points, rows(0, points.size()), b);
-  for (std::size_t i = 0; i < points.size(); ++i)
-    cells.near(points[i], [&](std::size_t j) {
-      if (j > i && (points[j] - points[i]).squaredNorm() < b * b) parent[find(i)] = find(j);
-    });
-  std::vector<std::size_t> label(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) label[i] = find(i);
-  return label;
-}
 
 const std::vector<std::size_t>& labels() {
   static const std::vector<std::size_t> label =
-      friends_of_friends(impact().state.position, 1.5 * impact().spacing);
+      testing_util::fof_labels(impact().state.position, 1.5 * impact().spacing);
   return label;
 }
 

@@ -16,6 +16,8 @@
 #include "gravel/core/error.hpp"
 #include "gravel/core/rng.hpp"
 
+#include "fof.hpp"
+
 namespace gravel::ic {
 namespace {
 
@@ -58,38 +60,6 @@ std::vector<double> nearest_distances(const std::vector<Vec3>& points,
   return out;
 }
 
-/// Friends-of-friends groups with linking length `b` (cell list of cell size b, union-find): a group label
-/// per point.
-std::vector<std::size_t> friends_of_friends(const std::vector<Vec3>& points, double b) {
-  std::vector<std::size_t> parent(points.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&](std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  Vec3 lo = points[0];
-  for (const Vec3& p : points) lo = lo.cwiseMin(p);
-  std::map<std::array<long, 3>, std::vector<std::size_t>> cells;
-  const auto cell_of = [&](const Vec3& p) {
-    const Vec3 c = (p - lo) / b;
-    return std::array<long, 3>{static_cast<long>(c.x()), static_cast<long>(c.y()), static_cast<long>(c.z())};
-  };
-  for (std::size_t i = 0; i < points.size(); ++i) cells[cell_of(points[i])].push_back(i);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto c = cell_of(points[i]);
-    for (long dx = -1; dx <= 1; ++dx)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dz = -1; dz <= 1; ++dz) {
-          const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == cells.end()) continue;
-          for (std::size_t j : it->second)
-            if (j > i && (points[j] - points[i]).squaredNorm() < b * b) parent[find(i)] = find(j);
-        }
-  }
-  std::vector<std::size_t> label(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) label[i] = find(i);
-  return label;
-}
 
 TEST(SphImpact, SameSeedSameStateOtherSeedOtherState) {
   SphImpact p;
@@ -305,7 +275,7 @@ TEST(SphImpact, FriendsOfFriendsFindsExactlyTheCore) {
   // The split the handoff will make (PHYSICS.md §5.2): with a linking length of 1.5 spacings the core is
   // one group and no ejecta particle belongs to it.
   const SphImpactState& s = small_impact();
-  const auto label = friends_of_friends(s.state.position, 1.5 * s.spacing);
+  const auto label = testing_util::fof_labels(s.state.position, 1.5 * s.spacing);
   const std::size_t core = label[0];
   for (std::size_t i = 0; i < s.n_core; ++i) ASSERT_EQ(label[i], core) << "core particle " << i;
   for (std::size_t i = s.n_core; i < kN; ++i) ASSERT_NE(label[i], core) << "ejecta particle " << i;
