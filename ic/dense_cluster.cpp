@@ -17,7 +17,8 @@ particles::ParticleSet dense_cluster(const DenseCluster& c, std::uint64_t seed, 
   rp.density = c.density;
   const PeriodicPacking packing = random_close_packing(rp, seed);
   const double ball = c.radius * std::cbrt(static_cast<double>(c.n) / packing.packing_fraction);
-  particles::ParticleSet all = carve_ball(packing, ball, Containment::centre, Vec3::Constant(0.5 * packing.box));
+  particles::ParticleSet all =
+      carve_ball(packing, ball, Containment::centre, Vec3::Constant(0.5 * packing.box));
   const std::uint64_t end = std::min<std::uint64_t>(range.end(), all.size());
   std::vector<std::size_t> keep;
   for (std::uint64_t i = range.first; i < end; ++i) keep.push_back(i);

@@ -13,9 +13,9 @@ namespace gravel::ic {
 namespace {
 
 template <class Kind>
-constexpr bool generated_kind = std::is_same_v<Kind, config::UniformSphere> ||
-                                std::is_same_v<Kind, config::Plummer> || std::is_same_v<Kind, config::Kepler> ||
-                                std::is_same_v<Kind, config::SphereCloud>;
+constexpr bool generated_kind =
+    std::is_same_v<Kind, config::UniformSphere> || std::is_same_v<Kind, config::Plummer> ||
+    std::is_same_v<Kind, config::Kepler> || std::is_same_v<Kind, config::SphereCloud>;
 
 [[noreturn]] void not_generated(const std::string& kind, const std::string& path) {
   throw ConfigError("Initial conditions of kind '" + kind + "' are read from the file '" + path +
@@ -42,7 +42,8 @@ std::uint64_t particle_count(const config::Initial& initial) {
         else if constexpr (std::is_same_v<Kind, config::SsFile>)
           not_generated("ss", p.path);
         else
-          throw ConfigError("Initial conditions of kind 'handoff' come from the handoff stage, not generated.");
+          throw ConfigError(
+              "Initial conditions of kind 'handoff' come from the handoff stage, not generated.");
       },
       initial);
 }
@@ -64,7 +65,8 @@ particles::ParticleSet generate(const config::Initial& initial, double G, std::u
         else if constexpr (std::is_same_v<Kind, config::SsFile>)
           not_generated("ss", p.path);
         else
-          throw ConfigError("Initial conditions of kind 'handoff' come from the handoff stage, not generated.");
+          throw ConfigError(
+              "Initial conditions of kind 'handoff' come from the handoff stage, not generated.");
       },
       initial);
 }

@@ -36,7 +36,8 @@ particles::ParticleSet hcp_fill(const HcpLattice& lattice, const Vec3& lo, const
   const auto i_hi = static_cast<std::int64_t>(std::ceil(to.x() / d)) + 1;
   const double sites = static_cast<double>(k_hi - k_lo + 1) * static_cast<double>(j_hi - j_lo + 1) *
                        static_cast<double>(i_hi - i_lo + 1);
-  if (sites >= 2147483648.0) throw std::invalid_argument("hcp_fill: the box holds 2^31 lattice sites or more");
+  if (sites >= 2147483648.0)
+    throw std::invalid_argument("hcp_fill: the box holds 2^31 lattice sites or more");
 
   std::vector<Vec3> centre;
   for (std::int64_t k = k_lo; k <= k_hi; ++k) {
@@ -46,7 +47,8 @@ particles::ParticleSet hcp_fill(const HcpLattice& lattice, const Vec3& lo, const
       const double x0 = 0.5 * d * ((odd_row ? 1 : 0) + (odd_layer ? 1 : 0));
       const double y = static_cast<double>(j) * row + (odd_layer ? b_shift_y : 0.0);
       for (std::int64_t i = i_lo; i <= i_hi; ++i) {
-        const Vec3 c = lattice.origin + Vec3(x0 + static_cast<double>(i) * d, y, static_cast<double>(k) * layer);
+        const Vec3 c =
+            lattice.origin + Vec3(x0 + static_cast<double>(i) * d, y, static_cast<double>(k) * layer);
         if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
         if (keep(c, lattice.radius)) centre.push_back(c);
       }
@@ -65,9 +67,10 @@ particles::ParticleSet hcp_fill(const HcpLattice& lattice, const Vec3& lo, const
 particles::ParticleSet hcp_box(const HcpLattice& lattice, const Vec3& lo, const Vec3& hi) {
   HcpLattice anchored = lattice;
   const Vec3 inset = Vec3::Constant(lattice.radius);
-  if (((hi - lo).array() < 2.0 * lattice.radius).any()) return hcp_fill(anchored, lo, lo, [](const Vec3&, double) {
-    return false;  // thinner than one sphere: nothing fits (hcp_fill still checks the lattice)
-  });
+  if (((hi - lo).array() < 2.0 * lattice.radius).any())
+    return hcp_fill(anchored, lo, lo, [](const Vec3&, double) {
+      return false;  // thinner than one sphere: nothing fits (hcp_fill still checks the lattice)
+    });
   anchored.origin = lo + inset;
   return hcp_fill(anchored, lo + inset, hi - inset, [](const Vec3&, double) { return true; });
 }

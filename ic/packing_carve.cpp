@@ -16,8 +16,9 @@ particles::ParticleSet carve(const PeriodicPacking& packing, const Vec3& lo, con
   double tiles = 1.0;
   for (int a = 0; a < 3; ++a) {
     if (!(lo[a] <= hi[a]) || !std::isfinite(lo[a]) || !std::isfinite(hi[a]))
-      throw std::invalid_argument("carve: the region's box must have lo <= hi, got axis " + std::to_string(a) +
-                                  " from " + std::to_string(lo[a]) + " to " + std::to_string(hi[a]));
+      throw std::invalid_argument("carve: the region's box must have lo <= hi, got axis " +
+                                  std::to_string(a) + " from " + std::to_string(lo[a]) + " to " +
+                                  std::to_string(hi[a]));
     const double t_lo = std::floor(lo[a] / box), t_hi = std::floor(hi[a] / box);
     tiles *= t_hi - t_lo + 1.0;
     if (tiles >= 2147483648.0) throw std::invalid_argument("carve: the region spans 2^31 tiles or more");
@@ -30,7 +31,8 @@ particles::ParticleSet carve(const PeriodicPacking& packing, const Vec3& lo, con
   for (std::int64_t tz = first[2]; tz < first[2] + count[2]; ++tz)
     for (std::int64_t ty = first[1]; ty < first[1] + count[1]; ++ty)
       for (std::int64_t tx = first[0]; tx < first[0] + count[0]; ++tx) {
-        const Vec3 shift = box * Vec3(static_cast<double>(tx), static_cast<double>(ty), static_cast<double>(tz));
+        const Vec3 shift =
+            box * Vec3(static_cast<double>(tx), static_cast<double>(ty), static_cast<double>(tz));
         for (std::size_t i = 0; i < p.size(); ++i) {
           const Vec3 c = p.position[i] + shift;
           if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;

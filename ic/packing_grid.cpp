@@ -59,8 +59,8 @@ PeriodicGrid::PeriodicGrid(std::span<const Point> positions, double box, double 
       for (int dx = -m; dx <= m; ++dx) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
         auto gap = [](int d) { return std::max(0, std::abs(d) - 1); };
-        const double min_distance = h * std::sqrt(static_cast<double>(gap(dx) * gap(dx) + gap(dy) * gap(dy) +
-                                                                      gap(dz) * gap(dz)));
+        const double min_distance =
+            h * std::sqrt(static_cast<double>(gap(dx) * gap(dx) + gap(dy) * gap(dy) + gap(dz) * gap(dz)));
         if (min_distance >= max_reach) continue;
         const bool forward = dz > 0 || (dz == 0 && (dy > 0 || (dy == 0 && dx > 0)));
         offsets_.push_back(Offset{dx, dy, dz, min_distance, forward});

@@ -116,12 +116,18 @@ void PeriodicGrid::for_each_candidate(std::span<const Point> sorted, Reach&& rea
       // -box (s = -1); across the high face, by +box. Offsets never exceed half the grid, so one wrap does.
       int x = cx + o.dx, y = cy + o.dy, z = cz + o.dz;
       int sx = 0, sy = 0, sz = 0;
-      if (x < 0) x += side, sx = -1;
-      else if (x >= side) x -= side, sx = 1;
-      if (y < 0) y += side, sy = -1;
-      else if (y >= side) y -= side, sy = 1;
-      if (z < 0) z += side, sz = -1;
-      else if (z >= side) z -= side, sz = 1;
+      if (x < 0)
+        x += side, sx = -1;
+      else if (x >= side)
+        x -= side, sx = 1;
+      if (y < 0)
+        y += side, sy = -1;
+      else if (y >= side)
+        y -= side, sy = 1;
+      if (z < 0)
+        z += side, sz = -1;
+      else if (z >= side)
+        z -= side, sz = 1;
       const auto cell = static_cast<std::uint32_t>((z * side + y) * side + x);
       const auto image = static_cast<std::uint8_t>(9 * (sz + 1) + 3 * (sy + 1) + (sx + 1));
       for (std::uint32_t l = cell_start_[cell]; l < cell_start_[cell + 1]; ++l) visit(l, image);

@@ -53,8 +53,13 @@ class ForceBiased {
  public:
   ForceBiased(std::vector<Point> position, std::vector<double> radius, double box, double skin_min,
               double skin_start, double skin_max)
-      : box_(box), skin_(skin_start), skin_min_(skin_min), skin_max_(skin_max), images_(box),
-        position_(std::move(position)), radius_(std::move(radius)) {
+      : box_(box),
+        skin_(skin_start),
+        skin_min_(skin_min),
+        skin_max_(skin_max),
+        images_(box),
+        position_(std::move(position)),
+        radius_(std::move(radius)) {
     index_.resize(position_.size());
     for (std::uint32_t i = 0; i < index_.size(); ++i) index_[i] = i;
     const auto [r_min, r_max] = std::minmax_element(radius_.begin(), radius_.end());
@@ -73,7 +78,8 @@ class ForceBiased {
     else if (sweeps_ > 20)
       skin_ = std::max(skin_ / 1.5, skin_min_);
     sweeps_ = 0;
-    for (Point& p : position_) p = Point{detail::wrap(p.x, box_), detail::wrap(p.y, box_), detail::wrap(p.z, box_)};
+    for (Point& p : position_)
+      p = Point{detail::wrap(p.x, box_), detail::wrap(p.y, box_), detail::wrap(p.z, box_)};
     // Equal spheres: cells one reach wide, each pair found once from its forward half. Unequal: cells one
     // mean reach wide, and each sphere searches (all round) only as far as a partner its own size.
     const double max_reach = 2.0 * r_max_ * s_out + skin_;
@@ -98,17 +104,20 @@ class ForceBiased {
       // Polydisperse: each pair is listed once, by its larger sphere (ties: the earlier one).
       if (!equal_ && (radius_[l] > rk || (radius_[l] == rk && l < k))) return;
       const Point& s = images_.shift(image);
-      const double dx = position_[l].x + s.x - p.x, dy = position_[l].y + s.y - p.y, dz = position_[l].z + s.z - p.z;
+      const double dx = position_[l].x + s.x - p.x, dy = position_[l].y + s.y - p.y,
+                   dz = position_[l].z + s.z - p.z;
       const double contact = rk + radius_[l];
       const double cutoff = s_out * contact + skin_;
       if (dx * dx + dy * dy + dz * dz >= cutoff * cutoff) return;
       pair_.push_back(l << image_bits | image);
       if (equal_) return;
       const double rl3 = radius_[l] * radius_[l] * radius_[l];
-      shape_.push_back(PairShape{static_cast<float>(rl3 / (rk3 + rl3)), static_cast<float>(1.0 / (contact * contact))});
+      shape_.push_back(
+          PairShape{static_cast<float>(rl3 / (rk3 + rl3)), static_cast<float>(1.0 / (contact * contact))});
     };
     if (equal_)
-      grid.for_each_candidate<true>(position_, [&](std::uint32_t) { return max_reach; }, on_point, visit);
+      grid.for_each_candidate<true>(
+          position_, [&](std::uint32_t) { return max_reach; }, on_point, visit);
     else
       grid.for_each_candidate<false>(
           position_, [&](std::uint32_t q) { return 2.0 * radius_[q] * s_out + skin_; }, on_point, visit);
@@ -217,9 +226,9 @@ class ForceBiased {
   std::vector<Point> at_rebuild_;
   bool equal_ = false;  // all radii equal: one shape for every pair
   PairShape equal_shape_{};
-  std::vector<std::uint32_t> pair_;      // the Verlet list: owner k's neighbours are
-  std::vector<std::uint32_t> pair_start_; // pair_[pair_start_[k], pair_start_[k + 1])
-  std::vector<PairShape> shape_;         // of each listed pair (polydisperse)
+  std::vector<std::uint32_t> pair_;        // the Verlet list: owner k's neighbours are
+  std::vector<std::uint32_t> pair_start_;  // pair_[pair_start_[k], pair_start_[k + 1])
+  std::vector<PairShape> shape_;           // of each listed pair (polydisperse)
 };
 
 void check(const RandomPacking& p) {

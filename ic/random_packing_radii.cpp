@@ -44,7 +44,8 @@ std::vector<double> sample_radii(const RadiusDistribution& radii, std::int64_t n
         } else if constexpr (std::is_same_v<D, RadiiPowerLaw>) {
           require_range(d.min, d.max);
           detail::require(std::isfinite(d.exponent), "radii.exponent", "finite", d.exponent);
-          for (std::size_t i = 0; i < count; ++i) out[i] = power_law_radius(d.min, d.max, d.exponent, draw(i));
+          for (std::size_t i = 0; i < count; ++i)
+            out[i] = power_law_radius(d.min, d.max, d.exponent, draw(i));
         } else {
           detail::require(d.radii.size() == count, "radii.radii", "a list of n radii",
                           static_cast<double>(d.radii.size()));

@@ -104,7 +104,8 @@ Vec3 in_cone(const Vec3& axis, double half_angle, Rng& rng) {
 
 std::uint64_t cell_key(const Vec3& x, double cell, int dx, int dy, int dz) {
   const auto c = [&](double v, int shift) {
-    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) + shift) & ((1ULL << 21) - 1);
+    return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) + shift) &
+           ((1ULL << 21) - 1);
   };
   return c(x.x(), dx) << 42 | c(x.y(), dy) << 21 | c(x.z(), dz);
 }
@@ -244,8 +245,9 @@ std::vector<SprayParticle> draw_spray(const SphImpact& p, const CraterFrame& cra
     for (int attempt = 0;; ++attempt) {
       if (attempt >= kMaxEjectaAttempts)
         throw ConfigError("sph_impact: the ejecta do not fit " + format_double(kEjectaSeparation) +
-                          " spacings apart near the crater (ejecta_fraction " + format_double(p.ejecta_fraction) +
-                          ", age " + format_double(p.age) + " s); lower ejecta_fraction or raise age.");
+                          " spacings apart near the crater (ejecta_fraction " +
+                          format_double(p.ejecta_fraction) + ", age " + format_double(p.age) +
+                          " s); lower ejecta_fraction or raise age.");
       Vec3 outward;
       if (slow) {
         // The curtain: a cone opening 25-50 degrees from the crater normal, leaning away from the axis.
@@ -373,9 +375,8 @@ SphImpactState sph_impact_sparse(const SphImpact& p, std::uint64_t seed) {
   // put on h (the ejecta are too sparse for the neighbour count that sets h in the core), and the summation
   // density of every particle, core and ejecta, within the kernel's support 2 h.
   const double h_max = kMaxSmoothing * d;
-  const std::vector<double> rho =
-      summation_density(s.position, [](std::size_t) { return 1.0; }, mass, h_max,
-                        std::span(s.position).subspan(first_ejecta));
+  const std::vector<double> rho = summation_density(
+      s.position, [](std::size_t) { return 1.0; }, mass, h_max, std::span(s.position).subspan(first_ejecta));
   for (std::size_t k = 0; k < rho.size(); ++k) {
     s.density[first_ejecta + k] = rho[k];
     s.smoothing_length[first_ejecta + k] = std::min(h_max, p.smoothing_factor * std::cbrt(mass / rho[k]));

@@ -419,9 +419,9 @@ void build_spray(Scene& sc, const CoreMotion& motion, double v_esc, std::uint64_
     sc.s.damage.push_back(1.0);
   }
   const double h_max = kMaxSmoothing * d;
-  const std::vector<double> rho =
-      summation_density(sc.s.position, [&](std::size_t j) { return sc.s.mass[j]; }, 1.0, h_max,
-                        std::span(sc.s.position).subspan(first));
+  const std::vector<double> rho = summation_density(
+      sc.s.position, [&](std::size_t j) { return sc.s.mass[j]; }, 1.0, h_max,
+      std::span(sc.s.position).subspan(first));
   for (std::size_t k = 0; k < rho.size(); ++k) {
     sc.s.density[first + k] = rho[k];
     sc.s.smoothing_length[first + k] =

@@ -34,7 +34,8 @@ particles::ParticleSet sphere_cloud(const config::SphereCloud& p, std::uint64_t 
   // it, kCubeMargin wider, holds (6 / pi) kCubeMargin^3 times as many.
   const double cloud = p.radius * std::cbrt(static_cast<double>(p.n) / p.packing_fraction);
   const double cube = 2.0 * kCubeMargin * cloud;
-  const double in_cube = p.packing_fraction * cube * cube * cube / (4.0 / 3.0 * constants::pi * std::pow(p.radius, 3));
+  const double in_cube =
+      p.packing_fraction * cube * cube * cube / (4.0 / 3.0 * constants::pi * std::pow(p.radius, 3));
   RandomPacking rp;
   rp.n = std::max<std::int64_t>(static_cast<std::int64_t>(std::ceil(in_cube)), 64);
   rp.radii = RadiiEqual{p.radius};
@@ -54,7 +55,9 @@ particles::ParticleSet sphere_cloud(const config::SphereCloud& p, std::uint64_t 
   std::iota(order.begin(), order.end(), std::size_t{0});
   if (order.size() < n) throw ConfigError("initial.n: the packing holds too few spheres (internal error).");
   std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(n), order.end(),
-                    [&](std::size_t a, std::size_t b) { return distance[a] < distance[b] || (distance[a] == distance[b] && a < b); });
+                    [&](std::size_t a, std::size_t b) {
+                      return distance[a] < distance[b] || (distance[a] == distance[b] && a < b);
+                    });
 
   particles::ParticleSet set = detail::make_set(range);
   const double omega = p.spin_period ? 2.0 * constants::pi / *p.spin_period : 0.0;

@@ -1,3 +1,5 @@
 #include "gravel/app/main.hpp"
 
-int main(int argc, char** argv) { return gravel::app::main(argc, argv); }
+int main(int argc, char** argv) {
+  return gravel::app::main(argc, argv);
+}

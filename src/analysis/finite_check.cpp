@@ -10,7 +10,9 @@
 namespace gravel::analysis {
 namespace {
 
-bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
 
 std::string describe(const Vec3& v) {
   char buf[96];
@@ -29,10 +31,14 @@ void require_finite(const particles::ParticleSet& p, const parallel::Communicato
   for (std::size_t i = 0; i < p.size(); ++i) {
     const char* field = nullptr;
     const Vec3* value = nullptr;
-    if (!finite(p.position[i])) field = "position", value = &p.position[i];
-    else if (!finite(p.velocity[i])) field = "velocity", value = &p.velocity[i];
-    else if (!finite(p.acceleration[i])) field = "acceleration", value = &p.acceleration[i];
-    else if (spins && !finite(p.spin[i])) field = "spin", value = &p.spin[i];
+    if (!finite(p.position[i]))
+      field = "position", value = &p.position[i];
+    else if (!finite(p.velocity[i]))
+      field = "velocity", value = &p.velocity[i];
+    else if (!finite(p.acceleration[i]))
+      field = "acceleration", value = &p.acceleration[i];
+    else if (spins && !finite(p.spin[i]))
+      field = "spin", value = &p.spin[i];
     if (field && p.id[i] < bad_id) {
       bad_id = p.id[i];
       what = std::string(field) + " " + describe(*value);

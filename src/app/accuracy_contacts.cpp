@@ -16,7 +16,8 @@
 namespace gravel::app {
 namespace {
 
-constexpr const char* kHelp = R"(usage: gravel accuracy contacts [--n N] [--steps S] [--threads K] [--csv FILE] [--json]
+constexpr const char* kHelp =
+    R"(usage: gravel accuracy contacts [--n N] [--steps S] [--threads K] [--csv FILE] [--json]
 
 The error of the SSDEM integration against its run time. For 5 to 200 steps per contact duration:
   errors: the two-sphere head-on collision of PHYSICS.md §9.1 (k_n = 1e4 N/m, eps_n in {0.2, 0.5, 0.8,
@@ -61,13 +62,14 @@ Row errors_at(double steps) {
 }
 
 std::string csv_of(const std::vector<Row>& rows) {
-  std::string out = "steps_per_contact,eps_err_mid,eps_err_any,duration_err_mid,duration_err_any,"
-                    "overlap_err_mid,overlap_err_any,s_per_step,s_per_particle_contact\n";
+  std::string out =
+      "steps_per_contact,eps_err_mid,eps_err_any,duration_err_mid,duration_err_any,"
+      "overlap_err_mid,overlap_err_any,s_per_step,s_per_particle_contact\n";
   for (const Row& r : rows) {
     char line[320];
-    std::snprintf(line, sizeof line, "%g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.6g,%.6g\n", r.steps_per_contact, r.eps_mid,
-                  r.eps_any, r.duration_mid, r.duration_any, r.overlap_mid, r.overlap_any, r.s_per_step,
-                  r.s_per_particle_contact);
+    std::snprintf(line, sizeof line, "%g,%.4g,%.4g,%.4g,%.4g,%.4g,%.4g,%.6g,%.6g\n", r.steps_per_contact,
+                  r.eps_mid, r.eps_any, r.duration_mid, r.duration_any, r.overlap_mid, r.overlap_any,
+                  r.s_per_step, r.s_per_particle_contact);
     out += line;
   }
   return out;
@@ -114,7 +116,10 @@ int accuracy_contacts(Arguments& args, const parallel::Communicator& comm) {
     for (std::size_t k = 0; k < rows.size(); ++k) {
       const Row& r = rows[k];
       BenchReport b;
-      b.add("n", run.n).add("threads", run.threads).add("ranks", comm.size()).add("steps_per_contact", r.steps_per_contact);
+      b.add("n", run.n)
+          .add("threads", run.threads)
+          .add("ranks", comm.size())
+          .add("steps_per_contact", r.steps_per_contact);
       b.add("eps_rel_error_mid", r.eps_mid).add("eps_rel_error_any", r.eps_any);
       b.add("duration_rel_error_mid", r.duration_mid).add("duration_rel_error_any", r.duration_any);
       b.add("overlap_rel_error_mid", r.overlap_mid).add("overlap_rel_error_any", r.overlap_any);

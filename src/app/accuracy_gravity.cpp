@@ -19,7 +19,8 @@ namespace gravel::app {
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: gravel accuracy gravity [--n N] [--dist uniform|plummer|clumpy] [--repeat R] [--sample S]
+constexpr const char* kHelp =
+    R"(usage: gravel accuracy gravity [--n N] [--dist uniform|plummer|clumpy] [--repeat R] [--sample S]
                               [--threads K] [--plot FILE.png] [--csv FILE] [--json]
 
 The error of tree gravity against its run time: for theta in {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0} and
@@ -38,7 +39,8 @@ struct Row {
 };
 
 std::string csv_of(const std::vector<Row>& rows) {
-  std::string out = "theta,order,total_s,rms_rel_error,p99_rel_error,max_rel_error,pp_per_particle,pc_per_particle\n";
+  std::string out =
+      "theta,order,total_s,rms_rel_error,p99_rel_error,max_rel_error,pp_per_particle,pc_per_particle\n";
   for (const auto& r : rows) {
     char line[256];
     std::snprintf(line, sizeof line, "%.2f,%d,%.6g,%.6g,%.6g,%.6g,%.2f,%.2f\n", r.theta, r.order, r.seconds,
@@ -65,14 +67,17 @@ int accuracy_gravity(Arguments& args, const parallel::Communicator& comm) {
   const auto csv = args.option("--csv");
   const bool json = args.flag("--json");
   o.finish();
-  if (comm.size() != 1) throw UsageError("gravel accuracy gravity runs on one rank (use bench gravity under mpirun).");
+  if (comm.size() != 1)
+    throw UsageError("gravel accuracy gravity runs on one rank (use bench gravity under mpirun).");
   omp_set_num_threads(threads);
 
   const ic::Range all = ic::whole(static_cast<std::uint64_t>(n));
-  const ReferenceSample reference = reference_sample(bench_distribution(dist, n, 12345, all), 6.674e-11, sample);
+  const ReferenceSample reference =
+      reference_sample(bench_distribution(dist, n, 12345, all), 6.674e-11, sample);
   std::vector<Row> rows;
-  if (!json) std::printf("%6s %5s %10s %11s %11s %11s %8s %8s\n", "theta", "order", "time [s]", "rms err",
-                         "p99 err", "max err", "pp/N", "pc/N");
+  if (!json)
+    std::printf("%6s %5s %10s %11s %11s %11s %8s %8s\n", "theta", "order", "time [s]", "rms err", "p99 err",
+                "max err", "pp/N", "pc/N");
   for (double theta : {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0}) {
     for (int order = 1; order <= 4; ++order) {
       config::GravityTree params;
@@ -88,13 +93,17 @@ int accuracy_gravity(Arguments& args, const parallel::Communicator& comm) {
         solver.add_accelerations(p, comm, false);
         times.push_back(clock.seconds());
       }
-      Row row{theta, order, median(times), errors_against(reference, p),
+      Row row{theta,
+              order,
+              median(times),
+              errors_against(reference, p),
               double(solver.stats().particle_interactions) / double(n),
               double(solver.stats().cell_interactions) / double(n)};
       rows.push_back(row);
       if (!json)
         std::printf("%6.2f %5d %10.4f %11.3e %11.3e %11.3e %8.1f %8.1f\n", theta, order, row.seconds,
-                    row.errors.rms, row.errors.p99, row.errors.max, row.pp, row.pc), std::fflush(stdout);
+                    row.errors.rms, row.errors.p99, row.errors.max, row.pp, row.pc),
+            std::fflush(stdout);
     }
   }
   if (json) {
@@ -114,10 +123,11 @@ int accuracy_gravity(Arguments& args, const parallel::Communicator& comm) {
   if (plot) {
     const std::string data = *plot + ".csv";
     io::write_text_atomically(data, table);
-    const std::string command = "/usr/bin/python3 \"" GRAVEL_SOURCE_DIR "/scripts/plot_accuracy.py\" \"" + data +
-                                "\" \"" + *plot + "\" \"N = " + std::to_string(n) + ", " + dist + "\"";
+    const std::string command = "/usr/bin/python3 \"" GRAVEL_SOURCE_DIR "/scripts/plot_accuracy.py\" \"" +
+                                data + "\" \"" + *plot + "\" \"N = " + std::to_string(n) + ", " + dist + "\"";
     if (std::system(command.c_str()) != 0)
-      throw IoError(*plot + ": the plot could not be drawn (is python3-matplotlib installed?); the table is in " +
+      throw IoError(*plot +
+                    ": the plot could not be drawn (is python3-matplotlib installed?); the table is in " +
                     data + ".");
     std::printf("plot: %s (table: %s)\n", plot->c_str(), data.c_str());
   }
@@ -170,10 +180,13 @@ int accuracy_command(Arguments& args, const parallel::Communicator& comm) {
   if (what == "handoff") return accuracy_handoff(args, comm);
   if (args.wants_help() || what.empty()) {
     if (comm.is_root())
-      std::puts("usage: gravel accuracy gravity|contacts|handoff [options]   (gravel accuracy gravity --help for the options)");
+      std::puts(
+          "usage: gravel accuracy gravity|contacts|handoff [options]   (gravel accuracy gravity --help for "
+          "the options)");
     return what.empty() && !args.wants_help() ? 2 : 0;
   }
-  throw UsageError("gravel accuracy: unknown table \"" + what + "\" (available: gravity, contacts, handoff).");
+  throw UsageError("gravel accuracy: unknown table \"" + what +
+                   "\" (available: gravity, contacts, handoff).");
 }
 
 }  // namespace gravel::app

@@ -10,7 +10,6 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
-#include "handoff_report.hpp"
 #include "gravel/config/load.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
@@ -18,6 +17,7 @@
 #include "gravel/handoff/pipeline.hpp"
 #include "gravel/io/sph_input.hpp"
 #include "gravel/parallel/agree.hpp"
+#include "handoff_report.hpp"
 
 namespace gravel::app {
 namespace {
@@ -154,10 +154,10 @@ void print_row(const Row& row) {
   std::printf(
       "%8lld %8zu %-7s | %7.4f %7.4f %7.4f | %8.1e %8.1e %8.1e | %5.2f %4zu | %8.2e %6.4f | "
       "%6.2f %6.2f %6.2f %6.2f %6.2f %7.2f\n",
-      static_cast<long long>(row.n_out_requested), r.n_out, row.kind.c_str(), r.ks_speed, worst_material_ks(r),
-      r.ks_speed_core, r.material_mass_rel_error, r.com_shift, r.angular_momentum_com_rel_error,
-      r.max_density_ratio, r.n_overlaps, shape_volume_error(r), r.packing_fraction, r.split_s, r.shape_s,
-      r.aggregate_s, r.remap_s, r.verify_s, r.total_s);
+      static_cast<long long>(row.n_out_requested), r.n_out, row.kind.c_str(), r.ks_speed,
+      worst_material_ks(r), r.ks_speed_core, r.material_mass_rel_error, r.com_shift,
+      r.angular_momentum_com_rel_error, r.max_density_ratio, r.n_overlaps, shape_volume_error(r),
+      r.packing_fraction, r.split_s, r.shape_s, r.aggregate_s, r.remap_s, r.verify_s, r.total_s);
   std::fflush(stdout);  // rows take seconds to minutes each: show them as they come
 }
 

@@ -27,7 +27,8 @@ std::vector<std::string> Arguments::options(const std::string& name) {
     if (used_[i]) continue;
     if (words_[i] == name) {
       if (i + 1 >= words_.size())
-        throw UsageError("gravel " + command_ + ": " + name + " needs a value (see gravel " + command_ + " --help).");
+        throw UsageError("gravel " + command_ + ": " + name + " needs a value (see gravel " + command_ +
+                         " --help).");
       used_[i] = used_[i + 1] = true;
       values.push_back(words_[i + 1]);
       ++i;
@@ -55,7 +56,8 @@ std::vector<std::string> Arguments::positional() {
   std::vector<std::string> out;
   for (std::size_t i = 0; i < words_.size(); ++i) {
     if (used_[i]) continue;
-    if (words_[i].size() > 1 && words_[i][0] == '-' && !std::isdigit(static_cast<unsigned char>(words_[i][1])))
+    if (words_[i].size() > 1 && words_[i][0] == '-' &&
+        !std::isdigit(static_cast<unsigned char>(words_[i][1])))
       throw UsageError("gravel " + command_ + ": unknown option " + words_[i] + " (see gravel " + command_ +
                        " --help).");
     out.push_back(words_[i]);

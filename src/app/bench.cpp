@@ -1,9 +1,9 @@
 #include "bench.hpp"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 
 #include <climits>
 #include <string>
@@ -26,7 +26,8 @@ std::int64_t BenchOptions::integer(const std::string& name, std::int64_t fallbac
       return static_cast<std::int64_t>(value);
   } catch (const std::exception&) {
   }
-  throw UsageError("gravel " + args_.command() + ": " + name + " needs a whole number, got \"" + *text + "\".");
+  throw UsageError("gravel " + args_.command() + ": " + name + " needs a whole number, got \"" + *text +
+                   "\".");
 }
 
 double BenchOptions::number(const std::string& name, double fallback) {
@@ -49,7 +50,8 @@ void BenchOptions::finish() {
 std::string relaunch_under_mpirun(std::int64_t ranks) {
   char self[PATH_MAX];
   const ssize_t length = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (length <= 0) throw IoError("gravel: cannot find its own executable (/proc/self/exe) to start it under mpirun.");
+  if (length <= 0)
+    throw IoError("gravel: cannot find its own executable (/proc/self/exe) to start it under mpirun.");
   self[length] = '\0';
   // This process is an MPI singleton: the variables its runtime set would confuse the new mpirun.
   std::vector<std::string> inherited;
@@ -98,9 +100,12 @@ std::string BenchReport::json() const {
     std::visit(
         [&](const auto& v) {
           using T = std::decay_t<decltype(v)>;
-          if constexpr (std::is_same_v<T, std::string>) out += json_string(v);
-          else if constexpr (std::is_same_v<T, double>) out += std::isfinite(v) ? format_double(v) : "null";
-          else out += std::to_string(v);
+          if constexpr (std::is_same_v<T, std::string>)
+            out += json_string(v);
+          else if constexpr (std::is_same_v<T, double>)
+            out += std::isfinite(v) ? format_double(v) : "null";
+          else
+            out += std::to_string(v);
         },
         entries_[k].second);
   }
@@ -117,12 +122,14 @@ void BenchReport::print(bool as_json) const {
     std::visit(
         [&](const auto& v) {
           using T = std::decay_t<decltype(v)>;
-          if constexpr (std::is_same_v<T, std::string>) text = v;
+          if constexpr (std::is_same_v<T, std::string>)
+            text = v;
           else if constexpr (std::is_same_v<T, double>) {
             char buf[32];
             std::snprintf(buf, sizeof buf, "%.4g", v);
             text = buf;
-          } else text = std::to_string(v);
+          } else
+            text = std::to_string(v);
         },
         value);
     std::printf("  %-34s %s\n", key.c_str(), text.c_str());
@@ -136,18 +143,23 @@ int bench_command(Arguments& args, const parallel::Communicator& comm) {
   if (what == "contacts") return bench_contacts(args, comm);
   if (args.wants_help() || what.empty()) {
     if (comm.is_root())
-      std::puts("usage: gravel bench gravity|kernels|contacts [options] [--json]   (gravel bench gravity --help for the options)");
+      std::puts(
+          "usage: gravel bench gravity|kernels|contacts [options] [--json]   (gravel bench gravity --help "
+          "for the options)");
     return what.empty() && !args.wants_help() ? 2 : 0;
   }
-  throw UsageError("gravel bench: unknown benchmark \"" + what + "\" (available: gravity, kernels, contacts).");
+  throw UsageError("gravel bench: unknown benchmark \"" + what +
+                   "\" (available: gravity, kernels, contacts).");
 }
 
 int bench_kernels(Arguments& args, const parallel::Communicator& comm) {
   if (args.wants_help()) {
     if (comm.is_root())
-      std::puts("usage: gravel bench kernels [--json]\n\nThe tree kernels alone, one core, data in cache: interactions per second for "
-                "each instruction set this CPU has, a double-precision P2P for comparison, and the float kernels' "
-                "largest relative error against double on the same inputs.");
+      std::puts(
+          "usage: gravel bench kernels [--json]\n\nThe tree kernels alone, one core, data in cache: "
+          "interactions per second for "
+          "each instruction set this CPU has, a double-precision P2P for comparison, and the float kernels' "
+          "largest relative error against double on the same inputs.");
     return 0;
   }
   const bool json = args.flag("--json");
@@ -162,7 +174,8 @@ int bench_kernels(Arguments& args, const parallel::Communicator& comm) {
       if (c == ' ' || c == '(' || c == ')' || c == '-') c = '_';
     r.add(key, k.interactions_per_second);
   }
-  r.add("p2p_float_vs_double_max_rel", b.p2p_float_vs_double).add("m2p_float_vs_double_max_rel", b.m2p_float_vs_double);
+  r.add("p2p_float_vs_double_max_rel", b.p2p_float_vs_double)
+      .add("m2p_float_vs_double_max_rel", b.m2p_float_vs_double);
   r.print(json);
   return 0;
 }

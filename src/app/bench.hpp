@@ -36,9 +36,12 @@ class BenchReport {
   using Value = std::variant<std::int64_t, double, std::string>;
   template <class T>
   BenchReport& add(const std::string& key, const T& value) {
-    if constexpr (std::is_integral_v<T>) entries_.emplace_back(key, Value(static_cast<std::int64_t>(value)));
-    else if constexpr (std::is_floating_point_v<T>) entries_.emplace_back(key, Value(static_cast<double>(value)));
-    else entries_.emplace_back(key, Value(std::string(value)));
+    if constexpr (std::is_integral_v<T>)
+      entries_.emplace_back(key, Value(static_cast<std::int64_t>(value)));
+    else if constexpr (std::is_floating_point_v<T>)
+      entries_.emplace_back(key, Value(static_cast<double>(value)));
+    else
+      entries_.emplace_back(key, Value(std::string(value)));
     return *this;
   }
   void print(bool json) const;
@@ -67,7 +70,8 @@ struct ReferenceSample {
   std::vector<std::uint64_t> ids;
   std::vector<Vec3> exact;
 };
-[[nodiscard]] ReferenceSample reference_sample(const particles::ParticleSet& p, double G, std::int64_t sample);
+[[nodiscard]] ReferenceSample reference_sample(const particles::ParticleSet& p, double G,
+                                               std::int64_t sample);
 /// The errors of p's accelerations (any order; particles found by id) against the reference.
 [[nodiscard]] ForceErrors errors_against(const ReferenceSample& reference, const particles::ParticleSet& p);
 
@@ -93,7 +97,8 @@ struct DenseClusterResult {
   double max_overlap = 0.0;
 };
 /// Collective.
-[[nodiscard]] DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel::Communicator& comm);
+[[nodiscard]] DenseClusterResult run_dense_cluster(const DenseClusterRun& run,
+                                                   const parallel::Communicator& comm);
 
 int bench_gravity(Arguments& args, const parallel::Communicator& comm);
 int bench_kernels(Arguments& args, const parallel::Communicator& comm);

@@ -20,7 +20,8 @@
 namespace gravel::app {
 namespace {
 
-constexpr const char* kHelp = R"(usage: gravel bench contacts [--scene dense-cluster] [--n N] [--steps S] [--warmup W]
+constexpr const char* kHelp =
+    R"(usage: gravel bench contacts [--scene dense-cluster] [--n N] [--steps S] [--warmup W]
                             [--threads K] [--ranks R] [--gravity] [--json]
 
 Steps an SSDEM scene with every contact slot on (Hooke + dashpot eps_n 0.5, tangential spring mu_s 0.5,
@@ -44,8 +45,8 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
   ic::DenseCluster cluster;
   cluster.n = run.n;
   omp_set_num_threads(run.threads);
-  particles::ParticleSet p =
-      ic::dense_cluster(cluster, 2024, ic::block_range(static_cast<std::uint64_t>(cluster.n), comm.rank(), comm.size()));
+  particles::ParticleSet p = ic::dense_cluster(
+      cluster, 2024, ic::block_range(static_cast<std::uint64_t>(cluster.n), comm.rank(), comm.size()));
   const std::uint64_t n = comm.sum<std::uint64_t>(p.size());
   config::Ssdem c;
   c.max_overlap = 0.01;
@@ -59,7 +60,8 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
 
   config::GravityTree tree;
   tree.theta = 0.7, tree.order = 4;
-  sim::Forces forces(run.gravity ? gravity::Solver(gravity::TreeGravity(tree)) : gravity::Solver(gravity::NoGravity{}));
+  sim::Forces forces(run.gravity ? gravity::Solver(gravity::TreeGravity(tree))
+                                 : gravity::Solver(gravity::NoGravity{}));
   forces.enable_contacts(contact::Ssdem(c, timing));
   forces.require_fields(p);
   if (comm.size() > 1) p.require(particles::Field::work);
@@ -128,7 +130,8 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   const std::int64_t ranks = o.integer("--ranks", comm.size());
   // The ranks share this machine's cores: by default each takes its share (R ranks of all threads each
   // would oversubscribe the cores R times over).
-  const std::int64_t share = std::max<std::int64_t>(1, omp_get_max_threads() / std::max<std::int64_t>(1, ranks));
+  const std::int64_t share =
+      std::max<std::int64_t>(1, omp_get_max_threads() / std::max<std::int64_t>(1, ranks));
   run.threads = static_cast<int>(o.integer("--threads", share));
   run.gravity = args.flag("--gravity");
   const bool json = args.flag("--json");
@@ -138,10 +141,10 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
       throw UsageError("gravel bench contacts: --ranks " + std::to_string(ranks) + " under mpirun -np " +
                        std::to_string(comm.size()) + " (give one or the other).");
     // Started on one rank and asked for more: the same benchmark under mpirun.
-    const std::string command = relaunch_under_mpirun(ranks) + " bench contacts --scene " + scene + " --n " +
-                                std::to_string(run.n) + " --steps " + std::to_string(run.steps) + " --warmup " +
-                                std::to_string(run.warmup) + " --threads " + std::to_string(run.threads) +
-                                (run.gravity ? " --gravity" : "") + (json ? " --json" : "");
+    const std::string command =
+        relaunch_under_mpirun(ranks) + " bench contacts --scene " + scene + " --n " + std::to_string(run.n) +
+        " --steps " + std::to_string(run.steps) + " --warmup " + std::to_string(run.warmup) + " --threads " +
+        std::to_string(run.threads) + (run.gravity ? " --gravity" : "") + (json ? " --json" : "");
     return std::system(command.c_str()) == 0 ? 0 : 1;
   }
   if (scene != "dense-cluster")
@@ -151,7 +154,11 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   const DenseClusterResult r = run_dense_cluster(run, comm);
 
   BenchReport report;
-  report.add("scene", scene).add("n", r.n).add("ranks", comm.size()).add("threads", run.threads).add("steps", run.steps);
+  report.add("scene", scene)
+      .add("n", r.n)
+      .add("ranks", comm.size())
+      .add("threads", run.threads)
+      .add("steps", run.steps);
   report.add("gravity", run.gravity ? std::string("tree") : std::string("none"));
   report.add("dt_s", r.dt).add("k_n", r.k_n).add("s_per_step", r.s_per_step);
   report.add("particle_steps_per_s", r.particle_steps_per_s);

@@ -21,7 +21,8 @@ namespace gravel::app {
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: gravel bench gravity [--n N] [--dist uniform|plummer|clumpy] [--theta T] [--order P]
+constexpr const char* kHelp =
+    R"(usage: gravel bench gravity [--n N] [--dist uniform|plummer|clumpy] [--theta T] [--order P]
                            [--bucket B] [--threads K] [--repeat R] [--sample S] [--json]
 
 Times one complete tree-gravity force evaluation (build + moments + walk) on N particles, R times from the
@@ -38,7 +39,8 @@ all threads, R = 5, S = 2000. With --json, prints one JSON object:
 
 }  // namespace
 
-particles::ParticleSet bench_distribution(const std::string& dist, std::int64_t n, std::uint64_t seed, ic::Range range) {
+particles::ParticleSet bench_distribution(const std::string& dist, std::int64_t n, std::uint64_t seed,
+                                          ic::Range range) {
   const double mass = 1e18, radius = 1e5;  // a 100-km cloud of 10^18 kg; units do not matter for the error
   if (dist == "uniform") {
     config::UniformSphere s;
@@ -146,8 +148,9 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
   const auto& st = solver.stats();
   report.add("p2p_interactions_per_s_per_core", double(pp) / comm.sum(st.p2p_thread_seconds));
   report.add("m2p_interactions_per_s_per_core", double(pc) / comm.sum(st.m2p_thread_seconds));
-  report.add("walk_fraction", comm.sum(st.list_thread_seconds) /
-                                  comm.sum(st.list_thread_seconds + st.p2p_thread_seconds + st.m2p_thread_seconds));
+  report.add("walk_fraction",
+             comm.sum(st.list_thread_seconds) /
+                 comm.sum(st.list_thread_seconds + st.p2p_thread_seconds + st.m2p_thread_seconds));
   report.add("rms_rel_error", errors.rms).add("p99_rel_error", errors.p99).add("max_rel_error", errors.max);
   report.add("error_sample", errors.sample);
   report.add("let_bytes_per_rank", comm.sum(double(st.bytes_sent)) / comm.size());

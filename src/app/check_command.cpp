@@ -37,7 +37,8 @@ int check_command(Arguments& args, const parallel::Communicator& comm) {
   }
   const auto overrides = args.options("--set");
   const auto files = args.positional();
-  if (files.size() != 1) throw UsageError("gravel check needs exactly one CONFIG file (see gravel check --help).");
+  if (files.size() != 1)
+    throw UsageError("gravel check needs exactly one CONFIG file (see gravel check --help).");
   const config::Config c = load_config(files[0], overrides, comm);
   parallel::agree(comm, [&] { check_input_files(c); });
   if (comm.is_root()) {

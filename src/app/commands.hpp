@@ -25,7 +25,8 @@ int accuracy_handoff(Arguments& args, const parallel::Communicator& comm);
 [[nodiscard]] config::Config load_config(const std::string& path, const std::vector<std::string>& overrides,
                                          const parallel::Communicator& comm);
 /// The same for CONFIG's [handoff] section alone (gravel handoff, gravel accuracy handoff).
-[[nodiscard]] config::Handoff load_handoff_config(const std::string& path, const std::vector<std::string>& overrides,
+[[nodiscard]] config::Handoff load_handoff_config(const std::string& path,
+                                                  const std::vector<std::string>& overrides,
                                                   const parallel::Communicator& comm);
 
 }  // namespace gravel::app

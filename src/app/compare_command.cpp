@@ -32,8 +32,10 @@ template <class Value>
 double largest_difference(const std::vector<Value>& a, const std::vector<Value>& b,
                           const std::vector<std::size_t>& ia, const std::vector<std::size_t>& ib) {
   const auto norm = [](const Value& v) {
-    if constexpr (std::is_same_v<Value, double>) return std::abs(v);
-    else return v.norm();
+    if constexpr (std::is_same_v<Value, double>)
+      return std::abs(v);
+    else
+      return v.norm();
   };
   double sum_squares = 0.0;
   for (const auto& v : a) sum_squares += norm(v) * norm(v);
@@ -76,10 +78,13 @@ int compare_command(Arguments& args, const parallel::Communicator& comm) {
     const double dm = largest_difference(a.mass, b.mass, ia, ib);
     const double dr = largest_difference(a.radius, b.radius, ia, ib);
     const double worst = std::max({dx, dv, dm, dr});
-    std::printf("%zu particles; largest relative difference: position %.3e, velocity %.3e, mass %.3e, "
-                "radius %.3e -> %s\n",
-                a.size(), dx, dv, dm, dr,
-                worst == 0.0 ? "identical" : worst <= tolerance ? "within tolerance" : "DIFFERENT");
+    std::printf(
+        "%zu particles; largest relative difference: position %.3e, velocity %.3e, mass %.3e, "
+        "radius %.3e -> %s\n",
+        a.size(), dx, dv, dm, dr,
+        worst == 0.0         ? "identical"
+        : worst <= tolerance ? "within tolerance"
+                             : "DIFFERENT");
     if (worst > tolerance) status = 1;
   });
   comm.broadcast(status);

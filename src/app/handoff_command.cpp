@@ -8,7 +8,6 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
-#include "handoff_report.hpp"
 #include "gravel/config/load.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/timer.hpp"
@@ -18,12 +17,14 @@
 #include "gravel/io/snapshot.hpp"
 #include "gravel/io/sph_input.hpp"
 #include "gravel/parallel/agree.hpp"
+#include "handoff_report.hpp"
 
 namespace gravel::app {
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: gravel handoff CONFIG -o IC.h5 [--json] [--shape-out FILE.off|FILE.ply] [--plot DIR] [--set key=value ...]
+constexpr const char* kHelp =
+    R"(usage: gravel handoff CONFIG -o IC.h5 [--json] [--shape-out FILE.off|FILE.ply] [--plot DIR] [--set key=value ...]
 
 Turns the SPH end state named in CONFIG's [handoff] section into N-body initial conditions
 (PHYSICS.md §5.3): core/ejecta split; the coherent fragments of the rest found by friends-of-friends; the
@@ -108,7 +109,8 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
   const auto plot_option = args.option("--plot");
   const auto overrides = args.options("--set");
   const auto words = args.positional();
-  if (words.size() != 1) throw UsageError("gravel handoff needs one CONFIG file (see gravel handoff --help).");
+  if (words.size() != 1)
+    throw UsageError("gravel handoff needs one CONFIG file (see gravel handoff --help).");
   if (!output) throw UsageError("gravel handoff needs an output file: -o IC.h5.");
   if (ends_with(*output, ".ss")) throw UsageError("gravel handoff writes HDF5 snapshots only: -o IC.h5.");
   if (shape_option && !ends_with(*shape_option, ".off") && !ends_with(*shape_option, ".ply"))

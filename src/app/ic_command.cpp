@@ -181,7 +181,8 @@ int ic_command(Arguments& args, const parallel::Communicator& comm) {
     io::write_snapshot(*output, particles, meta, comm);
   }
   const auto n = comm.sum<std::uint64_t>(particles.size());
-  if (comm.is_root()) std::printf("wrote %llu particles to %s\n", static_cast<unsigned long long>(n), output->c_str());
+  if (comm.is_root())
+    std::printf("wrote %llu particles to %s\n", static_cast<unsigned long long>(n), output->c_str());
   return 0;
 }
 

@@ -16,7 +16,8 @@ namespace {
 
 constexpr const char* kVersion = "gravel 0.1.0";
 
-constexpr const char* kHelp = R"(gravel — self-gravitating granular dynamics: asteroid reaccumulation after catastrophic impacts
+constexpr const char* kHelp =
+    R"(gravel — self-gravitating granular dynamics: asteroid reaccumulation after catastrophic impacts
 
 usage: gravel <command> [options]        (under MPI: mpirun -np N gravel <command> ...)
 

@@ -9,7 +9,8 @@ namespace gravel::app {
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: gravel run CONFIG [--set section.key=value ...] [--restart FILE|latest]
+constexpr const char* kHelp =
+    R"(usage: gravel run CONFIG [--set section.key=value ...] [--restart FILE|latest]
                   [--overwrite] [--quiet | --verbose]
 
 Runs the simulation described by CONFIG (TOML). Under MPI: mpirun -np N gravel run CONFIG.
@@ -38,7 +39,8 @@ int run_command(Arguments& args, const parallel::Communicator& comm) {
   const bool quiet = args.flag("--quiet");
   const bool verbose = args.flag("--verbose");
   const auto files = args.positional();
-  if (files.size() != 1) throw UsageError("gravel run needs exactly one CONFIG file (see gravel run --help).");
+  if (files.size() != 1)
+    throw UsageError("gravel run needs exactly one CONFIG file (see gravel run --help).");
 
   Log log(comm.is_root(), quiet ? LogLevel::quiet : verbose ? LogLevel::debug : LogLevel::info);
   sim::Simulation simulation(load_config(files[0], overrides, comm), comm, log);

@@ -37,7 +37,7 @@ ConfigError syntax_error(const toml::exception& e, const std::string& file) {
 }
 
 // The top-level tables a config may have.
-constexpr const char* kSections[] = {"run",    "initial",     "gravity", "contacts", "output",
+constexpr const char* kSections[] = {"run",        "initial",     "gravity", "contacts", "output",
                                      "checkpoint", "diagnostics", "domain",  "handoff"};
 
 toml::value parse_toml(const std::string& text, const std::string& name) {
@@ -108,7 +108,8 @@ Config load_file(const std::string& path, const std::vector<std::string>& overri
   return parse(read_text_file(path), path, overrides);
 }
 
-Config parse(const std::string& text, const std::string& file_name, const std::vector<std::string>& overrides) {
+Config parse(const std::string& text, const std::string& file_name,
+             const std::vector<std::string>& overrides) {
   toml::value root = parse_toml(text, file_name);
   for (const auto& o : overrides) apply_override(root, o);
 
@@ -118,8 +119,7 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
   c.overrides = overrides;
   Section top(&root, "", file_name, &c.resolved);
   // A misspelt section first: [initail] must be reported as a typo, not as "initial.kind is required".
-  for (const char* name : kSections)
-    top.allow(name);
+  for (const char* name : kSections) top.allow(name);
   top.reject_unknown_keys();
 
   // Each section's unknown keys right after it is read, so errors come roughly in file order.
@@ -150,8 +150,9 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
   read_domain(domain, c.domain);
   domain.reject_unknown_keys();
   if (c.domain.reproducible && std::holds_alternative<GravityDirect>(c.gravity))
-    domain.fail("reproducible", "= true works with gravity.solver = \"tree\" or \"none\", not \"direct\" "
-                                "(its ring of ranks sums in an order that depends on the rank count)");
+    domain.fail("reproducible",
+                "= true works with gravity.solver = \"tree\" or \"none\", not \"direct\" "
+                "(its ring of ranks sums in an order that depends on the rank count)");
   Section handoff = top.sub("handoff");
   if (handoff.present()) {
     c.handoff.emplace();
@@ -159,7 +160,8 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
     handoff.reject_unknown_keys();
   }
   if (std::holds_alternative<FromHandoff>(c.initial) && !c.handoff)
-    initial.fail("kind", "= \"handoff\" needs a [handoff] section naming the SPH end state (see README, Handoff)");
+    initial.fail("kind",
+                 "= \"handoff\" needs a [handoff] section naming the SPH end state (see README, Handoff)");
   return c;
 }
 
@@ -196,7 +198,8 @@ std::string to_toml(const Config& config) {
       std::string line = k->key + " = " + k->value;
       std::string comment = k->unit;
       if (k->from_default) comment += comment.empty() ? "default" : ", default";
-      if (!comment.empty()) line += std::string(line.size() < 36 ? 36 - line.size() : 1, ' ') + "# " + comment;
+      if (!comment.empty())
+        line += std::string(line.size() < 36 ? 36 - line.size() : 1, ' ') + "# " + comment;
       out << line << "\n";
     }
   }

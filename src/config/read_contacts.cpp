@@ -8,7 +8,9 @@ namespace {
 
 double fraction(Section& s, std::string_view key, double fallback, double lo, double hi, const char* what) {
   const double v = s.number(key, fallback);
-  if (!(v >= lo && v <= hi)) s.fail(key, std::string("must be in [") + format_double(lo) + ", " + format_double(hi) + "] (" + what + "), got " + format_double(v));
+  if (!(v >= lo && v <= hi))
+    s.fail(key, std::string("must be in [") + format_double(lo) + ", " + format_double(hi) + "] (" + what +
+                    "), got " + format_double(v));
   return v;
 }
 
@@ -42,8 +44,9 @@ void read_contacts(Section& s, const Run& run, Contacts& contacts) {
   if (model == "none") {
     if (ssdem.present()) s.fail("ssdem", "is given but contacts.model = \"none\" (set model = \"ssdem\")");
     if (run.dt_auto)
-      s.fail("model", "= \"none\" cannot choose run.dt = \"auto\" (the step is chosen from the contact duration); "
-                      "give run.dt a time");
+      s.fail("model",
+             "= \"none\" cannot choose run.dt = \"auto\" (the step is chosen from the contact duration); "
+             "give run.dt a time");
     contacts = ContactsNone{};
     return;
   }
@@ -52,9 +55,12 @@ void read_contacts(Section& s, const Run& run, Contacts& contacts) {
   c.max_overlap = fraction(ssdem, "max_overlap", 0.01, 1e-6, 0.5, "of the smallest radius");
   c.max_speed = ssdem.optional_quantity("max_speed", units::speed);
   if (c.k_n && !(*c.k_n > 0.0)) ssdem.fail("k_n", "must be > 0");
-  if (c.k_n && c.max_speed) ssdem.fail("max_speed", "contradicts contacts.ssdem.k_n: give k_n, or max_overlap and max_speed");
+  if (c.k_n && c.max_speed)
+    ssdem.fail("max_speed", "contradicts contacts.ssdem.k_n: give k_n, or max_overlap and max_speed");
   if (!c.k_n && !c.max_speed)
-    ssdem.fail("k_n", "is required (a stiffness, e.g. \"1e5 N/m\"), or give max_speed (and max_overlap) to derive it");
+    ssdem.fail(
+        "k_n",
+        "is required (a stiffness, e.g. \"1e5 N/m\"), or give max_speed (and max_overlap) to derive it");
   if (c.max_speed && !(*c.max_speed > 0.0)) ssdem.fail("max_speed", "must be > 0");
   c.k_t = ssdem.optional_quantity("k_t", units::stiffness);
   if (c.k_t && !(*c.k_t >= 0.0)) ssdem.fail("k_t", "must be >= 0");
@@ -69,7 +75,8 @@ void read_contacts(Section& s, const Run& run, Contacts& contacts) {
   c.cundall_strack = ssdem.choice("slip", {"pkdgrav", "cundall_strack"}, "pkdgrav") == "cundall_strack";
   c.steps_per_contact = ssdem.number("steps_per_contact", 30.0);
   if (!(c.steps_per_contact >= 5.0))
-    ssdem.fail("steps_per_contact", "must be >= 5 (pkdgrav: 10-20 minimum, ~50 preferred), got " + format_double(c.steps_per_contact));
+    ssdem.fail("steps_per_contact", "must be >= 5 (pkdgrav: 10-20 minimum, ~50 preferred), got " +
+                                        format_double(c.steps_per_contact));
   c.skin = fraction(ssdem, "skin", 0.1, 1e-3, 10.0, "Verlet-list margin in smallest radii");
   read_walls(ssdem, c);
   ssdem.reject_unknown_keys();

@@ -13,8 +13,9 @@ Softening read_softening(Section& s, bool plummer_allowed) {
   const std::string kernel = s.choice("softening", {"spline", "plummer"}, "spline");
   if (kernel == "plummer") {
     if (!plummer_allowed)
-      s.fail("softening", "= \"plummer\" is only available with gravity.solver = \"direct\"; the tree uses the "
-                          "spline with 2h = R_i + R_j, which is exactly Newtonian between separated spheres");
+      s.fail("softening",
+             "= \"plummer\" is only available with gravity.solver = \"direct\"; the tree uses the "
+             "spline with 2h = R_i + R_j, which is exactly Newtonian between separated spheres");
     softening.kernel = Softening::Kernel::plummer;
     softening.plummer_length = s.quantity("plummer_length", units::length, std::nullopt);
     if (!(softening.plummer_length > 0.0))
@@ -37,8 +38,9 @@ void read_gravity(Section& s, Gravity& gravity) {
   const std::string solver = s.choice("solver", {"tree", "direct", "none"}, "tree");
   if (solver == "none") {
     for (const char* key : {"G", "softening", "plummer_length", "theta", "order", "bucket_size"})
-      forbid_unless(s, key, false,
-                    "has no effect with gravity.solver = \"none\" (remove it, or choose \"tree\" or \"direct\")");
+      forbid_unless(
+          s, key, false,
+          "has no effect with gravity.solver = \"none\" (remove it, or choose \"tree\" or \"direct\")");
     gravity = GravityNone{};
     return;
   }

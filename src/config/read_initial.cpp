@@ -117,7 +117,8 @@ void read_initial(Section& s, Initial& initial) {
     p.density = positive(s, "density", units::density);
     p.packing_fraction = s.number("packing_fraction", 0.2);
     if (!(p.packing_fraction > 0.0 && p.packing_fraction <= 0.6))
-      s.fail("packing_fraction", "must be in (0, 0.6] (a random packing jams near 0.64), got " + format_double(p.packing_fraction));
+      s.fail("packing_fraction", "must be in (0, 0.6] (a random packing jams near 0.64), got " +
+                                     format_double(p.packing_fraction));
     p.velocity_dispersion = s.quantity("velocity_dispersion", units::speed, 0.0);
     if (!(p.velocity_dispersion >= 0.0))
       s.fail("velocity_dispersion", "must be >= 0, got " + with_unit(p.velocity_dispersion, units::speed));

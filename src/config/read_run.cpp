@@ -63,8 +63,9 @@ namespace gravel::config {
 void read_domain(Section& s, Domain& d) {
   d.rebalance_threshold = s.number("rebalance_threshold", 0.1);
   if (!(d.rebalance_threshold >= 0.0))
-    s.fail("rebalance_threshold", "must be >= 0 (e.g. 0.1: rebalance when a rank has 10 % more work than the mean), got " +
-                                      format_double(d.rebalance_threshold));
+    s.fail("rebalance_threshold",
+           "must be >= 0 (e.g. 0.1: rebalance when a rank has 10 % more work than the mean), got " +
+               format_double(d.rebalance_threshold));
   d.rebalance_every = s.integer("rebalance_every", 0);
   if (d.rebalance_every < 0) s.fail("rebalance_every", "must be >= 0 (steps; 0: only by the threshold)");
   d.reproducible = s.boolean("reproducible", false);

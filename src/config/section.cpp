@@ -15,13 +15,20 @@ namespace {
 
 std::string type_name(const toml::value& v) {
   switch (v.type()) {
-    case toml::value_t::boolean: return "a boolean";
-    case toml::value_t::integer: return "an integer";
-    case toml::value_t::floating: return "a floating-point number";
-    case toml::value_t::string: return "a string";
-    case toml::value_t::array: return "an array";
-    case toml::value_t::table: return "a table";
-    default: return "a date/time";
+    case toml::value_t::boolean:
+      return "a boolean";
+    case toml::value_t::integer:
+      return "an integer";
+    case toml::value_t::floating:
+      return "a floating-point number";
+    case toml::value_t::string:
+      return "a string";
+    case toml::value_t::array:
+      return "an array";
+    case toml::value_t::table:
+      return "a table";
+    default:
+      return "a date/time";
   }
 }
 
@@ -121,7 +128,8 @@ std::string one_line(std::string_view text) {
   return out;
 }
 
-Section::Section(const toml::value* table, std::string path, std::string file, std::vector<ResolvedKey>* resolved)
+Section::Section(const toml::value* table, std::string path, std::string file,
+                 std::vector<ResolvedKey>* resolved)
     : table_(table), path_(std::move(path)), file_(std::move(file)), resolved_(resolved) {}
 
 const toml::value* Section::find(std::string_view key) const {
@@ -131,7 +139,9 @@ const toml::value* Section::find(std::string_view key) const {
   return it == t.end() ? nullptr : &it->second;
 }
 
-bool Section::has(std::string_view key) const { return find(key) != nullptr; }
+bool Section::has(std::string_view key) const {
+  return find(key) != nullptr;
+}
 
 std::string Section::dotted(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
@@ -155,10 +165,13 @@ void Section::fail(std::string_view key, const std::string& what) const {
 
 void Section::record(std::string_view key, std::string value, std::string unit, bool from_default) {
   known_.emplace_back(key);
-  if (resolved_) resolved_->push_back({path_, std::string(key), std::move(value), std::move(unit), from_default});
+  if (resolved_)
+    resolved_->push_back({path_, std::string(key), std::move(value), std::move(unit), from_default});
 }
 
-void Section::allow(std::string_view key) { known_.emplace_back(key); }
+void Section::allow(std::string_view key) {
+  known_.emplace_back(key);
+}
 
 double Section::quantity(std::string_view key, units::Dimension dimension, std::optional<double> fallback) {
   const toml::value* v = find(key);
@@ -207,9 +220,12 @@ double Section::number(std::string_view key, std::optional<double> fallback) {
   }
   if (const auto literal = out_of_range(*v)) fail(key, "is out of range, got " + *literal);
   double value = 0.0;
-  if (v->is_integer()) value = static_cast<double>(v->as_integer());
-  else if (v->is_floating()) value = v->as_floating();
-  else fail(key, "must be a number, got " + type_name(*v));
+  if (v->is_integer())
+    value = static_cast<double>(v->as_integer());
+  else if (v->is_floating())
+    value = v->as_floating();
+  else
+    fail(key, "must be a number, got " + type_name(*v));
   if (!std::isfinite(value)) fail(key, "must be finite");
   record(key, format_double(value), "", false);
   return value;
@@ -335,15 +351,18 @@ std::array<double, 3> Section::vector3(std::string_view key, units::Dimension di
   std::array<double, 3> out{};
   for (int k = 0; k < 3; ++k) {
     const auto& e = v->as_array()[k];
-    if (e.is_integer()) out[k] = static_cast<double>(e.as_integer());
-    else if (e.is_floating()) out[k] = e.as_floating();
+    if (e.is_integer())
+      out[k] = static_cast<double>(e.as_integer());
+    else if (e.is_floating())
+      out[k] = e.as_floating();
     else if (e.is_string()) {
       try {
         out[k] = units::parse_as(e.as_string().str, dimension);
       } catch (const std::invalid_argument& x) {
         fail(key, std::string("has an invalid component: ") + x.what());
       }
-    } else fail(key, "must be three numbers, e.g. [0, 0, 1]");
+    } else
+      fail(key, "must be three numbers, e.g. [0, 0, 1]");
     if (!std::isfinite(out[k])) fail(key, "must be finite");
   }
   record(key, show(out), unit, false);

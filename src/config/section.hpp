@@ -28,7 +28,8 @@ class Section {
   /// An array of tables ([[section.key]]): one Section each (none if absent).
   std::vector<Section> table_array(std::string_view key);
   /// A 3-vector of numbers, e.g. normal = [0, 0, 1] (units: SI of `dimension`).
-  std::array<double, 3> vector3(std::string_view key, units::Dimension dimension, std::optional<std::array<double, 3>> fallback);
+  std::array<double, 3> vector3(std::string_view key, units::Dimension dimension,
+                                std::optional<std::array<double, 3>> fallback);
   [[nodiscard]] bool has(std::string_view key) const;
   [[nodiscard]] const std::string& path() const { return path_; }
 

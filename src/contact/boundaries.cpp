@@ -6,14 +6,17 @@
 namespace gravel::contact {
 namespace {
 
-Vec3 vec(const double (&v)[3]) { return Vec3(v[0], v[1], v[2]); }
+Vec3 vec(const double (&v)[3]) {
+  return Vec3(v[0], v[1], v[2]);
+}
 
 }  // namespace
 
 Boundaries::Boundaries(std::vector<config::Wall> walls, std::vector<config::FixedSphere> fixed)
     : walls_(std::move(walls)), fixed_(std::move(fixed)) {}
 
-void Boundaries::rebuild(const Bodies& bodies, std::span<const double> margin, std::span<const Entry> carried) {
+void Boundaries::rebuild(const Bodies& bodies, std::span<const double> margin,
+                         std::span<const Entry> carried) {
   contacts_.clear();
   if (empty()) return;
   std::map<std::pair<std::uint64_t, std::uint64_t>, dem::History> previous;
@@ -30,7 +33,8 @@ void Boundaries::rebuild(const Bodies& bodies, std::span<const double> margin, s
       }
       if (gap > margin[i]) continue;
       BoundaryContact c{i, k, {}};
-      if (auto it = previous.find({bodies.id[i], boundary_id(k)}); it != previous.end()) c.history = it->second;
+      if (auto it = previous.find({bodies.id[i], boundary_id(k)}); it != previous.end())
+        c.history = it->second;
       contacts_.push_back(c);
     }
   }

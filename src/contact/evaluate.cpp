@@ -1,8 +1,8 @@
 // Ssdem::evaluate — the pair loop (the law, templated on its slots), the sums per body, the reverse step
 // for ghosts, and the guards.
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
 
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/timer.hpp"
@@ -22,7 +22,6 @@ struct Extreme {
   }
   void merge(const Extreme& o) { offer(o.value, o.id_a, o.id_b, o.detail); }
 };
-
 
 // Above this many candidate pairs, several threads share the sweep (each body's forces then gathered).
 constexpr std::size_t kThreadedPairs = 50000;
@@ -74,8 +73,8 @@ void Ssdem::pair_pass(double dt) {
   // Reproducible: every body's forces gathered (by partner id), on several threads only when worth it.
   const bool threaded = threads > 1 && n_pairs > kThreadedPairs;
   PairResults& r = results_;
-  detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
-                           nullptr, nullptr, nullptr};
+  detail::KernelOutput out{nullptr, nullptr, nullptr, nullptr, nullptr, nullptr,
+                           nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
   const bool deferring = threaded && !reproducible_;  // the seam bodies' later sides listed (deferred_)
   if (reproducible_) {
     r.resize(n_pairs);
@@ -127,7 +126,7 @@ void Ssdem::pair_pass(double dt) {
       for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e) {
         const std::uint32_t k = incidence[e] >> 1;
         if (age[k] == 0) continue;
-        const double* f = r[k];  // force on a, torque on a, torque on b
+        const double* f = r[k];   // force on a, torque on a, torque on b
         if (incidence[e] & 1u) {  // the pair's b
           sum.force.x() -= f[0], sum.force.y() -= f[1], sum.force.z() -= f[2];
           sum.torque.x() += f[6], sum.torque.y() += f[7], sum.torque.z() += f[8];
@@ -179,25 +178,29 @@ void Ssdem::pair_pass(double dt) {
 
   // Walls and fixed spheres (validation scenes only): the reference law, one body at a time.
   if (!boundaries_.empty()) {
-    std::visit([&](const auto& tangential, const auto& rolling, const auto& twisting, const auto& cohesion) {
-      for (BoundaryContact& c : boundaries_.contacts()) {
-        const BodyState& A = state[c.body];
-        dem::Geometry g;
-        dem::Motion m;
-        if (!boundaries_.contact(A, c.boundary, g, m)) {
-          if (c.history.age > 0 && dt > 0.0) dissipated += c.history.energy;
-          c.history = dem::History{};
-          continue;
-        }
-        const dem::Response r = dem::contact_response(law_.normal, tangential, rolling, twisting, cohesion, g, m, c.history, dt);
-        dissipated += r.dissipated;
-        stored += r.stored;
-        loads_[c.body].force += r.force;
-        loads_[c.body].torque += r.torque_i;
-        ++touching;
-        overlap.offer(g.overlap / boundaries_.partner_radius(A, c.boundary), id[c.body], boundary_id(c.boundary), g.overlap);
-      }
-    }, law_.tangential, law_.rolling, law_.twisting, law_.cohesion);
+    std::visit(
+        [&](const auto& tangential, const auto& rolling, const auto& twisting, const auto& cohesion) {
+          for (BoundaryContact& c : boundaries_.contacts()) {
+            const BodyState& A = state[c.body];
+            dem::Geometry g;
+            dem::Motion m;
+            if (!boundaries_.contact(A, c.boundary, g, m)) {
+              if (c.history.age > 0 && dt > 0.0) dissipated += c.history.energy;
+              c.history = dem::History{};
+              continue;
+            }
+            const dem::Response r = dem::contact_response(law_.normal, tangential, rolling, twisting,
+                                                          cohesion, g, m, c.history, dt);
+            dissipated += r.dissipated;
+            stored += r.stored;
+            loads_[c.body].force += r.force;
+            loads_[c.body].torque += r.torque_i;
+            ++touching;
+            overlap.offer(g.overlap / boundaries_.partner_radius(A, c.boundary), id[c.body],
+                          boundary_id(c.boundary), g.overlap);
+          }
+        },
+        law_.tangential, law_.rolling, law_.twisting, law_.cohesion);
   }
 
   step_.touching = touching;
@@ -211,7 +214,8 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
   const std::size_t n = bodies_.n_local;
   Stopwatch clock;
   if (comm.size() > 1) {
-    const std::vector<BodyState> ghosts = ghosts_.refresh(std::span<const BodyState>(bodies_.state.data(), n), comm);
+    const std::vector<BodyState> ghosts =
+        ghosts_.refresh(std::span<const BodyState>(bodies_.state.data(), n), comm);
     double moved2 = 0.0;
     for (std::size_t g = 0; g < ghosts.size(); ++g) {
       BodyState& s = bodies_.state[n + g];
@@ -226,7 +230,8 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
   stats_.pair_seconds += clock.seconds();
   clock.reset();
   if (comm.size() > 1 && !reproducible_) {  // reproducible: each rank has all its bodies' pairs
-    ghosts_.add_back(std::span<const Load>(loads_.data() + n, loads_.size() - n), std::span<Load>(loads_.data(), n), comm);
+    ghosts_.add_back(std::span<const Load>(loads_.data() + n, loads_.size() - n),
+                     std::span<Load>(loads_.data(), n), comm);
   }
   stats_.exchange_seconds += clock.seconds();
   const Inverse* inverse = inverse_.data();
@@ -238,7 +243,8 @@ void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Commu
     p.spin_rate[r] = loads_[k].torque * inverse[k].inertia;
     loads_[k] = Load{};
   }
-  std::fill(loads_.begin() + static_cast<std::ptrdiff_t>(n), loads_.end(), Load{});  // the ghosts' (sent back)
+  std::fill(loads_.begin() + static_cast<std::ptrdiff_t>(n), loads_.end(),
+            Load{});  // the ghosts' (sent back)
   collect_stats(comm);
 }
 

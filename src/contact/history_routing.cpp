@@ -5,7 +5,9 @@
 namespace gravel::contact {
 namespace {
 
-bool by_ids(const Entry& x, const Entry& y) { return x.id_a < y.id_a || (x.id_a == y.id_a && x.id_b < y.id_b); }
+bool by_ids(const Entry& x, const Entry& y) {
+  return x.id_a < y.id_a || (x.id_a == y.id_a && x.id_b < y.id_b);
+}
 
 struct Owner {
   std::uint64_t id;
@@ -30,12 +32,16 @@ namespace {
 /// The holders of the ids of `routed` entries (from every rank) by a directory, rank id mod P, which
 /// learns who holds each local id; the entries go to the directory of their first id (with `both`, also
 /// of their second), which sends them on to the holders. Returns the entries that reached this rank.
-std::vector<Entry> by_directory(const std::vector<Entry>& routed, const std::vector<std::uint64_t>& sorted_local,
+std::vector<Entry> by_directory(const std::vector<Entry>& routed,
+                                const std::vector<std::uint64_t>& sorted_local,
                                 const parallel::Communicator& comm, bool both) {
   const int ranks = comm.size();
-  auto directory_of = [&](std::uint64_t id) { return static_cast<int>(id % static_cast<std::uint64_t>(ranks)); };
+  auto directory_of = [&](std::uint64_t id) {
+    return static_cast<int>(id % static_cast<std::uint64_t>(ranks));
+  };
   std::vector<std::vector<Owner>> owners(ranks);
-  for (std::uint64_t id : sorted_local) owners[directory_of(id)].push_back({id, static_cast<std::uint64_t>(comm.rank())});
+  for (std::uint64_t id : sorted_local)
+    owners[directory_of(id)].push_back({id, static_cast<std::uint64_t>(comm.rank())});
   std::vector<Owner> directory = comm.all_to_all_v(owners);
   std::sort(directory.begin(), directory.end(), [](const Owner& a, const Owner& b) { return a.id < b.id; });
   std::vector<std::vector<Entry>> out(ranks);
@@ -94,10 +100,13 @@ std::vector<Entry> route_histories(std::vector<Entry> entries, std::span<const s
   }
   // An entry may arrive twice (from two directories), or be one this rank kept (with `both`): one copy.
   std::sort(arrived.begin(), arrived.end(), by_ids);
-  arrived.erase(std::unique(arrived.begin(), arrived.end(), [](const Entry& x, const Entry& y) {
-                  return x.id_a == y.id_a && x.id_b == y.id_b;
-                }), arrived.end());
-  auto arrived_too = [&](const Entry& e) { return std::binary_search(arrived.begin(), arrived.end(), e, by_ids); };
+  arrived.erase(
+      std::unique(arrived.begin(), arrived.end(),
+                  [](const Entry& x, const Entry& y) { return x.id_a == y.id_a && x.id_b == y.id_b; }),
+      arrived.end());
+  auto arrived_too = [&](const Entry& e) {
+    return std::binary_search(arrived.begin(), arrived.end(), e, by_ids);
+  };
   std::erase_if(entries, arrived_too);
   entries.insert(entries.end(), arrived.begin(), arrived.end());
   return entries;

@@ -47,12 +47,12 @@ struct KernelLaw {
 
 /// Per touching pair results (arrays of the touching count), or their sums.
 struct KernelOutput {
-  double *fx, *fy, *fz;        // force on a
-  double *tax, *tay, *taz;     // torque on a
-  double *tbx, *tby, *tbz;     // torque on b
-  double* dissipated;          // J this step (0 at dt = 0)
-  double* stored;              // J in the springs afterwards
-  double* overlap_ratio;       // overlap / smaller radius
+  double *fx, *fy, *fz;     // force on a
+  double *tax, *tay, *taz;  // torque on a
+  double *tbx, *tby, *tbz;  // torque on b
+  double* dissipated;       // J this step (0 at dt = 0)
+  double* stored;           // J in the springs afterwards
+  double* overlap_ratio;    // overlap / smaller radius
   /// Pair o's force and torques are at fx[o * stride] ... tbz[o * stride]: 1 for separate arrays, 9 for
   /// one record of the nine per pair (fx = record, fy = record + 1, ...).
   std::size_t force_stride = 1;
@@ -72,10 +72,11 @@ struct KernelOutput {
 };
 
 /// Evaluates touching pairs [begin, end) of `touching` (pair indices into `pairs`): reads the bodies
-/// (`bodies`: kBodyDoubles doubles per body, the layout of BodyState), updates the pairs' histories and writes the
-/// results at the same positions in `out`.
+/// (`bodies`: kBodyDoubles doubles per body, the layout of BodyState), updates the pairs' histories and
+/// writes the results at the same positions in `out`.
 using PairKernel = void (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs,
-                            const std::uint32_t* touching, std::size_t begin, std::size_t end, const KernelOutput& out);
+                            const std::uint32_t* touching, std::size_t begin, std::size_t end,
+                            const KernelOutput& out);
 
 /// One pass over candidates [begin, end) of `pairs`: each pair in contact, or apart with its wake at or
 /// below `travel` (ContactArrays::wake: the bodies' travel since the rebuild), is tested; the others
@@ -85,8 +86,8 @@ using PairKernel = void (*)(const KernelLaw& law, const double* bodies, ContactA
 /// loses its history (age 0) and its springs' energy goes to `ended`. Candidates with a body flagged in
 /// `fast` (if not null) are appended to `fast_pairs` for the tunnelling check. `totals` (required) gets
 /// the sums; its `deepest` is a pair index (pairs.size() if nothing overlaps).
-using PairSweep = SweepResult (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs, std::size_t begin,
-                                  std::size_t end, double travel, const std::uint8_t* fast,
+using PairSweep = SweepResult (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs,
+                                  std::size_t begin, std::size_t end, double travel, const std::uint8_t* fast,
                                   std::vector<std::uint32_t>* fast_pairs, const KernelOutput& out);
 
 struct PairKernels {

@@ -14,9 +14,12 @@ KernelLaw flatten(const dem::Law& law, double dt) {
     k.tangential = true, k.cundall_strack = t->cundall_strack;
     k.k_t = t->k_t, k.tangential_damping = t->damping, k.mu_s = t->mu_s;
   }
-  if (const auto* r = std::get_if<dem::RollingSds>(&law.rolling)) k.rolling = true, k.mu_r = r->mu_r, k.beta_r = r->beta;
-  if (const auto* t = std::get_if<dem::TwistingSds>(&law.twisting)) k.twisting = k.tangential, k.mu_t = t->mu_t, k.beta_t = t->beta;
-  if (const auto* c = std::get_if<dem::CohesionZhang>(&law.cohesion)) k.cohesion = true, k.cohesion_c = c->c, k.beta_c = c->beta;
+  if (const auto* r = std::get_if<dem::RollingSds>(&law.rolling))
+    k.rolling = true, k.mu_r = r->mu_r, k.beta_r = r->beta;
+  if (const auto* t = std::get_if<dem::TwistingSds>(&law.twisting))
+    k.twisting = k.tangential, k.mu_t = t->mu_t, k.beta_t = t->beta;
+  if (const auto* c = std::get_if<dem::CohesionZhang>(&law.cohesion))
+    k.cohesion = true, k.cohesion_c = c->c, k.beta_c = c->beta;
   return k;
 }
 

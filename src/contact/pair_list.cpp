@@ -1,8 +1,8 @@
 #include "gravel/contact/pair_list.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
-#include <omp.h>
 
 #include "pair_kernel.hpp"
 
@@ -12,7 +12,8 @@ namespace {
 /// Calls visit(k) for every particle k (in the tree's order) of a cell that may lie within `reach` of a
 /// point of `box`: a cell is skipped when its box is farther than reach + its largest radius + `margin_max`.
 template <class Visit>
-void for_each_near(const tree::Tree& t, const tree::Box& box, double reach, double margin_max, Visit&& visit) {
+void for_each_near(const tree::Tree& t, const tree::Box& box, double reach, double margin_max,
+                   Visit&& visit) {
   if (t.empty()) return;
   const auto& cells = t.cells();
   std::uint32_t stack[256];
@@ -106,7 +107,8 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
       for (std::uint32_t a = leaf.first; a < leaf.first + leaf.count; ++a)
         leaf_reach = std::max(leaf_reach, state[a].radius + margin[a]);
       near.clear();
-      for_each_near(local_tree, leaf.box, leaf_reach, margin_max, [&](std::uint32_t k) { near.push_back(k); });
+      for_each_near(local_tree, leaf.box, leaf_reach, margin_max,
+                    [&](std::uint32_t k) { near.push_back(k); });
       if (ghost_tree) {
         const auto& ghost_of = ghost_tree->original_index();
         for_each_near(*ghost_tree, leaf.box, leaf_reach, margin_max, [&](std::uint32_t k) {

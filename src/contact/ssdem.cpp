@@ -37,7 +37,8 @@ void set_motion(BodyState& s, const particles::ParticleSet& p, std::size_t r, do
 
 /// Whether a body at `position` (at `reference` when the list was built), moving at `velocity`, has
 /// moved, with the step dt to come, beyond its margin.
-inline bool beyond_margin(const Vec3& position, const Vec3& reference, const Vec3& velocity, double margin, double dt) {
+inline bool beyond_margin(const Vec3& position, const Vec3& reference, const Vec3& velocity, double margin,
+                          double dt) {
   // Cheap first: both parts within half the margin need no square root.
   const double half2 = 0.25 * margin * margin;
   const double moved2 = (position - reference).squaredNorm(), ahead2 = velocity.squaredNorm() * dt * dt;
@@ -88,7 +89,8 @@ ContactTiming contact_timing(const config::Ssdem& c, const particles::ParticleSe
   t.smallest_radius = comm.min(r_min);
   m_max = comm.max(m_max);
   if (!(t.smallest_mass > 0.0) || !std::isfinite(t.smallest_mass) || !(t.smallest_radius > 0.0))
-    throw ConfigError("contacts.ssdem: every particle needs a mass > 0 and a radius > 0 for soft-sphere contacts.");
+    throw ConfigError(
+        "contacts.ssdem: every particle needs a mass > 0 and a radius > 0 for soft-sphere contacts.");
   if (c.k_n) {
     t.k_n = *c.k_n;
   } else {
@@ -113,7 +115,9 @@ dem::Law make_law(const config::Ssdem& c, double k_n) {
   law.normal = {k_n, c.eps_n, dem::dashpot_factor(k_n, c.eps_n)};
   const double k_t = c.k_t ? *c.k_t : 2.0 / 7.0 * k_n;
   // pkdgrav: with mu_s = 0 there is no tangential force at all (PHYSICS.md §2.3).
-  if (c.mu_s > 0.0) law.tangential = dem::TangentialSpring{k_t, c.eps_t, dem::dashpot_factor(k_t, c.eps_t), c.mu_s, c.cundall_strack};
+  if (c.mu_s > 0.0)
+    law.tangential =
+        dem::TangentialSpring{k_t, c.eps_t, dem::dashpot_factor(k_t, c.eps_t), c.mu_s, c.cundall_strack};
   if (c.mu_r > 0.0) law.rolling = dem::RollingSds{c.mu_r, c.beta};
   if (c.mu_t > 0.0 && c.mu_s > 0.0) law.twisting = dem::TwistingSds{c.mu_t, c.beta};
   if (c.cohesion > 0.0) law.cohesion = dem::CohesionZhang{c.cohesion, c.beta};
@@ -121,7 +125,10 @@ dem::Law make_law(const config::Ssdem& c, double k_n) {
 }
 
 Ssdem::Ssdem(const config::Ssdem& config, const ContactTiming& timing)
-    : config_(config), timing_(timing), law_(make_law(config, timing.k_n)), boundaries_(config.walls, config.fixed) {}
+    : config_(config),
+      timing_(timing),
+      law_(make_law(config, timing.k_n)),
+      boundaries_(config.walls, config.fixed) {}
 
 void Ssdem::require_fields(particles::ParticleSet& p) {
   p.require({particles::Field::spin, particles::Field::spin_rate});
@@ -183,21 +190,24 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
       bodies_.state[n + k] = state_of(g, k, dt);
       margin_[n + k] = margin_of(bodies_.state[n + k], g.velocity[k], config_.skin, dt);
     }
-    particles::ParticleSet copy = positions_of(std::span(bodies_.state).subspan(n), std::span(bodies_.id).subspan(n));
+    particles::ParticleSet copy =
+        positions_of(std::span(bodies_.state).subspan(n), std::span(bodies_.id).subspan(n));
     ghost_tree_.build(copy, tree::TreeParams{16, 1, 0.7});
     histories = route_histories(std::move(histories), std::span(bodies_.id).first(n), comm, reproducible_);
   }
   // The pair kernel's gathers take 32-bit offsets of 16 doubles per body (pair_kernel.inc).
   if (bodies_.size() >= (std::size_t{1} << 27))
-    throw ConfigError("contacts: a rank holds " + std::to_string(bodies_.size()) +
-                      " bodies with its ghosts, more than the 134,217,727 the pair kernel indexes; use more ranks.");
-  pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories, reproducible_ && parallel);
+    throw ConfigError(
+        "contacts: a rank holds " + std::to_string(bodies_.size()) +
+        " bodies with its ghosts, more than the 134,217,727 the pair kernel indexes; use more ranks.");
+  pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories,
+                 reproducible_ && parallel);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());
   travel_ = 0.0, moved2_ = 0.0;  // every pair's wake is 0: all are tested next
   started_since_arranged_ = 0;   // the pair list arranged its records
-  predicted_ = false;             // the bodies are new: predict() flags the fast ones again
-  incidence_stale_ = true;  // built when several threads first need it (evaluate.cpp)
+  predicted_ = false;            // the bodies are new: predict() flags the fast ones again
+  incidence_stale_ = true;       // built when several threads first need it (evaluate.cpp)
   built_ = true;
   rebuild_requested_ = false;
   ++stats_.rebuilds;
@@ -247,7 +257,9 @@ void Ssdem::build_incidence(int threads) {
     if (pair_shared_[k] & 2u) incidence_[next[P.b[k]]++] = code | 1u;
   }
   const auto& id = bodies_.id;
-  const auto partner_id = [&](std::uint32_t code) { return id[(code & 1u) ? P.a[code >> 1] : P.b[code >> 1]]; };
+  const auto partner_id = [&](std::uint32_t code) {
+    return id[(code & 1u) ? P.a[code >> 1] : P.b[code >> 1]];
+  };
   for (std::size_t i = 0; i < n_local; ++i)
     std::sort(incidence_.begin() + incidence_offset_[i], incidence_.begin() + incidence_offset_[i + 1],
               [&](std::uint32_t x, std::uint32_t y) { return partner_id(x) < partner_id(y); });

@@ -2,11 +2,11 @@
 
 #include <array>
 #include <cctype>
-#include <vector>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 #include "gravel/core/constants.hpp"
 #include "gravel/core/strings.hpp"
@@ -59,7 +59,9 @@ constexpr std::array kSymbols = {
     UnitSymbol{"rev", 2.0 * constants::pi, dimensionless},
 };
 
-Dimension scaled(Dimension d, int power) { return {d.length * power, d.mass * power, d.time * power}; }
+Dimension scaled(Dimension d, int power) {
+  return {d.length * power, d.mass * power, d.time * power};
+}
 Dimension combined(Dimension a, Dimension b) {
   return {a.length + b.length, a.mass + b.mass, a.time + b.time};
 }
@@ -78,7 +80,9 @@ const UnitSymbol& find_symbol(std::string_view text, std::string_view symbol) {
   fail(text, why);
 }
 
-bool is_symbol_char(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_symbol_char(char c) {
+  return std::isalpha(static_cast<unsigned char>(c)) || c == '_';
+}
 bool is_digit(char c) {
   return c >= '0' && c <= '9';
 }
@@ -208,10 +212,18 @@ std::string describe(Dimension d) {
     const char* name;
   };
   static constexpr std::array names = {
-      Named{dimensionless, "pure number"}, Named{length, "length"},  Named{mass, "mass"},
-      Named{time, "time"},                 Named{speed, "speed"},    Named{acceleration, "acceleration"},
-      Named{density, "density"},           Named{frequency, "rate"}, Named{force, "force"},
-      Named{stiffness, "stiffness"},       Named{pressure, "pressure"}, Named{energy, "energy"},
+      Named{dimensionless, "pure number"},
+      Named{length, "length"},
+      Named{mass, "mass"},
+      Named{time, "time"},
+      Named{speed, "speed"},
+      Named{acceleration, "acceleration"},
+      Named{density, "density"},
+      Named{frequency, "rate"},
+      Named{force, "force"},
+      Named{stiffness, "stiffness"},
+      Named{pressure, "pressure"},
+      Named{energy, "energy"},
   };
   for (const auto& n : names)
     if (n.d == d) return n.name;
@@ -223,9 +235,13 @@ std::string format_time(double seconds) {
     double s;
     const char* unit;
   };
-  static constexpr std::array scales = {Scale{constants::julian_year, "yr"}, Scale{86400.0, "d"},
-                                        Scale{3600.0, "h"}, Scale{60.0, "min"}, Scale{1.0, "s"},
-                                        Scale{1e-3, "ms"}, Scale{1e-6, "us"}};
+  static constexpr std::array scales = {Scale{constants::julian_year, "yr"},
+                                        Scale{86400.0, "d"},
+                                        Scale{3600.0, "h"},
+                                        Scale{60.0, "min"},
+                                        Scale{1.0, "s"},
+                                        Scale{1e-3, "ms"},
+                                        Scale{1e-6, "us"}};
   const double a = std::abs(seconds);
   if (a == 0.0 || !std::isfinite(a)) {  // no scale fits: "0 s", "inf s"
     char buf[16];

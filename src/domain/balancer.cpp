@@ -26,7 +26,8 @@ void Balancer::sync(particles::ParticleSet& p, const parallel::Communicator& com
     if (!have_decomposition_ || stats_.work_imbalance > policy_.rebalance_threshold || due_by_step) {
       // Before any force evaluation there is no measured work: balance the counts.
       const bool measured = p.has(particles::Field::work) && total > 0.0;
-      decomposition_ = Decomposition::balance(p, measured ? std::span<const double>(p.work) : std::span<const double>(), comm);
+      decomposition_ = Decomposition::balance(
+          p, measured ? std::span<const double>(p.work) : std::span<const double>(), comm);
       have_decomposition_ = true;
       last_rebalance_ = step;
       stats_.rebalanced = true;

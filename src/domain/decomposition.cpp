@@ -20,9 +20,9 @@ struct Pending {
   std::vector<SplitKey> keys;
   std::vector<double> weight;
   SplitKey lo{-kInf, 0}, hi{kInf, 0};
-  double work_below_lo = 0.0;   // global work of keys below lo
-  double work_below_hi = 0.0;   // global work of keys below hi
-  double target = 0.0;          // global work that should end up left of the split
+  double work_below_lo = 0.0;  // global work of keys below lo
+  double work_below_hi = 0.0;  // global work of keys below hi
+  double target = 0.0;         // global work that should end up left of the split
   bool done = false;
 };
 
@@ -112,14 +112,16 @@ Decomposition Decomposition::balance(const particles::ParticleSet& p, std::span<
       const auto all_coordinate = comm.all_gather_v<double>(sample_coordinate);
       const auto all_id = comm.all_gather_v<std::uint64_t>(sample_id);
       std::vector<std::vector<SplitKey>> pivots(K);
-      for (std::size_t s = 0; s < all_node.size(); ++s) pivots[all_node[s]].push_back({all_coordinate[s], all_id[s]});
+      for (std::size_t s = 0; s < all_node.size(); ++s)
+        pivots[all_node[s]].push_back({all_coordinate[s], all_id[s]});
       // Bins per node: (lo, p0), [p0, p1), ..., [p_last, hi): work and count in each, over all ranks.
       std::vector<double> histogram;  // per node: (pivots + 1) work entries, then as many counts
       std::vector<std::size_t> offset(K + 1, 0);
       for (std::size_t k = 0; k < K; ++k) {
         auto& v = pivots[k];
         std::sort(v.begin(), v.end());
-        v.erase(std::unique(v.begin(), v.end(), [](auto& a, auto& b) { return !(a < b) && !(b < a); }), v.end());
+        v.erase(std::unique(v.begin(), v.end(), [](auto& a, auto& b) { return !(a < b) && !(b < a); }),
+                v.end());
         offset[k + 1] = offset[k] + 2 * (v.size() + 1);
       }
       histogram.assign(offset[K], 0.0);
@@ -143,7 +145,8 @@ Decomposition Decomposition::balance(const particles::ParticleSet& p, std::span<
         // The bin where the running work first exceeds the target.
         double below = q.work_below_lo;
         std::size_t bin = 0;
-        while (bin + 1 < bins && below + histogram[offset[k] + bin] <= q.target) below += histogram[offset[k] + bin++];
+        while (bin + 1 < bins && below + histogram[offset[k] + bin] <= q.target)
+          below += histogram[offset[k] + bin++];
         const SplitKey new_lo = bin == 0 ? q.lo : pivots[k][bin - 1];
         const SplitKey new_hi = bin + 1 == bins ? q.hi : pivots[k][bin];
         const double count = histogram[offset[k] + bins + bin];
@@ -153,7 +156,8 @@ Decomposition Decomposition::balance(const particles::ParticleSet& p, std::span<
         // Keep the keys in the chosen bin only.
         std::size_t kept = 0;
         for (std::size_t j = 0; j < q.keys.size(); ++j) {
-          const bool inside = (bin == 0 ? true : !(q.keys[j] < q.lo)) && (bin + 1 == bins ? true : q.keys[j] < q.hi);
+          const bool inside =
+              (bin == 0 ? true : !(q.keys[j] < q.lo)) && (bin + 1 == bins ? true : q.keys[j] < q.hi);
           if (inside) q.keys[kept] = q.keys[j], q.weight[kept] = q.weight[j], ++kept;
         }
         q.keys.resize(kept);
@@ -181,7 +185,8 @@ Decomposition Decomposition::balance(const particles::ParticleSet& p, std::span<
       // The key just above `only` in the order is (coordinate, id + 1).
       const SplitKey after = only.coordinate == kInf ? q.hi : SplitKey{only.coordinate, only.id + 1};
       node.key = (q.target - q.work_below_lo <= q.work_below_hi - q.target) ? q.lo : after;
-      if (q.lo.coordinate == -kInf && node.key.coordinate == -kInf && q.work_below_hi == 0.0) node.key = {kInf, 0};
+      if (q.lo.coordinate == -kInf && node.key.coordinate == -kInf && q.work_below_hi == 0.0)
+        node.key = {kInf, 0};
       // Children are appended to nodes_, which may move it: work on copies of the ranges.
       const int first = node.first, mid = node.mid, last = node.last;
       if (mid - first >= 2) {
@@ -224,8 +229,9 @@ std::vector<double> Decomposition::serialise() const {
   std::vector<double> out;
   for (const auto& n : nodes_) {
     // The id is split in two 32-bit halves: a double holds each exactly.
-    out.insert(out.end(), {double(n.first), double(n.mid), double(n.last), double(n.axis), n.key.coordinate,
-                           double(n.key.id >> 32), double(n.key.id & 0xffffffffULL), double(n.left), double(n.right)});
+    out.insert(out.end(),
+               {double(n.first), double(n.mid), double(n.last), double(n.axis), n.key.coordinate,
+                double(n.key.id >> 32), double(n.key.id & 0xffffffffULL), double(n.left), double(n.right)});
   }
   return out;
 }

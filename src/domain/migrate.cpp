@@ -5,7 +5,8 @@
 
 namespace gravel::domain {
 
-void send_to(particles::ParticleSet& p, std::span<const int> destination, const parallel::Communicator& comm) {
+void send_to(particles::ParticleSet& p, std::span<const int> destination,
+             const parallel::Communicator& comm) {
   const auto P = static_cast<std::size_t>(comm.size());
   const int me = comm.rank();
   // The particles that leave, grouped by destination, each group in local order (a stable counting sort,

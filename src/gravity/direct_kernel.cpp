@@ -22,18 +22,18 @@ inline void add_compensated(double& sum, double& error, double term) {
 // The overlapping pairs of one source with a tile of targets: the spline-softened forces. Rare (only
 // touching spheres), so scalar and out of line: keeping it out of the vector loop's body is worth 4x.
 template <bool Potential>
-[[gnu::noinline]] void add_softened_pairs(const double* tx, const double* ty, const double* tz, const double* tr,
-                                         std::size_t n, double xj, double yj, double zj, double mj, double rj,
-                                         std::int64_t self_i, double* ax, double* ax_err, double* ay,
-                                         double* ay_err, double* az, double* az_err, double* phi,
-                                         double* phi_err) {
+[[gnu::noinline]] void add_softened_pairs(const double* tx, const double* ty, const double* tz,
+                                          const double* tr, std::size_t n, double xj, double yj, double zj,
+                                          double mj, double rj, std::int64_t self_i, double* ax,
+                                          double* ax_err, double* ay, double* ay_err, double* az,
+                                          double* az_err, double* phi, double* phi_err) {
   for (std::size_t i = 0; i < n; ++i) {
     if (static_cast<std::int64_t>(i) == self_i) continue;
     const double dx = xj - tx[i], dy = yj - ty[i], dz = zj - tz[i];
     const double r2 = dx * dx + dy * dy + dz * dz;
     const double T = tr[i] + rj;
     if (r2 >= T * T && r2 > 0.0) continue;  // done in the vector pass
-    if (T <= 0.0) continue;                  // coincident point masses: no defined force
+    if (T <= 0.0) continue;                 // coincident point masses: no defined force
     const PairFactors f = spline_factors(std::sqrt(r2), T);
     add_compensated(ax[i], ax_err[i], mj * f.b * dx);
     add_compensated(ay[i], ay_err[i], mj * f.b * dy);
@@ -85,8 +85,9 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
       // A store per lane and a separate OR-scan: a counter inside the loop above would block vectorisation.
       std::int64_t softened = 0;
       for (std::size_t i = 0; i < n; ++i) softened |= needs_spline[i];
-      if (softened != 0) add_softened_pairs<Potential>(tx, ty, tz, tr, n, xj, yj, zj, mj, rj, self_i, ax, ax_err, ay,
-                                                       ay_err, az, az_err, phi, phi_err);
+      if (softened != 0)
+        add_softened_pairs<Potential>(tx, ty, tz, tr, n, xj, yj, zj, mj, rj, self_i, ax, ax_err, ay, ay_err,
+                                      az, az_err, phi, phi_err);
     }
   }
 }

@@ -15,9 +15,7 @@ inline constexpr std::size_t kTileSize = 512;
 struct Coordinates {
   std::vector<double> x, y, z, radius, mass;
   [[nodiscard]] std::size_t size() const { return x.size(); }
-  void resize(std::size_t n) {
-    x.resize(n), y.resize(n), z.resize(n), radius.resize(n), mass.resize(n);
-  }
+  void resize(std::size_t n) { x.resize(n), y.resize(n), z.resize(n), radius.resize(n), mass.resize(n); }
 };
 
 /// Compensated accumulators (value + error) per target, per component.
@@ -27,8 +25,8 @@ struct Accumulators {
 };
 
 struct KernelParams {
-  bool spline = true;          // spline with T = R_i + R_j, else Plummer
-  double plummer_eps2 = 0.0;   // eps^2 for Plummer
+  bool spline = true;         // spline with T = R_i + R_j, else Plummer
+  double plummer_eps2 = 0.0;  // eps^2 for Plummer
   bool with_potential = false;
   /// Source j is the same particle as target i when j == i + self_offset; negative: no self pairs.
   std::int64_t self_offset = -1;

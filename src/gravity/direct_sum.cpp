@@ -28,8 +28,11 @@ void rotate(Coordinates& block, const parallel::Communicator& comm) {
   const int to = (comm.rank() + 1) % comm.size();
   const int from = (comm.rank() + comm.size() - 1) % comm.size();
   Coordinates next;
-  for (auto [mine, theirs] : {std::pair{&block.x, &next.x}, {&block.y, &next.y}, {&block.z, &next.z},
-                              {&block.radius, &next.radius}, {&block.mass, &next.mass}}) {
+  for (auto [mine, theirs] : {std::pair{&block.x, &next.x},
+                              {&block.y, &next.y},
+                              {&block.z, &next.z},
+                              {&block.radius, &next.radius},
+                              {&block.mass, &next.mass}}) {
     comm.send_receive<double>(*mine, to, *theirs, from);
   }
   block = std::move(next);
@@ -64,8 +67,8 @@ void DirectSum::add_accelerations(particles::ParticleSet& local, const parallel:
 
   const double G = params_.G;
   for (std::size_t i = 0; i < n; ++i) {
-    local.acceleration[i] += G * Vec3(acc.ax[i] + acc.ax_err[i], acc.ay[i] + acc.ay_err[i],
-                                      acc.az[i] + acc.az_err[i]);
+    local.acceleration[i] +=
+        G * Vec3(acc.ax[i] + acc.ax_err[i], acc.ay[i] + acc.ay_err[i], acc.az[i] + acc.az_err[i]);
   }
   if (with_potential) {
     for (std::size_t i = 0; i < n; ++i) local.potential[i] = G * (acc.phi[i] + acc.phi_err[i]);
@@ -107,14 +110,16 @@ DirectField direct_field(const particles::ParticleSet& sources, std::span<const 
     out.potential.resize(targets.size());
     for (std::size_t k = 0; k < targets.size(); ++k) {
       const double m = t.mass[k], T = 2.0 * t.radius[k];
-      const double self = spline ? (T > 0.0 ? m * spline_factors(0.0, T).g : 0.0) : m * plummer_factors(0.0, eps).g;
+      const double self =
+          spline ? (T > 0.0 ? m * spline_factors(0.0, T).g : 0.0) : m * plummer_factors(0.0, eps).g;
       out.potential[k] = params.G * ((acc.phi[k] - self) + acc.phi_err[k]);
     }
   }
   return out;
 }
 
-std::vector<Vec3> direct_accelerations(const particles::ParticleSet& sources, std::span<const std::size_t> targets,
+std::vector<Vec3> direct_accelerations(const particles::ParticleSet& sources,
+                                       std::span<const std::size_t> targets,
                                        const config::GravityDirect& params) {
   return direct_field(sources, targets, params, false).acceleration;
 }

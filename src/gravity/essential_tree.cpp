@@ -50,8 +50,10 @@ void pack_essential_tree(const tree::Tree& t, const particles::ParticleSet& p, c
     const tree::Cell& cell = t.cells()[c];
     const auto index = static_cast<std::int32_t>(cells.size());
     PackedCell packed{};
-    for (int a = 0; a < 3; ++a) packed.lo[a] = cell.box.lo[a], packed.hi[a] = cell.box.hi[a], packed.com[a] = cell.com[a];
-    packed.mass = cell.mass, packed.b_max = cell.b_max, packed.r_open = cell.r_open, packed.max_radius = cell.max_radius;
+    for (int a = 0; a < 3; ++a)
+      packed.lo[a] = cell.box.lo[a], packed.hi[a] = cell.box.hi[a], packed.com[a] = cell.com[a];
+    packed.mass = cell.mass, packed.b_max = cell.b_max, packed.r_open = cell.r_open,
+    packed.max_radius = cell.max_radius;
     packed.count = cell.count, packed.particles = 0, packed.left = -1, packed.right = -1;
     cells.push_back(packed);
     source.push_back(c);
@@ -59,7 +61,8 @@ void pack_essential_tree(const tree::Tree& t, const particles::ParticleSet& p, c
     if (cell.is_leaf()) {
       cells[index].particles = cell.count;
       for (std::uint32_t j = cell.first; j < cell.first + cell.count; ++j)
-        particles.push_back({{p.position[j].x(), p.position[j].y(), p.position[j].z()}, p.mass[j], p.radius[j]});
+        particles.push_back(
+            {{p.position[j].x(), p.position[j].y(), p.position[j].z()}, p.mass[j], p.radius[j]});
       return index;
     }
     const std::int32_t left = self(self, static_cast<std::uint32_t>(cell.left));
@@ -92,17 +95,20 @@ RemoteTree unpack_essential_tree(std::span<const char> bytes) {
     cell.box.lo = Vec3(packed.lo[0], packed.lo[1], packed.lo[2]);
     cell.box.hi = Vec3(packed.hi[0], packed.hi[1], packed.hi[2]);
     cell.com = Vec3(packed.com[0], packed.com[1], packed.com[2]);
-    cell.mass = packed.mass, cell.b_max = packed.b_max, cell.r_open = packed.r_open, cell.max_radius = packed.max_radius;
+    cell.mass = packed.mass, cell.b_max = packed.b_max, cell.r_open = packed.r_open,
+    cell.max_radius = packed.max_radius;
     // A cell sent without children and without particles was accepted for our whole domain: the count
     // keeps it a multipole for the walk; `first` and the particle count say where its particles are.
     cell.count = packed.count;
     cell.left = packed.left, cell.right = packed.right;
     cell.first = packed.particles > 0 ? next_particle : kNoParticles;
-    if (packed.particles > 0 && packed.particles != packed.count) throw Error("essential tree message is inconsistent.");
+    if (packed.particles > 0 && packed.particles != packed.count)
+      throw Error("essential tree message is inconsistent.");
     next_particle += packed.particles;
   }
   r.multipoles.resize(n_cells * kCoefficients);
-  if (at + r.multipoles.size() * sizeof(float) > bytes.size()) throw Error("essential tree message is truncated.");
+  if (at + r.multipoles.size() * sizeof(float) > bytes.size())
+    throw Error("essential tree message is truncated.");
   std::memcpy(r.multipoles.data(), bytes.data() + at, r.multipoles.size() * sizeof(float));
   at += r.multipoles.size() * sizeof(float);
   r.position.resize(n_particles);

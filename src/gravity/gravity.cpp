@@ -8,9 +8,12 @@ Solver make_solver(const config::Gravity& config) {
   return std::visit(
       [](const auto& c) -> Solver {
         using C = std::decay_t<decltype(c)>;
-        if constexpr (std::is_same_v<C, config::GravityNone>) return NoGravity{};
-        else if constexpr (std::is_same_v<C, config::GravityDirect>) return DirectSum(c);
-        else return TreeGravity(c);
+        if constexpr (std::is_same_v<C, config::GravityNone>)
+          return NoGravity{};
+        else if constexpr (std::is_same_v<C, config::GravityDirect>)
+          return DirectSum(c);
+        else
+          return TreeGravity(c);
       },
       config);
 }
@@ -21,8 +24,8 @@ std::string describe(const Solver& solver) {
     const auto& p = t->params();
     static const char* names[] = {"", "monopole", "quadrupole", "octupole", "hexadecapole"};
     return "Barnes-Hut tree, theta = " + format_double(p.theta) + ", multipoles to order " +
-           std::to_string(p.order) + " (" + names[p.order] + "), buckets of " + std::to_string(p.bucket_size) +
-           ", spline softening (2h = R_i + R_j)";
+           std::to_string(p.order) + " (" + names[p.order] + "), buckets of " +
+           std::to_string(p.bucket_size) + ", spline softening (2h = R_i + R_j)";
   }
   const auto& s = std::get<DirectSum>(solver).params().softening;
   return s.kernel == config::Softening::Kernel::spline ? "direct summation, spline softening (2h = R_i + R_j)"

@@ -24,14 +24,16 @@ struct GroupTargets {
   void reset(int count) {
     n = count;
     padded = static_cast<int>((static_cast<std::size_t>(count) + kPad - 1) / kPad * kPad);
-    for (auto* v : {&x, &y, &z, &radius, &ax, &ay, &az, &phi}) v->assign(static_cast<std::size_t>(padded), 0.0f);
+    for (auto* v : {&x, &y, &z, &radius, &ax, &ay, &az, &phi})
+      v->assign(static_cast<std::size_t>(padded), 0.0f);
     index.assign(static_cast<std::size_t>(padded), -1);
   }
   /// Fills the padding with copies of the first target. Their results are thrown away; copies (rather
   /// than points far away) keep every lane's arithmetic in the normal float range: denormal numbers in a
   /// padded lane would cost microcode assists of ~100 cycles per instruction.
   void pad() {
-    for (int i = n; i < padded; ++i) x[i] = x[0], y[i] = y[0], z[i] = z[0], radius[i] = radius[0], index[i] = index[0];
+    for (int i = n; i < padded; ++i)
+      x[i] = x[0], y[i] = y[0], z[i] = z[0], radius[i] = radius[0], index[i] = index[0];
   }
 };
 

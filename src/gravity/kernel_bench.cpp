@@ -12,8 +12,8 @@ namespace gravel::gravity {
 
 namespace detail {
 void p2p_double(const double* tx, const double* ty, const double* tz, std::size_t n_targets, const double* sx,
-                const double* sy, const double* sz, const double* sm, std::size_t n_sources, double* ax, double* ay,
-                double* az);
+                const double* sy, const double* sz, const double* sm, std::size_t n_sources, double* ax,
+                double* ay, double* az);
 }
 
 namespace {
@@ -56,8 +56,8 @@ Scene make_scene() {
     }
     tree::kernel_coefficients(raw, 4, mass, b, &s.g[c * tree::terms::n_gradient_coefficients]);
     const double dist = rng.uniform(3.0, 10.0) * b;
-    s.cells.push_back({float(dist), float(rng.uniform(-b, b)), float(rng.uniform(-b, b)), float(mass), float(b),
-                       &s.g[c * tree::terms::n_gradient_coefficients]});
+    s.cells.push_back({float(dist), float(rng.uniform(-b, b)), float(rng.uniform(-b, b)), float(mass),
+                       float(b), &s.g[c * tree::terms::n_gradient_coefficients]});
   }
   return s;
 }
@@ -88,7 +88,8 @@ KernelBenchmark benchmark_kernels(double seconds) {
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) sets.push_back(&kernels_avx2());
   if (__builtin_cpu_supports("avx512f")) sets.push_back(&kernels_avx512());
   for (const Kernels* k : sets) {
-    out.rates.push_back({"p2p", k->isa, p2p_pairs * rate([&] { k->p2p(s.targets, sources, s.leaves, false); }, seconds)});
+    out.rates.push_back(
+        {"p2p", k->isa, p2p_pairs * rate([&] { k->p2p(s.targets, sources, s.leaves, false); }, seconds)});
     for (int order = 1; order <= 4; ++order)
       out.rates.push_back({"m2p order " + std::to_string(order), k->isa,
                            m2p_pairs * rate([&] { k->m2p(s.targets, s.cells, order, false); }, seconds)});
@@ -97,26 +98,32 @@ KernelBenchmark benchmark_kernels(double seconds) {
   std::vector<double> tx(64), ty(64), tz(64), sx(s.x.begin(), s.x.end()), sy(s.y.begin(), s.y.end()),
       sz(s.z.begin(), s.z.end()), sm(s.m.begin(), s.m.end()), ax(64), ay(64), az(64);
   for (int i = 0; i < 64; ++i) tx[i] = s.targets.x[i], ty[i] = s.targets.y[i], tz[i] = s.targets.z[i];
-  out.rates.push_back({"p2p double", __builtin_cpu_supports("avx512f") ? "avx512 (compiler-vectorised)" : "scalar",
-                       p2p_pairs * rate([&] {
-                         p2p_double(tx.data(), ty.data(), tz.data(), 64, sx.data(), sy.data(), sz.data(), sm.data(),
-                                    sx.size(), ax.data(), ay.data(), az.data());
-                       }, seconds)});
+  out.rates.push_back(
+      {"p2p double", __builtin_cpu_supports("avx512f") ? "avx512 (compiler-vectorised)" : "scalar",
+       p2p_pairs * rate(
+                       [&] {
+                         p2p_double(tx.data(), ty.data(), tz.data(), 64, sx.data(), sy.data(), sz.data(),
+                                    sm.data(), sx.size(), ax.data(), ay.data(), az.data());
+                       },
+                       seconds)});
 
   // Accuracy of the float kernels: one pass against double references on the same inputs.
   const Kernels& best = best_kernels();
   s.targets.reset(64);
-  for (int i = 0; i < 64; ++i) s.targets.x[i] = float(tx[i]), s.targets.y[i] = float(ty[i]), s.targets.z[i] = float(tz[i]);
-  std::fill(ax.begin(), ax.end(), 0.0), std::fill(ay.begin(), ay.end(), 0.0), std::fill(az.begin(), az.end(), 0.0);
+  for (int i = 0; i < 64; ++i)
+    s.targets.x[i] = float(tx[i]), s.targets.y[i] = float(ty[i]), s.targets.z[i] = float(tz[i]);
+  std::fill(ax.begin(), ax.end(), 0.0), std::fill(ay.begin(), ay.end(), 0.0),
+      std::fill(az.begin(), az.end(), 0.0);
   best.p2p(s.targets, sources, s.leaves, false);
-  p2p_double(tx.data(), ty.data(), tz.data(), 64, sx.data(), sy.data(), sz.data(), sm.data(), sx.size(), ax.data(),
-             ay.data(), az.data());
+  p2p_double(tx.data(), ty.data(), tz.data(), 64, sx.data(), sy.data(), sz.data(), sm.data(), sx.size(),
+             ax.data(), ay.data(), az.data());
   for (int i = 0; i < 64; ++i) {
     const double d = std::hypot(s.targets.ax[i] - ax[i], s.targets.ay[i] - ay[i], s.targets.az[i] - az[i]);
     out.p2p_float_vs_double = std::max(out.p2p_float_vs_double, d / std::hypot(ax[i], ay[i], az[i]));
   }
   s.targets.reset(64);
-  for (int i = 0; i < 64; ++i) s.targets.x[i] = float(tx[i]), s.targets.y[i] = float(ty[i]), s.targets.z[i] = float(tz[i]);
+  for (int i = 0; i < 64; ++i)
+    s.targets.x[i] = float(tx[i]), s.targets.y[i] = float(ty[i]), s.targets.z[i] = float(tz[i]);
   best.m2p(s.targets, s.cells, 4, false);
   for (int i = 0; i < 64; ++i) {
     double a[3] = {0, 0, 0};

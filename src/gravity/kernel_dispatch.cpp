@@ -6,7 +6,7 @@
 namespace gravel::gravity::detail {
 
 const Kernels& best_kernels() {
-  static const Kernels& chosen = [] () -> const Kernels& {
+  static const Kernels& chosen = []() -> const Kernels& {
     if (const char* forced = std::getenv("GRAVEL_SIMD")) {
       const std::string_view name(forced);
       if (name == "sse2") return kernels_sse2();

@@ -6,8 +6,8 @@ namespace gravel::gravity::detail {
 
 /// Newtonian P2P of `n_sources` sources on `n_targets` targets (no softening), accumulating into a*.
 void p2p_double(const double* tx, const double* ty, const double* tz, std::size_t n_targets, const double* sx,
-                const double* sy, const double* sz, const double* sm, std::size_t n_sources, double* ax, double* ay,
-                double* az) {
+                const double* sy, const double* sz, const double* sm, std::size_t n_sources, double* ax,
+                double* ay, double* az) {
   for (std::size_t j = 0; j < n_sources; ++j) {
     const double x = sx[j], y = sy[j], z = sz[j], m = sm[j];
 #pragma omp simd

@@ -31,11 +31,21 @@ struct Floats {
   friend Mask operator<(Floats a, Floats b) { return _mm512_cmp_ps_mask(a.v, b.v, _CMP_LT_OQ); }
   friend Mask operator>(Floats a, Floats b) { return _mm512_cmp_ps_mask(a.v, b.v, _CMP_GT_OQ); }
 };
-inline Floats fma(Floats a, Floats b, Floats c) { return _mm512_fmadd_ps(a.v, b.v, c.v); }
-inline Floats select(Floats::Mask m, Floats yes, Floats no) { return _mm512_mask_blend_ps(m, no.v, yes.v); }
-inline bool any(Floats::Mask m) { return m != 0; }
-inline Floats::Mask mask_and(Floats::Mask a, Floats::Mask b) { return a & b; }
-inline float reduce_add(Floats a) { return _mm512_reduce_add_ps(a.v); }
+inline Floats fma(Floats a, Floats b, Floats c) {
+  return _mm512_fmadd_ps(a.v, b.v, c.v);
+}
+inline Floats select(Floats::Mask m, Floats yes, Floats no) {
+  return _mm512_mask_blend_ps(m, no.v, yes.v);
+}
+inline bool any(Floats::Mask m) {
+  return m != 0;
+}
+inline Floats::Mask mask_and(Floats::Mask a, Floats::Mask b) {
+  return a & b;
+}
+inline float reduce_add(Floats a) {
+  return _mm512_reduce_add_ps(a.v);
+}
 /// 1/sqrt(x) to ~23 bits: the 14-bit estimate and one Newton step. x = 0 gives +inf (callers mask it).
 inline Floats rsqrt(Floats x) {
   const __m512 y = _mm512_rsqrt14_ps(x.v);
@@ -54,8 +64,12 @@ struct Indices {
   static Indices load(const std::int32_t* p) { return {_mm512_loadu_si512(p)}; }
   static Indices broadcast(std::int32_t x) { return {_mm512_set1_epi32(x)}; }
 };
-inline Floats::Mask equal(Indices a, Indices b) { return _mm512_cmpeq_epi32_mask(a.v, b.v); }
-inline Floats::Mask mask_and_not(Floats::Mask a, Floats::Mask b) { return a & static_cast<Floats::Mask>(~b); }
+inline Floats::Mask equal(Indices a, Indices b) {
+  return _mm512_cmpeq_epi32_mask(a.v, b.v);
+}
+inline Floats::Mask mask_and_not(Floats::Mask a, Floats::Mask b) {
+  return a & static_cast<Floats::Mask>(~b);
+}
 inline constexpr const char* isa_name = "avx512";
 }  // namespace avx512
 #elif defined(__AVX2__) && defined(__FMA__)
@@ -78,10 +92,18 @@ struct Floats {
   friend Mask operator<(Floats a, Floats b) { return _mm256_cmp_ps(a.v, b.v, _CMP_LT_OQ); }
   friend Mask operator>(Floats a, Floats b) { return _mm256_cmp_ps(a.v, b.v, _CMP_GT_OQ); }
 };
-inline Floats fma(Floats a, Floats b, Floats c) { return _mm256_fmadd_ps(a.v, b.v, c.v); }
-inline Floats select(Floats::Mask m, Floats yes, Floats no) { return _mm256_blendv_ps(no.v, yes.v, m); }
-inline bool any(Floats::Mask m) { return _mm256_movemask_ps(m) != 0; }
-inline Floats::Mask mask_and(Floats::Mask a, Floats::Mask b) { return _mm256_and_ps(a, b); }
+inline Floats fma(Floats a, Floats b, Floats c) {
+  return _mm256_fmadd_ps(a.v, b.v, c.v);
+}
+inline Floats select(Floats::Mask m, Floats yes, Floats no) {
+  return _mm256_blendv_ps(no.v, yes.v, m);
+}
+inline bool any(Floats::Mask m) {
+  return _mm256_movemask_ps(m) != 0;
+}
+inline Floats::Mask mask_and(Floats::Mask a, Floats::Mask b) {
+  return _mm256_and_ps(a, b);
+}
 inline float reduce_add(Floats a) {
   const __m128 s = _mm_add_ps(_mm256_castps256_ps128(a.v), _mm256_extractf128_ps(a.v, 1));
   const __m128 t = _mm_add_ps(s, _mm_movehl_ps(s, s));
@@ -91,7 +113,8 @@ inline float reduce_add(Floats a) {
 inline Floats rsqrt(Floats x) {
   const __m256 y = _mm256_rsqrt_ps(x.v);
   const __m256 yy = _mm256_mul_ps(y, y);
-  return _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(0.5f), y), _mm256_fnmadd_ps(x.v, yy, _mm256_set1_ps(3.0f)));
+  return _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(0.5f), y),
+                       _mm256_fnmadd_ps(x.v, yy, _mm256_set1_ps(3.0f)));
 }
 /// 1/x to ~22 bits: the 12-bit estimate and one Newton step.
 inline Floats reciprocal(Floats x) {
@@ -101,11 +124,17 @@ inline Floats reciprocal(Floats x) {
 /// 8 int32 lanes (particle indices), to single out a particle's pair with itself.
 struct Indices {
   __m256i v;
-  static Indices load(const std::int32_t* p) { return {_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))}; }
+  static Indices load(const std::int32_t* p) {
+    return {_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p))};
+  }
   static Indices broadcast(std::int32_t x) { return {_mm256_set1_epi32(x)}; }
 };
-inline Floats::Mask equal(Indices a, Indices b) { return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a.v, b.v)); }
-inline Floats::Mask mask_and_not(Floats::Mask a, Floats::Mask b) { return _mm256_andnot_ps(b, a); }
+inline Floats::Mask equal(Indices a, Indices b) {
+  return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a.v, b.v));
+}
+inline Floats::Mask mask_and_not(Floats::Mask a, Floats::Mask b) {
+  return _mm256_andnot_ps(b, a);
+}
 inline constexpr const char* isa_name = "avx2";
 }  // namespace avx2
 #else
@@ -128,12 +157,18 @@ struct Floats {
   friend Mask operator<(Floats a, Floats b) { return _mm_cmplt_ps(a.v, b.v); }
   friend Mask operator>(Floats a, Floats b) { return _mm_cmpgt_ps(a.v, b.v); }
 };
-inline Floats fma(Floats a, Floats b, Floats c) { return _mm_add_ps(_mm_mul_ps(a.v, b.v), c.v); }
+inline Floats fma(Floats a, Floats b, Floats c) {
+  return _mm_add_ps(_mm_mul_ps(a.v, b.v), c.v);
+}
 inline Floats select(Floats::Mask m, Floats yes, Floats no) {
   return _mm_or_ps(_mm_and_ps(m, yes.v), _mm_andnot_ps(m, no.v));
 }
-inline bool any(Floats::Mask m) { return _mm_movemask_ps(m) != 0; }
-inline Floats::Mask mask_and(Floats::Mask a, Floats::Mask b) { return _mm_and_ps(a, b); }
+inline bool any(Floats::Mask m) {
+  return _mm_movemask_ps(m) != 0;
+}
+inline Floats::Mask mask_and(Floats::Mask a, Floats::Mask b) {
+  return _mm_and_ps(a, b);
+}
 inline float reduce_add(Floats a) {
   const __m128 t = _mm_add_ps(a.v, _mm_movehl_ps(a.v, a.v));
   return _mm_cvtss_f32(_mm_add_ss(t, _mm_shuffle_ps(t, t, 1)));
@@ -152,11 +187,17 @@ inline Floats reciprocal(Floats x) {
 /// 4 int32 lanes (particle indices), to single out a particle's pair with itself.
 struct Indices {
   __m128i v;
-  static Indices load(const std::int32_t* p) { return {_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))}; }
+  static Indices load(const std::int32_t* p) {
+    return {_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))};
+  }
   static Indices broadcast(std::int32_t x) { return {_mm_set1_epi32(x)}; }
 };
-inline Floats::Mask equal(Indices a, Indices b) { return _mm_castsi128_ps(_mm_cmpeq_epi32(a.v, b.v)); }
-inline Floats::Mask mask_and_not(Floats::Mask a, Floats::Mask b) { return _mm_andnot_ps(b, a); }
+inline Floats::Mask equal(Indices a, Indices b) {
+  return _mm_castsi128_ps(_mm_cmpeq_epi32(a.v, b.v));
+}
+inline Floats::Mask mask_and_not(Floats::Mask a, Floats::Mask b) {
+  return _mm_andnot_ps(b, a);
+}
 inline constexpr const char* isa_name = "sse2";
 }  // namespace sse2
 #endif

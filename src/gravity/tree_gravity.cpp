@@ -32,15 +32,17 @@ struct Scratch {
   std::vector<std::uint32_t> stack;
 };
 
-float as_float(double x) { return static_cast<float>(x); }
+float as_float(double x) {
+  return static_cast<float>(x);
+}
 
 }  // namespace
 
 /// A tree the walk visits: this rank's, or another rank's essential tree.
 struct TreeGravity::WalkTree {
   std::span<const tree::Cell> cells;
-  const float* multipoles;     // tree::terms::n_gradient_coefficients per cell
-  std::uint32_t source_base;   // its particles' first index in the combined source arrays
+  const float* multipoles;    // tree::terms::n_gradient_coefficients per cell
+  std::uint32_t source_base;  // its particles' first index in the combined source arrays
 };
 
 TreeGravity::TreeGravity(config::GravityTree params) : params_(params) {}
@@ -115,7 +117,8 @@ void TreeGravity::evaluate(particles::ParticleSet& p, bool with_potential, std::
         const float ox = as_float(o.x()), oy = as_float(o.y()), oz = as_float(o.z());
         for (std::uint32_t j = c.first; j < c.first + c.count; ++j) {
           const std::uint32_t i = j - group.first;
-          s.targets.x[i] = ox + leaf_x_[j], s.targets.y[i] = oy + leaf_y_[j], s.targets.z[i] = oz + leaf_z_[j];
+          s.targets.x[i] = ox + leaf_x_[j], s.targets.y[i] = oy + leaf_y_[j],
+          s.targets.z[i] = oz + leaf_z_[j];
           s.targets.radius[i] = radius_[j];
           s.targets.index[i] = static_cast<std::int32_t>(j);
         }
@@ -135,15 +138,18 @@ void TreeGravity::evaluate(particles::ParticleSet& p, bool with_potential, std::
           s.stack.pop_back();
           const tree::Cell& c = t.cells[ci];
           const bool no_particles = c.is_leaf() && c.first == detail::kNoParticles;
-          if (no_particles || (c.count >= kMinCellParticles && tree::accept(c, group.box, group.max_radius))) {
+          if (no_particles ||
+              (c.count >= kMinCellParticles && tree::accept(c, group.box, group.max_radius))) {
             if (c.mass > 0.0) {
               const Vec3 d = c.com - centre;
               s.cells.push_back({as_float(d.x()), as_float(d.y()), as_float(d.z()), as_float(c.mass),
-                                 as_float(c.b_max), t.multipoles + std::size_t(ci) * tree::terms::n_gradient_coefficients});
+                                 as_float(c.b_max),
+                                 t.multipoles + std::size_t(ci) * tree::terms::n_gradient_coefficients});
             }
           } else if (c.is_leaf()) {
             const Vec3 d = c.box.centre() - centre;
-            s.leaves.push_back({as_float(d.x()), as_float(d.y()), as_float(d.z()), t.source_base + c.first, c.count});
+            s.leaves.push_back(
+                {as_float(d.x()), as_float(d.y()), as_float(d.z()), t.source_base + c.first, c.count});
             sources_in_leaves += c.count;
           } else {
             s.stack.push_back(static_cast<std::uint32_t>(c.right));
@@ -214,7 +220,8 @@ void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::C
     for (int r = 0; r < comm.size(); ++r) {
       if (r == comm.rank()) continue;
       const double* d = &all[8 * static_cast<std::size_t>(r)];
-      detail::Domain theirs{{Vec3(d[0], d[1], d[2]), Vec3(d[3], d[4], d[5])}, d[6], static_cast<std::uint64_t>(d[7])};
+      detail::Domain theirs{
+          {Vec3(d[0], d[1], d[2]), Vec3(d[3], d[4], d[5])}, d[6], static_cast<std::uint64_t>(d[7])};
       detail::pack_essential_tree(tree_, p, theirs, kMinCellParticles, send[r]);
       stats_.bytes_sent += send[r].size();
     }
@@ -222,7 +229,8 @@ void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::C
     const std::vector<char> received = comm.all_to_all_v(send, &counts);
     std::size_t at = 0;
     for (int r = 0; r < comm.size(); ++r) {
-      if (counts[r] > 0) remote.push_back(detail::unpack_essential_tree({received.data() + at, std::size_t(counts[r])}));
+      if (counts[r] > 0)
+        remote.push_back(detail::unpack_essential_tree({received.data() + at, std::size_t(counts[r])}));
       at += static_cast<std::size_t>(counts[r]);
     }
     for (const auto& t : remote) {
@@ -280,7 +288,8 @@ void TreeGravity::add_replicated(particles::ParticleSet& p, const parallel::Comm
   std::vector<std::uint32_t> row_of(original.size());
   for (std::uint32_t r = 0; r < original.size(); ++r) row_of[original[r]] = r;
   for (std::size_t i = 0; i < n; ++i) {
-    const auto s = static_cast<std::size_t>(std::lower_bound(sorted_ids.begin(), sorted_ids.end(), p.id[i]) - sorted_ids.begin());
+    const auto s = static_cast<std::size_t>(std::lower_bound(sorted_ids.begin(), sorted_ids.end(), p.id[i]) -
+                                            sorted_ids.begin());
     const std::uint32_t r = row_of[s];
     p.acceleration[i] += all.acceleration[r];
     if (with_potential) p.potential[i] = all.potential[r];

@@ -1,13 +1,15 @@
 // The tree kernels for avx2 (compile flags set in CMakeLists.txt).
+#include "gravel/tree/multipole_terms.hpp"
 #include "interaction_list.hpp"
 #include "simd.hpp"
-#include "gravel/tree/multipole_terms.hpp"
 
 namespace gravel::gravity::detail {
 namespace avx2 {
 #include "tree_kernels.inc"
 }  // namespace avx2
 
-const Kernels& kernels_avx2() { return avx2::table(); }
+const Kernels& kernels_avx2() {
+  return avx2::table();
+}
 
 }  // namespace gravel::gravity::detail

@@ -1,13 +1,15 @@
 // The tree kernels for avx512 (compile flags set in CMakeLists.txt).
+#include "gravel/tree/multipole_terms.hpp"
 #include "interaction_list.hpp"
 #include "simd.hpp"
-#include "gravel/tree/multipole_terms.hpp"
 
 namespace gravel::gravity::detail {
 namespace avx512 {
 #include "tree_kernels.inc"
 }  // namespace avx512
 
-const Kernels& kernels_avx512() { return avx512::table(); }
+const Kernels& kernels_avx512() {
+  return avx512::table();
+}
 
 }  // namespace gravel::gravity::detail

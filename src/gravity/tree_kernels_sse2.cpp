@@ -1,13 +1,15 @@
 // The tree kernels for sse2 (compile flags set in CMakeLists.txt).
+#include "gravel/tree/multipole_terms.hpp"
 #include "interaction_list.hpp"
 #include "simd.hpp"
-#include "gravel/tree/multipole_terms.hpp"
 
 namespace gravel::gravity::detail {
 namespace sse2 {
 #include "tree_kernels.inc"
 }  // namespace sse2
 
-const Kernels& kernels_sse2() { return sse2::table(); }
+const Kernels& kernels_sse2() {
+  return sse2::table();
+}
 
 }  // namespace gravel::gravity::detail

@@ -24,9 +24,10 @@
 // fixed-seed generators, Side_of_triangle_mesh a fixed seed), no TBB / Parallel_tag, and the one hash map
 // keyed on a handle here is only looked up. What did vary was ORDER by address: CGAL's
 // Finite_facets_iterator reports a facet from whichever of its cells lies lower in memory, and
-// alpha_wrap_3 extracts its mesh with it; so sums over facets (the alpha shape's area, hence the first offset; the wrap's volume and area, hence the
-// secant step) changed in the last bits with the heap layout, and the wrap, very sensitive to the offset,
-// turned that into volumes ~0.2 % apart. Hence regular_facets, canonicalize, and the sorted input.
+// alpha_wrap_3 extracts its mesh with it; so sums over facets (the alpha shape's area, hence the first
+// offset; the wrap's volume and area, hence the secant step) changed in the last bits with the heap layout,
+// and the wrap, very sensitive to the offset, turned that into volumes ~0.2 % apart. Hence regular_facets,
+// canonicalize, and the sorted input.
 #include <CGAL/Alpha_shape_3.h>
 #include <CGAL/Alpha_shape_cell_base_3.h>
 #include <CGAL/Alpha_shape_vertex_base_3.h>
@@ -66,7 +67,8 @@ using Point = K::Point_3;
 using Vb = CGAL::Alpha_shape_vertex_base_3<K>;
 // Cells carry an index (for the union-find of one_component_alpha below).
 using Cb = CGAL::Alpha_shape_cell_base_3<
-    K, CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, K, CGAL::Delaunay_triangulation_cell_base_3<K>>>;
+    K,
+    CGAL::Triangulation_cell_base_with_info_3<std::uint32_t, K, CGAL::Delaunay_triangulation_cell_base_3<K>>>;
 using Tds = CGAL::Triangulation_data_structure_3<Vb, Cb>;
 using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
 using AlphaShape = CGAL::Alpha_shape_3<Delaunay>;
@@ -74,7 +76,9 @@ using Mesh = CGAL::Surface_mesh<Point>;
 using SideOfMesh = CGAL::Side_of_triangle_mesh<Mesh, K>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
-[[nodiscard]] Point to_point(const Vec3& v) { return Point(v.x(), v.y(), v.z()); }
+[[nodiscard]] Point to_point(const Vec3& v) {
+  return Point(v.x(), v.y(), v.z());
+}
 
 [[nodiscard]] double tetra_volume(const Point& a, const Point& b, const Point& c, const Point& d) {
   const double ax = b.x() - a.x(), ay = b.y() - a.y(), az = b.z() - a.z();
@@ -106,7 +110,8 @@ namespace PMP = CGAL::Polygon_mesh_processing;
   std::vector<std::uint64_t> key(q.size());
   for (std::size_t i = 0; i < q.size(); ++i) {
     const Vec3 s = ((q[i] - lo) * scale).cwiseMax(0.0).cwiseMin(2097151.0);
-    key[i] = spread_bits(static_cast<std::uint64_t>(s.x())) | spread_bits(static_cast<std::uint64_t>(s.y())) << 1 |
+    key[i] = spread_bits(static_cast<std::uint64_t>(s.x())) |
+             spread_bits(static_cast<std::uint64_t>(s.y())) << 1 |
              spread_bits(static_cast<std::uint64_t>(s.z())) << 2;
   }
   std::vector<std::size_t> order(q.size());
@@ -341,7 +346,8 @@ void write_off(const Mesh& mesh, const std::string& path) {
   }
   for (const auto f : mesh.faces()) {
     out << 3;
-    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) out << ' ' << static_cast<std::uint32_t>(v);
+    for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+      out << ' ' << static_cast<std::uint32_t>(v);
     out << '\n';
   }
   if (!out.flush()) throw IoError("cannot write " + path);
@@ -351,8 +357,9 @@ void write_ply(const Mesh& mesh, const std::string& path) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw IoError("cannot open " + path + " for writing");
   out << "ply\nformat binary_little_endian 1.0\ncomment gravel handoff shape\nelement vertex "
-      << mesh.number_of_vertices() << "\nproperty double x\nproperty double y\nproperty double z\nelement face "
-      << mesh.number_of_faces() << "\nproperty list uchar int vertex_indices\nend_header\n";
+      << mesh.number_of_vertices()
+      << "\nproperty double x\nproperty double y\nproperty double z\nelement face " << mesh.number_of_faces()
+      << "\nproperty list uchar int vertex_indices\nend_header\n";
   static_assert(std::endian::native == std::endian::little, "PLY writer assumes a little-endian machine");
   for (const auto v : mesh.vertices()) {
     const Point& p = mesh.point(v);
@@ -383,13 +390,15 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
   if (!(params.alpha_multiple > 0.0 && std::isfinite(params.alpha_multiple)))
     throw ConfigError("handoff.alpha must be > 0 (a multiple of the SPH spacing), got " +
                       std::to_string(params.alpha_multiple));
-  if (params.surface == ShapeSurface::alpha_wrap && !(params.surface_offset > 0.0 && std::isfinite(params.surface_offset)))
+  if (params.surface == ShapeSurface::alpha_wrap &&
+      !(params.surface_offset > 0.0 && std::isfinite(params.surface_offset)))
     throw ConfigError("handoff.surface_offset must be > 0 (in SPH spacings), got " +
                       std::to_string(params.surface_offset));
   if (!(params.volume >= 0.0 && std::isfinite(params.volume)))
     throw ConfigError("handoff.volume must be >= 0 (0: unknown), got " + std::to_string(params.volume));
   if (points.size() < 4)
-    throw PhysicsError("the alpha shape needs at least 4 core particles, got " + std::to_string(points.size()));
+    throw PhysicsError("the alpha shape needs at least 4 core particles, got " +
+                       std::to_string(points.size()));
 
   auto impl = std::make_unique<Impl>();
   impl->surface = params.surface;
@@ -405,7 +414,8 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
   std::sort(cgal_points.begin(), cgal_points.end(),
             [](const Point& a, const Point& b) { return CGAL::compare_xyz(a, b) == CGAL::SMALLER; });
 
-  auto as = std::make_unique<AlphaShape>(cgal_points.begin(), cgal_points.end(), 0.0, AlphaShape::REGULARIZED);
+  auto as =
+      std::make_unique<AlphaShape>(cgal_points.begin(), cgal_points.end(), 0.0, AlphaShape::REGULARIZED);
   if (as->dimension() < 3)
     throw PhysicsError("the " + std::to_string(points.size()) +
                        " core particles are coplanar (or collinear); they bound no volume");
@@ -417,7 +427,8 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
   double optimal_alpha = params.cgal_optimal_alpha ? cgal_optimum() : one_component_alpha(*as);
   const auto choose = [&] {
     double alpha = std::max(requested * requested, optimal_alpha);
-    if (!std::isfinite(alpha)) alpha = as->get_nth_alpha(static_cast<int>(as->number_of_alphas()));  // largest
+    if (!std::isfinite(alpha))
+      alpha = as->get_nth_alpha(static_cast<int>(as->number_of_alphas()));  // largest
     as->set_alpha(alpha);
     impl->alpha_radius = std::sqrt(alpha);
     impl->n_components = static_cast<int>(as->number_of_solid_components());
@@ -448,7 +459,8 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
     const double min_offset = 0.02 * params.spacing, max_offset = 2.0 * params.spacing;
     if (params.volume > 0.0) {
       const double area = boundary_area(*as);
-      if (area > 0.0) offset = std::clamp((params.volume - impl->alpha_shape_volume) / area, min_offset, max_offset);
+      if (area > 0.0)
+        offset = std::clamp((params.volume - impl->alpha_shape_volume) / area, min_offset, max_offset);
     }
     as.reset();  // the Delaunay triangulation is the big memory item; the wrap does not need it
     wrap(cgal_points, impl->alpha_radius, offset, impl->mesh);
@@ -479,19 +491,45 @@ Shape Shape::build(std::span<const Vec3> points, const ShapeParams& params) {
   return Shape(std::move(impl));
 }
 
-double Shape::volume() const { return impl_->volume; }
-double Shape::alpha_shape_volume() const { return impl_->alpha_shape_volume; }
-int Shape::n_components() const { return impl_->n_components; }
-double Shape::alpha_radius() const { return impl_->alpha_radius; }
-double Shape::optimal_alpha_radius() const { return impl_->optimal_alpha_radius; }
-double Shape::surface_offset() const { return impl_->offset; }
-bool Shape::closed_manifold() const { return impl_->closed_manifold; }
-std::size_t Shape::n_vertices() const { return impl_->mesh.number_of_vertices(); }
-std::size_t Shape::n_faces() const { return impl_->mesh.number_of_faces(); }
-Vec3 Shape::lo() const { return impl_->lo; }
-Vec3 Shape::hi() const { return impl_->hi; }
-double Shape::alpha_seconds() const { return impl_->alpha_seconds; }
-double Shape::surface_seconds() const { return impl_->surface_seconds; }
+double Shape::volume() const {
+  return impl_->volume;
+}
+double Shape::alpha_shape_volume() const {
+  return impl_->alpha_shape_volume;
+}
+int Shape::n_components() const {
+  return impl_->n_components;
+}
+double Shape::alpha_radius() const {
+  return impl_->alpha_radius;
+}
+double Shape::optimal_alpha_radius() const {
+  return impl_->optimal_alpha_radius;
+}
+double Shape::surface_offset() const {
+  return impl_->offset;
+}
+bool Shape::closed_manifold() const {
+  return impl_->closed_manifold;
+}
+std::size_t Shape::n_vertices() const {
+  return impl_->mesh.number_of_vertices();
+}
+std::size_t Shape::n_faces() const {
+  return impl_->mesh.number_of_faces();
+}
+Vec3 Shape::lo() const {
+  return impl_->lo;
+}
+Vec3 Shape::hi() const {
+  return impl_->hi;
+}
+double Shape::alpha_seconds() const {
+  return impl_->alpha_seconds;
+}
+double Shape::surface_seconds() const {
+  return impl_->surface_seconds;
+}
 
 bool Shape::contains(const Vec3& q) const {
   if ((q.array() < impl_->lo.array()).any() || (q.array() > impl_->hi.array()).any()) return false;

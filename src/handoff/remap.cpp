@@ -2,7 +2,6 @@
 // tree::Tree), Shepard / linearly corrected interpolation, curl spins, exact P and L corrections.
 #include "gravel/handoff/remap.hpp"
 
-
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <algorithm>
@@ -13,17 +12,17 @@
 
 #include "gravel/core/compensated_sum.hpp"
 #include "gravel/core/error.hpp"
-#include "point_kdtree.hpp"
-#include "sph_kernel.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/handoff/ks.hpp"
+#include "point_kdtree.hpp"
+#include "sph_kernel.hpp"
 
 namespace gravel::handoff {
 namespace {
 
 using detail::KdTree;
-using detail::PointCloud;
 using detail::kernel;
+using detail::PointCloud;
 
 struct Sum3 {
   CompensatedSum c[3];

@@ -60,7 +60,9 @@ class HeldGravity {
     for (std::size_t i = 0; i < p.size(); ++i) p.acceleration[i] += held_[p.id[i]];
     return false;
   }
-  [[nodiscard]] const std::vector<std::uint32_t>& original_index() const { return tree_->tree().original_index(); }
+  [[nodiscard]] const std::vector<std::uint32_t>& original_index() const {
+    return tree_->tree().original_index();
+  }
 
  private:
   std::optional<gravity::TreeGravity> tree_;
@@ -96,7 +98,8 @@ void validate(const SettleParams& p) {
 double kinetic_energy(const particles::ParticleSet& p) {
   double k = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    k += 0.5 * p.mass[i] * (p.velocity[i].squaredNorm() + 0.4 * p.radius[i] * p.radius[i] * p.spin[i].squaredNorm());
+    k += 0.5 * p.mass[i] *
+         (p.velocity[i].squaredNorm() + 0.4 * p.radius[i] * p.radius[i] * p.spin[i].squaredNorm());
   return k;
 }
 
@@ -125,9 +128,9 @@ void step(particles::ParticleSet& p, contact::Ssdem& contacts, Gravity& gravity,
 /// (/ radius) are written to the outputs.
 template <class Gravity>
 std::int64_t run(particles::ParticleSet& p, contact::Ssdem& contacts, Gravity& gravity,
-                 const parallel::Communicator& comm, double dt, double drag, double fraction, std::int64_t max_steps,
-                 double& peak, double& final_kinetic, double& largest_overlap, std::int64_t& step_count,
-                 double& gravity_seconds) {
+                 const parallel::Communicator& comm, double dt, double drag, double fraction,
+                 std::int64_t max_steps, double& peak, double& final_kinetic, double& largest_overlap,
+                 std::int64_t& step_count, double& gravity_seconds) {
   peak = kinetic_energy(p);
   largest_overlap = 0.0;
   std::int64_t steps = 0;
@@ -150,12 +153,15 @@ std::vector<std::array<std::uint32_t, 2>> close_pairs(const std::vector<Vec3>& x
   for (const Vec3& q : x) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
   std::array<std::int64_t, 3> dims{};
   for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) / reach) + 1;
-  auto cell_of = [&](const Vec3& q, int a) { return std::min(dims[a] - 1, static_cast<std::int64_t>((q[a] - lo[a]) / reach)); };
+  auto cell_of = [&](const Vec3& q, int a) {
+    return std::min(dims[a] - 1, static_cast<std::int64_t>((q[a] - lo[a]) / reach));
+  };
   const auto n_cells = static_cast<std::size_t>(dims[0] * dims[1] * dims[2]);
   std::vector<std::uint32_t> start(n_cells + 1, 0), order(x.size());
   std::vector<std::size_t> cell(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
-    cell[i] = static_cast<std::size_t>((cell_of(x[i], 2) * dims[1] + cell_of(x[i], 1)) * dims[0] + cell_of(x[i], 0));
+    cell[i] = static_cast<std::size_t>((cell_of(x[i], 2) * dims[1] + cell_of(x[i], 1)) * dims[0] +
+                                       cell_of(x[i], 0));
     ++start[cell[i] + 1];
   }
   for (std::size_t c = 0; c < n_cells; ++c) start[c + 1] += start[c];
@@ -170,7 +176,8 @@ std::vector<std::array<std::uint32_t, 2>> close_pairs(const std::vector<Vec3>& x
           const auto c = static_cast<std::size_t>((z * dims[1] + y) * dims[0] + w);
           for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
             const std::uint32_t j = order[k];
-            if (j > i && (x[j] - x[i]).squaredNorm() < reach * reach) pairs.push_back({static_cast<std::uint32_t>(i), j});
+            if (j > i && (x[j] - x[i]).squaredNorm() < reach * reach)
+              pairs.push_back({static_cast<std::uint32_t>(i), j});
           }
         }
   }
@@ -233,8 +240,8 @@ double sphere_in_ball(double r, double R, double D) {
   if (D >= R + r) return 0.0;
   if (D <= R - r) return 4.0 / 3.0 * pi * r * r * r;
   if (D <= r - R) return 4.0 / 3.0 * pi * R * R * R;
-  return pi * (R + r - D) * (R + r - D) * (D * D + 2 * D * r - 3 * r * r + 2 * D * R + 6 * r * R - 3 * R * R) /
-         (12 * D);
+  return pi * (R + r - D) * (R + r - D) *
+         (D * D + 2 * D * r - 3 * r * r + 2 * D * R + 6 * r * R - 3 * R * R) / (12 * D);
 }
 
 }  // namespace
@@ -302,7 +309,8 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
   std::array<ic::ExactSum, 3> moment;
   for (const Vec3& x : p.position)
     for (int a = 0; a < 3; ++a) moment[a].add(x[a]);
-  const Vec3 centre = Vec3(moment[0].value(), moment[1].value(), moment[2].value()) / static_cast<double>(p.size());
+  const Vec3 centre =
+      Vec3(moment[0].value(), moment[1].value(), moment[2].value()) / static_cast<double>(p.size());
   for (Vec3& x : p.position) x -= centre;
 
   // The overlaps left at rest: pushed apart pair by pair; should any be left (they were not), equal spheres

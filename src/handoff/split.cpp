@@ -6,7 +6,6 @@
 // (libnanoflann-dev) that indexes the SPH arrays in place.
 #include "gravel/handoff/split.hpp"
 
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,8 +17,8 @@
 #include "gravel/core/compensated_sum.hpp"
 #include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
-#include "point_kdtree.hpp"
 #include "gravel/core/timer.hpp"
+#include "point_kdtree.hpp"
 
 namespace gravel::handoff {
 namespace {

@@ -25,6 +25,8 @@ void kick(particles::ParticleSet& p, double dt) {
   if (p.has(particles::Field::spin) && p.has(particles::Field::spin_rate)) axpy(p.spin, dt, p.spin_rate);
 }
 
-void drift(particles::ParticleSet& p, double dt) { axpy(p.position, dt, p.velocity); }
+void drift(particles::ParticleSet& p, double dt) {
+  axpy(p.position, dt, p.velocity);
+}
 
 }  // namespace gravel::integrate

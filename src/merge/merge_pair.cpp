@@ -9,7 +9,8 @@ namespace gravel::merge {
 
 Body merge_pair(const Body& a, const Body& b, double density) {
   const double m = a.mass + b.mass;
-  if (!(m > 0.0)) throw std::invalid_argument("merge_pair: the total mass must be > 0, got " + std::to_string(m));
+  if (!(m > 0.0))
+    throw std::invalid_argument("merge_pair: the total mass must be > 0, got " + std::to_string(m));
   const double fa = a.mass / m, fb = b.mass / m;
   Body out;
   out.mass = m;
@@ -22,7 +23,8 @@ Body merge_pair(const Body& a, const Body& b, double density) {
   // and computed from the differences so it does not cancel between large terms.
   const double mu = a.mass * fb;
   const Vec3 orbital = mu * (a.position - b.position).cross(a.velocity - b.velocity);
-  const Vec3 spin_am = 0.4 * a.mass * a.radius * a.radius * a.spin + 0.4 * b.mass * b.radius * b.radius * b.spin;
+  const Vec3 spin_am =
+      0.4 * a.mass * a.radius * a.radius * a.spin + 0.4 * b.mass * b.radius * b.radius * b.spin;
   const double inertia = 0.4 * m * out.radius * out.radius;
   out.spin = inertia > 0.0 ? Vec3((orbital + spin_am) / inertia) : Vec3::Zero();
   return out;

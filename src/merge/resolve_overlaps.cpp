@@ -23,10 +23,12 @@ void validate(const ParticleSet& set, const MergeParams& params) {
   if (set.size() >= std::numeric_limits<std::uint32_t>::max())
     throw std::invalid_argument("resolve_overlaps: too many particles for one rank");
   if (!(params.density >= 0.0 && std::isfinite(params.density)))
-    throw std::invalid_argument("resolve_overlaps: density must be >= 0, got " + std::to_string(params.density));
+    throw std::invalid_argument("resolve_overlaps: density must be >= 0, got " +
+                                std::to_string(params.density));
   for (const double rho : params.material_density)
     if (!(rho >= 0.0 && std::isfinite(rho)))
-      throw std::invalid_argument("resolve_overlaps: material densities must be >= 0, got " + std::to_string(rho));
+      throw std::invalid_argument("resolve_overlaps: material densities must be >= 0, got " +
+                                  std::to_string(rho));
   for (std::size_t i = 0; i < set.size(); ++i) {
     if (!(set.mass[i] > 0.0 && std::isfinite(set.mass[i])))
       throw std::invalid_argument("resolve_overlaps: particle id " + std::to_string(set.id[i]) +
@@ -46,7 +48,8 @@ std::vector<std::uint32_t> insertion_order(const ParticleSet& set, InsertionOrde
   std::vector<std::uint32_t> idx(set.size());
   std::iota(idx.begin(), idx.end(), 0u);
   if (order == InsertionOrder::id)
-    std::sort(idx.begin(), idx.end(), [&](std::uint32_t a, std::uint32_t b) { return set.id[a] < set.id[b]; });
+    std::sort(idx.begin(), idx.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return set.id[a] < set.id[b]; });
   else
     std::sort(idx.begin(), idx.end(), [&](std::uint32_t a, std::uint32_t b) {
       return set.mass[a] != set.mass[b] ? set.mass[a] > set.mass[b] : set.id[a] < set.id[b];
@@ -57,7 +60,10 @@ std::vector<std::uint32_t> insertion_order(const ParticleSet& set, InsertionOrde
 class Resolver {
  public:
   Resolver(ParticleSet& set, const MergeParams& params)
-      : set_(set), params_(params), alive_(set.size(), 1), grid_(set.size(), base_cell(set), lowest_corner(set)) {}
+      : set_(set),
+        params_(params),
+        alive_(set.size(), 1),
+        grid_(set.size(), base_cell(set), lowest_corner(set)) {}
 
   /// Adds sphere i to the placed spheres, merging until it overlaps none of them.
   void place(std::uint32_t i) {

@@ -6,7 +6,11 @@
 namespace gravel::merge::detail {
 
 SphereGrid::SphereGrid(std::size_t n, double base_cell, const Vec3& origin)
-    : base_cell_(base_cell), origin_(origin), levels_(n_levels), level_of_(n, not_in_grid), key_of_(n, 0),
+    : base_cell_(base_cell),
+      origin_(origin),
+      levels_(n_levels),
+      level_of_(n, not_in_grid),
+      key_of_(n, 0),
       slot_of_(n, 0) {
   for (int l = 0; l < n_levels; ++l)
     levels_[static_cast<std::size_t>(l)].cell = std::ldexp(base_cell, l - level_offset);

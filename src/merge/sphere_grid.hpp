@@ -15,7 +15,8 @@ namespace gravel::merge::detail {
 
 class SphereGrid {
  public:
-  /// `n` = number of sphere indices that may be inserted ([0, n)); `base_cell` [m] > 0 = cell size of level 0.
+  /// `n` = number of sphere indices that may be inserted ([0, n)); `base_cell` [m] > 0 = cell size of level
+  /// 0.
   SphereGrid(std::size_t n, double base_cell, const Vec3& origin);
 
   void insert(std::uint32_t i, const Vec3& centre, double radius);
@@ -51,10 +52,10 @@ class SphereGrid {
   double base_cell_;
   Vec3 origin_;
   std::vector<Level> levels_;
-  std::vector<int> active_;                 // level indices with members (unordered)
-  std::vector<std::uint8_t> level_of_;      // per sphere
-  std::vector<std::uint64_t> key_of_;       // per sphere
-  std::vector<std::uint32_t> slot_of_;      // per sphere: position in its level's members
+  std::vector<int> active_;             // level indices with members (unordered)
+  std::vector<std::uint8_t> level_of_;  // per sphere
+  std::vector<std::uint64_t> key_of_;   // per sphere
+  std::vector<std::uint32_t> slot_of_;  // per sphere: position in its level's members
 };
 
 template <class Visit>

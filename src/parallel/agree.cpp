@@ -9,11 +9,16 @@ enum class Kind : int { none = 0, config, io, physics, usage, other };
 
 [[noreturn]] void rethrow(Kind kind, const std::string& message) {
   switch (kind) {
-    case Kind::config: throw ConfigError(message);
-    case Kind::io: throw IoError(message);
-    case Kind::physics: throw PhysicsError(message);
-    case Kind::usage: throw UsageError(message);
-    default: throw Error(message);
+    case Kind::config:
+      throw ConfigError(message);
+    case Kind::io:
+      throw IoError(message);
+    case Kind::physics:
+      throw PhysicsError(message);
+    case Kind::usage:
+      throw UsageError(message);
+    default:
+      throw Error(message);
   }
 }
 

@@ -13,13 +13,26 @@ void ParticleSet::require(Field field) {
   enabled_[static_cast<std::size_t>(field)] = true;
   const std::size_t n = size();
   switch (field) {
-    case Field::spin: spin.assign(n, Vec3::Zero()); break;
-    case Field::spin_rate: spin_rate.assign(n, Vec3::Zero()); break;
-    case Field::color: color.assign(n, 0); break;
-    case Field::potential: potential.assign(n, 0.0); break;
-    case Field::work: work.assign(n, 0.0); break;
-    case Field::origin: origin.assign(n, 0); break;
-    case Field::count_: break;
+    case Field::spin:
+      spin.assign(n, Vec3::Zero());
+      break;
+    case Field::spin_rate:
+      spin_rate.assign(n, Vec3::Zero());
+      break;
+    case Field::color:
+      color.assign(n, 0);
+      break;
+    case Field::potential:
+      potential.assign(n, 0.0);
+      break;
+    case Field::work:
+      work.assign(n, 0.0);
+      break;
+    case Field::origin:
+      origin.assign(n, 0);
+      break;
+    case Field::count_:
+      break;
   }
 }
 
@@ -33,8 +46,10 @@ std::vector<Field> ParticleSet::fields() const {
 namespace {
 template <class T>
 T zero_value() {
-  if constexpr (std::is_same_v<T, Vec3>) return Vec3::Zero();
-  else return T{};
+  if constexpr (std::is_same_v<T, Vec3>)
+    return Vec3::Zero();
+  else
+    return T{};
 }
 }  // namespace
 
@@ -63,7 +78,8 @@ void permute_columns(ParticleSet& p, std::span<const Index> order) {
     // Every column type is plain data (integers, doubles, Vec3 = three doubles), so bytes may be copied.
     static_assert(std::is_trivially_destructible_v<T>);
     std::byte* out = scratch.data();
-    for (std::size_t i = 0; i < order.size(); ++i) std::memcpy(out + i * sizeof(T), &column[order[i]], sizeof(T));
+    for (std::size_t i = 0; i < order.size(); ++i)
+      std::memcpy(out + i * sizeof(T), &column[order[i]], sizeof(T));
     column.resize(order.size());
     std::memcpy(static_cast<void*>(column.data()), out, order.size() * sizeof(T));
   });
@@ -71,8 +87,12 @@ void permute_columns(ParticleSet& p, std::span<const Index> order) {
 
 }  // namespace
 
-void ParticleSet::permute(std::span<const std::size_t> order) { permute_columns(*this, order); }
-void ParticleSet::permute(std::span<const std::uint32_t> order) { permute_columns(*this, order); }
+void ParticleSet::permute(std::span<const std::size_t> order) {
+  permute_columns(*this, order);
+}
+void ParticleSet::permute(std::span<const std::uint32_t> order) {
+  permute_columns(*this, order);
+}
 
 void ParticleSet::append(const ParticleSet& other, std::size_t i) {
   id.push_back(other.id[i]);
@@ -99,13 +119,20 @@ void ParticleSet::erase_if(std::span<const std::uint8_t> remove) {
 
 std::string_view ParticleSet::name_of(Field field) {
   switch (field) {
-    case Field::spin: return "spin";
-    case Field::spin_rate: return "spin_rate";
-    case Field::color: return "color";
-    case Field::potential: return "potential";
-    case Field::work: return "work";
-    case Field::origin: return "origin";
-    case Field::count_: break;
+    case Field::spin:
+      return "spin";
+    case Field::spin_rate:
+      return "spin_rate";
+    case Field::color:
+      return "color";
+    case Field::potential:
+      return "potential";
+    case Field::work:
+      return "work";
+    case Field::origin:
+      return "origin";
+    case Field::count_:
+      break;
   }
   return "";
 }

@@ -15,20 +15,23 @@ std::vector<io::NamedArray> contact_arrays(const std::vector<contact::Entry>& en
     springs.insert(springs.end(), {h.shear.x(), h.shear.y(), h.shear.z(), h.normal_old.x(), h.normal_old.y(),
                                    h.normal_old.z(), h.roll.x(), h.roll.y(), h.roll.z(), h.twist, h.energy});
   }
-  return {io::NamedArray{kContactIds, "", 3, std::move(ids)}, io::NamedArray{kContactSprings, "", 11, std::move(springs)}};
+  return {io::NamedArray{kContactIds, "", 3, std::move(ids)},
+          io::NamedArray{kContactSprings, "", 11, std::move(springs)}};
 }
 
-std::vector<contact::Entry> contact_entries(const std::vector<io::NamedArray>& extras, const std::string& path) {
+std::vector<contact::Entry> contact_entries(const std::vector<io::NamedArray>& extras,
+                                            const std::string& path) {
   const std::vector<std::uint64_t>* ids = nullptr;
   const std::vector<double>* springs = nullptr;
   for (const auto& e : extras) {
     if (e.name == kContactIds && e.components == 3) ids = std::get_if<std::vector<std::uint64_t>>(&e.values);
-    if (e.name == kContactSprings && e.components == 11) springs = std::get_if<std::vector<double>>(&e.values);
+    if (e.name == kContactSprings && e.components == 11)
+      springs = std::get_if<std::vector<double>>(&e.values);
   }
   if (!ids && !springs) return {};
   if (!ids || !springs || ids->size() / 3 != springs->size() / 11)
-    throw IoError(path + ": checkpoint contact histories are incomplete (" + kContactIds + " and " + kContactSprings +
-                  " must have the same rows).");
+    throw IoError(path + ": checkpoint contact histories are incomplete (" + kContactIds + " and " +
+                  kContactSprings + " must have the same rows).");
   std::vector<contact::Entry> out(ids->size() / 3);
   for (std::size_t k = 0; k < out.size(); ++k) {
     const std::uint64_t* i = &(*ids)[3 * k];

@@ -9,8 +9,9 @@
 
 namespace gravel::sim {
 
-inline constexpr const char* kContactIds = "contact_ids";          // uint64 [rows, 3]: id_a, id_b, age
-inline constexpr const char* kContactSprings = "contact_springs";  // double [rows, 11]: S, n_old, theta_r, theta_t, energy
+inline constexpr const char* kContactIds = "contact_ids";  // uint64 [rows, 3]: id_a, id_b, age
+inline constexpr const char* kContactSprings =
+    "contact_springs";  // double [rows, 11]: S, n_old, theta_r, theta_t, energy
 
 [[nodiscard]] std::vector<io::NamedArray> contact_arrays(const std::vector<contact::Entry>& entries);
 /// The entries of the two arrays among `extras` (none if absent). Throws IoError if their rows disagree.

@@ -28,7 +28,8 @@ void Forces::prepare(particles::ParticleSet& p, const parallel::Communicator& co
   contacts_->rebuild(p, dt, std::move(histories), comm);
 }
 
-void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential, double dt) {
+void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential,
+                     double dt) {
   if (contacts_) {
     contacts_->predict(p, dt);         // from a_n, before evaluate overwrites it
     contacts_->evaluate(p, dt, comm);  // sets a and dw/dt: no pass that zeroes them first
@@ -40,7 +41,8 @@ void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& co
   const bool potential = with_potential && p.has(particles::Field::potential);
   std::visit([&](auto& solver) { solver.add_accelerations(p, comm, potential); }, gravity_);
   // Tree gravity reorders the particles into its tree order; the contacts follow their bodies.
-  if (const auto* tree = std::get_if<gravity::TreeGravity>(&gravity_); tree && tree->reorders_particles() && contacts_)
+  if (const auto* tree = std::get_if<gravity::TreeGravity>(&gravity_);
+      tree && tree->reorders_particles() && contacts_)
     contacts_->particles_reordered(tree->tree().original_index());
   if (uniform_gravity_ != Vec3::Zero())
     for (auto& a : p.acceleration) a += uniform_gravity_;

@@ -12,18 +12,20 @@
 namespace gravel::sim {
 namespace {
 
-constexpr double kStiffness = 1e4;     // N/m
-constexpr double kReducedMass = 1.2;   // kg: 2 kg and 3 kg
-constexpr double kApproach = 0.1;      // m/s
-constexpr double kRadius = 0.5;        // m
+constexpr double kStiffness = 1e4;    // N/m
+constexpr double kReducedMass = 1.2;  // kg: 2 kg and 3 kg
+constexpr double kApproach = 0.1;     // m/s
+constexpr double kRadius = 0.5;       // m
 
 }  // namespace
 
 HeadOnAnalytic head_on_analytic(double eps_n) {
-  const double alpha = dem::dashpot_factor(kStiffness, eps_n) * std::sqrt(kReducedMass) / (2.0 * kReducedMass);
+  const double alpha =
+      dem::dashpot_factor(kStiffness, eps_n) * std::sqrt(kReducedMass) / (2.0 * kReducedMass);
   const double w0 = std::sqrt(kStiffness / kReducedMass);
   const double w1 = std::sqrt(w0 * w0 - alpha * alpha);
-  const double x_max = alpha > 0.0 ? kApproach / w0 * std::exp(-(alpha / w1) * std::atan(w1 / alpha)) : kApproach / w0;
+  const double x_max =
+      alpha > 0.0 ? kApproach / w0 * std::exp(-(alpha / w1) * std::atan(w1 / alpha)) : kApproach / w0;
   return {std::numbers::pi / w1, x_max};
 }
 

@@ -161,10 +161,12 @@ void Output::append_diagnostics(const DiagnosticsRow& r) {
   if (header) std::fprintf(f, "%s\n", kDiagnosticsHeader);
   const auto& b = r.budget;
   const Vec3 L = analysis::angular_momentum_about_com(b);
-  std::fprintf(f, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6e,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6e,%.6e\n",
-               static_cast<long long>(r.step), r.time, r.dt, b.kinetic, b.spin_kinetic, b.potential,
-               r.dissipated_energy, b.total() + r.dissipated_energy, r.energy_error, b.momentum.x(),
-               b.momentum.y(), b.momentum.z(), L.x(), L.y(), L.z(), r.angular_momentum_error, r.seconds_per_step);
+  std::fprintf(
+      f,
+      "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6e,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6e,%.6e\n",
+      static_cast<long long>(r.step), r.time, r.dt, b.kinetic, b.spin_kinetic, b.potential,
+      r.dissipated_energy, b.total() + r.dissipated_energy, r.energy_error, b.momentum.x(), b.momentum.y(),
+      b.momentum.z(), L.x(), L.y(), L.z(), r.angular_momentum_error, r.seconds_per_step);
   std::fclose(f);
 }
 

@@ -22,11 +22,14 @@ std::string format_duration(double seconds) {
   return buf;
 }
 
-bool stdout_is_terminal() { return isatty(STDOUT_FILENO) == 1; }
+bool stdout_is_terminal() {
+  return isatty(STDOUT_FILENO) == 1;
+}
 
 void ProgressBar::update(double fraction, const std::string& label) {
   if (!enabled_) return;
-  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const double now =
+      std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   if (visible_ && now - last_draw_ < 0.2 && fraction < 1.0) return;
   last_draw_ = now;
   constexpr int width = 30;

@@ -14,7 +14,8 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
     since_report_.reset();
   }
   const double energy = budget.total() + dissipated_energy_;
-  const double energy_error = initial_energy_ != 0.0 ? (energy - initial_energy_) / std::abs(initial_energy_) : 0.0;
+  const double energy_error =
+      initial_energy_ != 0.0 ? (energy - initial_energy_) / std::abs(initial_energy_) : 0.0;
   const Vec3 L = analysis::angular_momentum_about_com(budget);
   // Relative to |L0|, or to sum m|x||v| when the body does not rotate (a cold collapse has L0 ~ 0).
   const double L0 = initial_angular_momentum_.norm();
@@ -22,7 +23,8 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
   const double angular_error = L_ref > 0.0 ? (L - initial_angular_momentum_).norm() / L_ref : 0.0;
   const double left = steps_remaining(clock_, config_.run);
   char line[256];
-  std::snprintf(line, sizeof line, "step %8lld  t %-10s dt %-9s dE/E %10.3e  dL/L %9.2e  %8.3g ms/step  ETA %s",
+  std::snprintf(line, sizeof line,
+                "step %8lld  t %-10s dt %-9s dE/E %10.3e  dL/L %9.2e  %8.3g ms/step  ETA %s",
                 static_cast<long long>(clock_.step), units::format_time(clock_.time).c_str(),
                 units::format_time(clock_.dt).c_str(), energy_error, angular_error, 1e3 * seconds_per_step_,
                 seconds_per_step_ > 0 ? format_duration(left * seconds_per_step_).c_str() : "?");

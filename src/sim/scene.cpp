@@ -15,14 +15,21 @@ std::string describe_initial(const config::Initial& initial) {
   return std::visit(
       [](const auto& c) -> std::string {
         using C = std::decay_t<decltype(c)>;
-        if constexpr (std::is_same_v<C, config::UniformSphere>) return "uniform sphere, N = " + std::to_string(c.n);
-        else if constexpr (std::is_same_v<C, config::Plummer>) return "Plummer sphere, N = " + std::to_string(c.n);
-        else if constexpr (std::is_same_v<C, config::Kepler>) return "Kepler two-body orbit, e = " + format_double(c.eccentricity);
+        if constexpr (std::is_same_v<C, config::UniformSphere>)
+          return "uniform sphere, N = " + std::to_string(c.n);
+        else if constexpr (std::is_same_v<C, config::Plummer>)
+          return "Plummer sphere, N = " + std::to_string(c.n);
+        else if constexpr (std::is_same_v<C, config::Kepler>)
+          return "Kepler two-body orbit, e = " + format_double(c.eccentricity);
         else if constexpr (std::is_same_v<C, config::SphereCloud>)
-          return "cloud of " + std::to_string(c.n) + " equal spheres, packing fraction " + format_double(c.packing_fraction);
-        else if constexpr (std::is_same_v<C, config::SnapshotFile>) return "gravel snapshot " + c.path;
-        else if constexpr (std::is_same_v<C, config::SsFile>) return "pkdgrav .ss file " + c.path;
-        else return "the handoff stage (SPH end state -> initial conditions, before step 0)";
+          return "cloud of " + std::to_string(c.n) + " equal spheres, packing fraction " +
+                 format_double(c.packing_fraction);
+        else if constexpr (std::is_same_v<C, config::SnapshotFile>)
+          return "gravel snapshot " + c.path;
+        else if constexpr (std::is_same_v<C, config::SsFile>)
+          return "pkdgrav .ss file " + c.path;
+        else
+          return "the handoff stage (SPH end state -> initial conditions, before step 0)";
       },
       initial);
 }
@@ -41,35 +48,44 @@ std::vector<std::string> describe_modules(const config::Config& c) {
   const auto solver = gravity::make_solver(c.gravity);
   out.push_back("gravity: " + gravity::describe(solver));
   out.push_back(std::string("integrator: leapfrog kick-drift-kick with spins, fixed dt = ") +
-                (c.run.dt_auto ? "auto (contact duration / contacts.ssdem.steps_per_contact)" : units::format_time(c.run.dt)));
+                (c.run.dt_auto ? "auto (contact duration / contacts.ssdem.steps_per_contact)"
+                               : units::format_time(c.run.dt)));
   if (const auto* s = std::get_if<config::Ssdem>(&c.contacts)) {
-    std::string law = "contacts: SSDEM soft spheres (Hooke spring + dashpot, eps_n = " + format_double(s->eps_n);
-    if (s->mu_s > 0) law += std::string("; tangential spring, mu_s = ") + format_double(s->mu_s) + ", slip rule " + (s->cundall_strack ? "Cundall-Strack" : "pkdgrav");
+    std::string law =
+        "contacts: SSDEM soft spheres (Hooke spring + dashpot, eps_n = " + format_double(s->eps_n);
+    if (s->mu_s > 0)
+      law += std::string("; tangential spring, mu_s = ") + format_double(s->mu_s) + ", slip rule " +
+             (s->cundall_strack ? "Cundall-Strack" : "pkdgrav");
     if (s->mu_r > 0) law += "; rolling mu_r = " + format_double(s->mu_r);
     if (s->mu_t > 0 && s->mu_s > 0) law += "; twisting mu_t = " + format_double(s->mu_t);
     if (s->mu_r > 0 || s->mu_t > 0 || s->cohesion > 0) law += ", beta = " + format_double(s->beta);
     if (s->cohesion > 0) law += "; cohesion " + format_double(s->cohesion) + " Pa";
     law += ")";
     if (!s->walls.empty() || !s->fixed.empty())
-      law += ", " + std::to_string(s->walls.size()) + " wall(s), " + std::to_string(s->fixed.size()) + " fixed sphere(s)";
+      law += ", " + std::to_string(s->walls.size()) + " wall(s), " + std::to_string(s->fixed.size()) +
+             " fixed sphere(s)";
     out.push_back(law);
   }
   if (c.uniform_gravity != std::array<double, 3>{0, 0, 0})
-    out.push_back("uniform gravity: (" + format_double(c.uniform_gravity[0]) + ", " + format_double(c.uniform_gravity[1]) +
-                  ", " + format_double(c.uniform_gravity[2]) + ") m/s^2");
+    out.push_back("uniform gravity: (" + format_double(c.uniform_gravity[0]) + ", " +
+                  format_double(c.uniform_gravity[1]) + ", " + format_double(c.uniform_gravity[2]) +
+                  ") m/s^2");
   if (c.domain.reproducible)
-    out.push_back("reproducible: the same bits on any rank count (tree gravity replicated on every rank, each "
-                  "body's contact forces summed by partner id)");
-  out.push_back("diagnostics: energy, momentum, angular momentum every " + std::to_string(c.diagnostics.every) +
-                " steps; NaN check every step");
+    out.push_back(
+        "reproducible: the same bits on any rank count (tree gravity replicated on every rank, each "
+        "body's contact forces summed by partner id)");
+  out.push_back("diagnostics: energy, momentum, angular momentum every " +
+                std::to_string(c.diagnostics.every) + " steps; NaN check every step");
   std::string snapshots = "snapshots: HDF5 + XDMF in " + c.output.dir;
-  if (c.output.snapshot_every > 0) snapshots += ", every " + std::to_string(c.output.snapshot_every) + " steps";
+  if (c.output.snapshot_every > 0)
+    snapshots += ", every " + std::to_string(c.output.snapshot_every) + " steps";
   if (c.output.snapshot_interval) snapshots += ", every " + units::format_time(*c.output.snapshot_interval);
   if (c.output.ss_copy) snapshots += ", with pkdgrav .ss copies";
   out.push_back(snapshots);
   std::string checkpoints = "checkpoints: keep " + std::to_string(c.checkpoint.keep);
   if (c.checkpoint.every > 0) checkpoints += ", every " + std::to_string(c.checkpoint.every) + " steps";
-  if (c.checkpoint.wall_interval > 0) checkpoints += ", every " + units::format_time(c.checkpoint.wall_interval) + " of wall time";
+  if (c.checkpoint.wall_interval > 0)
+    checkpoints += ", every " + units::format_time(c.checkpoint.wall_interval) + " of wall time";
   if (c.checkpoint.at_end) checkpoints += ", at the end and on SIGTERM/SIGINT/SIGUSR1";
   out.push_back(checkpoints);
   // The fields exactly as the run will allocate them.
@@ -80,7 +96,8 @@ std::vector<std::string> describe_modules(const config::Config& c) {
   if (std::holds_alternative<config::FromHandoff>(c.initial))
     probe.require({particles::Field::spin, particles::Field::color, particles::Field::origin});
   std::vector<std::string> fields;
-  probe.for_each_column([&](const particles::ColumnInfo& info, const auto&) { fields.emplace_back(info.name); });
+  probe.for_each_column(
+      [&](const particles::ColumnInfo& info, const auto&) { fields.emplace_back(info.name); });
   out.push_back("particle fields: " + join(fields, ", "));
   return out;
 }

@@ -64,7 +64,8 @@ void Simulation::step() {
   if (const contact::Ssdem* contacts = forces_.contacts()) {
     contacts->check_guards(next.step, next.time);
     dissipated_energy_ += contacts->stats().dissipated;
-    largest_overlap_ = std::max(largest_overlap_, contacts->stats().overlap, [](const auto& a, const auto& b) { return a.value < b.value; });
+    largest_overlap_ = std::max(largest_overlap_, contacts->stats().overlap,
+                                [](const auto& a, const auto& b) { return a.value < b.value; });
   }
   {
     auto t = timers_.scope("integrate");
@@ -73,7 +74,9 @@ void Simulation::step() {
   clock_ = next;
 }
 
-bool Simulation::report_due(const Clock& c) const { return c.step % config_.diagnostics.every == 0; }
+bool Simulation::report_due(const Clock& c) const {
+  return c.step % config_.diagnostics.every == 0;
+}
 
 bool Simulation::potential_wanted(const Clock& next) const {
   return report_due(next) || output_.snapshot_due(next, run_complete(next, config_.run));
@@ -100,16 +103,16 @@ Outcome Simulation::run() {
       }
     }
     // One small reduction decides, identically on every rank, whether to stop or checkpoint now.
-    std::array<int, 2> control = {
-        stop_requested(),
-        comm_.is_root() && config_.checkpoint.wall_interval > 0 &&
-            since_checkpoint_.seconds() >= config_.checkpoint.wall_interval};
+    std::array<int, 2> control = {stop_requested(),
+                                  comm_.is_root() && config_.checkpoint.wall_interval > 0 &&
+                                      since_checkpoint_.seconds() >= config_.checkpoint.wall_interval};
     comm_.max_in_place(std::span<int>(control));
     if (control[0] != 0) {
       const std::string path = write_checkpoint("stop signal");
       progress_.clear();
-      log_.info("stopped by signal " + std::to_string(control[0]) + " at step " + std::to_string(clock_.step) +
-                "; continue with: gravel run " + config_.file + " --restart " + path);
+      log_.info("stopped by signal " + std::to_string(control[0]) + " at step " +
+                std::to_string(clock_.step) + "; continue with: gravel run " + config_.file + " --restart " +
+                path);
       return Outcome::stopped_by_signal;
     }
     if (final && config_.checkpoint.at_end) {

@@ -1,21 +1,21 @@
 // Simulation::start — the state at the first step: fresh from [initial], or from a checkpoint.
 #include <variant>
 
+#include "contact_checkpoint.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/core/units.hpp"
 #include "gravel/handoff/pipeline.hpp"
 #include "gravel/handoff/plot_data.hpp"
-#include "gravel/io/handoff_plot_data.hpp"
 #include "gravel/ic/generate.hpp"
-#include "gravel/io/sph_input.hpp"
-#include "gravel/parallel/agree.hpp"
 #include "gravel/io/checkpoint.hpp"
+#include "gravel/io/handoff_plot_data.hpp"
 #include "gravel/io/snapshot.hpp"
+#include "gravel/io/sph_input.hpp"
 #include "gravel/io/ss.hpp"
+#include "gravel/parallel/agree.hpp"
 #include "gravel/sim/scene.hpp"
 #include "gravel/sim/simulation.hpp"
-#include "contact_checkpoint.hpp"
 
 namespace gravel::sim {
 namespace {
@@ -36,11 +36,11 @@ particles::ParticleSet from_handoff(const config::Handoff& h, const parallel::Co
     });
   const handoff::PipelineReport& r = result.report;
   summary = "handoff " + h.input + ": " + std::to_string(r.n_sph) + " SPH particles -> " +
-            std::to_string(r.n_out) + " (" + std::to_string(r.n_core) + " core, " + std::to_string(r.n_fragment) +
-            " in " + std::to_string(r.n_fragments) + " fragments, " + std::to_string(r.n_spray) + " spray), " +
-            std::to_string(r.n_overlaps) + " overlaps, KS distance of the speeds " +
-            format_double(r.ks_speed) + ", " + format_double(r.total_s) + " s" +
-            (h.plot_dir.empty() ? "" : "; plots in " + h.plot_dir);
+            std::to_string(r.n_out) + " (" + std::to_string(r.n_core) + " core, " +
+            std::to_string(r.n_fragment) + " in " + std::to_string(r.n_fragments) + " fragments, " +
+            std::to_string(r.n_spray) + " spray), " + std::to_string(r.n_overlaps) +
+            " overlaps, KS distance of the speeds " + format_double(r.ks_speed) + ", " +
+            format_double(r.total_s) + " s" + (h.plot_dir.empty() ? "" : "; plots in " + h.plot_dir);
   for (const std::string& note : r.notes) summary += "\nhandoff note: " + note;
   return std::move(result.particles);
 }
@@ -96,7 +96,7 @@ void Simulation::start_fresh(bool overwrite) {
   carry_the_same_fields(particles_, comm_);
   clock_.step = 0;
   clock_.dt = config_.run.dt;
-  setup_contacts(std::nullopt);  // may refuse the step: before anything is written
+  setup_contacts(std::nullopt);      // may refuse the step: before anything is written
   output_.prepare_fresh(overwrite);  // only now: a bad input leaves no output folder behind
   log_.tee_to(output_.dir() + "/log.txt");
   require_fields();
@@ -108,9 +108,9 @@ void Simulation::start_fresh(bool overwrite) {
   if (!handoff_summary.empty()) log_.info("  " + handoff_summary);
   if (const contact::Ssdem* contacts = forces_.contacts()) {
     const auto& t = contacts->timing();
-    log_.info("  contacts: k_n = " + format_double(t.k_n) + " N/m, contact duration " + units::format_time(t.duration) +
-              ", dt = " + units::format_time(clock_.dt) + " (" + format_double(t.duration / clock_.dt) +
-              " steps per contact)");
+    log_.info("  contacts: k_n = " + format_double(t.k_n) + " N/m, contact duration " +
+              units::format_time(t.duration) + ", dt = " + units::format_time(clock_.dt) + " (" +
+              format_double(t.duration / clock_.dt) + " steps per contact)");
   }
 
   forces_.prepare(particles_, comm_, clock_.dt, [&] { balancer_.sync(particles_, comm_, 0); });
@@ -129,8 +129,7 @@ void Simulation::start_from_checkpoint(const std::string& which) {
   if (which == "latest") {
     const auto latest = output_.checkpoints().latest_valid(
         comm_, [&](const io::CheckpointSeries::Rejected& r) { log_.warn("skipping " + r.reason); });
-    if (!latest.path)
-      throw IoError(output_.checkpoints().dir() + ": no intact checkpoint to restart from.");
+    if (!latest.path) throw IoError(output_.checkpoints().dir() + ": no intact checkpoint to restart from.");
     path = *latest.path;
   }
   io::Checkpoint checkpoint;
@@ -188,10 +187,11 @@ void Simulation::setup_contacts(std::optional<double> checkpoint_dt) {
     clock_.dt = checkpoint_dt ? *checkpoint_dt : timing.max_dt;
   } else if (clock_.dt > timing.max_dt * (1.0 + 1e-12)) {
     throw ConfigError(config_.file + ": run.dt = " + units::format_time(clock_.dt) +
-                      " is too large for the contacts: their duration is " + units::format_time(timing.duration) +
-                      " (k_n = " + format_double(timing.k_n) + " N/m, lightest particle " +
-                      format_double(timing.smallest_mass) + " kg), so contacts.ssdem.steps_per_contact = " +
-                      format_double(c->steps_per_contact) + " allows at most dt = " + units::format_time(timing.max_dt) +
+                      " is too large for the contacts: their duration is " +
+                      units::format_time(timing.duration) + " (k_n = " + format_double(timing.k_n) +
+                      " N/m, lightest particle " + format_double(timing.smallest_mass) +
+                      " kg), so contacts.ssdem.steps_per_contact = " + format_double(c->steps_per_contact) +
+                      " allows at most dt = " + units::format_time(timing.max_dt) +
                       " (or set run.dt = \"auto\").");
   }
   forces_.enable_contacts(contact::Ssdem(*c, timing));

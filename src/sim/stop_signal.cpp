@@ -8,7 +8,9 @@ namespace {
 
 volatile std::sig_atomic_t g_signal = 0;  // the only process-wide state: a signal handler needs it
 
-extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+extern "C" void on_stop_signal(int sig) {
+  g_signal = sig;
+}
 
 }  // namespace
 
@@ -16,6 +18,8 @@ void install_stop_handlers() {
   for (int sig : {SIGTERM, SIGINT, SIGUSR1}) std::signal(sig, on_stop_signal);
 }
 
-int stop_requested() { return g_signal; }
+int stop_requested() {
+  return g_signal;
+}
 
 }  // namespace gravel::sim

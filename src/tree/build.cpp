@@ -69,7 +69,8 @@ struct Partitioner {
     }
     // Coincident (or float-indistinguishable) positions, or too deep: halve by count along the axis.
     const std::uint32_t k = count / 2;
-    std::nth_element(begin, begin + k, end, [&](const Entry& a, const Entry& b) { return a.x[axis] < b.x[axis]; });
+    std::nth_element(begin, begin + k, end,
+                     [&](const Entry& a, const Entry& b) { return a.x[axis] < b.x[axis]; });
     return k;
   }
 
@@ -133,11 +134,13 @@ void Tree::build(particles::ParticleSet& p, const TreeParams& params) {
     std::uint32_t first, count;
     int depth;
   };
-  const std::uint32_t grain = std::max<std::uint32_t>(4096, n / (8 * static_cast<std::uint32_t>(omp_get_max_threads())));
+  const std::uint32_t grain =
+      std::max<std::uint32_t>(4096, n / (8 * static_cast<std::uint32_t>(omp_get_max_threads())));
   std::vector<Cell> top;
-  std::vector<Pending> pending;         // subtrees still to build
+  std::vector<Pending> pending;           // subtrees still to build
   std::vector<std::int32_t> placeholder;  // their cell in `top`
-  const auto build_top = [&](auto&& self, std::uint32_t first, std::uint32_t count, int depth) -> std::int32_t {
+  const auto build_top = [&](auto&& self, std::uint32_t first, std::uint32_t count,
+                             int depth) -> std::int32_t {
     const auto index = static_cast<std::int32_t>(top.size());
     top.emplace_back();
     top[index].first = first;
@@ -173,7 +176,8 @@ void Tree::build(particles::ParticleSet& p, const TreeParams& params) {
   std::vector<std::pair<std::size_t, std::size_t>> subtree_span(pending.size());  // [begin, end) in cells_
   const auto emit = [&](auto&& self, std::int32_t t) -> std::int32_t {
     if (top[t].left == -2) {
-      const auto s = static_cast<std::size_t>(std::find(placeholder.begin(), placeholder.end(), t) - placeholder.begin());
+      const auto s = static_cast<std::size_t>(std::find(placeholder.begin(), placeholder.end(), t) -
+                                              placeholder.begin());
       const auto at = static_cast<std::int32_t>(cells_.size());
       append_subtree(cells_, subtrees[s]);
       subtree_span[s] = {static_cast<std::size_t>(at), cells_.size()};

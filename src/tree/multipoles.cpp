@@ -16,7 +16,9 @@ double double_factorial(int n) {  // n!! for odd n >= -1
   for (int k = n; k > 1; k -= 2) f *= k;
   return f;
 }
-double binomial(int n, int k) { return factorial(n) / (factorial(k) * factorial(n - k)); }
+double binomial(int n, int k) {
+  return factorial(n) / (factorial(k) * factorial(n - k));
+}
 
 template <class F>
 void for_each_monomial(int n, F&& f) {
@@ -27,12 +29,12 @@ void for_each_monomial(int n, F&& f) {
 /// Everything that does not depend on the cell, computed once: monomial indices, the terms of the moment
 /// shift, and the linear map from raw moments to the coefficients of P'_n = (-1)^n/n! traceless(M^(n)).x^n.
 struct Tables {
-  int index[5][5][5];                       // storage slot of monomial (a, b, c), -1 if not degree 2..4
-  int exponent[terms::n_coefficients][3];   // the inverse
+  int index[5][5][5];                      // storage slot of monomial (a, b, c), -1 if not degree 2..4
+  int exponent[terms::n_coefficients][3];  // the inverse
   struct ShiftTerm {
-    int target, source;     // source = -1: the child's mass (degree 0)
-    double weight;          // C(alpha, beta)
-    int power[3];           // d^(alpha - beta)
+    int target, source;  // source = -1: the child's mass (degree 0)
+    double weight;       // C(alpha, beta)
+    int power[3];        // d^(alpha - beta)
   };
   std::vector<ShiftTerm> shift;
   double detrace[terms::n_coefficients][terms::n_coefficients] = {};  // P' coefficient k from raw moment l
@@ -57,7 +59,8 @@ struct Tables {
           for (int k = 0; k <= e[2]; ++k) {
             const int degree = i + j + k;
             if (degree == 1) continue;
-            shift.push_back({t, degree == 0 ? -1 : index[i][j][k],
+            shift.push_back({t,
+                             degree == 0 ? -1 : index[i][j][k],
                              binomial(e[0], i) * binomial(e[1], j) * binomial(e[2], k),
                              {e[0] - i, e[1] - j, e[2] - k}});
           }
@@ -69,10 +72,12 @@ struct Tables {
       for (int k = 0; 2 * k <= n; ++k) {
         const int m = n - 2 * k;
         const double alpha = factorial(n) / (std::pow(2.0, k) * factorial(k) * factorial(m)) *
-                             (k % 2 ? -1.0 : 1.0) * double_factorial(2 * n - 2 * k - 1) / double_factorial(2 * n - 1);
+                             (k % 2 ? -1.0 : 1.0) * double_factorial(2 * n - 2 * k - 1) /
+                             double_factorial(2 * n - 1);
         for_each_monomial(m, [&](int a, int b, int c) {
           const double contraction = factorial(m) / (factorial(a) * factorial(b) * factorial(c));
-          // (tr^k M)_beta = sum_{|gamma| = k} k!/gamma! M_{beta + 2 gamma}, times r^(2k) = sum k!/delta! x^(2 delta)
+          // (tr^k M)_beta = sum_{|gamma| = k} k!/gamma! M_{beta + 2 gamma}, times r^(2k) = sum k!/delta! x^(2
+          // delta)
           for_each_monomial(k, [&](int ga, int gb, int gc) {
             const double trace = factorial(k) / (factorial(ga) * factorial(gb) * factorial(gc));
             const int raw = index[a + 2 * ga][b + 2 * gb][c + 2 * gc];
@@ -100,8 +105,8 @@ void add_particle(RawMoments& moments, double m, const double s[3]) {
   const double xx = x * x, xy = x * y, xz = x * z, yy = y * y, yz = y * z, zz = z * z;
   const double deg2[6] = {xx, xy, xz, yy, yz, zz};
   const double deg3[10] = {xx * x, xx * y, xx * z, xy * y, xy * z, xz * z, yy * y, yy * z, yz * z, zz * z};
-  const double deg4[15] = {xx * xx, xx * xy, xx * xz, xx * yy, xx * yz, xx * zz, xy * yy,
-                           xy * yz, xy * zz, xz * zz, yy * yy, yy * yz, yy * zz, yz * zz, zz * zz};
+  const double deg4[15] = {xx * xx, xx * xy, xx * xz, xx * yy, xx * yz, xx * zz, xy * yy, xy * yz,
+                           xy * zz, xz * zz, yy * yy, yy * yz, yy * zz, yz * zz, zz * zz};
   for (int k = 0; k < 6; ++k) moments[terms::offset_2 + k] += m * deg2[k];
   for (int k = 0; k < 10; ++k) moments[terms::offset_3 + k] += m * deg3[k];
   for (int k = 0; k < 15; ++k) moments[terms::offset_4 + k] += m * deg4[k];
@@ -115,7 +120,8 @@ void add_shifted(RawMoments& moments, const RawMoments& child, double m_child, c
   }
   for (const auto& t : tables().shift) {
     const double source = t.source < 0 ? m_child : child[t.source];
-    moments[t.target] += t.weight * power[0][t.power[0]] * power[1][t.power[1]] * power[2][t.power[2]] * source;
+    moments[t.target] +=
+        t.weight * power[0][t.power[0]] * power[1][t.power[1]] * power[2][t.power[2]] * source;
   }
 }
 
@@ -126,9 +132,13 @@ void kernel_coefficients(const RawMoments& moments, int order, double mass, doub
   double p[terms::n_coefficients] = {};
   const int top = order >= 4 ? terms::n_coefficients : order == 3 ? terms::offset_4 : terms::offset_3;
   // The map is block diagonal: degree n of P' only involves the raw moments of degree n.
-  const auto degree_begin = [](int k) { return k < terms::offset_3 ? 0 : k < terms::offset_4 ? terms::offset_3 : terms::offset_4; };
+  const auto degree_begin = [](int k) {
+    return k < terms::offset_3 ? 0 : k < terms::offset_4 ? terms::offset_3 : terms::offset_4;
+  };
   const auto degree_end = [](int k) {
-    return k < terms::offset_3 ? terms::offset_3 : k < terms::offset_4 ? terms::offset_4 : terms::n_coefficients;
+    return k < terms::offset_3   ? terms::offset_3
+           : k < terms::offset_4 ? terms::offset_4
+                                 : terms::n_coefficients;
   };
   for (int k = 0; k < top; ++k)
     for (int l = degree_begin(k); l < degree_end(k); ++l) p[k] += T.detrace[k][l] * moments[l];

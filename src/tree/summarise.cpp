@@ -21,7 +21,8 @@ double exact_b_max(const particles::ParticleSet& p, const Cell& cell, double bou
 
 }  // namespace
 
-RawMoments Tree::summarise(const particles::ParticleSet& p, std::int32_t c, std::span<const Summarised> done) {
+RawMoments Tree::summarise(const particles::ParticleSet& p, std::int32_t c,
+                           std::span<const Summarised> done) {
   for (const auto& d : done)
     if (d.cell == c) return d.moments;
   RawMoments moments{};
@@ -61,7 +62,8 @@ RawMoments Tree::summarise(const particles::ParticleSet& p, std::int32_t c, std:
     cell.max_radius = std::max(l.max_radius, r.max_radius);
     // The farthest particle exactly (a smaller b_max is a smaller opening radius: fewer interactions at
     // the same accuracy). The bounds through the children or the box corners skip most of the scan.
-    const double via_children = std::max((l.com - cell.com).norm() + l.b_max, (r.com - cell.com).norm() + r.b_max);
+    const double via_children =
+        std::max((l.com - cell.com).norm() + l.b_max, (r.com - cell.com).norm() + r.b_max);
     const double bound = std::min(via_children, cell.box.max_distance(cell.com));
     cell.b_max = exact_b_max(p, cell, bound);
     const Vec3 dl = l.com - cell.com, dr = r.com - cell.com;

@@ -15,7 +15,9 @@ namespace gravel::test {
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-inline double ball_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
+inline double ball_volume(double r) {
+  return 4.0 / 3.0 * kPi * r * r * r;
+}
 
 /// Volume of the intersection of a sphere of radius r with a ball of radius R, centres D apart (the lens of
 /// two caps when the surfaces cross).

@@ -14,9 +14,9 @@ using namespace gravel;
 namespace {
 
 struct OrbitErrors {
-  double max_energy_error = 0.0;      // max |E - E0| / |E0| over the run
-  double max_energy_error_first = 0.0;   // over the first half
-  double max_energy_error_second = 0.0;  // over the second half
+  double max_energy_error = 0.0;            // max |E - E0| / |E0| over the run
+  double max_energy_error_first = 0.0;      // over the first half
+  double max_energy_error_second = 0.0;     // over the second half
   double max_angular_momentum_error = 0.0;  // max |L - L0| / |L0|
 };
 
@@ -49,8 +49,8 @@ OrbitErrors integrate_orbits(double eccentricity, int steps_per_orbit, int orbit
     e.max_energy_error = std::max(e.max_energy_error, dE);
     (s <= steps / 2 ? e.max_energy_error_first : e.max_energy_error_second) =
         std::max(s <= steps / 2 ? e.max_energy_error_first : e.max_energy_error_second, dE);
-    e.max_angular_momentum_error =
-        std::max(e.max_angular_momentum_error, (analysis::angular_momentum_about_com(b) - L0).norm() / L0.norm());
+    e.max_angular_momentum_error = std::max(
+        e.max_angular_momentum_error, (analysis::angular_momentum_about_com(b) - L0).norm() / L0.norm());
   }
   return e;
 }

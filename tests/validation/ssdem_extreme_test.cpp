@@ -33,7 +33,9 @@ namespace {
 
 constexpr double kDensity = 2000.0;  // kg/m^3
 
-double sphere_mass(double radius) { return kDensity * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius; }
+double sphere_mass(double radius) {
+  return kDensity * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+}
 
 /// PHYSICS.md §2.8, kinetic regime: the spring that takes the kinetic energy of `speed` at an overlap of
 /// `max_overlap` of the radius.
@@ -68,12 +70,14 @@ double mechanical_energy(const Scene& s) {
 /// E + dissipated after every step: what the contacts and gravity must conserve.
 class EnergyLedger {
  public:
-  explicit EnergyLedger(const Scene& s) : initial_(mechanical_energy(s)), lowest_(initial_), lowest_mechanical_(initial_) {}
+  explicit EnergyLedger(const Scene& s)
+      : initial_(mechanical_energy(s)), lowest_(initial_), lowest_mechanical_(initial_) {}
   void after_step(const Scene& s) {
     dissipated_ += s.stats().dissipated;
     const double mechanical = mechanical_energy(s);
     // Without the dissipated share: contacts only take energy, so it may only rise by the leapfrog's
-    // oscillation within a contact (~(pi / steps_per_contact)^2 / 4 of the contact's energy, PHYSICS.md §9.1).
+    // oscillation within a contact (~(pi / steps_per_contact)^2 / 4 of the contact's energy, PHYSICS.md
+    // §9.1).
     created_ = std::max(created_, mechanical - lowest_mechanical_);
     lowest_mechanical_ = std::min(lowest_mechanical_, mechanical);
     const double e = mechanical + dissipated_;
@@ -187,7 +191,8 @@ double largest_relative_overlap(const particles::ParticleSet& p, double half_wid
   for (std::size_t a = 0; a < p.size(); ++a) {
     const Vec3& x = p.position[a];
     const double R = p.radius[a];
-    for (const double d : {x.z(), half_width - x.x(), half_width + x.x(), half_width - x.y(), half_width + x.y()})
+    for (const double d :
+         {x.z(), half_width - x.x(), half_width + x.x(), half_width - x.y(), half_width + x.y()})
       worst = std::max(worst, (R - d) / d);
     for (std::size_t b = a + 1; b < p.size(); ++b) {
       const double d = (p.position[b] - x).norm();
@@ -265,14 +270,17 @@ TEST(SsdemExtreme, PileTenThousandTimesStifferConservesEnergyWithTheAutomaticSte
     most_contacts = std::max(most_contacts, s.stats().touching);
   }
   const double total = ledger.initial(), kinetic = kinetic_energy(s.p);
-  std::printf("stiff pile: %zu spheres, stretched by %.2e, k_n = %.3g N/m (1e4 x %.3g), dt = %.3g s (%.0f steps per "
-              "contact), %lld steps, up to %llu contacts; E0 = %.6g J (kinetic %.4g J, at the end %.2e J), "
-              "dissipated %.4g J; largest rise of E + dissipated %.2e E0 (%.2e of the initial kinetic energy), at the "
-              "end %+.2e E0; largest rise of E alone %.2e of the initial kinetic energy; largest overlap %.3g R; "
-              "%.1f s\n", s.p.size(), stretch - 1.0, *c.k_n, *c.k_n / 1e4, s.dt, s.timing.duration / s.dt,
-              static_cast<long long>(steps), static_cast<unsigned long long>(most_contacts), total, kinetic0,
-              kinetic, ledger.dissipated(), ledger.max_rise() / total, ledger.max_rise() / kinetic0,
-              (ledger.last() - total) / total, ledger.created() / kinetic0, largest_overlap, wall.seconds());
+  std::printf(
+      "stiff pile: %zu spheres, stretched by %.2e, k_n = %.3g N/m (1e4 x %.3g), dt = %.3g s (%.0f steps per "
+      "contact), %lld steps, up to %llu contacts; E0 = %.6g J (kinetic %.4g J, at the end %.2e J), "
+      "dissipated %.4g J; largest rise of E + dissipated %.2e E0 (%.2e of the initial kinetic energy), at "
+      "the "
+      "end %+.2e E0; largest rise of E alone %.2e of the initial kinetic energy; largest overlap %.3g R; "
+      "%.1f s\n",
+      s.p.size(), stretch - 1.0, *c.k_n, *c.k_n / 1e4, s.dt, s.timing.duration / s.dt,
+      static_cast<long long>(steps), static_cast<unsigned long long>(most_contacts), total, kinetic0, kinetic,
+      ledger.dissipated(), ledger.max_rise() / total, ledger.max_rise() / kinetic0,
+      (ledger.last() - total) / total, ledger.created() / kinetic0, largest_overlap, wall.seconds());
   EXPECT_TRUE(ledger.finite());
   EXPECT_TRUE(all_finite(s.p));
   EXPECT_GT(most_contacts, s.p.size() / 2);        // a pile in contact, not a gas of binary collisions
@@ -314,7 +322,8 @@ TEST(SsdemExtreme, SmallSpheresRestOnAHundredTimesLargerOneAtTheStaticOverlaps) 
   Scene s(c, std::move(p));
   EnergyLedger ledger(s);
   const double released = n_small * m * kG * 0.2 * r;  // by the drops, before the contacts dissipate it
-  const int n_steps = static_cast<int>(4000.0 * s.timing.duration / s.dt);  // 4000 small-pair contact durations
+  const int n_steps =
+      static_cast<int>(4000.0 * s.timing.duration / s.dt);  // 4000 small-pair contact durations
   for (int step = 1; step <= n_steps; ++step) {
     s.step();
     s.forces->contacts()->check_guards(step, s.t);
@@ -337,19 +346,21 @@ TEST(SsdemExtreme, SmallSpheresRestOnAHundredTimesLargerOneAtTheStaticOverlaps) 
     worst_theta = std::max(worst_theta, std::acos(std::min(1.0, cos_theta)));
     EXPECT_NEAR(overlap, expected, 0.01 * expected) << "small sphere " << s.p.id[i];
   }
-  std::printf("100:1 radii (mass ratio %.0e): k_n = %.4g N/m, dt = %.3g s, %d steps (%.0f small-pair contact "
-              "durations, %.3g s); small overlaps within %.2e of m g cos(theta) / k_n = %.4e m (%.2e r), largest "
-              "theta %.4f, fastest small sphere %.2e m/s; big overlap %.6e m vs (M + 7m) g / k_n = %.6e m "
-              "(%+.2e); E + dissipated: largest rise %.2e of the drops' %.3e J (largest change %.2e, at the end %+.2e), %.2e of E0 = %.4g J; E alone: largest rise %.2e of the drops' energy; %.1f s\n",
-              M / m, k_n, s.dt, n_steps, n_steps * s.dt / s.timing.duration, s.t, worst_small, m * kG / k_n,
-              m * kG / k_n / r, worst_theta, fastest, big_overlap, big_expected, big_overlap / big_expected - 1.0,
-              ledger.max_rise() / released, released, ledger.max_change() / released,
-              (ledger.last() - ledger.initial()) / released, ledger.max_rise() / ledger.initial(), ledger.initial(),
-              ledger.created() / released, wall.seconds());
+  std::printf(
+      "100:1 radii (mass ratio %.0e): k_n = %.4g N/m, dt = %.3g s, %d steps (%.0f small-pair contact "
+      "durations, %.3g s); small overlaps within %.2e of m g cos(theta) / k_n = %.4e m (%.2e r), largest "
+      "theta %.4f, fastest small sphere %.2e m/s; big overlap %.6e m vs (M + 7m) g / k_n = %.6e m "
+      "(%+.2e); E + dissipated: largest rise %.2e of the drops' %.3e J (largest change %.2e, at the end "
+      "%+.2e), %.2e of E0 = %.4g J; E alone: largest rise %.2e of the drops' energy; %.1f s\n",
+      M / m, k_n, s.dt, n_steps, n_steps * s.dt / s.timing.duration, s.t, worst_small, m * kG / k_n,
+      m * kG / k_n / r, worst_theta, fastest, big_overlap, big_expected, big_overlap / big_expected - 1.0,
+      ledger.max_rise() / released, released, ledger.max_change() / released,
+      (ledger.last() - ledger.initial()) / released, ledger.max_rise() / ledger.initial(), ledger.initial(),
+      ledger.created() / released, wall.seconds());
   EXPECT_TRUE(ledger.finite());
   EXPECT_NEAR(big_overlap, big_expected, 0.01 * big_expected);
   EXPECT_LT(fastest, 1e-3 * std::sqrt(2.0 * kG * 0.2 * r));  // at rest: the impact speed is gone
-  EXPECT_LT(worst_theta, 0.05);  // none rolled off
+  EXPECT_LT(worst_theta, 0.05);                              // none rolled off
   EXPECT_EQ(s.stats().touching, 1u + n_small);  // the big one on the floor, each small one on the big one
   EXPECT_LT(ledger.max_rise(), 1e-3 * ledger.initial());
   EXPECT_LT(ledger.created(), 1e-2 * released);  // no energy from the contacts: only the leapfrog's ripple
@@ -397,13 +408,13 @@ config::Ssdem projectile_law(double max_speed, double steps_per_contact) {
 struct Shot {
   std::optional<std::string> stopped;  // the PhysicsError's message
   std::int64_t steps = 0;
-  Approach closest;                    // over every drift
+  Approach closest;  // over every drift
   Vec3 projectile_velocity = Vec3::Zero();
-  double momentum_error = 0.0;         // |sum m v - p0| / p0
-  double largest_rise = 0.0;           // of E + dissipated, / E0
-  double final_change = 0.0;           // of E + dissipated, / E0
-  double created = 0.0;                // the largest rise of E alone, / E0
-  double largest_overlap = 0.0;        // the contact pass's, / smaller radius
+  double momentum_error = 0.0;   // |sum m v - p0| / p0
+  double largest_rise = 0.0;     // of E + dissipated, / E0
+  double final_change = 0.0;     // of E + dissipated, / E0
+  double created = 0.0;          // the largest rise of E alone, / E0
+  double largest_overlap = 0.0;  // the contact pass's, / smaller radius
   double dt = 0.0;
   double seconds = 0.0;
 };
@@ -459,15 +470,16 @@ TEST(SsdemExtreme, ProjectileAtOneKilometrePerSecondStopsTheRunWithTheStepOfTheC
   // k_n and dt from the cluster's own speeds (1 m/s): the projectile moves 0.7 R per step, more than the
   // quarter of R_a + R_b that the guard allows — the run must stop before the first contact, naming the pair.
   const Shot shot = fire(/*max_speed=*/1.0, /*run_time_factor=*/1.0);
-  std::printf("1 km/s into a cluster, dt from 1 m/s (%.3g s, the projectile moves %.2f R per step): %s after %lld "
-              "steps; closest approach of any pair %.4f (R_a + R_b); %.1f s\n",
-              shot.dt, kProjectileSpeed * shot.dt / 0.05, shot.stopped ? "stopped" : "NOT stopped",
-              static_cast<long long>(shot.steps), shot.closest.ratio, shot.seconds);
+  std::printf(
+      "1 km/s into a cluster, dt from 1 m/s (%.3g s, the projectile moves %.2f R per step): %s after %lld "
+      "steps; closest approach of any pair %.4f (R_a + R_b); %.1f s\n",
+      shot.dt, kProjectileSpeed * shot.dt / 0.05, shot.stopped ? "stopped" : "NOT stopped",
+      static_cast<long long>(shot.steps), shot.closest.ratio, shot.seconds);
   ASSERT_TRUE(shot.stopped) << "a step of " << kProjectileSpeed * shot.dt / 0.05
                             << " R per step at 1 km/s went through without the guard";
   std::printf("  message: %s\n", shot.stopped->c_str());
-  EXPECT_GT(shot.closest.ratio, 0.5) << "a pair passed through before the guard: ids " << shot.closest.a << ", "
-                                     << shot.closest.b;
+  EXPECT_GT(shot.closest.ratio, 0.5) << "a pair passed through before the guard: ids " << shot.closest.a
+                                     << ", " << shot.closest.b;
   const std::regex pair_pattern("particle ([0-9]+) and particle ([0-9]+) approach each other");
   std::smatch match;
   ASSERT_TRUE(std::regex_search(*shot.stopped, match, pair_pattern)) << *shot.stopped;
@@ -488,13 +500,15 @@ TEST(SsdemExtreme, ProjectileAtOneKilometrePerSecondStopsTheRunWithTheStepOfTheC
 TEST(SsdemExtreme, ProjectileAtOneKilometrePerSecondIsCaughtWithTheStepOfItsOwnSpeed) {
   // k_n and dt from 1 km/s: every pair, the projectile's first included, keeps its overlap near 1 % R.
   const Shot shot = fire(/*max_speed=*/kProjectileSpeed, /*run_time_factor=*/1.0);
-  std::printf("1 km/s into a cluster, dt from 1 km/s (%.3g s): %s after %lld steps; closest approach of any pair "
-              "%.4f (R_a + R_b), largest overlap %.4f R; projectile velocity (%.1f, %.1f, %.1f) m/s; momentum error "
-              "%.1e; largest rise of E + dissipated %.2e E0; %.1f s\n",
-              shot.dt, shot.stopped ? "stopped" : "ran through", static_cast<long long>(shot.steps),
-              shot.closest.ratio, shot.largest_overlap, shot.projectile_velocity.x(), shot.projectile_velocity.y(),
-              shot.projectile_velocity.z(), shot.momentum_error, shot.largest_rise, shot.seconds);
-  std::printf("  E + dissipated at the end %+.2e E0; E alone: largest rise %.2e E0\n", shot.final_change, shot.created);
+  std::printf(
+      "1 km/s into a cluster, dt from 1 km/s (%.3g s): %s after %lld steps; closest approach of any pair "
+      "%.4f (R_a + R_b), largest overlap %.4f R; projectile velocity (%.1f, %.1f, %.1f) m/s; momentum error "
+      "%.1e; largest rise of E + dissipated %.2e E0; %.1f s\n",
+      shot.dt, shot.stopped ? "stopped" : "ran through", static_cast<long long>(shot.steps),
+      shot.closest.ratio, shot.largest_overlap, shot.projectile_velocity.x(), shot.projectile_velocity.y(),
+      shot.projectile_velocity.z(), shot.momentum_error, shot.largest_rise, shot.seconds);
+  std::printf("  E + dissipated at the end %+.2e E0; E alone: largest rise %.2e E0\n", shot.final_change,
+              shot.created);
   EXPECT_FALSE(shot.stopped) << *shot.stopped;
   EXPECT_GT(shot.closest.ratio, 0.5) << "ids " << shot.closest.a << ", " << shot.closest.b;
   EXPECT_LT(shot.largest_overlap, 0.05);
@@ -512,9 +526,11 @@ TEST(SsdemExtreme, ProjectileAtOneKilometrePerSecondIsCaughtWithTheStepOfItsOwnS
   EXPECT_LT(shot.largest_rise, 3e-2);
   EXPECT_LT(std::abs(shot.final_change), 3e-2);
   const Shot finer = fire(kProjectileSpeed, 1.0, 60.0);
-  std::printf("  at 60 steps per contact: E + dissipated at the end %+.2e E0, largest rise %.2e E0 (%.1f and %.1f "
-              "times smaller)\n", finer.final_change, finer.largest_rise, shot.final_change / finer.final_change,
-              shot.largest_rise / finer.largest_rise);
+  std::printf(
+      "  at 60 steps per contact: E + dissipated at the end %+.2e E0, largest rise %.2e E0 (%.1f and %.1f "
+      "times smaller)\n",
+      finer.final_change, finer.largest_rise, shot.final_change / finer.final_change,
+      shot.largest_rise / finer.largest_rise);
   EXPECT_FALSE(finer.stopped);
   EXPECT_GT(std::abs(shot.final_change / finer.final_change), 1.4);
   EXPECT_GT(shot.largest_rise / finer.largest_rise, 1.6);
@@ -552,10 +568,12 @@ TEST(SsdemExtreme, ElasticCollisionAtTenThousandTimesTheStiffnessDissipatesNothi
     largest_dissipated = std::max(largest_dissipated, std::abs(ledger.dissipated()));
     largest_change = std::max(largest_change, std::abs(mechanical_energy(s) - e0));
   }
-  std::printf("elastic collision, k_n = %.3g N/m, %lld steps in contact: largest |dissipated| %.3e E0 (at the end "
-              "%+.3e E0), largest |E - E0| %.3e E0 ((pi / %.0f)^2 / 4 = %.3e), largest rise of E + dissipated %.3e E0\n",
-              *c.k_n, static_cast<long long>(in_contact), largest_dissipated / e0, ledger.dissipated() / e0,
-              largest_change / e0, c.steps_per_contact, ripple, ledger.max_rise() / e0);
+  std::printf(
+      "elastic collision, k_n = %.3g N/m, %lld steps in contact: largest |dissipated| %.3e E0 (at the end "
+      "%+.3e E0), largest |E - E0| %.3e E0 ((pi / %.0f)^2 / 4 = %.3e), largest rise of E + dissipated %.3e "
+      "E0\n",
+      *c.k_n, static_cast<long long>(in_contact), largest_dissipated / e0, ledger.dissipated() / e0,
+      largest_change / e0, c.steps_per_contact, ripple, ledger.max_rise() / e0);
   EXPECT_GT(in_contact, 20);
   EXPECT_LT(largest_change, 1.2 * ripple * e0);
   EXPECT_LT(largest_dissipated, 1e-9 * e0) << "the ledger books dissipation without a dissipative force";

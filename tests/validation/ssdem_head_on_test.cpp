@@ -35,9 +35,11 @@ TEST(SsdemHeadOn, RestitutionDurationAndOverlapMatchTheAnalyticSpringDashpot) {
     const Analytic a = analytic(eps);
     for (double steps : {30.0, 50.0}) {
       const sim::HeadOnResult o = sim::head_on_collision({eps, steps, 0.5});
-      std::printf("eps_n %.2f, %2.0f steps/contact: eps %+.2f %%, duration %+.2f %%, max overlap %+.2f %%, momentum %.1e\n",
-                  eps, steps, 100 * (o.eps_n / eps - 1), 100 * (o.duration / a.duration - 1),
-                  100 * (o.max_overlap / a.x_max - 1), o.momentum_error);
+      std::printf(
+          "eps_n %.2f, %2.0f steps/contact: eps %+.2f %%, duration %+.2f %%, max overlap %+.2f %%, momentum "
+          "%.1e\n",
+          eps, steps, 100 * (o.eps_n / eps - 1), 100 * (o.duration / a.duration - 1),
+          100 * (o.max_overlap / a.x_max - 1), o.momentum_error);
       EXPECT_NEAR(o.eps_n, eps, (steps == 30 ? 0.02 : 0.01) * eps);
       EXPECT_NEAR(o.duration, a.duration, 0.02 * a.duration);
       EXPECT_NEAR(o.max_overlap, a.x_max, 0.02 * a.x_max);
@@ -55,9 +57,10 @@ TEST(SsdemHeadOn, AnyPhaseOfTheContactStartWithinAStep) {
     const Analytic a = analytic(eps);
     for (double phase : {0.0, 0.25, 0.75}) {
       const sim::HeadOnResult o = sim::head_on_collision({eps, 30.0, phase});
-      std::printf("eps_n %.2f, 30 steps/contact, phase %.2f: eps %+.2f %%, duration %+.2f %%, max overlap %+.2f %%\n",
-                  eps, phase, 100 * (o.eps_n / eps - 1), 100 * (o.duration / a.duration - 1),
-                  100 * (o.max_overlap / a.x_max - 1));
+      std::printf(
+          "eps_n %.2f, 30 steps/contact, phase %.2f: eps %+.2f %%, duration %+.2f %%, max overlap %+.2f %%\n",
+          eps, phase, 100 * (o.eps_n / eps - 1), 100 * (o.duration / a.duration - 1),
+          100 * (o.max_overlap / a.x_max - 1));
       EXPECT_NEAR(o.eps_n, eps, 0.02 * eps);
       EXPECT_NEAR(o.duration, a.duration, 0.02 * a.duration);
       EXPECT_NEAR(o.max_overlap, a.x_max, 0.06 * a.x_max);

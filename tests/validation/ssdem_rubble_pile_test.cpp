@@ -25,22 +25,22 @@ using namespace gravel::validation;
 
 namespace {
 
-constexpr double kRadius = 50.0;         // m, of each sphere
-constexpr double kDensity = 2500.0;      // kg/m^3
-constexpr double kCloudPacking = 0.5;    // a dense-ish cloud: a short collapse
-constexpr double kNewtonG = 6.674e-11;   // m^3 kg^-1 s^-2, the gravity module's default
-constexpr int kSampleEvery = 50;         // steps between energy measurements (they need potentials)
+constexpr double kRadius = 50.0;        // m, of each sphere
+constexpr double kDensity = 2500.0;     // kg/m^3
+constexpr double kCloudPacking = 0.5;   // a dense-ish cloud: a short collapse
+constexpr double kNewtonG = 6.674e-11;  // m^3 kg^-1 s^-2, the gravity module's default
+constexpr int kSampleEvery = 50;        // steps between energy measurements (they need potentials)
 
 struct Settled {
-  double peak_kinetic = 0.0;      // J
-  double final_kinetic = 0.0;     // J
+  double peak_kinetic = 0.0;   // J
+  double final_kinetic = 0.0;  // J
   std::int64_t peak_step = 0;
   std::int64_t steps = 0;
-  double largest_overlap = 0.0;   // / radius, over every step
-  double budget_drift = 0.0;      // max |E - E_0| / |E_0| over the samples
-  double budget_drift_peak = 0.0; // the same in units of the peak kinetic energy
-  double initial_energy = 0.0;    // J
-  double dissipated = 0.0;        // J
+  double largest_overlap = 0.0;    // / radius, over every step
+  double budget_drift = 0.0;       // max |E - E_0| / |E_0| over the samples
+  double budget_drift_peak = 0.0;  // the same in units of the peak kinetic energy
+  double initial_energy = 0.0;     // J
+  double dissipated = 0.0;         // J
   std::uint64_t contacts = 0;
   double wall_seconds = 0.0;
   double dt = 0.0;
@@ -50,7 +50,8 @@ struct Settled {
 double kinetic_energy(const particles::ParticleSet& p) {
   double k = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    k += 0.5 * p.mass[i] * (p.velocity[i].squaredNorm() + 0.4 * p.radius[i] * p.radius[i] * p.spin[i].squaredNorm());
+    k += 0.5 * p.mass[i] *
+         (p.velocity[i].squaredNorm() + 0.4 * p.radius[i] * p.radius[i] * p.spin[i].squaredNorm());
   return k;
 }
 
@@ -124,16 +125,17 @@ Settled settle(std::int64_t n, std::int64_t max_steps, double fraction) {
   out.dissipated = dissipated;
   out.contacts = s.stats().touching;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("rubble pile of %lld spheres: k_n = %.4g N/m, dt = %.4g s; peak kinetic energy %.4e J at step %lld "
-              "(%.4g %% of |E_0| = %.4e J); after %lld steps kinetic/peak = %.3e; largest overlap %.4f %% of a "
-              "radius; energy budget drift %.3e of |E_0| (%.3e of the peak kinetic energy); dissipated %.4e J; "
-              "%llu contacts at the end (%.2f per sphere); wall time %.1f s (%.2f ms/step)\n",
-              static_cast<long long>(n), out.k_n, out.dt, out.peak_kinetic, static_cast<long long>(out.peak_step),
-              100 * out.peak_kinetic / std::abs(out.initial_energy), out.initial_energy,
-              static_cast<long long>(out.steps), out.final_kinetic / out.peak_kinetic, 100 * out.largest_overlap,
-              out.budget_drift, out.budget_drift_peak, out.dissipated, static_cast<unsigned long long>(out.contacts),
-              2.0 * static_cast<double>(out.contacts) / static_cast<double>(n), out.wall_seconds,
-              1e3 * out.wall_seconds / static_cast<double>(out.steps));
+  std::printf(
+      "rubble pile of %lld spheres: k_n = %.4g N/m, dt = %.4g s; peak kinetic energy %.4e J at step %lld "
+      "(%.4g %% of |E_0| = %.4e J); after %lld steps kinetic/peak = %.3e; largest overlap %.4f %% of a "
+      "radius; energy budget drift %.3e of |E_0| (%.3e of the peak kinetic energy); dissipated %.4e J; "
+      "%llu contacts at the end (%.2f per sphere); wall time %.1f s (%.2f ms/step)\n",
+      static_cast<long long>(n), out.k_n, out.dt, out.peak_kinetic, static_cast<long long>(out.peak_step),
+      100 * out.peak_kinetic / std::abs(out.initial_energy), out.initial_energy,
+      static_cast<long long>(out.steps), out.final_kinetic / out.peak_kinetic, 100 * out.largest_overlap,
+      out.budget_drift, out.budget_drift_peak, out.dissipated, static_cast<unsigned long long>(out.contacts),
+      2.0 * static_cast<double>(out.contacts) / static_cast<double>(n), out.wall_seconds,
+      1e3 * out.wall_seconds / static_cast<double>(out.steps));
   return out;
 }
 

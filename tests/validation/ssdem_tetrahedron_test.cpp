@@ -39,11 +39,13 @@ TEST(SsdemTetrahedron, TopSphereSettlesAtTheStaticOverlapOnThreeFixedSpheres) {
   double overlap[3], spread = 0.0;
   for (int k = 0; k < 3; ++k) overlap[k] = 2.0 * R - (s.p.position[0] - base[k]).norm();
   for (int k = 0; k < 3; ++k) spread = std::max(spread, std::abs(overlap[k] - overlap[0]) / expected);
-  const double kinetic = 0.5 * m * s.p.velocity[0].squaredNorm() + 0.2 * m * R * R * s.p.spin[0].squaredNorm();
-  std::printf("tetrahedron: top overlaps %.6e %.6e %.6e m, m g / (sqrt 6 k_n) = %.6e m (%+.4f %%); "
-              "kinetic energy %.2e m g R after %d steps; %llu contacts; largest overlap on the way %.3g x static\n",
-              overlap[0], overlap[1], overlap[2], expected, 100 * (overlap[0] / expected - 1), kinetic / (m * kG * R),
-              n_steps, static_cast<unsigned long long>(s.stats().touching), largest_overlap / expected);
+  const double kinetic =
+      0.5 * m * s.p.velocity[0].squaredNorm() + 0.2 * m * R * R * s.p.spin[0].squaredNorm();
+  std::printf(
+      "tetrahedron: top overlaps %.6e %.6e %.6e m, m g / (sqrt 6 k_n) = %.6e m (%+.4f %%); "
+      "kinetic energy %.2e m g R after %d steps; %llu contacts; largest overlap on the way %.3g x static\n",
+      overlap[0], overlap[1], overlap[2], expected, 100 * (overlap[0] / expected - 1), kinetic / (m * kG * R),
+      n_steps, static_cast<unsigned long long>(s.stats().touching), largest_overlap / expected);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(overlap[k], expected, 0.01 * expected) << "contact " << k;
   EXPECT_LT(spread, 1e-6);  // the symmetric load
   EXPECT_EQ(s.stats().touching, 3u);

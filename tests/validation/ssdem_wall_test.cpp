@@ -16,9 +16,9 @@ using namespace gravel::validation;
 
 namespace {
 
-constexpr double kMass = 1.0;      // kg
-constexpr double kRadius = 0.1;    // m
-constexpr double kStiffness = 1e6; // N/m: static overlap m g / k_n = 1e-4 R
+constexpr double kMass = 1.0;       // kg
+constexpr double kRadius = 0.1;     // m
+constexpr double kStiffness = 1e6;  // N/m: static overlap m g / k_n = 1e-4 R
 
 config::Ssdem wall_law() {
   config::Ssdem c;
@@ -29,19 +29,23 @@ config::Ssdem wall_law() {
 
 /// The sphere resting on the floor z = 0 (centre at R - m g / k_n), moving along +x and spinning.
 particles::ParticleSet resting_sphere(Vec3 velocity, Vec3 spin) {
-  particles::ParticleSet p = one_sphere(kMass, kRadius, Vec3(0, 0, kRadius - kMass * kG / kStiffness), velocity);
+  particles::ParticleSet p =
+      one_sphere(kMass, kRadius, Vec3(0, 0, kRadius - kMass * kG / kStiffness), velocity);
   p.spin[0] = spin;
   return p;
 }
 
 struct Sliding {
-  double final_speed;   // mean speed over the last third of the run [m/s]
-  double time_to_roll;  // t*: the slip speed's linear fit over its fall from 0.9 v0 to 0.1 v0, extrapolated to 0
-  double residual_slip; // largest |slip| / v0 over the last third of the run
+  double final_speed;  // mean speed over the last third of the run [m/s]
+  double
+      time_to_roll;  // t*: the slip speed's linear fit over its fall from 0.9 v0 to 0.1 v0, extrapolated to 0
+  double residual_slip;  // largest |slip| / v0 over the last third of the run
 };
 
 /// Slip speed of the contact point: v_x - omega_y l, l = distance from the centre to the wall.
-double slip(const particles::ParticleSet& p) { return p.velocity[0].x() - p.spin[0].y() * p.position[0].z(); }
+double slip(const particles::ParticleSet& p) {
+  return p.velocity[0].x() - p.spin[0].y() * p.position[0].z();
+}
 
 Sliding slide(config::Ssdem c, double v0, double duration) {
   Scene s(c, resting_sphere(Vec3(v0, 0, 0), Vec3::Zero()));
@@ -84,10 +88,11 @@ TEST(SsdemWall, SlidingSphereRollsAtFiveSeventhsWithCundallStrackAfterTheCoulomb
   const double v0 = 1.0;
   const double t_star = 2.0 * v0 / (7.0 * c.mu_s * kG);
   const Sliding r = slide(c, v0, 3.0 * t_star);
-  std::printf("Cundall-Strack, eps_t 1: final speed / v0 = %.5f (5/7 = %.5f, %+.3f %%), t* = %.5f s (Coulomb %.5f s, "
-              "%+.2f %%), slip at the end < %.1e v0\n", r.final_speed / v0, 5.0 / 7.0,
-              100 * (r.final_speed / (5.0 / 7.0 * v0) - 1), r.time_to_roll, t_star, 100 * (r.time_to_roll / t_star - 1),
-              r.residual_slip);
+  std::printf(
+      "Cundall-Strack, eps_t 1: final speed / v0 = %.5f (5/7 = %.5f, %+.3f %%), t* = %.5f s (Coulomb %.5f s, "
+      "%+.2f %%), slip at the end < %.1e v0\n",
+      r.final_speed / v0, 5.0 / 7.0, 100 * (r.final_speed / (5.0 / 7.0 * v0) - 1), r.time_to_roll, t_star,
+      100 * (r.time_to_roll / t_star - 1), r.residual_slip);
   EXPECT_NEAR(r.final_speed, 5.0 / 7.0 * v0, 0.01 * 5.0 / 7.0 * v0);
   EXPECT_NEAR(r.time_to_roll, t_star, 0.05 * t_star);
   EXPECT_LT(r.residual_slip, 0.01);
@@ -109,10 +114,11 @@ TEST(SsdemWall, SlidingSphereRollsAtFiveSeventhsWithThePkdgravSlipRule) {
     c.eps_t = k.eps_t;
     const double t_star = 2.0 * k.v0 / (7.0 * c.mu_s * kG);
     const Sliding r = slide(c, k.v0, k.run * t_star);
-    std::printf("pkdgrav, eps_t %.1f, v0 %.1f m/s: final speed / v0 = %.5f (5/7 = %.5f, %+.3f %%), t* = %.5f s "
-                "(Coulomb %.5f s, %+.1f %%), slip at the end < %.1e v0\n", k.eps_t, k.v0, r.final_speed / k.v0,
-                5.0 / 7.0, 100 * (r.final_speed / (5.0 / 7.0 * k.v0) - 1), r.time_to_roll, t_star,
-                100 * (r.time_to_roll / t_star - 1), r.residual_slip);
+    std::printf(
+        "pkdgrav, eps_t %.1f, v0 %.1f m/s: final speed / v0 = %.5f (5/7 = %.5f, %+.3f %%), t* = %.5f s "
+        "(Coulomb %.5f s, %+.1f %%), slip at the end < %.1e v0\n",
+        k.eps_t, k.v0, r.final_speed / k.v0, 5.0 / 7.0, 100 * (r.final_speed / (5.0 / 7.0 * k.v0) - 1),
+        r.time_to_roll, t_star, 100 * (r.time_to_roll / t_star - 1), r.residual_slip);
     EXPECT_NEAR(r.final_speed, 5.0 / 7.0 * k.v0, 0.01 * 5.0 / 7.0 * k.v0) << "eps_t " << k.eps_t;
     EXPECT_GE(r.time_to_roll, 0.99 * t_star) << "friction above Coulomb's, eps_t " << k.eps_t;
     EXPECT_LT(r.residual_slip, 0.01) << "eps_t " << k.eps_t;
@@ -140,9 +146,11 @@ TEST(SsdemWall, RollingResistanceDeceleratesAtFiveSeventhsMuRBetaG) {
     }
     ASSERT_GT(t.size(), 100u);
     const double deceleration = -slope(t, v);
-    std::printf("rolling resistance (%s): deceleration %.5f m/s^2, 5/7 mu_r beta g = %.5f (%+.3f %%), slip < %.1e v0\n",
-                cundall_strack ? "Cundall-Strack" : "pkdgrav", deceleration, expected, 100 * (deceleration / expected - 1),
-                largest_slip);
+    std::printf(
+        "rolling resistance (%s): deceleration %.5f m/s^2, 5/7 mu_r beta g = %.5f (%+.3f %%), slip < %.1e "
+        "v0\n",
+        cundall_strack ? "Cundall-Strack" : "pkdgrav", deceleration, expected,
+        100 * (deceleration / expected - 1), largest_slip);
     EXPECT_NEAR(deceleration, expected, 0.03 * expected);
     EXPECT_LT(largest_slip, 1e-3);  // it rolls: no sliding on the way
   }
@@ -166,8 +174,10 @@ TEST(SsdemWall, TwistingResistanceDeceleratesTheSpinAboutTheNormal) {
   }
   ASSERT_GT(t.size(), 100u);
   const double deceleration = -slope(t, w);
-  std::printf("twisting: spin deceleration %.4f rad/s^2, mu_t mu_s beta R m g / I = %.4f (%+.3f %%); "
-              "sideways motion < %.1e m/s\n", deceleration, expected, 100 * (deceleration / expected - 1), drift);
+  std::printf(
+      "twisting: spin deceleration %.4f rad/s^2, mu_t mu_s beta R m g / I = %.4f (%+.3f %%); "
+      "sideways motion < %.1e m/s\n",
+      deceleration, expected, 100 * (deceleration / expected - 1), drift);
   EXPECT_NEAR(deceleration, expected, 0.03 * expected);
   EXPECT_LT(drift, 1e-9);  // a spin about the normal moves nothing sideways
 }

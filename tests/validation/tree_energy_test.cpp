@@ -54,7 +54,8 @@ Run integrate(const particles::ParticleSet& initial, gravity::Solver solver, int
   Run run;
   for (int step = 1; step <= steps; ++step) {
     sim::kdk_step(p, forces, self, dt, false);
-    if (step % (steps / kCheckpoints) == 0) run.relative_energy_error.push_back(std::abs(exact_energy(p, self) / e0 - 1));
+    if (step % (steps / kCheckpoints) == 0)
+      run.relative_energy_error.push_back(std::abs(exact_energy(p, self) / e0 - 1));
   }
   run.seconds = clock.seconds();
   return run;

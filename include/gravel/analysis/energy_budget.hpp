@@ -9,13 +9,13 @@ namespace gravel::analysis {
 
 /// Totals over all ranks. Sums are compensated, so they do not depend on the rank count.
 struct EnergyBudget {
-  double mass = 0.0;              // kg
-  double kinetic = 0.0;           // J, translational
-  double spin_kinetic = 0.0;      // J, rotational, I = 2/5 m R^2
-  double potential = 0.0;         // J, 1/2 sum m_i phi_i (0 without a potential field)
-  double external = 0.0;          // J, in a uniform field g: -g . sum m x (set by the caller)
-  double contact = 0.0;           // J, held by the contact springs (set by the caller)
-  Vec3 momentum = Vec3::Zero();   // kg m/s
+  double mass = 0.0;                     // kg
+  double kinetic = 0.0;                  // J, translational
+  double spin_kinetic = 0.0;             // J, rotational, I = 2/5 m R^2
+  double potential = 0.0;                // J, 1/2 sum m_i phi_i (0 without a potential field)
+  double external = 0.0;                 // J, in a uniform field g: -g . sum m x (set by the caller)
+  double contact = 0.0;                  // J, held by the contact springs (set by the caller)
+  Vec3 momentum = Vec3::Zero();          // kg m/s
   Vec3 angular_momentum = Vec3::Zero();  // kg m^2/s about the origin, orbital + spin
   Vec3 centre_of_mass = Vec3::Zero();    // m
   /// sum m |x| |v| (+ I |spin|): the angular momentum if every particle's were aligned. The scale against

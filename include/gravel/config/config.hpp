@@ -14,11 +14,11 @@ namespace gravel::config {
 /// [run]: how long and with which step. Exactly one of t_end / n_steps.
 struct Run {
   std::string name = "run";
-  std::optional<double> t_end;           // s, simulated time at which the run stops
-  std::optional<std::int64_t> n_steps;   // or: number of steps to take
-  double dt = 0.0;                       // s, fixed step (with dt_auto: chosen at the start)
-  bool dt_auto = false;                  // dt = "auto": the contact duration / contacts.ssdem.steps_per_contact
-  std::uint64_t seed = 1;                // for every random choice of the run (initial conditions too)
+  std::optional<double> t_end;          // s, simulated time at which the run stops
+  std::optional<std::int64_t> n_steps;  // or: number of steps to take
+  double dt = 0.0;                      // s, fixed step (with dt_auto: chosen at the start)
+  bool dt_auto = false;    // dt = "auto": the contact duration / contacts.ssdem.steps_per_contact
+  std::uint64_t seed = 1;  // for every random choice of the run (initial conditions too)
 };
 
 // ---- [initial]: where the particles come from --------------------------------------------------------
@@ -26,9 +26,9 @@ struct Run {
 /// Uniform-density sphere, at rest unless `spin_period` is set (then rigid rotation about z).
 struct UniformSphere {
   std::int64_t n = 0;
-  double total_mass = 0.0;        // kg
-  double radius = 0.0;            // m
-  double particle_radius = 0.0;   // m (default: fills 1 % of the sphere's volume)
+  double total_mass = 0.0;            // kg
+  double radius = 0.0;                // m
+  double particle_radius = 0.0;       // m (default: fills 1 % of the sphere's volume)
   std::optional<double> spin_period;  // s
 };
 
@@ -48,7 +48,7 @@ struct Kepler {
   double semi_major_axis = 0.0;  // m
   double eccentricity = 0.0;
   bool start_at_apocentre = false;  // default: pericentre
-  double particle_radius = 0.0;  // m (0: point masses, pure Newtonian gravity)
+  double particle_radius = 0.0;     // m (0: point masses, pure Newtonian gravity)
 };
 
 /// Equal spheres that do not overlap, at random in a ball (a loose cloud for settling and collision scenes):
@@ -56,11 +56,11 @@ struct Kepler {
 /// velocities of `velocity_dispersion` per axis, plus rigid rotation about z if `spin_period` is set.
 struct SphereCloud {
   std::int64_t n = 0;
-  double radius = 0.0;               // m, of each sphere
-  double density = 0.0;              // kg/m^3, of the spheres' material
-  double packing_fraction = 0.2;     // of the cloud
-  double velocity_dispersion = 0.0;  // m/s, per axis
-  std::optional<double> spin_period; // s
+  double radius = 0.0;                // m, of each sphere
+  double density = 0.0;               // kg/m^3, of the spheres' material
+  double packing_fraction = 0.2;      // of the cloud
+  double velocity_dispersion = 0.0;   // m/s, per axis
+  std::optional<double> spin_period;  // s
 };
 
 /// A gravel HDF5 snapshot (or checkpoint) used as initial conditions.
@@ -108,23 +108,23 @@ using Gravity = std::variant<GravityNone, GravityDirect, GravityTree>;
 // ---- [output], [checkpoint], [diagnostics] ---------------------------------------------------------------
 
 struct Output {
-  std::string dir;                        // default: out/<run.name>
-  std::int64_t snapshot_every = 0;        // steps between snapshots (0: off)
+  std::string dir;                          // default: out/<run.name>
+  std::int64_t snapshot_every = 0;          // steps between snapshots (0: off)
   std::optional<double> snapshot_interval;  // s of simulated time between snapshots
-  bool initial_snapshot = true;           // write step 0
-  bool final_snapshot = true;             // write the last step
-  bool ss_copy = false;                   // also write each snapshot as a pkdgrav .ss file
+  bool initial_snapshot = true;             // write step 0
+  bool final_snapshot = true;               // write the last step
+  bool ss_copy = false;                     // also write each snapshot as a pkdgrav .ss file
 };
 
 struct Checkpoint {
-  std::int64_t every = 0;          // steps between checkpoints (0: off)
-  double wall_interval = 3600.0;   // s of wall-clock time between checkpoints (0: off)
-  int keep = 3;                    // how many of the newest checkpoints to keep
-  bool at_end = true;              // write one when the run ends (also on SIGTERM / SIGINT)
+  std::int64_t every = 0;         // steps between checkpoints (0: off)
+  double wall_interval = 3600.0;  // s of wall-clock time between checkpoints (0: off)
+  int keep = 3;                   // how many of the newest checkpoints to keep
+  bool at_end = true;             // write one when the run ends (also on SIGTERM / SIGINT)
 };
 
 struct Diagnostics {
-  std::int64_t every = 10;         // steps between energy/momentum reports
+  std::int64_t every = 10;  // steps between energy/momentum reports
   enum class Progress { automatic, on, off };
   Progress progress = Progress::automatic;  // progress bar on a terminal
 };
@@ -145,20 +145,20 @@ struct FixedSphere {
 
 /// pkdgrav's soft-sphere DEM (PHYSICS.md §2): parameters in SI.
 struct Ssdem {
-  std::optional<double> k_n;     // N/m; or derived from max_overlap and max_speed (§2.8)
-  double max_overlap = 0.01;     // fraction of the smallest radius, for the derived k_n
+  std::optional<double> k_n;        // N/m; or derived from max_overlap and max_speed (§2.8)
+  double max_overlap = 0.01;        // fraction of the smallest radius, for the derived k_n
   std::optional<double> max_speed;  // m/s, for the derived k_n
-  std::optional<double> k_t;     // N/m (default 2/7 k_n)
+  std::optional<double> k_t;        // N/m (default 2/7 k_n)
   double eps_n = 0.5;
   double eps_t = 1.0;
   double mu_s = 0.0;
   double mu_r = 0.0;
   double mu_t = 0.0;
   double beta = 0.5;
-  double cohesion = 0.0;         // Pa (Zhang et al. 2018)
-  bool cundall_strack = false;   // slip rule; default pkdgrav's
-  double steps_per_contact = 30; // the timestep guard: dt <= contact duration / this
-  double skin = 0.1;             // Verlet-list margin, in units of the smallest radius
+  double cohesion = 0.0;          // Pa (Zhang et al. 2018)
+  bool cundall_strack = false;    // slip rule; default pkdgrav's
+  double steps_per_contact = 30;  // the timestep guard: dt <= contact duration / this
+  double skin = 0.1;              // Verlet-list margin, in units of the smallest radius
   std::vector<Wall> walls;
   std::vector<FixedSphere> fixed;
 };
@@ -186,46 +186,47 @@ struct HandoffColumns {
 };
 
 struct Handoff {
-  std::string input;                 // the SPH end state
-  std::string format = "auto";       // auto | miluphcuda | swift | text
-  double length_unit = 1.0;          // m: SI value of one file unit of length ([handoff.units] length)
-  double mass_unit = 1.0;            // kg
-  double time_unit = 1.0;            // s
+  std::string input;            // the SPH end state
+  std::string format = "auto";  // auto | miluphcuda | swift | text
+  double length_unit = 1.0;     // m: SI value of one file unit of length ([handoff.units] length)
+  double mass_unit = 1.0;       // kg
+  double time_unit = 1.0;       // s
   std::optional<HandoffColumns> columns;
-  std::uint64_t seed = 1;            // of the packing's placement
-  std::string plot_dir;              // "" = no plots; else the PNGs of the handoff go there (io/handoff_plot_data.hpp)
+  std::uint64_t seed = 1;  // of the packing's placement
+  std::string plot_dir;    // "" = no plots; else the PNGs of the handoff go there (io/handoff_plot_data.hpp)
   // [handoff.split]
   std::string split_scale = "spacing";  // spacing | smoothing_length
   double linking_factor = 1.5;
   std::string split_rule = "add_remove";  // add_remove | add_only
   bool connected_only = true;
-  double density_fraction = 0.0;        // 0 = off
-  double reference_density = 0.0;       // kg/m^3, 0 = the median SPH density
-  double max_damage = 1.0;              // >= 1 = off
-  std::int64_t min_fragment_sph = 10;   // groups of the rest this large are resampled like the core
+  double density_fraction = 0.0;       // 0 = off
+  double reference_density = 0.0;      // kg/m^3, 0 = the median SPH density
+  double max_damage = 1.0;             // >= 1 = off
+  std::int64_t min_fragment_sph = 10;  // groups of the rest this large are resampled like the core
   // [handoff.shape]
   double alpha_multiple = 2.0;
-  std::string shape_out;                // "" = not written
+  std::string shape_out;  // "" = not written
   // [handoff.aggregate]: exactly one of n_core / n_out
-  std::string aggregate_kind = "hcp";   // hcp | random | settled
+  std::string aggregate_kind = "hcp";  // hcp | random | settled
   std::optional<std::int64_t> n_core;
-  std::optional<std::int64_t> n_out;    // n_core = n_out - (ejecta SPH particles)
-  double packing_fraction = 0.6;        // random only
+  std::optional<std::int64_t> n_out;             // n_core = n_out - (ejecta SPH particles)
+  double packing_fraction = 0.6;                 // random only
   std::string density_rule = "mass_consistent";  // mass_consistent | grain_density
-  double grain_density = 0.0;           // kg/m^3, grain_density rule only
-  double settle_mu_s = 0.5;             // settled only: friction of the settling run (handoff::SettleParams)
+  double grain_density = 0.0;                    // kg/m^3, grain_density rule only
+  double settle_mu_s = 0.5;  // settled only: friction of the settling run (handoff::SettleParams)
   double settle_mu_r = 0.5;
   double settle_eps_n = 0.3;
-  std::int64_t settle_max_n = 250000;   // settled only: most spheres it may settle (a bound on the time)
+  std::int64_t settle_max_n = 250000;  // settled only: most spheres it may settle (a bound on the time)
   std::int64_t settle_max_steps = 100000;
   // [handoff.remap]
   std::string interpolation = "nearest";  // nearest | shepard | linear
   std::int64_t neighbours = 32;
-  double kernel_support = 2.0;          // in smoothing lengths
-  std::string spins = "none";           // none | curl
+  double kernel_support = 2.0;  // in smoothing lengths
+  std::string spins = "none";   // none | curl
   // [handoff.spray]
-  std::optional<double> spray_density;  // kg/m^3, all materials; absent: each material's (handoff::PipelineParams)
-  std::string spray_thin = "auto";      // auto | always | never
+  std::optional<double>
+      spray_density;  // kg/m^3, all materials; absent: each material's (handoff::PipelineParams)
+  std::string spray_thin = "auto";  // auto | always | never
 };
 
 /// One key as it was resolved, for `gravel check` (value in TOML syntax, SI).
@@ -233,13 +234,13 @@ struct ResolvedKey {
   std::string section;
   std::string key;
   std::string value;
-  std::string unit;     // SI unit of a quantity, "" otherwise
+  std::string unit;  // SI unit of a quantity, "" otherwise
   bool from_default = false;
 };
 
 struct Config {
-  std::string file;   // the file it came from
-  std::string text;   // its text, stored in snapshots and checkpoints for provenance
+  std::string file;                    // the file it came from
+  std::string text;                    // its text, stored in snapshots and checkpoints for provenance
   std::vector<std::string> overrides;  // the --set arguments, in order
   Run run;
   Initial initial;

@@ -15,15 +15,16 @@ namespace gravel::contact {
 /// cache lines: the first holds all the touch test reads (and the velocity and mass), so a candidate
 /// costs one line per body; 14 doubles unpadded would straddle three lines for half the bodies.
 struct alignas(64) BodyState {
-  Vec3 position;   // m
-  double radius;   // m
-  Vec3 velocity;   // m/s, predicted: v_n + dt a_n
-  double mass;     // kg
-  Vec3 spin;       // rad/s, predicted
-  Vec3 half_spin;  // rad/s, omega_{n+1/2}: drove the last drift (transports the springs)
+  Vec3 position;                  // m
+  double radius;                  // m
+  Vec3 velocity;                  // m/s, predicted: v_n + dt a_n
+  double mass;                    // kg
+  Vec3 spin;                      // rad/s, predicted
+  Vec3 half_spin;                 // rad/s, omega_{n+1/2}: drove the last drift (transports the springs)
   double unused[2] = {0.0, 0.0};  // pads the record to two lines
 };
-/// The pair kernel reads bodies as this many consecutive doubles (pair_kernel.inc), fields in the order above.
+/// The pair kernel reads bodies as this many consecutive doubles (pair_kernel.inc), fields in the order
+/// above.
 inline constexpr int kBodyDoubles = 16;
 static_assert(sizeof(BodyState) == kBodyDoubles * sizeof(double));
 
@@ -45,8 +46,10 @@ struct DeferredLoad {
   bool is_b;  // the pair's b: its force is subtracted (as in the sweep, for the same bits)
   Load load;  // the force on the pair's a, and this side's torque
   void add_to(Load& sum) const {
-    if (is_b) sum.force -= load.force;
-    else sum.force += load.force;
+    if (is_b)
+      sum.force -= load.force;
+    else
+      sum.force += load.force;
     sum.torque += load.torque;
   }
 };
@@ -69,7 +72,7 @@ struct SweepResult {
 };
 
 struct Bodies {
-  std::size_t n_local = 0;         // [0, n_local): this rank's particles; the rest are ghosts
+  std::size_t n_local = 0;  // [0, n_local): this rank's particles; the rest are ghosts
   std::vector<std::uint64_t> id;
   HugeVector<BodyState> state;
 

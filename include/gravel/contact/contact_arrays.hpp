@@ -22,7 +22,17 @@ namespace gravel::contact {
 /// the pair loop reads fewer lines: 39.6 against 36.9 ns per contact-step at 10^5 spheres on one thread
 /// (2026-12-24, medians of 5 interleaved runs; 38.9 against 37.8 on two threads, medians of 5).
 enum HistoryField : int {
-  kShearX, kShearY, kShearZ, kNormalX, kNormalY, kNormalZ, kRollX, kRollY, kRollZ, kTwist, kHistoryDoubles
+  kShearX,
+  kShearY,
+  kShearZ,
+  kNormalX,
+  kNormalY,
+  kNormalZ,
+  kRollX,
+  kRollY,
+  kRollZ,
+  kTwist,
+  kHistoryDoubles
 };
 
 struct ContactArrays {
@@ -74,8 +84,12 @@ struct ContactArrays {
     for (std::size_t i = 0; i < moving_.size(); ++i) records[i] = moving_[i];
     slot.assign(place.begin(), place.end());
   }
-  [[nodiscard]] double* record(std::size_t k) { return at(slot[k]); }
-  [[nodiscard]] const double* record(std::size_t k) const { return at(slot[k]); }
+  [[nodiscard]] double* record(std::size_t k) {
+    return at(slot[k]);
+  }
+  [[nodiscard]] const double* record(std::size_t k) const {
+    return at(slot[k]);
+  }
 
   /// Pair k's history, but for its energy (left 0: see HistoryField).
   [[nodiscard]] dem::History history(std::size_t k) const {
@@ -110,8 +124,12 @@ struct ContactArrays {
     return place;
   }
   HugeVector<double> moving_;  // arrange_contacts()'s copy of the contacts' records, kept for its next call
-  double* at(std::size_t position) { return records.data() + position * kHistoryDoubles; }
-  [[nodiscard]] const double* at(std::size_t position) const { return records.data() + position * kHistoryDoubles; }
+  double* at(std::size_t position) {
+    return records.data() + position * kHistoryDoubles;
+  }
+  [[nodiscard]] const double* at(std::size_t position) const {
+    return records.data() + position * kHistoryDoubles;
+  }
   /// Moves pair k's record to position place[k] (a permutation), in place, one cycle at a time: a
   /// second copy of the records would double their memory at every rebuild.
   void place_records(const std::vector<std::uint32_t>& place) {

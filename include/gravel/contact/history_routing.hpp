@@ -25,7 +25,8 @@ namespace gravel::contact {
 /// more (a restart on another rank count), by a directory (rank id mod P learns who holds each id; the
 /// entries go there, then on to the holder). With `both`, an entry also goes to the rank holding id_b
 /// (if another; the mirrors of domain.reproducible).
-[[nodiscard]] std::vector<Entry> route_histories(std::vector<Entry> entries, std::span<const std::uint64_t> local_ids,
+[[nodiscard]] std::vector<Entry> route_histories(std::vector<Entry> entries,
+                                                 std::span<const std::uint64_t> local_ids,
                                                  const parallel::Communicator& comm, bool both = false);
 
 }  // namespace gravel::contact

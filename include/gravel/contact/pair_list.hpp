@@ -25,7 +25,9 @@ struct Entry {
 };
 
 /// Walls and fixed spheres as contact partners: ids at the top of the id range.
-[[nodiscard]] constexpr std::uint64_t boundary_id(std::size_t k) { return ~std::uint64_t{0} - k; }
+[[nodiscard]] constexpr std::uint64_t boundary_id(std::size_t k) {
+  return ~std::uint64_t{0} - k;
+}
 
 class PairList {
  public:

@@ -24,9 +24,9 @@ namespace gravel::contact {
 
 /// The pair with the largest value of some measure (overlap, closing speed), on all ranks.
 struct Worst {
-  double value = 0.0;             // relative measure (0: none)
+  double value = 0.0;  // relative measure (0: none)
   std::uint64_t id_a = 0, id_b = 0;
-  double detail = 0.0;            // the absolute size behind it [m]
+  double detail = 0.0;  // the absolute size behind it [m]
 };
 
 /// What the contact pass did — for the log, the guards and the benchmarks. Counts and energies are totals
@@ -35,9 +35,9 @@ struct ContactStats {
   std::uint64_t candidates = 0;  // pairs in the lists
   std::uint64_t touching = 0;    // contacts this step (boundary contacts included)
   Worst overlap;                 // largest overlap / smaller radius this step
-  Worst tunnel;                  // largest closing distance in one step / (R_a + R_b), if > 1/4 and touching soon
-  double dissipated = 0.0;       // J, this step
-  double stored = 0.0;           // J, in the springs after this step
+  Worst tunnel;             // largest closing distance in one step / (R_a + R_b), if > 1/4 and touching soon
+  double dissipated = 0.0;  // J, this step
+  double stored = 0.0;      // J, in the springs after this step
   std::uint64_t rebuilds = 0;
   std::uint64_t tested = 0;       // this rank, all steps: candidates the sweep tested (the rest slept)
   double broad_seconds = 0.0;     // rebuilds: tree, ghost import, pair search, history routing
@@ -88,7 +88,8 @@ class Ssdem {
   /// Collective: whether the pair list must be rebuilt before the contacts at the current positions can
   /// be evaluated — never built, a rebuild asked for, or a body moved (with this step to come) beyond its
   /// margin. dt: the coming step (its velocities are v_{n+1/2}).
-  [[nodiscard]] bool rebuild_due(const particles::ParticleSet& p, double dt, const parallel::Communicator& comm);
+  [[nodiscard]] bool rebuild_due(const particles::ParticleSet& p, double dt,
+                                 const parallel::Communicator& comm);
   /// The next rebuild_due returns true (after a restart, a checkpoint, or a change of the particles).
   void request_rebuild() { rebuild_requested_ = true; }
 
@@ -97,7 +98,8 @@ class Ssdem {
   /// Collective: rebuilds the list after the particles were migrated. Reorders the local particles into
   /// the order of a spatial tree, imports ghosts, finds the candidate pairs, and routes `histories` (from
   /// any rank) to the rank that now holds each pair's first particle. dt: the coming step.
-  void rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> histories, const parallel::Communicator& comm);
+  void rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> histories,
+               const parallel::Communicator& comm);
 
   /// Takes the predicted velocities and spins v + dt/2 a, w + dt/2 dw/dt of the local particles (PHYSICS.md
   /// §1: the velocities are v_{n+1/2}, the accelerations still a_n). Call before evaluate() overwrites
@@ -170,7 +172,9 @@ class Ssdem {
   /// fast_ for bodies [begin, end) with the step dt; whether any is fast.
   bool flag_fast(std::size_t begin, std::size_t end, double dt);
   void collect_stats(const parallel::Communicator& comm);
-  [[nodiscard]] std::size_t row(std::size_t body) const { return row_of_body_.empty() ? body : row_of_body_[body]; }
+  [[nodiscard]] std::size_t row(std::size_t body) const {
+    return row_of_body_.empty() ? body : row_of_body_[body];
+  }
 
   config::Ssdem config_;
   ContactTiming timing_;
@@ -187,19 +191,19 @@ class Ssdem {
   PairList pairs_;
   domain::Ghosts ghosts_;
   tree::Tree local_tree_, ghost_tree_;
-  std::vector<double> margin_;            // per body: how far it may move before the list is rebuilt [m]
-  std::vector<Vec3> reference_;           // per local body: position at the rebuild
+  std::vector<double> margin_;              // per body: how far it may move before the list is rebuilt [m]
+  std::vector<Vec3> reference_;             // per local body: position at the rebuild
   std::vector<std::uint32_t> row_of_body_;  // local body -> particle row (empty: the identity)
-  HugeVector<Load> loads_;                // per body (ghosts too), this step; zero between evaluates,
-                                          // which zero them as they read them
+  HugeVector<Load> loads_;                  // per body (ghosts too), this step; zero between evaluates,
+                                            // which zero them as they read them
   /// Per local body, from the last rebuild: 1 / m and 1 / I (I = 2/5 m R^2), which turn its load into
   /// accelerations. Apart from the bodies, whose second line evaluate would otherwise read for them alone.
   struct Inverse {
     double mass, inertia;
   };
   std::vector<Inverse> inverse_;
-  std::vector<std::uint8_t> fast_;        // per body: could close a pair by a quarter of its radius in a step
-  bool any_local_fast_ = false;           // some local body is (predict())
+  std::vector<std::uint8_t> fast_;  // per body: could close a pair by a quarter of its radius in a step
+  bool any_local_fast_ = false;     // some local body is (predict())
   // How far the bodies may have gone since the rebuild: a pair's gap closes by at most the two bodies'
   // displacements, each at most the largest of the step, so travel_ grows by twice that per pair pass
   // (ContactArrays::wake).
@@ -210,13 +214,14 @@ class Ssdem {
   // its forces as it sweeps; a later thread lists its sides of that body (deferred_), added after the
   // sweep. Reproducible: every local body's forces gathered after the sweep from its candidate pairs in
   // partner id order (k << 1 | 1 when the body is the pair's b).
-  std::vector<std::uint8_t> pair_shared_;  // per candidate: 1 its a's side is not added in the sweep, 2 its b's
-  std::vector<std::vector<DeferredLoad>> deferred_;  // per thread, this step
+  std::vector<std::uint8_t>
+      pair_shared_;  // per candidate: 1 its a's side is not added in the sweep, 2 its b's
+  std::vector<std::vector<DeferredLoad>> deferred_;          // per thread, this step
   std::vector<std::uint32_t> incidence_offset_, incidence_;  // reproducible: the local bodies' pairs
-  bool incidence_stale_ = true;  // the pair list changed since they were built
-  int incidence_threads_ = 0;    // the thread count they were built for
-  PairResults results_;          // reproducible: per candidate pair, this step
-  std::vector<PairTotals> chunk_totals_;            // per chunk of candidates, this step (evaluate.cpp)
+  bool incidence_stale_ = true;                              // the pair list changed since they were built
+  int incidence_threads_ = 0;                                // the thread count they were built for
+  PairResults results_;                                      // reproducible: per candidate pair, this step
+  std::vector<PairTotals> chunk_totals_;  // per chunk of candidates, this step (evaluate.cpp)
   std::vector<SweepResult> chunk_sweeps_;
   std::vector<std::vector<std::uint32_t>> fast_pairs_;  // per chunk: the candidates with a fast body
   std::vector<Entry> seeded_;

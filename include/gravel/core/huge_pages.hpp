@@ -40,7 +40,9 @@ struct HugePageAllocator {
     std::free(p);
   }
   template <class U>
-  bool operator==(const HugePageAllocator<U>&) const { return true; }
+  bool operator==(const HugePageAllocator<U>&) const {
+    return true;
+  }
 };
 
 /// A vector whose storage, once it reaches 2 MiB, lies on huge pages.

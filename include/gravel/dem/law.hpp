@@ -19,9 +19,9 @@ namespace gravel::dem {
 
 /// Hooke spring and linear dashpot along the normal (§2.2); the dashpot is not clipped, as in pkdgrav.
 struct Normal {
-  double k_n = 0.0;         // N/m
-  double eps_n = 1.0;       // normal restitution
-  double damping = 0.0;     // C_n / sqrt(mu), from dashpot_factor(k_n, eps_n)
+  double k_n = 0.0;      // N/m
+  double eps_n = 1.0;    // normal restitution
+  double damping = 0.0;  // C_n / sqrt(mu), from dashpot_factor(k_n, eps_n)
 };
 
 struct TangentialNone {};
@@ -29,10 +29,10 @@ struct TangentialNone {};
 /// reset and only the dashpot force, capped at the limit, remains) or the Cundall-Strack rule (the spring
 /// is rescaled to the limit).
 struct TangentialSpring {
-  double k_t = 0.0;       // N/m (default 2/7 k_n)
+  double k_t = 0.0;  // N/m (default 2/7 k_n)
   double eps_t = 1.0;
-  double damping = 0.0;   // C_t / sqrt(mu)
-  double mu_s = 0.0;      // static friction
+  double damping = 0.0;  // C_t / sqrt(mu)
+  double mu_s = 0.0;     // static friction
   bool cundall_strack = false;
 };
 using Tangential = std::variant<TangentialNone, TangentialSpring>;
@@ -46,7 +46,8 @@ struct RollingSds {
 using Rolling = std::variant<RollingNone, RollingSds>;
 
 struct TwistingNone {};
-/// Spring-dashpot-slider twisting resistance; its limit carries pkdgrav's extra mu_s: mu_t mu_s beta R* |F_N|.
+/// Spring-dashpot-slider twisting resistance; its limit carries pkdgrav's extra mu_s: mu_t mu_s beta R*
+/// |F_N|.
 struct TwistingSds {
   double mu_t = 0.0;
   double beta = 0.5;
@@ -56,7 +57,7 @@ using Twisting = std::variant<TwistingNone, TwistingSds>;
 struct CohesionNone {};
 /// Zhang et al. (2018) cohesion: an attraction c (2 beta R*)^2 added to the normal force while touching.
 struct CohesionZhang {
-  double c = 0.0;     // Pa: interparticle cohesive strength
+  double c = 0.0;  // Pa: interparticle cohesive strength
   double beta = 0.5;
 };
 using Cohesion = std::variant<CohesionNone, CohesionZhang>;

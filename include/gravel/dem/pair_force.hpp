@@ -37,10 +37,10 @@ struct Geometry {
 /// Motion at the contact: velocities of both surfaces at the contact point (predicted), predicted spins,
 /// and the half-step spins that drove the last drift (for transporting the springs).
 struct Motion {
-  Vec3 relative_velocity;  // u = (v_j - l_j w_j x n) - (v_i + l_i w_i x n)
-  Vec3 spin_i, spin_j;               // predicted
-  Vec3 half_spin_i, half_spin_j;     // omega_{n+1/2}
-  double reduced_mass;               // m_i m_j / (m_i + m_j); m_i for an immovable partner
+  Vec3 relative_velocity;         // u = (v_j - l_j w_j x n) - (v_i + l_i w_i x n)
+  Vec3 spin_i, spin_j;            // predicted
+  Vec3 half_spin_i, half_spin_j;  // omega_{n+1/2}
+  double reduced_mass;            // m_i m_j / (m_i + m_j); m_i for an immovable partner
 };
 
 /// Force on i (j receives the opposite) and the torques on i and j; and, for the energy budget, the energy
@@ -86,9 +86,10 @@ struct Response {
 /// One step of one contact: updates `h` and returns the force on i and both torques. Call only while the
 /// spheres touch (g.overlap > 0); a contact that ended must have its history reset by the caller.
 template <class Tan, class Roll, class Twist, class Coh>
-[[nodiscard]] inline Response contact_response(const Normal& normal, const Tan& tangential, const Roll& rolling,
-                                               const Twist& twisting, const Coh& cohesion, const Geometry& g,
-                                               const Motion& m, History& h, double dt) {
+[[nodiscard]] inline Response contact_response(const Normal& normal, const Tan& tangential,
+                                               const Roll& rolling, const Twist& twisting,
+                                               const Coh& cohesion, const Geometry& g, const Motion& m,
+                                               History& h, double dt) {
   Response r;
   const Vec3& n = g.n;
   const Vec3& u = m.relative_velocity;

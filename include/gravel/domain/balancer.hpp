@@ -15,7 +15,7 @@ struct SyncStats {
   double work_imbalance = 0.0;      // (max rank work / mean) - 1, from the work the particles carry
   std::uint64_t particles_min = 0;  // particles per rank after the sync
   std::uint64_t particles_max = 0;
-  std::uint64_t moved = 0;          // particles that changed rank (all ranks)
+  std::uint64_t moved = 0;  // particles that changed rank (all ranks)
   double seconds = 0.0;
 };
 

@@ -44,7 +44,8 @@ struct DirectField {
   std::vector<Vec3> acceleration;
   std::vector<double> potential;
 };
-[[nodiscard]] DirectField direct_field(const particles::ParticleSet& sources, std::span<const std::size_t> targets,
+[[nodiscard]] DirectField direct_field(const particles::ParticleSet& sources,
+                                       std::span<const std::size_t> targets,
                                        const config::GravityDirect& params, bool with_potential);
 
 }  // namespace gravel::gravity

@@ -23,6 +23,8 @@ using Solver = std::variant<NoGravity, DirectSum, TreeGravity>;
 [[nodiscard]] std::string describe(const Solver& solver);
 
 /// Whether the solver computes potentials (then particles need Field::potential).
-[[nodiscard]] inline bool has_potential(const Solver& solver) { return !std::holds_alternative<NoGravity>(solver); }
+[[nodiscard]] inline bool has_potential(const Solver& solver) {
+  return !std::holds_alternative<NoGravity>(solver);
+}
 
 }  // namespace gravel::gravity

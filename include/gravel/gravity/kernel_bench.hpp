@@ -15,7 +15,7 @@ struct KernelRate {
 
 struct KernelBenchmark {
   std::vector<KernelRate> rates;
-  std::string best_isa;             // the one runs use on this CPU
+  std::string best_isa;              // the one runs use on this CPU
   double p2p_float_vs_double = 0.0;  // largest relative difference of a target's P2P acceleration
   double m2p_float_vs_double = 0.0;  // the same for M2P (order 4) against tree::evaluate_reference
 };

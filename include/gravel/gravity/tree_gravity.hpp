@@ -1,4 +1,5 @@
-// gravity: Barnes-Hut tree gravity — the walk builds per-bucket interaction lists, SIMD kernels evaluate them.
+// gravity: Barnes-Hut tree gravity — the walk builds per-bucket interaction lists, SIMD kernels evaluate
+// them.
 #pragma once
 
 #include <cstdint>
@@ -15,14 +16,14 @@ namespace gravel::gravity {
 
 /// What the last force evaluation did and cost (this rank).
 struct TreeStats {
-  double build_seconds = 0.0;    // partition and reorder into tree order
-  double moments_seconds = 0.0;  // geometry and multipoles bottom-up
-  double walk_seconds = 0.0;     // interaction lists and kernels
-  double exchange_seconds = 0.0; // essential trees to and from the other ranks
-  std::uint64_t bytes_sent = 0;  // essential-tree bytes sent to other ranks
-  double list_thread_seconds = 0.0;  // the walks building the lists, summed over threads
-  double p2p_thread_seconds = 0.0;   // the P2P kernel, summed over threads
-  double m2p_thread_seconds = 0.0;   // the M2P kernel, summed over threads
+  double build_seconds = 0.0;               // partition and reorder into tree order
+  double moments_seconds = 0.0;             // geometry and multipoles bottom-up
+  double walk_seconds = 0.0;                // interaction lists and kernels
+  double exchange_seconds = 0.0;            // essential trees to and from the other ranks
+  std::uint64_t bytes_sent = 0;             // essential-tree bytes sent to other ranks
+  double list_thread_seconds = 0.0;         // the walks building the lists, summed over threads
+  double p2p_thread_seconds = 0.0;          // the P2P kernel, summed over threads
+  double m2p_thread_seconds = 0.0;          // the M2P kernel, summed over threads
   std::uint64_t particle_interactions = 0;  // P2P pairs
   std::uint64_t cell_interactions = 0;      // M2P (particle-cell) pairs
   std::size_t tree_bytes = 0;
@@ -58,8 +59,8 @@ class TreeGravity {
  private:
   struct WalkTree;
   /// Appends the kernels' float view of some sources (positions relative to their leaf's centre).
-  void add_sources(std::span<const tree::Cell> cells, std::span<const Vec3> position, std::span<const double> mass,
-                   std::span<const double> radius);
+  void add_sources(std::span<const tree::Cell> cells, std::span<const Vec3> position,
+                   std::span<const double> mass, std::span<const double> radius);
   void find_groups();
   /// The tree over p (reordering p into its order), its sources and its groups.
   void build_local_tree(particles::ParticleSet& p);

@@ -57,7 +57,7 @@ struct AggregateParams {
   std::int64_t settle_max_n = 250000;  // refuse (ConfigError) to settle more spheres than this: a bound on
                                        // the time, which grows as n^(4/3) (130,942 spheres, the ball for
                                        // n_core 50,000 in an ellipsoid 1 : 0.8 : 0.6, took 115 s on 2 cores)
-  double settle_margin = 0.02;          // settle this fraction more than the sizing estimate needs
+  double settle_margin = 0.02;         // settle this fraction more than the sizing estimate needs
 
   // sizing: after the first carve, one more with the length scale times (n_carved / n_core)^(1/3) if the
   // count is off by more than count_tolerance (relative)
@@ -73,19 +73,19 @@ struct AggregateReport {
   double bulk_packing_fraction = 0.0;  // phi of the packing carved from (lattice value, or the periodic
                                        // packing's exact one)
   double effective_packing_fraction =
-      0.0;                           // phi_eff = sum of sphere volumes / shape volume (scale-invariant)
-  bool reached_target = true;        // random: the packing reached params.packing_fraction; settled: the
-                                     // ball settled (kinetic energy below the threshold) and the carve
-                                     // reached n_core without reaching into the ball's surface skin
-  std::int64_t n_settled = 0;        // settled: spheres in the settled ball
-  double bounding_radius = 0.0;      // settled: m, radius about bounding_centre that holds the shape
+      0.0;                              // phi_eff = sum of sphere volumes / shape volume (scale-invariant)
+  bool reached_target = true;           // random: the packing reached params.packing_fraction; settled: the
+                                        // ball settled (kinetic energy below the threshold) and the carve
+                                        // reached n_core without reaching into the ball's surface skin
+  std::int64_t n_settled = 0;           // settled: spheres in the settled ball
+  double bounding_radius = 0.0;         // settled: m, radius about bounding_centre that holds the shape
   Vec3 bounding_centre = Vec3::Zero();  // settled: m, the centroid of the shape (sampled)
-  SettleReport settle;               // settled: the settling run
-  double shape_volume = 0.0;         // m^3: Shape::volume()
-  double volume = 0.0;               // m^3: volume of the aggregate's shape, scale^3 shape_volume
-  double scale = 1.0;                // grain_density rule: length factor applied; 1 otherwise
-  Vec3 scale_centre = Vec3::Zero();  // m: fixed point of that scaling (the carve's centre of mass);
-                                     // a point x of the aggregate was scale_centre + (x - c) / scale
+  SettleReport settle;                  // settled: the settling run
+  double shape_volume = 0.0;            // m^3: Shape::volume()
+  double volume = 0.0;                  // m^3: volume of the aggregate's shape, scale^3 shape_volume
+  double scale = 1.0;                   // grain_density rule: length factor applied; 1 otherwise
+  Vec3 scale_centre = Vec3::Zero();     // m: fixed point of that scaling (the carve's centre of mass);
+                                        // a point x of the aggregate was scale_centre + (x - c) / scale
   double radius_min = 0.0, radius_max = 0.0;                 // m, after scaling
   double min_gap = std::numeric_limits<double>::infinity();  // m: smallest surface gap between spheres whose
                                                              // centres are within 3 radius_max of each other
@@ -100,7 +100,8 @@ struct AggregateReport {
 
 struct Aggregate {
   /// Ids 0..n-1 in carve order: hcp (layer k, row j, column i) of the lattice; random (tile z, y, x, index
-  /// in the periodic packing); settled (distance from the settled ball's centre). Mass, radius, position set; velocity and acceleration zero; no optional field.
+  /// in the periodic packing); settled (distance from the settled ball's centre). Mass, radius, position set;
+  /// velocity and acceleration zero; no optional field.
   particles::ParticleSet particles;
   AggregateReport report;
 };

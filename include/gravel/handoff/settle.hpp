@@ -11,46 +11,46 @@ namespace gravel::handoff {
 
 /// The settling run, in its own units: sphere radius 1, grain density 1, G = 1 (the result is scale-free).
 struct SettleParams {
-  std::int64_t n = 0;                    // spheres; >= 100
-  double cloud_packing_fraction = 0.5;   // the loose, overlap-free start (ic::sphere_cloud), in (0, 0.6]
+  std::int64_t n = 0;                   // spheres; >= 100
+  double cloud_packing_fraction = 0.5;  // the loose, overlap-free start (ic::sphere_cloud), in (0, 0.6]
   // Friction (PHYSICS.md §2.3-2.4): what decides phi; the dashpots only decide how fast it comes to rest.
   double mu_s = 0.5;
   double mu_r = 0.5;
   double mu_t = 0.0;
   double beta = 0.5;
-  double eps_n = 0.3;                    // strong normal damping: the pile comes to rest in few bounces
+  double eps_n = 0.3;  // strong normal damping: the pile comes to rest in few bounces
   double eps_t = 0.3;
-  double max_overlap = 0.01;             // of a radius, at the pile's gravitational pressure (§2.8 static rule)
-  double steps_per_contact = 20;         // dt = contact duration / this (§2.8: 10-20 minimum)
-  double damping_time = 0.25;            // drag: velocities and spins decay by e in this many free-fall times
-  double kinetic_fraction = 1e-6;        // settled: kinetic energy below this fraction of its peak
-  std::int64_t max_steps = 100000;       // then stop and report not settled
+  double max_overlap = 0.01;        // of a radius, at the pile's gravitational pressure (§2.8 static rule)
+  double steps_per_contact = 20;    // dt = contact duration / this (§2.8: 10-20 minimum)
+  double damping_time = 0.25;       // drag: velocities and spins decay by e in this many free-fall times
+  double kinetic_fraction = 1e-6;   // settled: kinetic energy below this fraction of its peak
+  std::int64_t max_steps = 100000;  // then stop and report not settled
 };
 
 struct SettleReport {
-  bool settled = false;               // the kinetic energy fell below kinetic_fraction of its peak
+  bool settled = false;  // the kinetic energy fell below kinetic_fraction of its peak
   std::int64_t steps = 0;
-  double dt = 0.0;                    // settle time units
-  double damping_time = 0.0;          // settle time units
+  double dt = 0.0;            // settle time units
+  double damping_time = 0.0;  // settle time units
   double k_n = 0.0;
-  double peak_kinetic = 0.0;          // translation + spin
-  double final_kinetic = 0.0;         // at the last step
-  double largest_overlap = 0.0;       // / radius, over every step
-  double rest_overlap = 0.0;          // / radius: the largest overlap at rest
-  int push_sweeps = 0;                // sweeps that pushed the overlapping pairs apart (-1: did not finish)
-  int push_lists = 0;                 // pair lists the push built (a new one when a sphere moved 0.05)
-  double expansion = 1.0;             // a position scaling after that if overlaps were left (1: none)
-  double outer_radius = 0.0;          // R_out: 2^(1/3) x the median centre distance (the ball's radius if
-                                      // it were uniform; robust against a few spheres rolled off the top)
-  double interior_radius = 0.0;       // R_out - skin: the part with the bulk packing fraction
+  double peak_kinetic = 0.0;     // translation + spin
+  double final_kinetic = 0.0;    // at the last step
+  double largest_overlap = 0.0;  // / radius, over every step
+  double rest_overlap = 0.0;     // / radius: the largest overlap at rest
+  int push_sweeps = 0;           // sweeps that pushed the overlapping pairs apart (-1: did not finish)
+  int push_lists = 0;            // pair lists the push built (a new one when a sphere moved 0.05)
+  double expansion = 1.0;        // a position scaling after that if overlaps were left (1: none)
+  double outer_radius = 0.0;     // R_out: 2^(1/3) x the median centre distance (the ball's radius if
+                                 // it were uniform; robust against a few spheres rolled off the top)
+  double interior_radius = 0.0;  // R_out - skin: the part with the bulk packing fraction
   double interior_packing_fraction = 0.0;  // exact sphere volume inside the interior ball / its volume
   double rest_packing_fraction = 0.0;      // the same at rest, before the overlaps were removed (overlap
                                            // volumes counted twice: ~1e-4 at 2 % overlaps)
-  std::uint64_t rebuilds = 0;         // of the contacts' pair list
-  double cloud_seconds = 0.0;         // the start (ic::sphere_cloud)
-  double contact_seconds = 0.0;       // broad phase and pair loop
+  std::uint64_t rebuilds = 0;              // of the contacts' pair list
+  double cloud_seconds = 0.0;              // the start (ic::sphere_cloud)
+  double contact_seconds = 0.0;            // broad phase and pair loop
   double gravity_seconds = 0.0;
-  double push_seconds = 0.0;          // removing the overlaps left at rest
+  double push_seconds = 0.0;  // removing the overlaps left at rest
   double seconds = 0.0;
 };
 

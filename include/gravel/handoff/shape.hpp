@@ -29,13 +29,13 @@ enum class ShapeSurface : std::uint8_t {
 };
 
 struct ShapeParams {
-  double spacing = 0.0;          // m: SPH particle spacing d, e.g. the median (m / rho)^(1/3); > 0
-  double alpha_multiple = 2.0;   // alpha radius = alpha_multiple * spacing (CGAL's alpha is its square);
-                                 // raised to CGAL's optimal alpha for one solid component if smaller
-  double surface_offset = 0.5;   // alpha_wrap only: surface distance outside the points, in spacings (> 0)
-  double volume = 0.0;           // m^3, alpha_wrap only: the body's volume if known (SPH: sum of m / rho).
-                                 // > 0: the offset is chosen so that the surface encloses this volume
-                                 // (within 0.2 %, at most two wraps); 0: the fixed surface_offset
+  double spacing = 0.0;         // m: SPH particle spacing d, e.g. the median (m / rho)^(1/3); > 0
+  double alpha_multiple = 2.0;  // alpha radius = alpha_multiple * spacing (CGAL's alpha is its square);
+                                // raised to CGAL's optimal alpha for one solid component if smaller
+  double surface_offset = 0.5;  // alpha_wrap only: surface distance outside the points, in spacings (> 0)
+  double volume = 0.0;          // m^3, alpha_wrap only: the body's volume if known (SPH: sum of m / rho).
+                                // > 0: the offset is chosen so that the surface encloses this volume
+                                // (within 0.2 %, at most two wraps); 0: the fixed surface_offset
   ShapeSurface surface = ShapeSurface::alpha_wrap;
   bool cgal_optimal_alpha = false;  // CGAL's find_optimal_alpha(1) (binary search, ~3x slower overall at
                                     // 4e5 points) instead of the equivalent one-pass union-find

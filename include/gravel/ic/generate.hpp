@@ -10,7 +10,8 @@
 
 namespace gravel::ic {
 
-/// True for the kinds this module generates (uniform_sphere, plummer, kepler, sphere_cloud); false for file kinds.
+/// True for the kinds this module generates (uniform_sphere, plummer, kepler, sphere_cloud); false for file
+/// kinds.
 [[nodiscard]] bool is_generated(const config::Initial& initial) noexcept;
 
 /// Number of particles of a generated kind (n, or 2 for kepler). Throws ConfigError for a file kind.

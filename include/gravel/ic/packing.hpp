@@ -32,8 +32,9 @@ enum class Containment {
 /// keep(centre, radius) is true. Ids 0..m-1 in the order (tile z, y, x, packing index); positions, radii
 /// and masses copied; everything else zero. Throws std::invalid_argument unless lo <= hi componentwise
 /// and the box [lo, hi] spans fewer than 2^31 tiles.
-[[nodiscard]] particles::ParticleSet carve(const PeriodicPacking& packing, const Vec3& lo, const Vec3& hi,
-                                           const std::function<bool(const Vec3& centre, double radius)>& keep);
+[[nodiscard]] particles::ParticleSet carve(
+    const PeriodicPacking& packing, const Vec3& lo, const Vec3& hi,
+    const std::function<bool(const Vec3& centre, double radius)>& keep);
 
 /// The ball of radius `radius` about `centre` (a point of the tiling), translated so that the ball is
 /// centred at the origin. Throws std::invalid_argument unless radius > 0.

@@ -24,31 +24,31 @@ inline constexpr std::int32_t kIronMaterial = 2;      // the target's inner core
 enum class SphImpactStyle : std::uint8_t { sparse, coherent };
 
 struct SphImpact {
-  std::uint64_t n = 400000;            // SPH particles, core and ejecta
-  double core_radius = 25e3;           // m: radius of the undeformed core sphere
-  double density = 2700.0;             // kg/m^3: basalt (sparse: mean SPH density; coherent: material 0)
-  double ejecta_fraction = 0.05;       // share of the particles in the ejecta (coherent: spray), [0, 0.5]
-  double slow_ejecta_fraction = 0.1;   // share of the ejecta (coherent: of the spray) that is slow, [0, 1]
-  double max_ejecta_speed = 1000.0;    // m/s: fastest ejecta (> 3 escape speeds)
-  double spin_period = 6.0 * 3600.0;   // s: rigid rotation of the core; 0 = none
-  double expansion_speed = 1.0;        // m/s: radial expansion speed at the core radius, >= 0
-  double age = 120.0;                  // s since the impact: how far the ejecta have flown
-  double smoothing_factor = 1.5;       // smoothing length / lattice spacing, [1.2, 2]
+  std::uint64_t n = 400000;           // SPH particles, core and ejecta
+  double core_radius = 25e3;          // m: radius of the undeformed core sphere
+  double density = 2700.0;            // kg/m^3: basalt (sparse: mean SPH density; coherent: material 0)
+  double ejecta_fraction = 0.05;      // share of the particles in the ejecta (coherent: spray), [0, 0.5]
+  double slow_ejecta_fraction = 0.1;  // share of the ejecta (coherent: of the spray) that is slow, [0, 1]
+  double max_ejecta_speed = 1000.0;   // m/s: fastest ejecta (> 3 escape speeds)
+  double spin_period = 6.0 * 3600.0;  // s: rigid rotation of the core; 0 = none
+  double expansion_speed = 1.0;       // m/s: radial expansion speed at the core radius, >= 0
+  double age = 120.0;                 // s since the impact: how far the ejecta have flown
+  double smoothing_factor = 1.5;      // smoothing length / lattice spacing, [1.2, 2]
 
   SphImpactStyle style = SphImpactStyle::sparse;
   // The coherent style only (the sparse style ignores them):
-  double impactor_density = 1800.0;    // kg/m^3: reference density of material 1
-  double iron_density = 7800.0;        // kg/m^3: reference density of material 2
-  double iron_core_fraction = 0.35;    // iron where |x| < this x the surface radius along x, [0, 0.6]
-  double compression = 0.1;            // central overdensity: x (1 + compression (1 - (r/r_s)^2)), [0, 0.5]
-  double mass_spread = 0.2;            // mass rho0 d^3 (1 + mass_spread u), u uniform in [-0.5, 0.5], [0, 1)
-  double sheet_fraction = 0.2;         // share of the particles in the ejecta sheets, [0, 0.4]
-  std::uint32_t n_sheets = 3;          // [1, 8]
-  std::uint32_t sheet_layers = 3;      // particle layers across a sheet, [2, 4]
-  double sheet_root_speed = 1.3;       // slowest speed / escape speed at the point nearest the core, [1.1, 3]
-  double sheet_tip_speed = 4.0;        // fastest sheet speed / escape_speed, > sheet_root_speed
-  double clump_fraction = 0.03;        // share of the particles in each of the three clumps, [0, 0.08]
-  std::uint32_t n_groups = 40;         // small coherent groups of 3-40 particles, [0, 200]
+  double impactor_density = 1800.0;  // kg/m^3: reference density of material 1
+  double iron_density = 7800.0;      // kg/m^3: reference density of material 2
+  double iron_core_fraction = 0.35;  // iron where |x| < this x the surface radius along x, [0, 0.6]
+  double compression = 0.1;          // central overdensity: x (1 + compression (1 - (r/r_s)^2)), [0, 0.5]
+  double mass_spread = 0.2;          // mass rho0 d^3 (1 + mass_spread u), u uniform in [-0.5, 0.5], [0, 1)
+  double sheet_fraction = 0.2;       // share of the particles in the ejecta sheets, [0, 0.4]
+  std::uint32_t n_sheets = 3;        // [1, 8]
+  std::uint32_t sheet_layers = 3;    // particle layers across a sheet, [2, 4]
+  double sheet_root_speed = 1.3;     // slowest speed / escape speed at the point nearest the core, [1.1, 3]
+  double sheet_tip_speed = 4.0;      // fastest sheet speed / escape_speed, > sheet_root_speed
+  double clump_fraction = 0.03;      // share of the particles in each of the three clumps, [0, 0.08]
+  std::uint32_t n_groups = 40;       // small coherent groups of 3-40 particles, [0, 200]
 };
 
 /// The core's surface: the sphere of radius R deformed by low-order zonal harmonics about random axes,
@@ -90,7 +90,7 @@ struct SphComponent {
 };
 
 struct SphImpactState {
-  SphState state;              // rows [0, n_core) the core, then the ejecta
+  SphState state;  // rows [0, n_core) the core, then the ejecta
   std::uint64_t n_core = 0;
   std::uint64_t n_ejecta = 0;  // n - n_core (sparse: n_fast + n_slow; coherent: everything but the core)
   std::uint64_t n_slow = 0;    // the slow near-surface ejecta (coherent: of the spray), rows [n - n_slow, n)

@@ -17,6 +17,7 @@ namespace gravel::ic {
 /// p.velocity_dispersion per axis (particle i draws from its own stream), plus v = omega z x r if
 /// p.spin_period is set. Every rank computes the same packing, so any split gives the same bits. Throws
 /// ConfigError for invalid parameters, std::out_of_range if `range` is not inside [0, n).
-[[nodiscard]] particles::ParticleSet sphere_cloud(const config::SphereCloud& p, std::uint64_t seed, Range range);
+[[nodiscard]] particles::ParticleSet sphere_cloud(const config::SphereCloud& p, std::uint64_t seed,
+                                                  Range range);
 
 }  // namespace gravel::ic

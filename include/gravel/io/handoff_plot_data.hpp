@@ -1,6 +1,7 @@
 // io: the handoff's plots — DIR/handoff_plot_data.h5 (the SPH input and the output spheres with their
-// speeds in the centre-of-mass frame, materials, the fragment spectrum) and scripts/plot_handoff.py, which draws DIR/*.png from it. Plain
-// arrays: knows nothing of the handoff's stages (handoff/plot_data.hpp fills them in).
+// speeds in the centre-of-mass frame, materials, the fragment spectrum) and scripts/plot_handoff.py, which
+// draws DIR/*.png from it. Plain arrays: knows nothing of the handoff's stages (handoff/plot_data.hpp fills
+// them in).
 #pragma once
 
 #include <cstdint>
@@ -13,25 +14,25 @@ namespace gravel::io {
 
 /// One side of the handoff, one row per particle.
 struct HandoffPlotSample {
-  std::vector<Vec3> position;          // m
-  std::vector<double> speed;           // m/s: |v - V_com|, the speed the report's KS distance compares
-  std::vector<double> mass;            // kg
-  std::vector<double> radius;          // m: the output's spheres; the input's equal-volume (3 m / 4 pi rho)^(1/3)
+  std::vector<Vec3> position;  // m
+  std::vector<double> speed;   // m/s: |v - V_com|, the speed the report's KS distance compares
+  std::vector<double> mass;    // kg
+  std::vector<double> radius;  // m: the output's spheres; the input's equal-volume (3 m / 4 pi rho)^(1/3)
   std::vector<std::uint8_t> is_core;   // 1 core, 0 ejecta
   std::vector<std::int32_t> material;  // SPH material id
 };
 
 struct HandoffPlotData {
-  HandoffPlotSample input;   // the SPH end state
-  HandoffPlotSample output;  // the spheres written
-  Vec3 frame_velocity = Vec3::Zero();  // m/s: V_com, the SPH input's centre-of-mass velocity
-  double ks_speed = 0.0;               // the report's KS distance (all particles)
-  double ks_speed_core = 0.0;          // and for the core alone (in the core's frame)
+  HandoffPlotSample input;                 // the SPH end state
+  HandoffPlotSample output;                // the spheres written
+  Vec3 frame_velocity = Vec3::Zero();      // m/s: V_com, the SPH input's centre-of-mass velocity
+  double ks_speed = 0.0;                   // the report's KS distance (all particles)
+  double ks_speed_core = 0.0;              // and for the core alone (in the core's frame)
   std::vector<std::int64_t> material_ids;  // the materials, ascending
   std::vector<double> material_ks;         // the KS distance of each material's speeds
   /// The fragment spectrum, heaviest first [kg]: the SPH groups and the output's bodies.
   std::vector<double> sph_group_masses, body_masses;
-  std::string source;                 // the SPH file, for the titles
+  std::string source;  // the SPH file, for the titles
 };
 
 /// The file the data goes to and the script reads: DIR/handoff_plot_data.h5.

@@ -32,8 +32,8 @@ struct Body {
 
 /// Order in which the spheres are added.
 enum class InsertionOrder : std::uint8_t {
-  id,              // ascending id (default): the result does not depend on the storage order
-  mass_descending, // heaviest first (ties: ascending id), so big fragments are placed before dust
+  id,               // ascending id (default): the result does not depend on the storage order
+  mass_descending,  // heaviest first (ties: ascending id), so big fragments are placed before dust
 };
 
 struct MergeParams {
@@ -54,9 +54,9 @@ struct MergeEvent {
 };
 
 struct MergeReport {
-  std::size_t n_merges = 0;  // merge_pair calls
-  std::size_t n_mixed = 0;   // of them between two colours (the product takes the heavier part's)
-  std::size_t n_final = 0;   // spheres left
+  std::size_t n_merges = 0;        // merge_pair calls
+  std::size_t n_mixed = 0;         // of them between two colours (the product takes the heavier part's)
+  std::size_t n_final = 0;         // spheres left
   std::vector<MergeEvent> events;  // every merge, in the order done
   double seconds = 0.0;
 };

@@ -17,17 +17,28 @@ namespace gravel::parallel {
 /// The MPI datatype of a scalar element type; Vec3 travels as 3 doubles.
 template <class T>
 MPI_Datatype mpi_type() {
-  if constexpr (std::is_same_v<T, double>) return MPI_DOUBLE;
-  else if constexpr (std::is_same_v<T, float>) return MPI_FLOAT;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return MPI_INT32_T;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return MPI_INT64_T;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return MPI_UINT64_T;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return MPI_UINT32_T;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return MPI_UINT8_T;
-  else if constexpr (std::is_same_v<T, char>) return MPI_CHAR;
-  else if constexpr (std::is_same_v<T, long long>) return MPI_LONG_LONG;
-  else if constexpr (std::is_same_v<T, unsigned long long>) return MPI_UNSIGNED_LONG_LONG;
-  else static_assert(sizeof(T) == 0, "no MPI datatype for this type");
+  if constexpr (std::is_same_v<T, double>)
+    return MPI_DOUBLE;
+  else if constexpr (std::is_same_v<T, float>)
+    return MPI_FLOAT;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return MPI_INT32_T;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return MPI_INT64_T;
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return MPI_UINT64_T;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return MPI_UINT32_T;
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return MPI_UINT8_T;
+  else if constexpr (std::is_same_v<T, char>)
+    return MPI_CHAR;
+  else if constexpr (std::is_same_v<T, long long>)
+    return MPI_LONG_LONG;
+  else if constexpr (std::is_same_v<T, unsigned long long>)
+    return MPI_UNSIGNED_LONG_LONG;
+  else
+    static_assert(sizeof(T) == 0, "no MPI datatype for this type");
 }
 
 /// Scalars per element: 3 for Vec3, 1 otherwise.
@@ -70,15 +81,25 @@ class Communicator {
 
   /// Collective reductions over all ranks (every rank gets the result).
   template <class T>
-  [[nodiscard]] T sum(T value) const { return reduce(value, MPI_SUM); }
+  [[nodiscard]] T sum(T value) const {
+    return reduce(value, MPI_SUM);
+  }
   template <class T>
-  [[nodiscard]] T max(T value) const { return reduce(value, MPI_MAX); }
+  [[nodiscard]] T max(T value) const {
+    return reduce(value, MPI_MAX);
+  }
   template <class T>
-  [[nodiscard]] T min(T value) const { return reduce(value, MPI_MIN); }
+  [[nodiscard]] T min(T value) const {
+    return reduce(value, MPI_MIN);
+  }
   template <class T>
-  void sum_in_place(std::span<T> values) const { reduce_in_place(values, MPI_SUM); }
+  void sum_in_place(std::span<T> values) const {
+    reduce_in_place(values, MPI_SUM);
+  }
   template <class T>
-  void max_in_place(std::span<T> values) const { reduce_in_place(values, MPI_MAX); }
+  void max_in_place(std::span<T> values) const {
+    reduce_in_place(values, MPI_MAX);
+  }
   [[nodiscard]] bool any(bool flag) const { return reduce<int>(flag ? 1 : 0, MPI_MAX) != 0; }
 
   /// Sum of `value` over the ranks below this one (0 on rank 0).
@@ -238,11 +259,13 @@ std::vector<T> Communicator::all_to_all_v(const std::vector<std::vector<T>>& sen
     total += receive_counts[r];
   }
   std::vector<T> out(static_cast<std::size_t>(total / E::count));
-  MPI_Alltoallv(flat.data(), send_counts.data(), send_displs.data(), mpi_type<typename E::scalar>(), out.data(),
-                receive_counts.data(), receive_displs.data(), mpi_type<typename E::scalar>(), comm_);
+  MPI_Alltoallv(flat.data(), send_counts.data(), send_displs.data(), mpi_type<typename E::scalar>(),
+                out.data(), receive_counts.data(), receive_displs.data(), mpi_type<typename E::scalar>(),
+                comm_);
   if (received_counts) {
     received_counts->resize(receive_counts.size());
-    for (std::size_t r = 0; r < receive_counts.size(); ++r) (*received_counts)[r] = receive_counts[r] / E::count;
+    for (std::size_t r = 0; r < receive_counts.size(); ++r)
+      (*received_counts)[r] = receive_counts[r] / E::count;
   }
   return out;
 }
@@ -263,8 +286,8 @@ std::vector<T> Communicator::all_to_all_v(std::span<const T> send, std::span<con
     r_total += static_cast<std::size_t>(receive_counts[r]);
   }
   std::vector<T> out(r_total);
-  MPI_Alltoallv(send.data(), sc.data(), sd.data(), mpi_type<typename E::scalar>(), out.data(), rc.data(), rd.data(),
-                mpi_type<typename E::scalar>(), comm_);
+  MPI_Alltoallv(send.data(), sc.data(), sd.data(), mpi_type<typename E::scalar>(), out.data(), rc.data(),
+                rd.data(), mpi_type<typename E::scalar>(), comm_);
   return out;
 }
 

@@ -40,18 +40,18 @@ class ParticleSet {
  public:
   // Always present.
   std::vector<std::uint64_t> id;
-  std::vector<double> mass;          // kg
-  std::vector<double> radius;        // m (sphere radius; also the gravity softening scale)
-  std::vector<Vec3> position;        // m
-  std::vector<Vec3> velocity;        // m/s
-  std::vector<Vec3> acceleration;    // m/s^2, at the current positions (from the last force evaluation)
+  std::vector<double> mass;        // kg
+  std::vector<double> radius;      // m (sphere radius; also the gravity softening scale)
+  std::vector<Vec3> position;      // m
+  std::vector<Vec3> velocity;      // m/s
+  std::vector<Vec3> acceleration;  // m/s^2, at the current positions (from the last force evaluation)
   // Optional: empty unless has(field).
-  std::vector<Vec3> spin;            // rad/s
-  std::vector<Vec3> spin_rate;       // rad/s^2
-  std::vector<std::int32_t> color;   // pkdgrav colour / material id
-  std::vector<double> potential;     // J/kg
-  std::vector<double> work;          // interactions (relative cost)
-  std::vector<std::uint64_t> origin; // SPH row (Field::origin)
+  std::vector<Vec3> spin;             // rad/s
+  std::vector<Vec3> spin_rate;        // rad/s^2
+  std::vector<std::int32_t> color;    // pkdgrav colour / material id
+  std::vector<double> potential;      // J/kg
+  std::vector<double> work;           // interactions (relative cost)
+  std::vector<std::uint64_t> origin;  // SPH row (Field::origin)
 
   [[nodiscard]] std::size_t size() const { return id.size(); }
   [[nodiscard]] bool empty() const { return id.empty(); }

@@ -7,21 +7,45 @@
 namespace gravel::tree::terms {
 
 /// Exponents (a, b, c) of the degree-2 monomials x^a y^b z^c, in storage order.
-inline constexpr std::array<std::array<int, 3>, 6> monomials_2 = {{{2, 0, 0}, {1, 1, 0}, {1, 0, 1}, {0, 2, 0}, {0, 1, 1}, {0, 0, 2}}};
+inline constexpr std::array<std::array<int, 3>, 6> monomials_2 = {
+    {{2, 0, 0}, {1, 1, 0}, {1, 0, 1}, {0, 2, 0}, {0, 1, 1}, {0, 0, 2}}};
 inline constexpr int offset_2 = 0;           // first coefficient of degree 2
 inline constexpr int gradient_offset_2 = 0;  // first gradient coefficient of degree 2
 
 /// Exponents (a, b, c) of the degree-3 monomials x^a y^b z^c, in storage order.
-inline constexpr std::array<std::array<int, 3>, 10> monomials_3 = {{{3, 0, 0}, {2, 1, 0}, {2, 0, 1}, {1, 2, 0}, {1, 1, 1}, {1, 0, 2}, {0, 3, 0}, {0, 2, 1}, {0, 1, 2}, {0, 0, 3}}};
+inline constexpr std::array<std::array<int, 3>, 10> monomials_3 = {{{3, 0, 0},
+                                                                    {2, 1, 0},
+                                                                    {2, 0, 1},
+                                                                    {1, 2, 0},
+                                                                    {1, 1, 1},
+                                                                    {1, 0, 2},
+                                                                    {0, 3, 0},
+                                                                    {0, 2, 1},
+                                                                    {0, 1, 2},
+                                                                    {0, 0, 3}}};
 inline constexpr int offset_3 = 6;           // first coefficient of degree 3
 inline constexpr int gradient_offset_3 = 9;  // first gradient coefficient of degree 3
 
 /// Exponents (a, b, c) of the degree-4 monomials x^a y^b z^c, in storage order.
-inline constexpr std::array<std::array<int, 3>, 15> monomials_4 = {{{4, 0, 0}, {3, 1, 0}, {3, 0, 1}, {2, 2, 0}, {2, 1, 1}, {2, 0, 2}, {1, 3, 0}, {1, 2, 1}, {1, 1, 2}, {1, 0, 3}, {0, 4, 0}, {0, 3, 1}, {0, 2, 2}, {0, 1, 3}, {0, 0, 4}}};
+inline constexpr std::array<std::array<int, 3>, 15> monomials_4 = {{{4, 0, 0},
+                                                                    {3, 1, 0},
+                                                                    {3, 0, 1},
+                                                                    {2, 2, 0},
+                                                                    {2, 1, 1},
+                                                                    {2, 0, 2},
+                                                                    {1, 3, 0},
+                                                                    {1, 2, 1},
+                                                                    {1, 1, 2},
+                                                                    {1, 0, 3},
+                                                                    {0, 4, 0},
+                                                                    {0, 3, 1},
+                                                                    {0, 2, 2},
+                                                                    {0, 1, 3},
+                                                                    {0, 0, 4}}};
 inline constexpr int offset_4 = 16;           // first coefficient of degree 4
 inline constexpr int gradient_offset_4 = 27;  // first gradient coefficient of degree 4
 
-inline constexpr int n_coefficients = 31;  // c: monomial coefficients of degrees 2..4
+inline constexpr int n_coefficients = 31;           // c: monomial coefficients of degrees 2..4
 inline constexpr int n_gradient_coefficients = 57;  // g: of their gradients
 
 /// Number of gradient coefficients used up to expansion order p (p < 2: none).
@@ -123,14 +147,19 @@ inline void field(const C* g, const T& x, const T& y, const T& z, T (&grad)[3][3
   }
   if constexpr (Order >= 3) {
     grad[1][0] = T(g[9]) * xx + T(g[10]) * xy + T(g[11]) * xz + T(g[12]) * yy + T(g[13]) * yz + T(g[14]) * zz;
-    grad[1][1] = T(g[15]) * xx + T(g[16]) * xy + T(g[17]) * xz + T(g[18]) * yy + T(g[19]) * yz + T(g[20]) * zz;
-    grad[1][2] = T(g[21]) * xx + T(g[22]) * xy + T(g[23]) * xz + T(g[24]) * yy + T(g[25]) * yz + T(g[26]) * zz;
+    grad[1][1] =
+        T(g[15]) * xx + T(g[16]) * xy + T(g[17]) * xz + T(g[18]) * yy + T(g[19]) * yz + T(g[20]) * zz;
+    grad[1][2] =
+        T(g[21]) * xx + T(g[22]) * xy + T(g[23]) * xz + T(g[24]) * yy + T(g[25]) * yz + T(g[26]) * zz;
     value[1] = (x * grad[1][0] + y * grad[1][1] + z * grad[1][2]) * T(1.0 / 3);
   }
   if constexpr (Order >= 4) {
-    grad[2][0] = T(g[27]) * xxx + T(g[28]) * xxy + T(g[29]) * xxz + T(g[30]) * xyy + T(g[31]) * xyz + T(g[32]) * xzz + T(g[33]) * yyy + T(g[34]) * yyz + T(g[35]) * yzz + T(g[36]) * zzz;
-    grad[2][1] = T(g[37]) * xxx + T(g[38]) * xxy + T(g[39]) * xxz + T(g[40]) * xyy + T(g[41]) * xyz + T(g[42]) * xzz + T(g[43]) * yyy + T(g[44]) * yyz + T(g[45]) * yzz + T(g[46]) * zzz;
-    grad[2][2] = T(g[47]) * xxx + T(g[48]) * xxy + T(g[49]) * xxz + T(g[50]) * xyy + T(g[51]) * xyz + T(g[52]) * xzz + T(g[53]) * yyy + T(g[54]) * yyz + T(g[55]) * yzz + T(g[56]) * zzz;
+    grad[2][0] = T(g[27]) * xxx + T(g[28]) * xxy + T(g[29]) * xxz + T(g[30]) * xyy + T(g[31]) * xyz +
+                 T(g[32]) * xzz + T(g[33]) * yyy + T(g[34]) * yyz + T(g[35]) * yzz + T(g[36]) * zzz;
+    grad[2][1] = T(g[37]) * xxx + T(g[38]) * xxy + T(g[39]) * xxz + T(g[40]) * xyy + T(g[41]) * xyz +
+                 T(g[42]) * xzz + T(g[43]) * yyy + T(g[44]) * yyz + T(g[45]) * yzz + T(g[46]) * zzz;
+    grad[2][2] = T(g[47]) * xxx + T(g[48]) * xxy + T(g[49]) * xxz + T(g[50]) * xyy + T(g[51]) * xyz +
+                 T(g[52]) * xzz + T(g[53]) * yyy + T(g[54]) * yyz + T(g[55]) * yzz + T(g[56]) * zzz;
     value[2] = (x * grad[2][0] + y * grad[2][1] + z * grad[2][2]) * T(1.0 / 4);
   }
 }

@@ -2,12 +2,14 @@
 //
 // About the cell's centre of mass (so the dipole vanishes), the potential at x (field point minus centre of
 // mass, r = |x|) is
-//     phi(x) = -G sum_n (-1)^n / n! P_n(x) D_n(r),   a(x) = G sum_n (-1)^n / n! [grad P_n D_n + P_n D_{n+1} x],
+//     phi(x) = -G sum_n (-1)^n / n! P_n(x) D_n(r),   a(x) = G sum_n (-1)^n / n! [grad P_n D_n + P_n D_{n+1}
+//     x],
 // with D_0 = 1/r, D_{n+1} = -(2n+1) D_n / r^2 (so D_n x^n is the part of the n-th derivative of 1/r that
 // survives a traceless contraction), P_0 = M, P_1 = 0, and P_n(x) = traceless(M^(n)) . x^n for n = 2..4,
 // M^(n) being the n-th raw moment sum_k m_k s_k^(n) (s_k relative to the centre of mass).
 //
-// Made dimensionless with the cell size b (b_max) and unit vector u = x / r, rho = b / r, d_n = (-1)^n (2n-1)!!:
+// Made dimensionless with the cell size b (b_max) and unit vector u = x / r, rho = b / r, d_n = (-1)^n
+// (2n-1)!!:
 //     a = (G M / r^2) [u (-1 + sum_n rho^n d_{n+1} Q_n(u)) + sum_n rho^n d_n grad Q_n(u)],
 //     phi = -(G M / r) (1 + sum_n rho^n d_n Q_n(u)),      Q_n = (-1)^n / n! P_n / (M b^n),
 // which keeps every float in the kernels near 1 whatever the units. A cell stores the monomial coefficients

@@ -50,7 +50,8 @@ class Tree {
   /// Calls visit(j) for every particle j with |x_j - centre| <= radius (positions as at build time, in
   /// tree order). Visits whole cells whose box lies inside the ball without testing each particle.
   template <class Visit>
-  void for_each_within(std::span<const Vec3> positions, const Vec3& centre, double radius, Visit&& visit) const;
+  void for_each_within(std::span<const Vec3> positions, const Vec3& centre, double radius,
+                       Visit&& visit) const;
 
  private:
   struct Summarised {

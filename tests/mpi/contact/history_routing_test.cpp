@@ -22,8 +22,8 @@ constexpr std::uint64_t kParticles = 40000;
 constexpr std::uint64_t kGone = 100;  // ids [kParticles, kParticles + kGone): merged away, held by no rank
 
 struct World {
-  std::vector<int> holder;                   // per particle id: its rank
-  std::vector<contact::Entry> all;           // every entry of every rank
+  std::vector<int> holder;                        // per particle id: its rank
+  std::vector<contact::Entry> all;                // every entry of every rank
   std::vector<std::vector<contact::Entry>> held;  // per rank: the entries it starts with
 };
 
@@ -42,7 +42,7 @@ World make_world(int ranks, unsigned seed, std::uint64_t n_entries = 12000, std:
     if (e.id_b == e.id_a) continue;
     if (e.id_b < contact::boundary_id(1000) && e.id_b < e.id_a) std::swap(e.id_a, e.id_b);
     if (!seen.insert({e.id_a, e.id_b}).second) continue;  // a pair is held once
-    e.history.twist = static_cast<double>(k);  // a mark to check it arrives intact
+    e.history.twist = static_cast<double>(k);             // a mark to check it arrives intact
     e.history.age = static_cast<std::uint32_t>(k + 1);
     // Most entries start with the holder of their first particle, one in anywhere_in anywhere.
     const bool anywhere = e.id_a >= kParticles || rng() % anywhere_in == 0;
@@ -83,8 +83,12 @@ void check(bool both, unsigned seed, std::uint64_t n_entries = 12000, std::uint6
   }
 }
 
-TEST(HistoryRouting, EachRankGetsTheEntriesOfItsFirstIds) { check(false, 5); }
-TEST(HistoryRouting, WithBothEachRankGetsTheEntriesOfEitherId) { check(true, 6); }
+TEST(HistoryRouting, EachRankGetsTheEntriesOfItsFirstIds) {
+  check(false, 5);
+}
+TEST(HistoryRouting, WithBothEachRankGetsTheEntriesOfEitherId) {
+  check(true, 6);
+}
 // Over 10^5 entries on the move: the directory's way.
 TEST(HistoryRouting, ManyOnTheMoveGoByTheDirectory) {
   check(false, 8, 250000, 1);

@@ -36,14 +36,18 @@ using namespace gravel;
 namespace {
 
 constexpr std::uint64_t kSeed = 31;
-constexpr int kSteps = 30;  // one contact duration: contacts begin and end
+constexpr int kSteps = 30;             // one contact duration: contacts begin and end
 constexpr double kCompression = 0.99;  // positions scaled by this: neighbours overlap by up to ~2 % of R
 
 /// The scene, identical on every rank: ~3000 unit spheres of a random close packing, pressed together,
 /// with speeds up to 1 m/s and spins up to 1 rad/s (from per-id streams).
-particles::ParticleSet scene() { return test::pressed_cluster(3000, 3000, kSeed, kCompression); }
+particles::ParticleSet scene() {
+  return test::pressed_cluster(3000, 3000, kSeed, kCompression);
+}
 
-config::Ssdem law() { return test::all_slots_law(); }
+config::Ssdem law() {
+  return test::all_slots_law();
+}
 
 /// A run on one communicator, stepped as sim::kdk_step steps it (the integrator written out here: this
 /// suite links the contact module only). At every rebuild the decomposition is recomputed from a work
@@ -51,7 +55,8 @@ config::Ssdem law() { return test::all_slots_law(); }
 /// change rank.
 class Run {
  public:
-  Run(const parallel::Communicator& comm, const particles::ParticleSet& all, bool reproducible = false) : comm_(comm) {
+  Run(const parallel::Communicator& comm, const particles::ParticleSet& all, bool reproducible = false)
+      : comm_(comm) {
     const ic::Range mine = ic::block_range(all.size(), comm.rank(), comm.size());
     for (auto f : all.fields()) p.require(f);
     for (std::uint64_t i = mine.first; i < mine.end(); ++i) p.append(all, i);
@@ -81,14 +86,16 @@ class Run {
 
  private:
   void kick(double h) {
-    for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += h * p.acceleration[i], p.spin[i] += h * p.spin_rate[i];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.velocity[i] += h * p.acceleration[i], p.spin[i] += h * p.spin_rate[i];
   }
   void prepare() {
     if (!ssdem->rebuild_due(p, dt, comm_)) return;
     std::vector<contact::Entry> histories = ssdem->histories();
     std::vector<double> work(p.size());
     // One side of the cluster four times as costly as the other, the sides swapping at every rebuild.
-    for (std::size_t i = 0; i < p.size(); ++i) work[i] = (p.position[i].x() > 0.0) == (rebuilds % 2 == 0) ? 4.0 : 1.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      work[i] = (p.position[i].x() > 0.0) == (rebuilds % 2 == 0) ? 4.0 : 1.0;
     const domain::Decomposition d = domain::Decomposition::balance(p, work, comm_);
     const std::uint64_t left = domain::migrate(p, d, comm_);
     if (rebuilds > 0) moved += comm_.sum(left);
@@ -172,7 +179,8 @@ Difference compare(const ById& many, const ById& one, double k_n) {
     const std::size_t j = it->second;
     const double a_unit = k_n * 0.01 * one.radius[k] / one.mass[k];
     d.acceleration = std::max(d.acceleration, (many.acceleration[j] - one.acceleration[k]).norm() / a_unit);
-    d.spin_rate = std::max(d.spin_rate, (many.spin_rate[j] - one.spin_rate[k]).norm() / (a_unit / one.radius[k]));
+    d.spin_rate =
+        std::max(d.spin_rate, (many.spin_rate[j] - one.spin_rate[k]).norm() / (a_unit / one.radius[k]));
   }
   d.missing += many.row.size() > one.row.size() ? many.row.size() - one.row.size() : 0;
   return d;
@@ -226,18 +234,21 @@ const Results& results() {
   return r;
 }
 
-bool root() { return parallel::Communicator().is_root(); }
+bool root() {
+  return parallel::Communicator().is_root();
+}
 
 }  // namespace
 
 TEST(SsdemRanks, SceneHasManyContacts) {
   const Results& r = results();
   if (root())
-    std::printf("  %zu spheres on %d rank(s), dt %.3e s, k_n %.3e N/m: %llu contacts at the start, %llu after %d "
-                "steps; %d rebuilds (decomposed run: %d), %llu particles changed rank at them\n", r.n,
-                parallel::Communicator().size(), r.dt_one, r.k_n, static_cast<unsigned long long>(r.touching_initial),
-                static_cast<unsigned long long>(r.touching_one), kSteps, r.rebuilds_one, r.rebuilds_many,
-                static_cast<unsigned long long>(r.moved));
+    std::printf(
+        "  %zu spheres on %d rank(s), dt %.3e s, k_n %.3e N/m: %llu contacts at the start, %llu after %d "
+        "steps; %d rebuilds (decomposed run: %d), %llu particles changed rank at them\n",
+        r.n, parallel::Communicator().size(), r.dt_one, r.k_n,
+        static_cast<unsigned long long>(r.touching_initial), static_cast<unsigned long long>(r.touching_one),
+        kSteps, r.rebuilds_one, r.rebuilds_many, static_cast<unsigned long long>(r.moved));
   EXPECT_EQ(r.dt_many, r.dt_one);
   EXPECT_GT(r.touching_initial, 2 * r.n);  // several contacts per sphere
   EXPECT_GE(r.rebuilds_one, 4);            // the first, and the three forced ones
@@ -257,8 +268,10 @@ TEST(SsdemRanks, TotalForceAndAngularMomentumRateVanish) {
     EXPECT_GT(t.force_scale, 0.0);
   }
   if (root())
-    std::printf("  |sum m a| / sum |m a|: %.2e;  |sum (r x m a + I dw/dt)| / sum of sizes: %.2e (over %zu "
-                "evaluations)\n", worst_force, worst_torque, r.totals.size());
+    std::printf(
+        "  |sum m a| / sum |m a|: %.2e;  |sum (r x m a + I dw/dt)| / sum of sizes: %.2e (over %zu "
+        "evaluations)\n",
+        worst_force, worst_torque, r.totals.size());
   EXPECT_LE(worst_force, 1e-14);
   EXPECT_LE(worst_torque, 1e-14);
 }
@@ -269,9 +282,10 @@ TEST(SsdemRanks, AccelerationsAndSpinRatesEqualOneRank) {
   const Difference start = compare(r.initial_many, r.initial_one, r.k_n);
   const Difference end = compare(r.final_many, r.final_one, r.k_n);
   if (root())
-    std::printf("  vs 1 rank, in units of one contact's (k_n 0.01 R / m): first evaluation |da| %.2e, |dw/dt| "
-                "%.2e; after %d steps |da| %.2e, |dw/dt| %.2e\n",
-                start.acceleration, start.spin_rate, kSteps, end.acceleration, end.spin_rate);
+    std::printf(
+        "  vs 1 rank, in units of one contact's (k_n 0.01 R / m): first evaluation |da| %.2e, |dw/dt| "
+        "%.2e; after %d steps |da| %.2e, |dw/dt| %.2e\n",
+        start.acceleration, start.spin_rate, kSteps, end.acceleration, end.spin_rate);
   EXPECT_EQ(start.missing, 0u);
   EXPECT_EQ(end.missing, 0u);
   // The same pairs with the same inputs, summed per body in another order: round-off only.
@@ -317,9 +331,10 @@ TEST(SsdemRanks, HistoriesEqualOneRankAfterSteps) {
     d_energy = std::max(d_energy, std::abs(a.history.energy - b.history.energy) / energy);
   }
   if (root())
-    std::printf("  %zu histories after %d steps vs 1 rank, relative to each field's largest: shear %.2e, normal "
-                "%.2e, roll %.2e, twist %.2e, energy %.2e\n", r.histories_one.size(), kSteps, d_shear, d_normal, d_roll,
-                d_twist, d_energy);
+    std::printf(
+        "  %zu histories after %d steps vs 1 rank, relative to each field's largest: shear %.2e, normal "
+        "%.2e, roll %.2e, twist %.2e, energy %.2e\n",
+        r.histories_one.size(), kSteps, d_shear, d_normal, d_roll, d_twist, d_energy);
   EXPECT_EQ(wrong_keys, 0u);
   EXPECT_EQ(wrong_age, 0u);
   EXPECT_LE(d_shear, 1e-12);
@@ -332,8 +347,8 @@ TEST(SsdemRanks, HistoriesEqualOneRankAfterSteps) {
 /// Whether two histories hold the same bits, field by field (the struct has padding).
 bool same_bits(const dem::History& a, const dem::History& b) {
   const auto same = [](const auto& x, const auto& y) { return std::memcmp(&x, &y, sizeof x) == 0; };
-  return same(a.shear, b.shear) && same(a.normal_old, b.normal_old) && same(a.roll, b.roll) && same(a.twist, b.twist) &&
-         same(a.energy, b.energy) && a.age == b.age;
+  return same(a.shear, b.shear) && same(a.normal_old, b.normal_old) && same(a.roll, b.roll) &&
+         same(a.twist, b.twist) && same(a.energy, b.energy) && a.age == b.age;
 }
 
 // (d) Reproducible: the bits of one rank, after steps, forced rebuilds and migrations, and the same
@@ -363,14 +378,16 @@ TEST(SsdemRanks, ReproducibleGivesTheBitsOfOneRank) {
   ASSERT_EQ(ha.size(), hb.size());
   std::size_t differ_histories = 0;
   for (std::size_t k = 0; k < ha.size(); ++k)
-    differ_histories += ha[k].id_a != hb[k].id_a || ha[k].id_b != hb[k].id_b ||
-                        !same_bits(ha[k].history, hb[k].history);
+    differ_histories +=
+        ha[k].id_a != hb[k].id_a || ha[k].id_b != hb[k].id_b || !same_bits(ha[k].history, hb[k].history);
   const int rebuilds = world.max(many.rebuilds);  // collective: not inside the root's printf
   if (root())
-    std::printf("  reproducible on %d rank(s), %d steps, %d rebuilds, %llu particles moved: %zu of %zu particles' "
-                "accelerations and spin rates and %zu of %zu histories differ from 1 rank; |sum m a| / sum |m a| "
-                "%.2e\n", world.size(), kSteps, rebuilds, static_cast<unsigned long long>(many.moved),
-                differ, b.row.size(), differ_histories, hb.size(), worst_force);
+    std::printf(
+        "  reproducible on %d rank(s), %d steps, %d rebuilds, %llu particles moved: %zu of %zu particles' "
+        "accelerations and spin rates and %zu of %zu histories differ from 1 rank; |sum m a| / sum |m a| "
+        "%.2e\n",
+        world.size(), kSteps, rebuilds, static_cast<unsigned long long>(many.moved), differ, b.row.size(),
+        differ_histories, hb.size(), worst_force);
   EXPECT_EQ(many.ssdem->stats().touching, one.ssdem->stats().touching);
   EXPECT_EQ(differ, 0u);
   EXPECT_EQ(differ_histories, 0u);

@@ -69,7 +69,8 @@ TEST(Orb, BalancesMeasuredWork) {
   auto local = share(all, n * comm.rank() / comm.size(), n * (comm.rank() + 1) / comm.size());
   // Work rising steeply towards +x: equal work, not equal counts.
   std::vector<double> work(local.size());
-  for (std::size_t i = 0; i < local.size(); ++i) work[i] = 1.0 + 20.0 * std::pow(1.0 + local.position[i].x(), 3);
+  for (std::size_t i = 0; i < local.size(); ++i)
+    work[i] = 1.0 + 20.0 * std::pow(1.0 + local.position[i].x(), 3);
   const auto d = domain::Decomposition::balance(local, work, comm);
   std::vector<int> owner(local.size());
   double max_weight = 0.0, mine = 0.0;

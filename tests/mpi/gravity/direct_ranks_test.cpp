@@ -31,9 +31,11 @@ TEST(DirectSumRanks, SameAccelerationsAsOneRank) {
   for (std::size_t i = 0; i < local.size(); ++i) {
     const Vec3& ref = serial.acceleration[first + i];
     worst = std::max(worst, (local.acceleration[i] - ref).norm() / ref.norm());
-    EXPECT_NEAR(local.potential[i], serial.potential[first + i], 1e-13 * std::abs(serial.potential[first + i]));
+    EXPECT_NEAR(local.potential[i], serial.potential[first + i],
+                1e-13 * std::abs(serial.potential[first + i]));
   }
   worst = world.max(worst);
-  if (world.is_root()) std::printf("ranks %d: max relative acceleration difference %.3e\n", world.size(), worst);
+  if (world.is_root())
+    std::printf("ranks %d: max relative acceleration difference %.3e\n", world.size(), worst);
   EXPECT_LE(worst, 1e-13);
 }

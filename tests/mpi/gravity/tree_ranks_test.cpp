@@ -75,16 +75,18 @@ void check_split(const particles::ParticleSet& all, const char* scene, bool orb)
   }
   const double count = world.sum(static_cast<double>(targets.size()));
   const auto rms = [&](double x) { return std::sqrt(world.sum(x) / count); };
-  const double err_ranks = rms(tree_vs_direct), err_serial = rms(serial_vs_direct), diff = rms(ranks_vs_serial),
-               diff_phi = rms(phi_vs_serial), err_phi = rms(phi_serial_vs_direct),
-               err_phi_ranks = rms(phi_ranks_vs_direct);
+  const double err_ranks = rms(tree_vs_direct), err_serial = rms(serial_vs_direct),
+               diff = rms(ranks_vs_serial), diff_phi = rms(phi_vs_serial),
+               err_phi = rms(phi_serial_vs_direct), err_phi_ranks = rms(phi_ranks_vs_direct);
   const bool all_finite = world.min(finite ? 1 : 0) == 1;
-  const double let_bytes = world.sum(double(solver.stats().bytes_sent)) / world.size();  // collective: not in the if
+  const double let_bytes =
+      world.sum(double(solver.stats().bytes_sent)) / world.size();  // collective: not in the if
   if (world.is_root())
-    std::printf("%s (%s), N = %zu, ranks %d: rms error vs direct %.3e (one rank: %.3e); rms difference from one "
-                "rank %.3e (potential %.3e; potential error %.3e, one rank's %.3e); LET %.3g bytes/rank\n",
-                scene, orb ? "ORB domains" : "interleaved blocks", n, world.size(), err_ranks, err_serial, diff,
-                diff_phi, err_phi_ranks, err_phi, let_bytes);
+    std::printf(
+        "%s (%s), N = %zu, ranks %d: rms error vs direct %.3e (one rank: %.3e); rms difference from one "
+        "rank %.3e (potential %.3e; potential error %.3e, one rank's %.3e); LET %.3g bytes/rank\n",
+        scene, orb ? "ORB domains" : "interleaved blocks", n, world.size(), err_ranks, err_serial, diff,
+        diff_phi, err_phi_ranks, err_phi, let_bytes);
   EXPECT_EQ(total, n);
   EXPECT_TRUE(all_finite);
   // As accurate as one tree: the multi-rank error against direct summation is the single tree's, and the two
@@ -170,8 +172,9 @@ TEST(TreeGravityRanks, ReplicatedHasTheSameBitsOnAnyRankCount) {
 
   // On the world: uneven blocks, then ORB domains.
   const std::size_t n = all.size();
-  auto local = testing_support::slice(all, n * world.rank() / world.size(), n * (world.rank() + 1) / world.size() -
-                                                                                 n * world.rank() / world.size());
+  auto local =
+      testing_support::slice(all, n * world.rank() / world.size(),
+                             n * (world.rank() + 1) / world.size() - n * world.rank() / world.size());
   domain::migrate(local, domain::Decomposition::balance(local, {}, world), world);
   local.require(particles::Field::potential);
   const std::vector<std::uint64_t> ids_before = local.id;
@@ -182,15 +185,18 @@ TEST(TreeGravityRanks, ReplicatedHasTheSameBitsOnAnyRankCount) {
   std::size_t differ = 0;
   for (std::size_t i = 0; i < local.size(); ++i) {
     const std::size_t r = row.at(local.id[i]);
-    differ += std::memcmp(local.acceleration[i].data(), reversed.acceleration[r].data(), 3 * sizeof(double)) != 0;
+    differ +=
+        std::memcmp(local.acceleration[i].data(), reversed.acceleration[r].data(), 3 * sizeof(double)) != 0;
     differ += std::memcmp(&local.potential[i], &reversed.potential[r], sizeof(double)) != 0;
   }
   const std::uint64_t total_differ = world.sum<std::uint64_t>(differ);
   EXPECT_EQ(total_differ, 0u) << "on " << world.size() << " ranks";
   EXPECT_EQ(world.sum<std::uint64_t>(local.size()), n);
   if (world.is_root())
-    std::printf("  replicated on %d rank(s): %llu of %zu particles bit-identical to one process; one process "
-                "against the usual tree %.2e\n", world.size(), static_cast<unsigned long long>(n - total_differ), n, vs_tree);
+    std::printf(
+        "  replicated on %d rank(s): %llu of %zu particles bit-identical to one process; one process "
+        "against the usual tree %.2e\n",
+        world.size(), static_cast<unsigned long long>(n - total_differ), n, vs_tree);
 }
 
 // No particles on any rank: nothing to do, no crash, no hang.

@@ -23,10 +23,10 @@ std::string handoff_error(const std::string& text) {
 const std::string kMinimal = lines({"[handoff]", "input = \"sph.h5\"", "[handoff.aggregate]", "n_out = 5e4"});
 
 TEST(HandoffConfig, DefaultsAndUnits) {
-  const Handoff h = parse_handoff(kMinimal + lines({"[handoff.units]", "length = \"1 km\"", "mass = 1e3",
-                                                    "time = \"1 h\"", "[handoff.spray]",
-                                                    "density = \"2.7 g/cm^3\"", "thin = \"never\""}),
-                                  "h.toml");
+  const Handoff h =
+      parse_handoff(kMinimal + lines({"[handoff.units]", "length = \"1 km\"", "mass = 1e3", "time = \"1 h\"",
+                                      "[handoff.spray]", "density = \"2.7 g/cm^3\"", "thin = \"never\""}),
+                    "h.toml");
   EXPECT_EQ(h.input, "sph.h5");
   EXPECT_EQ(h.format, "auto");
   ASSERT_TRUE(h.n_out);
@@ -46,13 +46,28 @@ TEST(HandoffConfig, DefaultsAndUnits) {
 }
 
 TEST(HandoffConfig, ColumnsAndStageChoices) {
-  const Handoff h = parse_handoff(
-      lines({"[handoff]", "input = \"sph.txt\"", "format = \"text\"", "[handoff.columns]", "x = 1", "y = 2",
-             "z = 3", "material = 12", "[handoff.split]", "scale = \"smoothing_length\"",
-             "linking_factor = 1.0", "[handoff.aggregate]", "kind = \"random\"", "n_core = 1000",
-             "packing_fraction = 0.55", "density_rule = \"grain_density\"", "grain_density = 3000",
-             "[handoff.remap]", "interpolation = \"linear\"", "spins = \"curl\"", "neighbours = 24"}),
-      "h.toml");
+  const Handoff h = parse_handoff(lines({"[handoff]",
+                                         "input = \"sph.txt\"",
+                                         "format = \"text\"",
+                                         "[handoff.columns]",
+                                         "x = 1",
+                                         "y = 2",
+                                         "z = 3",
+                                         "material = 12",
+                                         "[handoff.split]",
+                                         "scale = \"smoothing_length\"",
+                                         "linking_factor = 1.0",
+                                         "[handoff.aggregate]",
+                                         "kind = \"random\"",
+                                         "n_core = 1000",
+                                         "packing_fraction = 0.55",
+                                         "density_rule = \"grain_density\"",
+                                         "grain_density = 3000",
+                                         "[handoff.remap]",
+                                         "interpolation = \"linear\"",
+                                         "spins = \"curl\"",
+                                         "neighbours = 24"}),
+                                  "h.toml");
   ASSERT_TRUE(h.columns);
   EXPECT_EQ(h.columns->x, 1);
   EXPECT_EQ(h.columns->vx, 3);  // default
@@ -68,7 +83,8 @@ TEST(HandoffConfig, ColumnsAndStageChoices) {
 }
 
 TEST(HandoffConfig, ErrorsNameTheLineAndKey) {
-  EXPECT_EQ(handoff_error(kMinimal + lines({"[handoff.remap]", "interpolaton = \"linear\""})).rfind("h.toml:6: ", 0),
+  EXPECT_EQ(handoff_error(kMinimal + lines({"[handoff.remap]", "interpolaton = \"linear\""}))
+                .rfind("h.toml:6: ", 0),
             0u);
   EXPECT_NE(handoff_error(kMinimal + lines({"[handoff.remap]", "interpolaton = \"linear\""}))
                 .find("did you mean handoff.remap.interpolation"),
@@ -79,14 +95,16 @@ TEST(HandoffConfig, ErrorsNameTheLineAndKey) {
             std::string::npos);
   EXPECT_NE(handoff_error(kMinimal + "packing_fraction = 0.6\n").find("is given but"), std::string::npos);
   EXPECT_NE(handoff_error(lines({"[handof]", "input = \"a\""})).find("handof"), std::string::npos);
-  EXPECT_NE(handoff_error(kMinimal + lines({"[handoff.units]", "length = \"2 s\""})).find("handoff.units.length"),
-            std::string::npos);
+  EXPECT_NE(
+      handoff_error(kMinimal + lines({"[handoff.units]", "length = \"2 s\""})).find("handoff.units.length"),
+      std::string::npos);
   EXPECT_NE(handoff_error(lines({"[run]", "dt = 1"})).find("handoff.input is required"), std::string::npos);
   EXPECT_NE(handoff_error(kMinimal + lines({"[handoff.split]", "min_fragment_sph = 3"}))
                 .find("handoff.split.min_fragment_sph must be >= 4"),
             std::string::npos);
-  EXPECT_NE(handoff_error(kMinimal + lines({"[handoff.spray]", "thin = \"sometimes\""})).find("handoff.spray.thin"),
-            std::string::npos);
+  EXPECT_NE(
+      handoff_error(kMinimal + lines({"[handoff.spray]", "thin = \"sometimes\""})).find("handoff.spray.thin"),
+      std::string::npos);
 }
 
 TEST(HandoffConfig, RunConfigWithAHandoffSectionValidatesIt) {

@@ -386,7 +386,8 @@ TEST(ConfigGravity, TreeParameters) {
   EXPECT_TRUE(located(config_error(gravity_with({"theta = 0"})), "test.toml:10:", "gravity.theta"));
   EXPECT_TRUE(located(config_error(gravity_with({"theta = 1.5"})), "test.toml:10:", "gravity.theta"));
   EXPECT_TRUE(located(config_error(gravity_with({"order = 5"})), "test.toml:10:", "gravity.order"));
-  EXPECT_TRUE(located(config_error(gravity_with({"bucket_size = 0"})), "test.toml:10:", "gravity.bucket_size"));
+  EXPECT_TRUE(
+      located(config_error(gravity_with({"bucket_size = 0"})), "test.toml:10:", "gravity.bucket_size"));
   // Tree keys make no sense for the exact solver.
   const std::string e = config_error(gravity_with({"solver = \"direct\"", "theta = 0.5"}));
   EXPECT_TRUE(located(e, "test.toml:11:", "gravity.theta")) << e;
@@ -407,8 +408,8 @@ TEST(ConfigGravity, NoneWithSofteningGiven) {
 }
 
 TEST(ConfigGravity, PlummerSoftening) {
-  const Config c =
-      parse_text(gravity_with({"solver = \"direct\"", "softening = \"plummer\"", "plummer_length = \"10 m\""}));
+  const Config c = parse_text(
+      gravity_with({"solver = \"direct\"", "softening = \"plummer\"", "plummer_length = \"10 m\""}));
   const auto& g = std::get<GravityDirect>(c.gravity);
   EXPECT_EQ(g.softening.kernel, Softening::Kernel::plummer);
   EXPECT_EQ(g.softening.plummer_length, 10.0);
@@ -420,7 +421,8 @@ TEST(ConfigGravity, PlummerSoftening) {
   EXPECT_TRUE(located(f, "test.toml:12:", "gravity.plummer_length"));
   EXPECT_TRUE(contains(f, "must be > 0")) << f;
   // The tree is exactly Newtonian beyond overlap: Plummer softening is refused there, saying so.
-  const std::string tree_error = config_error(gravity_with({"softening = \"plummer\"", "plummer_length = 1"}));
+  const std::string tree_error =
+      config_error(gravity_with({"softening = \"plummer\"", "plummer_length = 1"}));
   EXPECT_TRUE(located(tree_error, "test.toml:10:", "gravity.softening")) << tree_error;
   EXPECT_TRUE(contains(tree_error, "only available with gravity.solver = \"direct\"")) << tree_error;
 }
@@ -556,7 +558,8 @@ TEST(ConfigDiagnostics, Errors) {
   EXPECT_TRUE(contains(g, "got a boolean")) << g;
 }
 
-// ---- [domain] -----------------------------------------------------------------------------------------------
+// ---- [domain]
+// -----------------------------------------------------------------------------------------------
 
 TEST(ConfigDomain, DefaultsAndValidation) {
   const Config c = parse_text(kBase);
@@ -565,17 +568,19 @@ TEST(ConfigDomain, DefaultsAndValidation) {
   const Config d = parse_text(kBase + "[domain]\nrebalance_threshold = 0.25\nrebalance_every = 50\n");
   EXPECT_EQ(d.domain.rebalance_threshold, 0.25);
   EXPECT_EQ(d.domain.rebalance_every, 50);
-  EXPECT_TRUE(located(config_error(kBase + "[domain]\nrebalance_threshold = -1\n"), "test.toml:10:",
-                      "domain.rebalance_threshold"));
-  EXPECT_TRUE(located(config_error(kBase + "[domain]\nrebalance_every = -3\n"), "test.toml:10:",
-                      "domain.rebalance_every"));
+  EXPECT_TRUE(located(config_error(kBase + "[domain]\nrebalance_threshold = -1\n"),
+                      "test.toml:10:", "domain.rebalance_threshold"));
+  EXPECT_TRUE(located(config_error(kBase + "[domain]\nrebalance_every = -3\n"),
+                      "test.toml:10:", "domain.rebalance_every"));
 }
 
 TEST(ConfigDomain, ReproducibleNeedsAnOrderFreeGravity) {
   EXPECT_FALSE(parse_text(kBase).domain.reproducible);
   EXPECT_TRUE(parse_text(kBase + "[domain]\nreproducible = true\n").domain.reproducible);
-  EXPECT_TRUE(parse_text(kBase + "[gravity]\nsolver = \"none\"\n[domain]\nreproducible = true\n").domain.reproducible);
-  const std::string e = config_error(kBase + "[gravity]\nsolver = \"direct\"\n[domain]\nreproducible = true\n");
+  EXPECT_TRUE(parse_text(kBase + "[gravity]\nsolver = \"none\"\n[domain]\nreproducible = true\n")
+                  .domain.reproducible);
+  const std::string e =
+      config_error(kBase + "[gravity]\nsolver = \"direct\"\n[domain]\nreproducible = true\n");
   EXPECT_TRUE(located(e, "test.toml:12:", "domain.reproducible")) << e;
   EXPECT_TRUE(contains(e, "\"direct\"")) << e;
 }

@@ -25,10 +25,10 @@ dem::History made_up(std::mt19937_64& rng) {
 }
 
 bool same_bits(const dem::History& x, const dem::History& y) {
-  const double a[] = {x.shear.x(), x.shear.y(), x.shear.z(), x.normal_old.x(), x.normal_old.y(), x.normal_old.z(),
-                      x.roll.x(), x.roll.y(), x.roll.z(), x.twist};
-  const double b[] = {y.shear.x(), y.shear.y(), y.shear.z(), y.normal_old.x(), y.normal_old.y(), y.normal_old.z(),
-                      y.roll.x(), y.roll.y(), y.roll.z(), y.twist};
+  const double a[] = {x.shear.x(),      x.shear.y(), x.shear.z(), x.normal_old.x(), x.normal_old.y(),
+                      x.normal_old.z(), x.roll.x(),  x.roll.y(),  x.roll.z(),       x.twist};
+  const double b[] = {y.shear.x(),      y.shear.y(), y.shear.z(), y.normal_old.x(), y.normal_old.y(),
+                      y.normal_old.z(), y.roll.x(),  y.roll.y(),  y.roll.z(),       y.twist};
   return std::memcmp(a, b, sizeof a) == 0 && x.age == y.age;
 }
 
@@ -74,7 +74,8 @@ TEST(ContactArrays, RearrangingAfterContactsChangeKeepsEveryHistory) {
     f.pairs.set_history(k, f.set[k]);
   }
   f.pairs.arrange();
-  for (std::size_t k = 0; k < f.set.size(); ++k) EXPECT_TRUE(same_bits(f.pairs.history(k), f.set[k])) << "pair " << k;
+  for (std::size_t k = 0; k < f.set.size(); ++k)
+    EXPECT_TRUE(same_bits(f.pairs.history(k), f.set[k])) << "pair " << k;
 }
 
 TEST(ContactArrays, ResizeAfterArrangeKeepsTheKeptPairsAndStartsNewOnesFresh) {
@@ -82,7 +83,8 @@ TEST(ContactArrays, ResizeAfterArrangeKeepsTheKeptPairsAndStartsNewOnesFresh) {
   f.pairs.arrange();
   f.pairs.resize(800);
   for (std::size_t k = 0; k < 500; ++k) EXPECT_TRUE(same_bits(f.pairs.history(k), f.set[k])) << "pair " << k;
-  for (std::size_t k = 500; k < 800; ++k) EXPECT_TRUE(same_bits(f.pairs.history(k), dem::History{})) << "pair " << k;
+  for (std::size_t k = 500; k < 800; ++k)
+    EXPECT_TRUE(same_bits(f.pairs.history(k), dem::History{})) << "pair " << k;
   for (std::size_t k = 0; k < 800; ++k) EXPECT_EQ(f.pairs.slot[k], k);
   f.pairs.arrange();
   f.pairs.resize(200);
@@ -100,7 +102,8 @@ TEST(ContactArrays, ArrangeContactsGivesArrangesSlotsWhenThePairsApartAreEmpty) 
     return h.age > 0 ? h : dem::History{};
   };
   Filled f = filled(30000, 5);  // over 20000 pairs: arrange_contacts() copies on all threads
-  for (std::size_t k = 0; k < f.set.size(); ++k) f.set[k] = contact_or_empty(), f.pairs.set_history(k, f.set[k]);
+  for (std::size_t k = 0; k < f.set.size(); ++k)
+    f.set[k] = contact_or_empty(), f.pairs.set_history(k, f.set[k]);
   for (int round = 0; round < 3; ++round) {
     ContactArrays reference = f.pairs;
     reference.arrange();
@@ -114,7 +117,8 @@ TEST(ContactArrays, ArrangeContactsGivesArrangesSlotsWhenThePairsApartAreEmpty) 
     ASSERT_GT(touching, 100u);
     for (std::size_t i = touching * kHistoryDoubles; i < f.pairs.records.size(); ++i)
       ASSERT_EQ(f.pairs.records[i], 0.0) << "round " << round << ", record double " << i;
-    for (std::size_t k = round; k < f.set.size(); k += 4) f.set[k] = contact_or_empty(), f.pairs.set_history(k, f.set[k]);
+    for (std::size_t k = round; k < f.set.size(); k += 4)
+      f.set[k] = contact_or_empty(), f.pairs.set_history(k, f.set[k]);
   }
 }
 

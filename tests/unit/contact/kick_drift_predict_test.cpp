@@ -13,7 +13,8 @@ namespace gravel::contact {
 namespace {
 
 void half_kick(particles::ParticleSet& p, double h) {
-  for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += h * p.acceleration[i], p.spin[i] += h * p.spin_rate[i];
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.velocity[i] += h * p.acceleration[i], p.spin[i] += h * p.spin_rate[i];
 }
 
 void drift(particles::ParticleSet& p, double dt) {

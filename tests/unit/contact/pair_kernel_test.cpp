@@ -224,7 +224,8 @@ void geometry_and_motion(const BodyState& A, const BodyState& B, dem::Geometry& 
   g.lever_j = dist - g.lever_i;
   g.reduced_radius = A.radius * B.radius / (A.radius + B.radius);
   g.roll_correction = (g.lever_j - g.lever_i) / (2.0 * g.lever_i * g.lever_j);
-  m.relative_velocity = (B.velocity - g.lever_j * B.spin.cross(g.n)) - (A.velocity + g.lever_i * A.spin.cross(g.n));
+  m.relative_velocity =
+      (B.velocity - g.lever_j * B.spin.cross(g.n)) - (A.velocity + g.lever_i * A.spin.cross(g.n));
   m.spin_i = A.spin, m.spin_j = B.spin;
   m.half_spin_i = A.half_spin, m.half_spin_j = B.half_spin;
   m.reduced_mass = A.mass * B.mass / (A.mass + B.mass);
@@ -241,9 +242,11 @@ Reference reference(const dem::Law& law, double dt, const BodyState& A, const Bo
   dem::Motion m;
   geometry_and_motion(A, B, g, m);
   Reference out;
-  std::visit([&](const auto& t, const auto& r, const auto& q, const auto& c) {
-    out.response = dem::contact_response(law.normal, t, r, q, c, g, m, h, dt);
-  }, law.tangential, law.rolling, law.twisting, law.cohesion);
+  std::visit(
+      [&](const auto& t, const auto& r, const auto& q, const auto& c) {
+        out.response = dem::contact_response(law.normal, t, r, q, c, g, m, h, dt);
+      },
+      law.tangential, law.rolling, law.twisting, law.cohesion);
   out.history = h;
   out.dissipated = out.response.dissipated;
   out.overlap_ratio = g.overlap / std::min(A.radius, B.radius);
@@ -308,7 +311,8 @@ struct Branches {
   bool tangential_slip, rolling_slip, twisting_slip;
 };
 
-Branches branches(const dem::Law& law, double dt, const BodyState& A, const BodyState& B, const dem::History& h) {
+Branches branches(const dem::Law& law, double dt, const BodyState& A, const BodyState& B,
+                  const dem::History& h) {
   dem::Geometry g;
   dem::Motion m;
   geometry_and_motion(A, B, g, m);
@@ -342,8 +346,8 @@ struct Outputs {
     return {&fx, &fy, &fz, &tax, &tay, &taz, &tbx, &tby, &tbz, &dissipated, &stored, &overlap_ratio};
   }
   KernelOutput view() {
-    return {fx.data(), fy.data(), fz.data(), tax.data(), tay.data(), taz.data(), tbx.data(), tby.data(), tbz.data(),
-            dissipated.data(), stored.data(), overlap_ratio.data()};
+    return {fx.data(),  fy.data(),  fz.data(),  tax.data(),        tay.data(),    taz.data(),
+            tbx.data(), tby.data(), tbz.data(), dissipated.data(), stored.data(), overlap_ratio.data()};
   }
 };
 
@@ -354,12 +358,15 @@ struct Errors {
   std::size_t compared = 0;
 
   [[nodiscard]] double worst() const {
-    return std::max({force, torque_a, torque_b, shear, normal, roll, twist, energy, stored, dissipated, overlap_ratio});
+    return std::max(
+        {force, torque_a, torque_b, shear, normal, roll, twist, energy, stored, dissipated, overlap_ratio});
   }
   void print(const char* isa, const std::string& what) const {
-    std::printf("  %-6s %-44s F %.1e  Ta %.1e  Tb %.1e  S %.1e  n %.1e  roll %.1e  twist %.1e  E %.1e  "
-                "stored %.1e  diss %.1e  ov %.1e\n", isa, what.c_str(), force, torque_a, torque_b, shear, normal, roll,
-                twist, energy, stored, dissipated, overlap_ratio);
+    std::printf(
+        "  %-6s %-44s F %.1e  Ta %.1e  Tb %.1e  S %.1e  n %.1e  roll %.1e  twist %.1e  E %.1e  "
+        "stored %.1e  diss %.1e  ov %.1e\n",
+        isa, what.c_str(), force, torque_a, torque_b, shear, normal, roll, twist, energy, stored, dissipated,
+        overlap_ratio);
   }
 };
 
@@ -400,7 +407,8 @@ void compare(const dem::Law& law, double dt, const Pairs& s, const std::vector<d
     e.energy = std::max(e.energy, rel(held, ref.history.energy, sc.energy));
     e.stored = std::max(e.stored, rel(out.stored[t], r.stored, sc.energy));
     e.dissipated = std::max(e.dissipated, rel(out.dissipated[t], ref.dissipated, sc.dissipated));
-    e.overlap_ratio = std::max(e.overlap_ratio, rel(out.overlap_ratio[t], ref.overlap_ratio, sc.overlap_ratio));
+    e.overlap_ratio =
+        std::max(e.overlap_ratio, rel(out.overlap_ratio[t], ref.overlap_ratio, sc.overlap_ratio));
     // The age is the pair pass's (it counts touching steps before the law runs): the kernel leaves it.
     EXPECT_EQ(h.age, before[p].age) << "pair " << p;
     ++e.compared;
@@ -449,8 +457,8 @@ void check_isa(const std::string& isa) {
     std::vector<std::size_t> chunks = bounds;
     chunks.push_back(s.touching.size());
     for (std::size_t c = 0; c + 1 < chunks.size(); ++c)
-      kernel.evaluate(law, reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(), chunks[c],
-                      chunks[c + 1], out.view());
+      kernel.evaluate(law, reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(),
+                      chunks[c], chunks[c + 1], out.view());
     Errors e;
     compare(v.law, v.dt, s, before, s.pairs, out, 0, s.touching.size(), e);
     e.print(isa.c_str(), v.name);
@@ -490,12 +498,15 @@ TEST(PairKernel, RandomPairsTakeEveryBranch) {
     const BodyState& A = s.bodies[s.pairs.a[p]];
     const BodyState& B = s.bodies[s.pairs.b[p]];
     const Vec3 n = (B.position - A.position).normalized();
-    wide += std::abs(0.5 * kDt * (A.half_spin + B.half_spin).dot((h.normal_old + n).normalized())) > std::numbers::pi / 4;
+    wide += std::abs(0.5 * kDt * (A.half_spin + B.half_spin).dot((h.normal_old + n).normalized())) >
+            std::numbers::pi / 4;
     const Branches b = branches(law, kDt, s.bodies[s.pairs.a[p]], s.bodies[s.pairs.b[p]], h);
     slip[0] += b.tangential_slip, slip[1] += b.rolling_slip, slip[2] += b.twisting_slip;
   }
-  std::printf("  %zu touching pairs, %zu new, %zu old; slipping: tangential %zu, rolling %zu, twisting %zu; "
-              "transport angle beyond pi/4: %zu\n", s.touching.size(), s.n_fresh, old, slip[0], slip[1], slip[2], wide);
+  std::printf(
+      "  %zu touching pairs, %zu new, %zu old; slipping: tangential %zu, rolling %zu, twisting %zu; "
+      "transport angle beyond pi/4: %zu\n",
+      s.touching.size(), s.n_fresh, old, slip[0], slip[1], slip[2], wide);
   EXPECT_GT(s.n_fresh, s.touching.size() / 8);
   EXPECT_GT(wide, old / 100);  // the polynomial's range reduction is used
   for (const std::size_t n : slip) {
@@ -504,9 +515,15 @@ TEST(PairKernel, RandomPairsTakeEveryBranch) {
   }
 }
 
-TEST(PairKernel, Sse2MatchesReference) { check_isa("sse2"); }
-TEST(PairKernel, Avx2MatchesReference) { check_isa("avx2"); }
-TEST(PairKernel, Avx512MatchesReference) { check_isa("avx512"); }
+TEST(PairKernel, Sse2MatchesReference) {
+  check_isa("sse2");
+}
+TEST(PairKernel, Avx2MatchesReference) {
+  check_isa("avx2");
+}
+TEST(PairKernel, Avx512MatchesReference) {
+  check_isa("avx512");
+}
 
 // A range [begin, end) in the middle of the list: only its pairs and its output positions change, and
 // they agree with the reference; the same pairs evaluated as part of the whole list give the same results.
@@ -524,10 +541,10 @@ TEST(PairKernel, RangeInTheMiddleTouchesOnlyItself) {
       Pairs whole = s;
       const std::vector<dem::History> before = histories(s.pairs);
       Outputs out(s.touching.size()), all(s.touching.size());
-      kernel.evaluate(k, reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(), begin, end,
-                      out.view());
-      kernel.evaluate(k, reinterpret_cast<const double*>(whole.bodies.data()), whole.pairs, whole.touching.data(), 0,
-                      whole.touching.size(), all.view());
+      kernel.evaluate(k, reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(), begin,
+                      end, out.view());
+      kernel.evaluate(k, reinterpret_cast<const double*>(whole.bodies.data()), whole.pairs,
+                      whole.touching.data(), 0, whole.touching.size(), all.view());
       Errors e;
       compare(law, dt, s, before, s.pairs, out, begin, end, e);
       Errors same;  // the range against the same pairs in the whole list
@@ -541,7 +558,8 @@ TEST(PairKernel, RangeInTheMiddleTouchesOnlyItself) {
             same.force = std::max(same.force, std::abs((*mine)[t] - (*theirs)[t]) /
                                                   (std::abs((*theirs)[t]) + std::abs((*mine)[t]) + 1e-300));
           } else {
-            EXPECT_TRUE(std::isnan((*mine)[t])) << "output " << t << " outside [" << begin << ", " << end << ")";
+            EXPECT_TRUE(std::isnan((*mine)[t]))
+                << "output " << t << " outside [" << begin << ", " << end << ")";
           }
         }
         if (!inside) {
@@ -600,8 +618,9 @@ TEST(PairKernel, OffGridOverlapAgreesToTheRoundOffOfTheDistance) {
     Pairs s = random_pairs(4000, 7, /*grid=*/false);
     const std::vector<dem::History> before = histories(s.pairs);
     Outputs out(s.touching.size());
-    kernels(isa).evaluate(contact::detail::flatten(law, kDt), reinterpret_cast<const double*>(s.bodies.data()),
-                          s.pairs, s.touching.data(), 0, s.touching.size(), out.view());
+    kernels(isa).evaluate(contact::detail::flatten(law, kDt),
+                          reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(), 0,
+                          s.touching.size(), out.view());
     Errors e;
     compare(law, kDt, s, before, s.pairs, out, 0, s.touching.size(), e);
     e.print(isa.c_str(), "off the grid (only the overlap is asserted)");
@@ -634,8 +653,10 @@ TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
         // The springs' energy: 1/2 k_t |s|^2 + 1/2 k_r |theta_r|^2 + 1/2 k_q theta_t^2 (PHYSICS.md §2.3-2.4).
         const dem::History h = s.pairs.history(p);
         const double r_star = A.radius * B.radius / (A.radius + B.radius);
-        const double k_r = k.k_n * std::pow(k.beta_r * r_star, 2), k_q = 2.0 * k.k_t * std::pow(k.beta_t * r_star, 2);
-        const double held = 0.5 * (k.k_t * h.shear.squaredNorm() + k_r * h.roll.squaredNorm() + k_q * h.twist * h.twist);
+        const double k_r = k.k_n * std::pow(k.beta_r * r_star, 2),
+                     k_q = 2.0 * k.k_t * std::pow(k.beta_t * r_star, 2);
+        const double held =
+            0.5 * (k.k_t * h.shear.squaredNorm() + k_r * h.roll.squaredNorm() + k_q * h.twist * h.twist);
         if (h.age > 0) ended_expected += held, ++ended_count;
       }
       if (p % 97 == 3) fast[s.pairs.b[p]] = 1, fast_expected.push_back(p);
@@ -646,9 +667,10 @@ TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
     const std::size_t split = 1111;  // two sweeps, as two chunks of the pair pass
     std::vector<std::uint32_t> fast_found;
     const auto* bodies = reinterpret_cast<const double*>(s.bodies.data());
-    const contact::SweepResult first = kernels(isa).sweep(k, bodies, s.pairs, 0, split, 0.0, fast.data(), &fast_found, by_pair.view());
-    const contact::SweepResult second =
-        kernels(isa).sweep(k, bodies, s.pairs, split, s.pairs.size(), 0.0, fast.data(), &fast_found, by_pair.view());
+    const contact::SweepResult first =
+        kernels(isa).sweep(k, bodies, s.pairs, 0, split, 0.0, fast.data(), &fast_found, by_pair.view());
+    const contact::SweepResult second = kernels(isa).sweep(k, bodies, s.pairs, split, s.pairs.size(), 0.0,
+                                                           fast.data(), &fast_found, by_pair.view());
     EXPECT_EQ(first.touching + second.touching, s.touching.size());
     EXPECT_EQ(fast_found, fast_expected);
     EXPECT_NEAR(first.ended + second.ended, ended_expected, 1e-14 * ended_expected);
@@ -669,7 +691,8 @@ TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
     // ages as the list kernel leaves them (compare's convention).
     Outputs by_position(s.touching.size());
     for (std::size_t t = 0; t < s.touching.size(); ++t)
-      for (std::size_t f = 0; f < by_position.all().size(); ++f) (*by_position.all()[f])[t] = (*by_pair.all()[f])[s.touching[t]];
+      for (std::size_t f = 0; f < by_position.all().size(); ++f)
+        (*by_position.all()[f])[t] = (*by_pair.all()[f])[s.touching[t]];
     ContactArrays after = s.pairs;
     for (const std::uint32_t p : s.touching) --after.age[p];
     Errors e;
@@ -695,7 +718,8 @@ TEST(PairKernel, PolynomialCosSinMatchesLibm) {
     test_copy::cos_sin(angle, c, s);
     // In units of the angle's own ulp beyond pi/4: the reduction subtracts q pi/2 in two doubles, and
     // q * (pi/2)_hi rounds for q > 2, which is the error of an angle known to one ulp.
-    const double e = std::max(std::abs(c - std::cos(angle)), std::abs(s - std::sin(angle))) / std::max(1.0, std::abs(angle));
+    const double e = std::max(std::abs(c - std::cos(angle)), std::abs(s - std::sin(angle))) /
+                     std::max(1.0, std::abs(angle));
     if (!(e <= worst)) worst = e, worst_angle = angle;
     if (std::abs(angle) <= std::numbers::pi / 4 && !(e <= worst_small)) worst_small = e;
   };
@@ -704,8 +728,9 @@ TEST(PairKernel, PolynomialCosSinMatchesLibm) {
   for (int q = -64; q <= 64; ++q)  // quadrant boundaries and their neighbours
     for (const double d : {-1e-9, 0.0, 1e-9}) check(q * std::numbers::pi / 4 + d);
   check(0.0);
-  std::printf("  cos_sin: max |error| %.2e for |angle| <= pi/4; max |error| / max(1, |angle|) %.2e (at %.6g)\n",
-              worst_small, worst, worst_angle);
+  std::printf(
+      "  cos_sin: max |error| %.2e for |angle| <= pi/4; max |error| / max(1, |angle|) %.2e (at %.6g)\n",
+      worst_small, worst, worst_angle);
   EXPECT_LE(worst_small, kCosSinTolerance);
   EXPECT_LE(worst, kCosSinTolerance);
 }

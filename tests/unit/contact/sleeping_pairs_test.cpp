@@ -25,7 +25,8 @@ TEST(SleepingPairs, ContactsAreThoseATestOfAllPairsFinds) {
     if (ssdem.rebuild_due(p, dt, self)) ssdem.rebuild(p, dt, ssdem.histories(), self);
     ssdem.predict(p, dt);
     ssdem.evaluate(p, dt, self);
-    for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += dt * p.acceleration[i], p.spin[i] += dt * p.spin_rate[i];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.velocity[i] += dt * p.acceleration[i], p.spin[i] += dt * p.spin_rate[i];
     const std::uint64_t expected = test::touching_by_all_pairs(p.position, p.radius);
     ASSERT_EQ(ssdem.stats().touching, expected) << "step " << step;
     candidate_steps += ssdem.stats().candidates;

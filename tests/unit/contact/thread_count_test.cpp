@@ -42,7 +42,8 @@ Outcome run(int threads) {
     for (auto& w : p.spin_rate) w.setConstant(stale);
     ssdem.evaluate(p, dt, self);
     out.dissipated += ssdem.stats().dissipated;
-    for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += dt * p.acceleration[i], p.spin[i] += dt * p.spin_rate[i];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.velocity[i] += dt * p.acceleration[i], p.spin[i] += dt * p.spin_rate[i];
   }
   out.acceleration = p.acceleration, out.spin_rate = p.spin_rate, out.id = p.id;
   out.touching = ssdem.stats().touching;

@@ -52,7 +52,8 @@ Measured simulate(double eps, int steps_per_contact, double phase) {
       const double lever = R - overlap / 2;
       Geometry g{Vec3::UnitX(), overlap, lever, lever, R / 2, 0.0};
       Motion mo{Vec3(vp2 - vp1, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), mu};
-      const Response r = contact_response(normal, TangentialNone{}, RollingNone{}, TwistingNone{}, CohesionNone{}, g, mo, h, dt);
+      const Response r = contact_response(normal, TangentialNone{}, RollingNone{}, TwistingNone{},
+                                          CohesionNone{}, g, mo, h, dt);
       a1 = r.force.x() / m1, a2 = -r.force.x() / m2;
     } else {
       t_end = t - dt + dt * previous / (previous - overlap);
@@ -60,7 +61,8 @@ Measured simulate(double eps, int steps_per_contact, double phase) {
     previous = overlap;
     v1 += 0.5 * dt * a1, v2 += 0.5 * dt * a2;
   }
-  return {(v2 - v1) / v0, t_end - phase * dt, max_overlap, std::abs(m1 * v1 + m2 * v2 - p0) / (m1 * std::abs(v1) + m2 * std::abs(v2))};
+  return {(v2 - v1) / v0, t_end - phase * dt, max_overlap,
+          std::abs(m1 * v1 + m2 * v2 - p0) / (m1 * std::abs(v1) + m2 * std::abs(v2))};
 }
 
 }  // namespace
@@ -74,9 +76,11 @@ TEST(PairForce, HeadOnRestitutionMatchesTheLinearSpringDashpot) {
       for (double phase : {0.5, 0.0}) {
         const Measured s = simulate(eps, steps, phase);
         const double tol = steps == 30 ? 0.02 : 0.01;
-        std::printf("eps_n %.2f, %d steps/contact, contact from %.1f dt: eps %.4f (%+.2f %%), duration %+.2f %%, "
-                    "max overlap %+.2f %%\n", eps, steps, phase, s.eps, 100 * (s.eps / eps - 1),
-                    100 * (s.duration / a.duration - 1), 100 * (s.max_overlap / a.max_overlap - 1));
+        std::printf(
+            "eps_n %.2f, %d steps/contact, contact from %.1f dt: eps %.4f (%+.2f %%), duration %+.2f %%, "
+            "max overlap %+.2f %%\n",
+            eps, steps, phase, s.eps, 100 * (s.eps / eps - 1), 100 * (s.duration / a.duration - 1),
+            100 * (s.max_overlap / a.max_overlap - 1));
         EXPECT_NEAR(s.eps, eps, tol * eps);
         EXPECT_NEAR(s.duration, a.duration, 0.02 * a.duration);
         // A contact that begins exactly at a step misses half a step of dashpot impulse: its largest

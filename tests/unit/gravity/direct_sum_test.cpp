@@ -131,7 +131,8 @@ TEST(DirectSum, DirectFieldAtASampleMatchesTextbookLoop) {
     ASSERT_EQ(field.potential.size(), sample.size());
     for (std::size_t k = 0; k < sample.size(); ++k) {
       const std::size_t i = sample[k];
-      EXPECT_LE((field.acceleration[k] - ref.acceleration[i]).norm(), 1e-14 * ref.acceleration[i].norm()) << i;
+      EXPECT_LE((field.acceleration[k] - ref.acceleration[i]).norm(), 1e-14 * ref.acceleration[i].norm())
+          << i;
       EXPECT_NEAR(field.potential[k], ref.potential[i], 1e-13 * std::abs(ref.potential[i])) << i;
     }
     EXPECT_TRUE(gravity::direct_field(p, sample, prm, false).potential.empty());

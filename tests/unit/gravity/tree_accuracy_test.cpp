@@ -3,12 +3,12 @@
 // the error falls monotonically with theta and with the order; potentials; Newton's third law.
 #include <gtest/gtest.h>
 
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
-#include <omp.h>
 #include <vector>
 
 #include "gravel/core/rng.hpp"
@@ -47,7 +47,8 @@ struct TreeResult {
   gravity::TreeStats stats;
   double seconds = 0.0;
 };
-TreeResult tree_forces(const particles::ParticleSet& p, const config::GravityTree& prm, bool with_potential = false) {
+TreeResult tree_forces(const particles::ParticleSet& p, const config::GravityTree& prm,
+                       bool with_potential = false) {
   particles::ParticleSet q = p;
   if (with_potential) q.require(particles::Field::potential);
   for (auto& a : q.acceleration) a.setZero();
@@ -79,7 +80,8 @@ Sample exact_sample(const particles::ParticleSet& p, std::size_t k, std::uint64_
   Rng rng(seed);
   std::vector<std::size_t> all(p.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  for (std::size_t i = 0; i < std::min(k, all.size()); ++i) std::swap(all[i], all[i + rng.next() % (all.size() - i)]);
+  for (std::size_t i = 0; i < std::min(k, all.size()); ++i)
+    std::swap(all[i], all[i + rng.next() % (all.size() - i)]);
   s.rows.assign(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(std::min(k, all.size())));
   s.exact = gravity::direct_accelerations(p, s.rows, direct_params());
   return s;
@@ -124,10 +126,11 @@ class UniformSphere1e5 : public testing::Test {
   static Errors run(double theta, int order) {
     const TreeResult r = tree_forces(*particles_, tree_params(theta, order));
     const Errors e = relative_errors(*sample_, r.acceleration);
-    std::printf("uniform N = 1e5, theta %.1f, order %d: rms %.3e, p99 %.3e, max %.3e; %.0f P2P + %.0f M2P per "
-                "particle; %.3f s (%s)\n",
-                theta, order, e.rms, e.p99, e.max, double(r.stats.particle_interactions) / 1e5,
-                double(r.stats.cell_interactions) / 1e5, r.seconds, r.stats.isa);
+    std::printf(
+        "uniform N = 1e5, theta %.1f, order %d: rms %.3e, p99 %.3e, max %.3e; %.0f P2P + %.0f M2P per "
+        "particle; %.3f s (%s)\n",
+        theta, order, e.rms, e.p99, e.max, double(r.stats.particle_interactions) / 1e5,
+        double(r.stats.cell_interactions) / 1e5, r.seconds, r.stats.isa);
     return e;
   }
   static std::unique_ptr<particles::ParticleSet> particles_;
@@ -186,8 +189,8 @@ TEST(TreeAccuracy, PlummerAndClumpyAtTheta07) {
     const Sample s = exact_sample(p, 1000, 5);
     const Errors e = relative_errors(s, tree_forces(p, tree_params(0.7, 4)).acceleration);
     const Errors e5 = relative_errors(s, tree_forces(p, tree_params(0.5, 4)).acceleration);
-    std::printf("%s N = 30000, order 4: theta 0.7 rms %.3e (p99 %.3e, max %.3e); theta 0.5 rms %.3e\n", name, e.rms,
-                e.p99, e.max, e5.rms);
+    std::printf("%s N = 30000, order 4: theta 0.7 rms %.3e (p99 %.3e, max %.3e); theta 0.5 rms %.3e\n", name,
+                e.rms, e.p99, e.max, e5.rms);
     EXPECT_LE(e.rms, 1e-3) << name;
     EXPECT_LE(e5.rms, 2e-4) << name;
     EXPECT_LT(e5.rms, e.rms) << name;
@@ -210,14 +213,16 @@ TEST(TreeAccuracy, PotentialsMatchDirectSummation) {
       worst = std::max(worst, rel);
       energy += 0.5 * p.mass[i] * r.potential[i];
       exact_energy += 0.5 * p.mass[i] * exact.potential[i];
-      force2 += (r.acceleration[i] - exact.acceleration[i]).squaredNorm() / exact.acceleration[i].squaredNorm();
+      force2 +=
+          (r.acceleration[i] - exact.acceleration[i]).squaredNorm() / exact.acceleration[i].squaredNorm();
       ASSERT_LT(r.potential[i], 0.0);
     }
     const double rms = std::sqrt(sum2 / p.size());
     const double force_rms = std::sqrt(force2 / p.size());
-    std::printf("theta %.1f: potential rms relative error %.3e (max %.3e), potential energy %.3e relative; "
-                "force rms %.3e\n",
-                theta, rms, worst, std::abs(energy / exact_energy - 1), force_rms);
+    std::printf(
+        "theta %.1f: potential rms relative error %.3e (max %.3e), potential energy %.3e relative; "
+        "force rms %.3e\n",
+        theta, rms, worst, std::abs(energy / exact_energy - 1), force_rms);
     EXPECT_LE(rms, theta > 0.5 ? 1e-4 : 2e-5);
     EXPECT_LE(worst, 10 * rms + 1e-6);
     EXPECT_LE(std::abs(energy / exact_energy - 1), 1e-4);
@@ -274,10 +279,11 @@ TEST(TreeAccuracy, BucketAndGroupSizes) {
       std::vector<Vec3> a(p.size());
       for (std::size_t i = 0; i < q.size(); ++i) a[q.id[i]] = q.acceleration[i];  // ids are 0..n-1
       const Errors e = relative_errors(s, a);
-      std::printf("bucket %2d, group %3d: rms %.3e, max %.3e, %.0f P2P + %.0f M2P per particle\n", bucket, group,
-                  e.rms, e.max, double(solver.stats().particle_interactions) / p.size(),
+      std::printf("bucket %2d, group %3d: rms %.3e, max %.3e, %.0f P2P + %.0f M2P per particle\n", bucket,
+                  group, e.rms, e.max, double(solver.stats().particle_interactions) / p.size(),
                   double(solver.stats().cell_interactions) / p.size());
-      EXPECT_LE(e.rms, group >= 32 || bucket >= 16 ? 1e-3 : 4e-3) << "bucket " << bucket << ", group " << group;
+      EXPECT_LE(e.rms, group >= 32 || bucket >= 16 ? 1e-3 : 4e-3)
+          << "bucket " << bucket << ", group " << group;
       EXPECT_LE(e.max, 3e-2) << "bucket " << bucket << ", group " << group;
     }
   }
@@ -294,7 +300,8 @@ TEST(TreeAccuracy, SolverReusedForDifferentSets) {
     solver.add_accelerations(q, parallel::Communicator(MPI_COMM_SELF), false);
     for (std::size_t i = 0; i < q.size(); ++i) {
       const Vec3& ref = fresh.acceleration[q.id[i]];
-      ASSERT_LE((q.acceleration[i] - ref).norm(), 1e-12 * ref.norm() + 1e-300) << "n = " << n << ", row " << i;
+      ASSERT_LE((q.acceleration[i] - ref).norm(), 1e-12 * ref.norm() + 1e-300)
+          << "n = " << n << ", row " << i;
     }
   }
 }

@@ -83,7 +83,8 @@ double rms_error(const Forces& tree, const Forces& exact, const std::vector<bool
   std::size_t n = 0;
   for (std::size_t i = 0; i < exact.acceleration.size(); ++i) {
     if ((skip && (*skip)[i]) || exact.acceleration[i].norm() == 0.0) continue;
-    sum2 += (tree.acceleration[i] - exact.acceleration[i]).squaredNorm() / exact.acceleration[i].squaredNorm();
+    sum2 +=
+        (tree.acceleration[i] - exact.acceleration[i]).squaredNorm() / exact.acceleration[i].squaredNorm();
     ++n;
   }
   return n ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0;
@@ -138,9 +139,10 @@ TEST(TreeSoftening, OverlappingSpheresMatchDirectSpline) {
     const Forces tree = tree_forces(p, tree_params(theta));
     ASSERT_TRUE(all_finite(tree));
     const double err = rms_error(tree, exact);
-    std::printf("theta %.1f: rms relative error vs direct spline %.3e (the softening itself changes the forces "
-                "by %.3e rms)\n",
-                theta, err, softening_effect);
+    std::printf(
+        "theta %.1f: rms relative error vs direct spline %.3e (the softening itself changes the forces "
+        "by %.3e rms)\n",
+        theta, err, softening_effect);
     EXPECT_LE(err, theta > 0.5 ? 1e-3 : 1e-4);
     EXPECT_LT(err, softening_effect / 20) << "the test would not see a missing softening";
     EXPECT_LE(rms_potential_error(tree, exact), theta > 0.5 ? 1e-4 : 1e-5);
@@ -160,7 +162,8 @@ TEST(TreeSoftening, HugeSpheresMakeTheTreeDirect) {
   EXPECT_LE(rms_potential_error(tree, exact), 1e-5);
 }
 
-// ---- degenerate inputs --------------------------------------------------------------------------------------
+// ---- degenerate inputs
+// --------------------------------------------------------------------------------------
 
 TEST(TreeDegenerate, ZeroOneAndTwoParticles) {
   {
@@ -214,7 +217,8 @@ TEST(TreeDegenerate, AllParticlesAtOnePointSpheres) {
   const Forces exact = direct_forces(p);
   const double expected = -499 * 1.4 / 0.1;
   EXPECT_NEAR(exact.potential[0], expected, 1e-9 * std::abs(expected));  // the reference itself
-  std::printf("500 spheres at one point: tree potential %.6g, direct %.6g\n", f.potential[0], exact.potential[0]);
+  std::printf("500 spheres at one point: tree potential %.6g, direct %.6g\n", f.potential[0],
+              exact.potential[0]);
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_NEAR(f.potential[i], expected, 1e-5 * std::abs(expected));
 }
 
@@ -259,10 +263,11 @@ TEST(TreeDegenerate, AllOnALine) {
       const Forces tree = tree_forces(p), exact = direct_forces(p);
       ASSERT_TRUE(all_finite(tree));
       const double err = global_error(tree, exact);
-      std::printf("a line (%s, radius %.0e): depth %d; rms |da| / rms |a| = %.3e, rms relative error %.3e, "
-                  "potential %.3e\n",
-                  x == &random ? "random" : "jittered grid", radius, tree.depth, err, rms_error(tree, exact),
-                  rms_potential_error(tree, exact));
+      std::printf(
+          "a line (%s, radius %.0e): depth %d; rms |da| / rms |a| = %.3e, rms relative error %.3e, "
+          "potential %.3e\n",
+          x == &random ? "random" : "jittered grid", radius, tree.depth, err, rms_error(tree, exact),
+          rms_potential_error(tree, exact));
       // Random points on a line come as close as ~L/N^2 = 2e-7: float coordinates in a leaf (ulp ~1e-9)
       // put a floor of ~5e-4 under the error of such pairs, whatever theta. The jittered grid has no close
       // pairs and shows the tree's own error (1e-4 at theta 0.7).
@@ -278,7 +283,8 @@ TEST(TreeDegenerate, HugeMassRatio) {
   expect_like_direct(p, "mass ratio 1e12");
   // A heavy particle among light ones, off centre: the light ones' pull on it is still resolved.
   const Forces tree = tree_forces(p), exact = direct_forces(p);
-  const double rel = (tree.acceleration[123] - exact.acceleration[123]).norm() / exact.acceleration[123].norm();
+  const double rel =
+      (tree.acceleration[123] - exact.acceleration[123]).norm() / exact.acceleration[123].norm();
   std::printf("the heavy particle's own acceleration: relative error %.3e\n", rel);
   EXPECT_LE(rel, 1e-3);
 }
@@ -345,10 +351,11 @@ TEST(TreeCost, ClusterFarFromTheOriginCostsTheSame) {
   const Work here = work_of(p);
   for (auto& x : p.position) x += Vec3(1.5e11, 4.5e10, 0.0);
   const Work there = work_of(p);
-  std::printf("1 km cluster, N = 20000: at the origin %.0f P2P + %.0f M2P per particle (%.3f s); at 1 AU %.0f P2P "
-              "+ %.0f M2P (%.3f s)\n",
-              here.p2p_per_particle, here.m2p_per_particle, here.seconds, there.p2p_per_particle,
-              there.m2p_per_particle, there.seconds);
+  std::printf(
+      "1 km cluster, N = 20000: at the origin %.0f P2P + %.0f M2P per particle (%.3f s); at 1 AU %.0f P2P "
+      "+ %.0f M2P (%.3f s)\n",
+      here.p2p_per_particle, here.m2p_per_particle, here.seconds, there.p2p_per_particle,
+      there.m2p_per_particle, there.seconds);
   EXPECT_LE(there.p2p_per_particle + there.m2p_per_particle,
             1.5 * (here.p2p_per_particle + here.m2p_per_particle));
 }

@@ -35,7 +35,8 @@ std::vector<KernelSet> kernel_sets() {
   __builtin_cpu_init();
   return {
       {"avx512", __builtin_cpu_supports("avx512f") != 0, &gravity::detail::kernels_avx512},
-      {"avx2", __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"), &gravity::detail::kernels_avx2},
+      {"avx2", __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"),
+       &gravity::detail::kernels_avx2},
       {"sse2", __builtin_cpu_supports("sse2") != 0, &gravity::detail::kernels_sse2},
   };
 }
@@ -73,7 +74,8 @@ struct Scene {
     targets.reset(n_targets);
     const LeafRef& g = leaves[0];
     for (int i = 0; i < n_targets; ++i) {
-      targets.x[i] = g.ox + x[g.first + i], targets.y[i] = g.oy + y[g.first + i], targets.z[i] = g.oz + z[g.first + i];
+      targets.x[i] = g.ox + x[g.first + i], targets.y[i] = g.oy + y[g.first + i],
+      targets.z[i] = g.oz + z[g.first + i];
       targets.radius[i] = radius[g.first + i];
       targets.index[i] = static_cast<std::int32_t>(g.first + i);  // so the kernels know each self pair
     }
@@ -91,7 +93,8 @@ struct Cells {
   tree::Tree tree;
   std::vector<CellRef> refs;
 
-  Cells(int order, int n_cells, std::uint64_t seed) : p(testing_support::random_ball(4000, 1.0, 1.0, 0.0, seed)) {
+  Cells(int order, int n_cells, std::uint64_t seed)
+      : p(testing_support::random_ball(4000, 1.0, 1.0, 0.0, seed)) {
     for (std::size_t i = 0; i < p.size(); ++i) p.mass[i] *= 1.0 + 0.5 * std::sin(37.0 * i);
     tree.build(p, tree::TreeParams{8, order, 0.7});
     Rng rng(seed + 1);
@@ -213,9 +216,10 @@ TEST(TreeKernels, EachKernelSetMatchesTheDoubleReference) {
         softened += ref.softened_pairs;
         worst.merge(compare(run(k, scene, cells.refs, order, true), ref));
       }
-      std::printf("%s, order %d (%d softened pairs): relative difference from double: acceleration max %.2e "
-                  "rms %.2e, potential max %.2e\n",
-                  set.name, order, softened, worst.a, worst.a_rms, worst.phi);
+      std::printf(
+          "%s, order %d (%d softened pairs): relative difference from double: acceleration max %.2e "
+          "rms %.2e, potential max %.2e\n",
+          set.name, order, softened, worst.a, worst.a_rms, worst.phi);
       expect_float_accuracy(worst, std::string(set.name) + " order " + std::to_string(order));
     }
   }
@@ -233,9 +237,10 @@ TEST(TreeKernels, SoftenedPairsMatchTheSpline) {
       scene.targets.pad();
       const Result ref = reference(scene, {}, 4);
       const Difference d = compare(run(set.get(), scene, {}, 4, true), ref);
-      std::printf("%s, radii x %.0f (%d of %zu pairs softened): acceleration max %.2e rms %.2e, potential max "
-                  "%.2e\n",
-                  set.name, scale, ref.softened_pairs, scene.x.size() * 45, d.a, d.a_rms, d.phi);
+      std::printf(
+          "%s, radii x %.0f (%d of %zu pairs softened): acceleration max %.2e rms %.2e, potential max "
+          "%.2e\n",
+          set.name, scale, ref.softened_pairs, scene.x.size() * 45, d.a, d.a_rms, d.phi);
       expect_float_accuracy(d, set.name);
     }
   }

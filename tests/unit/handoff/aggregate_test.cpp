@@ -9,13 +9,13 @@
 #include <numeric>
 #include <vector>
 
+#include "aggregate_checks.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/rng.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/handoff/aggregate.hpp"
 #include "gravel/handoff/shape.hpp"
 #include "gravel/ic/exact_sum.hpp"
-#include "aggregate_checks.hpp"
 
 namespace gravel::handoff {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -31,8 +31,8 @@ constexpr double hcp_fraction = 0.74048048969306104;  // pi / (3 sqrt 2)
 /// Volume of the intersection of balls of radii R and r whose centres are D apart, |R - r| < D < R + r
 /// (the two spherical caps of the lens).
 double lens_volume(double R, double r, double D) {
-  return pi * (R + r - D) * (R + r - D) * (D * D + 2 * D * r - 3 * r * r + 2 * D * R + 6 * r * R - 3 * R * R) /
-         (12 * D);
+  return pi * (R + r - D) * (R + r - D) *
+         (D * D + 2 * D * r - 3 * r * r + 2 * D * R + 6 * r * R - 3 * R * R) / (12 * D);
 }
 
 /// A solid with an exact inside test and a lower bound on the distance of a point to its surface.
@@ -53,7 +53,9 @@ Solid bitten_sphere(double R, double b, double D) {
 
 Solid cube(double L) {
   return {[=](const Vec3& x) { return (x.array() > 0.0).all() && (x.array() < L).all(); },
-          [=](const Vec3& x) { return std::min(x.cwiseAbs().minCoeff(), (x - Vec3::Constant(L)).cwiseAbs().minCoeff()); },
+          [=](const Vec3& x) {
+            return std::min(x.cwiseAbs().minCoeff(), (x - Vec3::Constant(L)).cwiseAbs().minCoeff());
+          },
           L * L * L, Vec3::Zero(), Vec3::Constant(L)};
 }
 
@@ -66,8 +68,9 @@ std::vector<Vec3> fill(const Solid& solid, double d, std::uint64_t seed) {
   for (int i = 0; i < n.x(); ++i)
     for (int j = 0; j < n.y(); ++j)
       for (int k = 0; k < n.z(); ++k) {
-        const Vec3 x = solid.lo + d * Vec3(i + 0.5 + rng.uniform(-0.15, 0.15), j + 0.5 + rng.uniform(-0.15, 0.15),
-                                           k + 0.5 + rng.uniform(-0.15, 0.15));
+        const Vec3 x =
+            solid.lo + d * Vec3(i + 0.5 + rng.uniform(-0.15, 0.15), j + 0.5 + rng.uniform(-0.15, 0.15),
+                                k + 0.5 + rng.uniform(-0.15, 0.15));
         if (solid.inside(x)) points.push_back(x);
       }
   return points;
@@ -114,19 +117,20 @@ TEST(Shape, CubeVolumeWithinThreePercent) {
   const auto points = fill(solid, d, 1);
   ShapeParams params;
   params.spacing = d;
-  const Shape fixed = Shape::build(points, params);  // offset d / 2
+  const Shape fixed = Shape::build(points, params);                // offset d / 2
   params.volume = static_cast<double>(points.size()) * d * d * d;  // the SPH volume, sum of m / rho
   const Shape matched = Shape::build(points, params);
   // The regularized alpha shape of a convex point set is its convex hull: the cube through the outermost
   // points, about half a spacing in from every face.
   const double hull = std::pow(24.0 * d, 3);
-  std::printf("cube, %zu points: wrap volume error %+.2f %% (offset d/2), %+.2f %% (offset %.3f d from the SPH "
-              "volume); alpha-shape volume %+.2f %% of the cube, %+.2f %% of the (L - d)^3 hull; alpha %.2f d "
-              "(optimal %.2f d); %zu faces; alpha shape %.2f s, wrap %.2f s\n",
-              points.size(), 100 * (fixed.volume() / solid.volume - 1), 100 * (matched.volume() / solid.volume - 1),
-              matched.surface_offset() / d, 100 * (fixed.alpha_shape_volume() / solid.volume - 1),
-              100 * (fixed.alpha_shape_volume() / hull - 1), fixed.alpha_radius() / d,
-              fixed.optimal_alpha_radius() / d, fixed.n_faces(), fixed.alpha_seconds(), fixed.surface_seconds());
+  std::printf(
+      "cube, %zu points: wrap volume error %+.2f %% (offset d/2), %+.2f %% (offset %.3f d from the SPH "
+      "volume); alpha-shape volume %+.2f %% of the cube, %+.2f %% of the (L - d)^3 hull; alpha %.2f d "
+      "(optimal %.2f d); %zu faces; alpha shape %.2f s, wrap %.2f s\n",
+      points.size(), 100 * (fixed.volume() / solid.volume - 1), 100 * (matched.volume() / solid.volume - 1),
+      matched.surface_offset() / d, 100 * (fixed.alpha_shape_volume() / solid.volume - 1),
+      100 * (fixed.alpha_shape_volume() / hull - 1), fixed.alpha_radius() / d,
+      fixed.optimal_alpha_radius() / d, fixed.n_faces(), fixed.alpha_seconds(), fixed.surface_seconds());
   EXPECT_LT(std::fabs(matched.volume() / solid.volume - 1.0), 0.03);
   EXPECT_LT(std::fabs(fixed.volume() / solid.volume - 1.0), 0.03);
   EXPECT_LT(std::fabs(fixed.alpha_shape_volume() / hull - 1.0), 0.03);
@@ -171,14 +175,15 @@ Shape* BittenSphere::alpha_ = nullptr;
 
 TEST_F(BittenSphere, VolumeWithinThreePercent) {
   const double exact = solid_->volume;
-  std::printf("bitten sphere, %zu points (N d^3 / V = %.4f): wrap %+.2f %% (offset d/2, %zu faces, %.2f s), "
-              "%+.2f %% (offset %.3f d from the SPH volume, %.2f s), alpha shape %+.2f %% (%s manifold, %zu faces);"
-              " alpha %.2f d (optimal %.2f d); alpha shape %.2f s\n",
-              points_->size(), points_->size() * d * d * d / exact, 100 * (fixed_->volume() / exact - 1),
-              fixed_->n_faces(), fixed_->surface_seconds(), 100 * (wrap_->volume() / exact - 1),
-              wrap_->surface_offset() / d, wrap_->surface_seconds(), 100 * (alpha_->volume() / exact - 1),
-              alpha_->closed_manifold() ? "closed," : "not", alpha_->n_faces(), wrap_->alpha_radius() / d,
-              wrap_->optimal_alpha_radius() / d, wrap_->alpha_seconds());
+  std::printf(
+      "bitten sphere, %zu points (N d^3 / V = %.4f): wrap %+.2f %% (offset d/2, %zu faces, %.2f s), "
+      "%+.2f %% (offset %.3f d from the SPH volume, %.2f s), alpha shape %+.2f %% (%s manifold, %zu faces);"
+      " alpha %.2f d (optimal %.2f d); alpha shape %.2f s\n",
+      points_->size(), points_->size() * d * d * d / exact, 100 * (fixed_->volume() / exact - 1),
+      fixed_->n_faces(), fixed_->surface_seconds(), 100 * (wrap_->volume() / exact - 1),
+      wrap_->surface_offset() / d, wrap_->surface_seconds(), 100 * (alpha_->volume() / exact - 1),
+      alpha_->closed_manifold() ? "closed," : "not", alpha_->n_faces(), wrap_->alpha_radius() / d,
+      wrap_->optimal_alpha_radius() / d, wrap_->alpha_seconds());
   EXPECT_LT(std::fabs(wrap_->volume() / exact - 1.0), 0.03);
   // Half a spacing is right for a flat face of a lattice; on a curved surface the outermost particles
   // are nearer the surface on average and d/2 overshoots by a few per cent at this resolution.
@@ -203,8 +208,8 @@ TEST_F(BittenSphere, PointInShapeAgreesWithTheSolidAwayFromTheSurface) {
   const double wrap_seconds = clock.seconds();
   clock.reset();
   EXPECT_EQ(disagreements(*alpha_, p), 0u);
-  std::printf("1e5 point-in-shape tests: wrap (AABB tree) %.3f s, alpha complex (locate) %.3f s\n", wrap_seconds,
-              clock.seconds());
+  std::printf("1e5 point-in-shape tests: wrap (AABB tree) %.3f s, alpha complex (locate) %.3f s\n",
+              wrap_seconds, clock.seconds());
   // Single queries agree with the batch.
   for (std::size_t i = 0; i < 1000; ++i) EXPECT_EQ(wrap_->contains(p.points[i]), p.inside[i] != 0);
   // The particles themselves are inside both.
@@ -235,9 +240,10 @@ TEST_F(BittenSphere, CarvedHcpLatticeHasTheHcpPackingFraction) {
   const double interior = n_interior * sphere / (4.0 / 3.0 * pi * rho * rho * rho);
   const double overall = all.size() * sphere / wrap_->volume();
   const double vs_exact = all.size() * sphere / solid_->volume;
-  std::printf("HCP carve: %zu spheres (%.3f s for %zu inside tests); packing fraction interior %.4f, over the "
-              "shape %.4f, over the exact solid %.4f (HCP %.4f)\n",
-              all.size(), seconds, inside.size(), interior, overall, vs_exact, hcp_fraction);
+  std::printf(
+      "HCP carve: %zu spheres (%.3f s for %zu inside tests); packing fraction interior %.4f, over the "
+      "shape %.4f, over the exact solid %.4f (HCP %.4f)\n",
+      all.size(), seconds, inside.size(), interior, overall, vs_exact, hcp_fraction);
   EXPECT_NEAR(interior / hcp_fraction, 1.0, 0.02);
   EXPECT_NEAR(overall / hcp_fraction, 1.0, 0.02);
   EXPECT_NEAR(vs_exact / hcp_fraction, 1.0, 0.03);
@@ -351,7 +357,9 @@ TEST(Shape, OptimalAlphaIsCgalsForARandomCloud) {
 }
 
 /// The bits of a double, for exact comparisons that also tell +0 from -0 and print in hex.
-std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+std::uint64_t bits(double x) {
+  return std::bit_cast<std::uint64_t>(x);
+}
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -370,9 +378,11 @@ TEST(Shape, BuildIsReproducibleAndIndependentOfThePointOrder) {
   std::vector<Vec3> permuted = points;
   Rng rng(5);
   for (std::size_t i = permuted.size() - 1; i > 0; --i)  // Fisher-Yates
-    std::swap(permuted[i], permuted[static_cast<std::size_t>(rng.uniform() * static_cast<double>(i + 1)) % (i + 1)]);
+    std::swap(permuted[i],
+              permuted[static_cast<std::size_t>(rng.uniform() * static_cast<double>(i + 1)) % (i + 1)]);
   ASSERT_NE(permuted, points);
-  const Probe p = probe(solid, 20000, 2 * d, 0.0, 6);  // also right at the surface: the exact answer is unused
+  const Probe p =
+      probe(solid, 20000, 2 * d, 0.0, 6);  // also right at the surface: the exact answer is unused
   const auto dir = std::filesystem::temp_directory_path() / ("gravel_repro_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   for (const ShapeSurface surface : {ShapeSurface::alpha_wrap, ShapeSurface::alpha_shape}) {
@@ -388,22 +398,25 @@ TEST(Shape, BuildIsReproducibleAndIndependentOfThePointOrder) {
     for (std::size_t i = 0; i < 3000; ++i) ballast.emplace_back(16 + 40 * (i % 97));
     const Shape again = Shape::build(points, params);
     const Shape shuffled = Shape::build(permuted, params);
-    std::vector<std::uint8_t> in_first(p.points.size()), in_again(p.points.size()), in_shuffled(p.points.size());
+    std::vector<std::uint8_t> in_first(p.points.size()), in_again(p.points.size()),
+        in_shuffled(p.points.size());
     first.contains(p.points, in_first);
     again.contains(p.points, in_again);
     shuffled.contains(p.points, in_shuffled);
-    std::printf("reproducibility, cube, %s: volume %a = %.17g m^3 (%+.4f %%), alpha-shape volume %a, offset %a, "
-                "%zu faces, %zu of %zu probes inside\n",
-                name, first.volume(), first.volume(), 100 * (first.volume() / solid.volume - 1),
-                first.alpha_shape_volume(), first.surface_offset(), first.n_faces(),
-                static_cast<std::size_t>(std::count(in_first.begin(), in_first.end(), 1)), in_first.size());
+    std::printf(
+        "reproducibility, cube, %s: volume %a = %.17g m^3 (%+.4f %%), alpha-shape volume %a, offset %a, "
+        "%zu faces, %zu of %zu probes inside\n",
+        name, first.volume(), first.volume(), 100 * (first.volume() / solid.volume - 1),
+        first.alpha_shape_volume(), first.surface_offset(), first.n_faces(),
+        static_cast<std::size_t>(std::count(in_first.begin(), in_first.end(), 1)), in_first.size());
     for (const Shape* other : {&again, &shuffled}) {
       const char* what = other == &again ? "again" : "shuffled";
       EXPECT_EQ(bits(other->volume()), bits(first.volume())) << name << ' ' << what;
       EXPECT_EQ(bits(other->alpha_shape_volume()), bits(first.alpha_shape_volume())) << name << ' ' << what;
       EXPECT_EQ(bits(other->surface_offset()), bits(first.surface_offset())) << name << ' ' << what;
       EXPECT_EQ(bits(other->alpha_radius()), bits(first.alpha_radius())) << name << ' ' << what;
-      EXPECT_EQ(bits(other->optimal_alpha_radius()), bits(first.optimal_alpha_radius())) << name << ' ' << what;
+      EXPECT_EQ(bits(other->optimal_alpha_radius()), bits(first.optimal_alpha_radius()))
+          << name << ' ' << what;
       EXPECT_EQ(other->n_vertices(), first.n_vertices()) << name << ' ' << what;
       EXPECT_EQ(other->n_faces(), first.n_faces()) << name << ' ' << what;
       EXPECT_EQ(other->lo(), first.lo()) << name << ' ' << what;
@@ -435,14 +448,16 @@ TEST(Shape, DISABLED_LargeBittenSphere400k) {
     const Shape shape = Shape::build(points, params);
     Stopwatch clock;
     const std::size_t wrong = disagreements(shape, p);
-    std::printf("%s, %zu points: alpha shape %.2f s, surface %.2f s (offset %.3f d), 2e5 inside tests %.2f s (%zu wrong); volume "
-                "%+.2f %% (alpha shape %+.2f %%), %zu faces, %s manifold, %d component(s), alpha %.2f d "
-                "(optimal %.2f d)\n",
-                surface == ShapeSurface::alpha_wrap ? "alpha_wrap" : "alpha_shape", points.size(),
-                shape.alpha_seconds(), shape.surface_seconds(), shape.surface_offset() / d, clock.seconds(), wrong,
-                100 * (shape.volume() / solid.volume - 1), 100 * (shape.alpha_shape_volume() / solid.volume - 1),
-                shape.n_faces(), shape.closed_manifold() ? "closed" : "not", shape.n_components(),
-                shape.alpha_radius() / d, shape.optimal_alpha_radius() / d);
+    std::printf(
+        "%s, %zu points: alpha shape %.2f s, surface %.2f s (offset %.3f d), 2e5 inside tests %.2f s (%zu "
+        "wrong); volume "
+        "%+.2f %% (alpha shape %+.2f %%), %zu faces, %s manifold, %d component(s), alpha %.2f d "
+        "(optimal %.2f d)\n",
+        surface == ShapeSurface::alpha_wrap ? "alpha_wrap" : "alpha_shape", points.size(),
+        shape.alpha_seconds(), shape.surface_seconds(), shape.surface_offset() / d, clock.seconds(), wrong,
+        100 * (shape.volume() / solid.volume - 1), 100 * (shape.alpha_shape_volume() / solid.volume - 1),
+        shape.n_faces(), shape.closed_manifold() ? "closed" : "not", shape.n_components(),
+        shape.alpha_radius() / d, shape.optimal_alpha_radius() / d);
     EXPECT_EQ(wrong, 0u);
   }
 }

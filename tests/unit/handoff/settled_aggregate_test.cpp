@@ -15,13 +15,13 @@
 #include <numeric>
 #include <vector>
 
+#include "aggregate_checks.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/rng.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/handoff/aggregate.hpp"
 #include "gravel/handoff/shape.hpp"
 #include "gravel/ic/exact_sum.hpp"
-#include "aggregate_checks.hpp"
 
 namespace gravel::handoff {
 namespace {
@@ -30,10 +30,10 @@ using test::ball_volume;
 using test::sphere_in_ball;
 using test::sweep_min_gap;
 
-constexpr double d = 1000.0;                 // m: SPH spacing of the point cloud
-constexpr double ball_radius = 12 * d;       // the shape: a ball of ~7200 SPH points
+constexpr double d = 1000.0;            // m: SPH spacing of the point cloud
+constexpr double ball_radius = 12 * d;  // the shape: a ball of ~7200 SPH points
 constexpr std::int64_t n_core = 5000;
-constexpr double core_mass = 1e16;           // kg
+constexpr double core_mass = 1e16;  // kg
 
 Shape ball_shape() {
   Rng rng(21);
@@ -67,16 +67,17 @@ class SettledAggregate : public testing::Test {
     Stopwatch clock;
     first_ = new Aggregate(build_aggregate(*shape_, settled_params(), 7));
     const AggregateReport& r = first_->report;
-    std::printf("settled aggregate: %lld settled spheres, %lld steps (%.2f s; contacts %.2f s, gravity %.2f s), "
-                "kinetic/peak %.2e, largest overlap %.3f, at rest %.4f, push sweeps %d, expansion %.6f; "
-                "interior phi %.4f (at rest %.4f); "
-                "carved %lld (first %lld, %d corrections) of %lld, phi_eff %.4f; total %.2f s\n",
-                static_cast<long long>(r.n_settled), static_cast<long long>(r.settle.steps), r.settle.seconds,
-                r.settle.contact_seconds, r.settle.gravity_seconds, r.settle.final_kinetic / r.settle.peak_kinetic,
-                r.settle.largest_overlap, r.settle.rest_overlap, r.settle.push_sweeps, r.settle.expansion,
-                r.bulk_packing_fraction, r.settle.rest_packing_fraction, static_cast<long long>(r.n_carved),
-                static_cast<long long>(r.n_first_carve), r.n_corrections,
-                static_cast<long long>(r.n_requested), r.effective_packing_fraction, clock.seconds());
+    std::printf(
+        "settled aggregate: %lld settled spheres, %lld steps (%.2f s; contacts %.2f s, gravity %.2f s), "
+        "kinetic/peak %.2e, largest overlap %.3f, at rest %.4f, push sweeps %d, expansion %.6f; "
+        "interior phi %.4f (at rest %.4f); "
+        "carved %lld (first %lld, %d corrections) of %lld, phi_eff %.4f; total %.2f s\n",
+        static_cast<long long>(r.n_settled), static_cast<long long>(r.settle.steps), r.settle.seconds,
+        r.settle.contact_seconds, r.settle.gravity_seconds, r.settle.final_kinetic / r.settle.peak_kinetic,
+        r.settle.largest_overlap, r.settle.rest_overlap, r.settle.push_sweeps, r.settle.expansion,
+        r.bulk_packing_fraction, r.settle.rest_packing_fraction, static_cast<long long>(r.n_carved),
+        static_cast<long long>(r.n_first_carve), r.n_corrections, static_cast<long long>(r.n_requested),
+        r.effective_packing_fraction, clock.seconds());
   }
   static void TearDownTestSuite() {
     delete first_;
@@ -171,7 +172,8 @@ TEST_F(SettledAggregate, ABallThatDidNotComeToRestIsRefused) {
     (void)build_aggregate(*shape_, p, 7);
     FAIL() << "expected a PhysicsError";
   } catch (const PhysicsError& e) {
-    EXPECT_NE(std::string(e.what()).find("did not come to rest after 20 steps"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did not come to rest after 20 steps"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -25,7 +25,7 @@ constexpr double pi = std::numbers::pi;
 
 struct GapReport {
   double min_gap = std::numeric_limits<double>::infinity();  // over pairs closer than reach
-  std::size_t overlaps = 0;                                   // pairs with gap < 0
+  std::size_t overlaps = 0;                                  // pairs with gap < 0
 };
 
 /// Every pair within `reach` (centre distance) of the points, with the minimum image in the periodic cube
@@ -49,8 +49,11 @@ void for_each_close_pair(const std::vector<Vec3>& x, double box, double reach, P
     return std::clamp(static_cast<int>((p[a] - lo[a]) / extent[a] * side[a]), 0, side[a] - 1);
   };
   std::vector<std::vector<std::size_t>> bucket(static_cast<std::size_t>(side[0]) * side[1] * side[2]);
-  auto flat = [&](int bx, int by, int bz) { return (static_cast<std::size_t>(bz) * side[1] + by) * side[0] + bx; };
-  for (std::size_t i = 0; i < x.size(); ++i) bucket[flat(bucket_of(x[i], 0), bucket_of(x[i], 1), bucket_of(x[i], 2))].push_back(i);
+  auto flat = [&](int bx, int by, int bz) {
+    return (static_cast<std::size_t>(bz) * side[1] + by) * side[0] + bx;
+  };
+  for (std::size_t i = 0; i < x.size(); ++i)
+    bucket[flat(bucket_of(x[i], 0), bucket_of(x[i], 1), bucket_of(x[i], 2))].push_back(i);
   auto separation = [&](const Vec3& a, const Vec3& b) {
     Vec3 d = b - a;
     if (periodic)
@@ -67,8 +70,10 @@ void for_each_close_pair(const std::vector<Vec3>& x, double box, double reach, P
           int c[3] = {b[0] + dx, b[1] + dy, b[2] + dz};
           bool outside = false;
           for (int a = 0; a < 3; ++a) {
-            if (periodic) c[a] = (c[a] % side[a] + side[a]) % side[a];
-            else if (c[a] < 0 || c[a] >= side[a]) outside = true;
+            if (periodic)
+              c[a] = (c[a] % side[a] + side[a]) % side[a];
+            else if (c[a] < 0 || c[a] >= side[a])
+              outside = true;
           }
           if (outside) continue;
           const std::size_t f = flat(c[0], c[1], c[2]);
@@ -105,9 +110,9 @@ double sphere_volume(const particles::ParticleSet& p) {
 /// bonds after ten Wolde, Ruiz-Montero & Frenkel 1996). Reference values for perfect lattices:
 /// q6 = 0.575 (FCC), 0.485 (HCP); dense random packings ~0.35-0.4 locally, ~0 globally.
 struct BondOrder {
-  double mean_q6 = 0.0;              // of the particles considered
-  double global_q6 = 0.0;            // of the average q6m over all their bonds
-  double crystalline_fraction = 0.0; // >= 7 of 12 bonds with normalised q6(i).q6(j) > 0.7
+  double mean_q6 = 0.0;               // of the particles considered
+  double global_q6 = 0.0;             // of the average q6m over all their bonds
+  double crystalline_fraction = 0.0;  // >= 7 of 12 bonds with normalised q6(i).q6(j) > 0.7
 };
 
 BondOrder bond_order(const particles::ParticleSet& p, double box, const std::vector<bool>& consider) {
@@ -236,8 +241,8 @@ TEST_F(EqualSpheres, AreNotCrystallised) {
   const BondOrder order = bond_order(packing_->particles, packing_->box, all);
   std::printf("[ packing  ] q6 %.3f, global Q6 %.4f, crystalline %.4f\n", order.mean_q6, order.global_q6,
               order.crystalline_fraction);
-  EXPECT_LT(order.mean_q6, 0.45);       // FCC 0.575, HCP 0.485
-  EXPECT_LT(order.global_q6, 0.05);     // no preferred orientation of the bonds
+  EXPECT_LT(order.mean_q6, 0.45);    // FCC 0.575, HCP 0.485
+  EXPECT_LT(order.global_q6, 0.05);  // no preferred orientation of the bonds
   EXPECT_LT(order.crystalline_fraction, 0.05);
 }
 
@@ -329,10 +334,11 @@ TEST(RandomPacking, PowerLawRadiiPackDenserThanEqualOnes) {
   p.packing_fraction = 0.70;  // out of reach: run to jamming
   const auto start = std::chrono::steady_clock::now();
   const PeriodicPacking r = random_close_packing(p, 22);
-  std::printf("[ packing  ] 10^4 radii dN/dr ~ r^-3 in [0.5, 2]: jammed at phi %.4f after %ld iterations "
-              "in %.2f s\n",
-              r.packing_fraction, static_cast<long>(r.iterations),
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::printf(
+      "[ packing  ] 10^4 radii dN/dr ~ r^-3 in [0.5, 2]: jammed at phi %.4f after %ld iterations "
+      "in %.2f s\n",
+      r.packing_fraction, static_cast<long>(r.iterations),
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   EXPECT_GT(r.packing_fraction, 0.645);  // polydispersity raises random close packing (PHYSICS.md 7.1)
   expect_a_valid_packing(r, sample_radii(p.radii, p.n, 22), 0.0);
 }
@@ -378,14 +384,22 @@ TEST(RandomPacking, RejectsInvalidParameters) {
   EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.n = 20; }), 1), ConfigError);
   EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.packing_fraction = 0.75; }), 1),
                ConfigError);
-  EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.relaxation = 2.0; }), 1), ConfigError);
-  EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.contraction = 0.5; }), 1), ConfigError);
+  EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.relaxation = 2.0; }), 1),
+               ConfigError);
+  EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.contraction = 0.5; }), 1),
+               ConfigError);
   EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.density = -1.0; }), 1), ConfigError);
   EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.radii = RadiiEqual{0.0}; }), 1),
                ConfigError);
-  EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.radii = RadiiUniform{2.0, 1.0}; }), 1),
+  EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) {
+                                            p.radii = RadiiUniform{2.0, 1.0};
+                                          }),
+                                          1),
                ConfigError);
-  EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) { p.radii = RadiiList{{1.0, 2.0}}; }), 1),
+  EXPECT_THROW((void)random_close_packing(with([](RandomPacking& p) {
+                                            p.radii = RadiiList{{1.0, 2.0}};
+                                          }),
+                                          1),
                ConfigError);  // n = 1000 but two radii
 }
 
@@ -425,7 +439,8 @@ TEST_F(Carving, BallLargerThanTheBoxHasTheBulkDensityAndNoOverlaps) {
   // Copies across tile faces are the periodic images the packing was built against: still no overlaps.
   EXPECT_EQ(gaps(ball, 0.0).overlaps, 0u);
 
-  // Entirely inside = centre within R - r: the same number density over the smaller ball, N = phi (R - r)^3 / r^3.
+  // Entirely inside = centre within R - r: the same number density over the smaller ball, N = phi (R - r)^3 /
+  // r^3.
   const particles::ParticleSet whole_ball = carve_ball(r, radius, Containment::whole, centre);
   for (std::size_t i = 0; i < whole_ball.size(); ++i)
     EXPECT_LE(whole_ball.position[i].norm() + whole_ball.radius[i], radius) << i;
@@ -451,8 +466,9 @@ TEST_F(Carving, AnyRegionByPredicate) {
 }
 
 TEST_F(Carving, RejectsBadRegions) {
-  EXPECT_THROW((void)carve(*packing_, Vec3::Constant(1.0), Vec3::Zero(), [](const Vec3&, double) { return true; }),
-               std::invalid_argument);
+  EXPECT_THROW(
+      (void)carve(*packing_, Vec3::Constant(1.0), Vec3::Zero(), [](const Vec3&, double) { return true; }),
+      std::invalid_argument);
   EXPECT_THROW((void)carve_ball(*packing_, 0.0), std::invalid_argument);
   EXPECT_THROW((void)carve(*packing_, Vec3::Zero(), Vec3::Constant(1e4 * packing_->box),
                            [](const Vec3&, double) { return true; }),
@@ -467,8 +483,8 @@ TEST(RandomPackingLarge, HundredThousandEqualSpheres) {
   const auto start = std::chrono::steady_clock::now();
   const PeriodicPacking r = random_close_packing(p, 1);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("[ packing  ] 10^5 equal spheres: phi %.4f after %ld iterations in %.2f s\n", r.packing_fraction,
-              static_cast<long>(r.iterations), seconds);
+  std::printf("[ packing  ] 10^5 equal spheres: phi %.4f after %ld iterations in %.2f s\n",
+              r.packing_fraction, static_cast<long>(r.iterations), seconds);
   EXPECT_TRUE(r.reached_target);
   EXPECT_GE(r.packing_fraction, 0.62);
   EXPECT_EQ(gaps(r.particles, r.box).overlaps, 0u);

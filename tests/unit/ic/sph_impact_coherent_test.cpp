@@ -140,7 +140,6 @@ std::vector<std::size_t> rows(std::size_t first, std::size_t count) {
   return r;
 }
 
-
 const std::vector<std::size_t>& labels() {
   static const std::vector<std::size_t> label =
       testing_util::fof_labels(impact().state.position, 1.5 * impact().spacing);

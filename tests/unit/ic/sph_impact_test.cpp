@@ -60,7 +60,6 @@ std::vector<double> nearest_distances(const std::vector<Vec3>& points,
   return out;
 }
 
-
 TEST(SphImpact, SameSeedSameStateOtherSeedOtherState) {
   SphImpact p;
   p.n = 5000;

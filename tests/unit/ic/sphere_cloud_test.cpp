@@ -59,8 +59,9 @@ TEST(SphereCloud, FillsABallAtThePackingFraction) {
     for (const Vec3& x : s.position) count += x.norm() < inner;
     const double measured = static_cast<double>(count) * std::pow(p.radius / inner, 3);
     const double expected_outer = p.radius * std::cbrt(static_cast<double>(p.n) / phi);
-    std::printf("packing fraction %.2f: inside 0.8 R %.4f (%+.2f %%); cloud radius %.4f x r (n / phi)^(1/3)\n", phi,
-                measured, 100 * (measured / phi - 1), outer / expected_outer);
+    std::printf(
+        "packing fraction %.2f: inside 0.8 R %.4f (%+.2f %%); cloud radius %.4f x r (n / phi)^(1/3)\n", phi,
+        measured, 100 * (measured / phi - 1), outer / expected_outer);
     EXPECT_NEAR(measured, phi, 0.04 * phi);
     EXPECT_NEAR(outer, expected_outer, 0.05 * expected_outer);
   }
@@ -82,8 +83,10 @@ TEST(SphereCloud, VelocitiesHaveTheDispersionAndTheRotation) {
   }
   const double sigma = std::sqrt(sum2 / (3.0 * s.size()));
   mean /= static_cast<double>(s.size());
-  std::printf("velocity dispersion %.4f m/s (asked %.4f), mean %.2e m/s\n", sigma, p.velocity_dispersion, mean.norm());
-  EXPECT_NEAR(sigma, p.velocity_dispersion, 0.03 * p.velocity_dispersion);  // 9000 draws: 0.75 % standard error
+  std::printf("velocity dispersion %.4f m/s (asked %.4f), mean %.2e m/s\n", sigma, p.velocity_dispersion,
+              mean.norm());
+  EXPECT_NEAR(sigma, p.velocity_dispersion,
+              0.03 * p.velocity_dispersion);  // 9000 draws: 0.75 % standard error
   EXPECT_LT(mean.norm(), 0.1 * p.velocity_dispersion);
 }
 

@@ -67,8 +67,8 @@ Drift drift(const Totals& a, const Totals& b) {
     dp = std::max(dp, std::fabs(a.momentum[k] - b.momentum[k]));
     dl = std::max(dl, std::fabs(a.angular[k] - b.angular[k]));
   }
-  return {static_cast<double>(std::fabs(a.mass - b.mass) / a.mass), static_cast<double>(dp / a.momentum_scale),
-          static_cast<double>(dl / a.angular_scale)};
+  return {static_cast<double>(std::fabs(a.mass - b.mass) / a.mass),
+          static_cast<double>(dp / a.momentum_scale), static_cast<double>(dl / a.angular_scale)};
 }
 
 /// Overlapping pairs by brute force (no grid).
@@ -105,7 +105,8 @@ ParticleSet random_cloud(std::size_t n, double fraction, std::uint64_t seed) {
   }
   const double box = std::cbrt(volume / fraction);
   for (std::size_t i = 0; i < n; ++i) {
-    p.position[i] = Vec3(1e3, -2e3, 5e2) + Vec3(rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box));
+    p.position[i] =
+        Vec3(1e3, -2e3, 5e2) + Vec3(rng.uniform(0, box), rng.uniform(0, box), rng.uniform(0, box));
     p.mass[i] = 2.5e3 * 4.0 / 3.0 * pi * std::pow(p.radius[i], 3) * rng.uniform(0.8, 1.2);
     p.velocity[i] = random_vector(rng, 1.0);
     p.spin[i] = random_vector(rng, 1e-2);
@@ -141,14 +142,15 @@ TEST(MergePair, HandDerivedFixedDensity) {
 TEST(MergePair, OrderDoesNotMatterAndMomentaAreConserved) {
   Rng rng(5);
   for (int trial = 0; trial < 100; ++trial) {
-    Body a{rng.uniform(0.1, 10), rng.uniform(0.1, 2), random_vector(rng, 5), random_vector(rng, 3),
-           random_vector(rng, 1), Vec3::Zero()};
-    Body b{rng.uniform(0.1, 10), rng.uniform(0.1, 2), random_vector(rng, 5), random_vector(rng, 3),
-           random_vector(rng, 1), Vec3::Zero()};
+    Body a{rng.uniform(0.1, 10),  rng.uniform(0.1, 2),   random_vector(rng, 5),
+           random_vector(rng, 3), random_vector(rng, 1), Vec3::Zero()};
+    Body b{rng.uniform(0.1, 10),  rng.uniform(0.1, 2),   random_vector(rng, 5),
+           random_vector(rng, 3), random_vector(rng, 1), Vec3::Zero()};
     const Body ab = merge_pair(a, b), ba = merge_pair(b, a);
     EXPECT_NEAR((ab.spin - ba.spin).norm(), 0.0, 1e-13 * (1 + ab.spin.norm()));
     const Vec3 p = a.mass * a.velocity + b.mass * b.velocity;
-    EXPECT_NEAR((ab.mass * ab.velocity - p).norm(), 0.0, 1e-14 * (a.mass * a.velocity.norm() + b.mass * b.velocity.norm()));
+    EXPECT_NEAR((ab.mass * ab.velocity - p).norm(), 0.0,
+                1e-14 * (a.mass * a.velocity.norm() + b.mass * b.velocity.norm()));
     const auto am = [](const Body& x) {
       return Vec3(x.mass * x.position.cross(x.velocity) + 0.4 * x.mass * x.radius * x.radius * x.spin);
     };
@@ -241,9 +243,10 @@ TEST(ResolveOverlaps, RandomCloudOfTenThousand) {
   EXPECT_EQ(report.n_final, p.size());
   EXPECT_EQ(report.n_merges, 10000 - p.size());
   const Drift d = drift(before, totals(p));
-  std::printf("random cloud 1e4 (%zu overlapping pairs): %zu left after %zu merges in %.3f s; drift M %.2e P %.2e "
-              "L %.2e\n",
-              overlaps_before, p.size(), report.n_merges, report.seconds, d.mass, d.momentum, d.angular);
+  std::printf(
+      "random cloud 1e4 (%zu overlapping pairs): %zu left after %zu merges in %.3f s; drift M %.2e P %.2e "
+      "L %.2e\n",
+      overlaps_before, p.size(), report.n_merges, report.seconds, d.mass, d.momentum, d.angular);
   EXPECT_LT(d.mass, 1e-13);
   EXPECT_LT(d.momentum, 1e-13);
   EXPECT_LT(d.angular, 1e-13);
@@ -260,8 +263,9 @@ TEST(ResolveOverlaps, FiftyThousandInWellUnderASecond) {
   const MergeReport report = resolve_overlaps(p);
   const double cpu_seconds = static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC;
   const Drift d = drift(before, totals(p));
-  std::printf("random cloud 5e4: %zu left after %zu merges in %.3f s wall, %.3f s cpu; drift M %.2e P %.2e L %.2e\n",
-              p.size(), report.n_merges, report.seconds, cpu_seconds, d.mass, d.momentum, d.angular);
+  std::printf(
+      "random cloud 5e4: %zu left after %zu merges in %.3f s wall, %.3f s cpu; drift M %.2e P %.2e L %.2e\n",
+      p.size(), report.n_merges, report.seconds, cpu_seconds, d.mass, d.momentum, d.angular);
   EXPECT_LT(cpu_seconds, 1.0);  // CPU time: the wall clock of a shared machine says little
   EXPECT_LT(d.angular, 1e-13);
 }

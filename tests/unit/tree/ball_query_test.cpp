@@ -31,8 +31,8 @@ std::vector<std::uint32_t> query(const tree::Tree& t, const std::vector<Vec3>& x
 }
 
 /// Compares as sets and also checks that nothing was visited twice.
-void expect_same(std::vector<std::uint32_t> got, const std::vector<std::uint32_t>& expected, const Vec3& centre,
-                 double radius, int& failures) {
+void expect_same(std::vector<std::uint32_t> got, const std::vector<std::uint32_t>& expected,
+                 const Vec3& centre, double radius, int& failures) {
   std::sort(got.begin(), got.end());
   const bool duplicates = std::adjacent_find(got.begin(), got.end()) != got.end();
   if ((got != expected || duplicates) && ++failures <= 5)

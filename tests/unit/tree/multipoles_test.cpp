@@ -45,7 +45,8 @@ struct FieldAt {
 };
 
 /// Exact field per unit G at x from particles [first, first + count), in long double.
-FieldAt exact_field(const particles::ParticleSet& p, std::uint32_t first, std::uint32_t count, const Vec3& x) {
+FieldAt exact_field(const particles::ParticleSet& p, std::uint32_t first, std::uint32_t count,
+                    const Vec3& x) {
   long double a[3] = {0, 0, 0}, phi = 0;
   for (std::uint32_t j = first; j < first + count; ++j) {
     const Vec3 d = p.position[j] - x;
@@ -75,8 +76,12 @@ Vec3 random_direction(Rng& rng) {
 }
 
 /// sum_{n >= k} (n + 1) rho^n and sum_{n >= k} rho^n.
-double force_tail(double rho, int k) { return std::pow(rho, k) * ((k + 1) / (1 - rho) + rho / ((1 - rho) * (1 - rho))); }
-double potential_tail(double rho, int k) { return std::pow(rho, k) / (1 - rho); }
+double force_tail(double rho, int k) {
+  return std::pow(rho, k) * ((k + 1) / (1 - rho) + rho / ((1 - rho) * (1 - rho)));
+}
+double potential_tail(double rho, int k) {
+  return std::pow(rho, k) / (1 - rho);
+}
 
 /// Least-squares slope of log(y) against log(x).
 double log_slope(const std::vector<double>& x, const std::vector<double>& y) {
@@ -119,16 +124,18 @@ TEST(Multipoles, ErrorFallsWithOrderLikeRhoToTheOrderPlusOne) {
     }
     const double slope = log_slope(distances, force_error);
     const double phi_slope = log_slope(distances, potential_error);
-    std::printf("order %d: rms relative force error %.2e at 2 b_max, %.2e at 5, %.2e at 20; slope %.2f "
-                "(expected %d); potential slope %.2f\n",
-                order, force_error[0], force_error[4], force_error.back(), slope, -(order + 1), phi_slope);
+    std::printf(
+        "order %d: rms relative force error %.2e at 2 b_max, %.2e at 5, %.2e at 20; slope %.2f "
+        "(expected %d); potential slope %.2f\n",
+        order, force_error[0], force_error[4], force_error.back(), slope, -(order + 1), phi_slope);
     // The slope of log error vs log r is -(order + 1) (float coefficients: a floor far below these errors).
     EXPECT_NEAR(slope, -(order + 1), 0.5) << "order " << order;
     EXPECT_NEAR(phi_slope, -(order + 1), 0.5) << "order " << order;
     if (order > 1) {
       EXPECT_LT(slope, previous_slope - 0.5) << "order " << order << " not steeper than order " << order - 1;
       for (std::size_t k = 0; k < distances.size(); ++k)
-        EXPECT_LT(force_error[k], previous_error[k]) << "order " << order << " at " << distances[k] << " b_max";
+        EXPECT_LT(force_error[k], previous_error[k])
+            << "order " << order << " at " << distances[k] << " b_max";
     }
     previous_slope = slope;
     previous_error = force_error;

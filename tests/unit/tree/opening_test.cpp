@@ -57,10 +57,10 @@ TEST(Accept, FarCellIsAcceptedNearCellIsOpened) {
   const tree::Box box = unit_box();
   // com 3 to the left of the box face x = 0 (nearest point (0, 0.5, 0.5)).
   const Vec3 com(-3.0, 0.5, 0.5);
-  EXPECT_TRUE(tree::accept(cell_at(com, 1.0, 0.7), box, 0.0));    // r_open 1.65 < 3
-  EXPECT_FALSE(tree::accept(cell_at(com, 2.0, 0.7), box, 0.0));   // r_open 3.30 > 3
-  EXPECT_TRUE(tree::accept(cell_at(com, 2.0, 1.0), box, 0.0));    // r_open 2.31 < 3
-  EXPECT_FALSE(tree::accept(cell_at(com, 1.5, 0.5), box, 0.0));   // r_open 3.46 > 3
+  EXPECT_TRUE(tree::accept(cell_at(com, 1.0, 0.7), box, 0.0));   // r_open 1.65 < 3
+  EXPECT_FALSE(tree::accept(cell_at(com, 2.0, 0.7), box, 0.0));  // r_open 3.30 > 3
+  EXPECT_TRUE(tree::accept(cell_at(com, 2.0, 1.0), box, 0.0));   // r_open 2.31 < 3
+  EXPECT_FALSE(tree::accept(cell_at(com, 1.5, 0.5), box, 0.0));  // r_open 3.46 > 3
 }
 
 TEST(Accept, SphereTouchingTheBoxIsOpened) {
@@ -125,7 +125,8 @@ TEST(Accept, MatchesDefinitionOnRandomCells) {
     box.extend(a + Vec3(rng.uniform(0, 1), rng.uniform(0, 1), rng.uniform(0, 1)));
     const double theta = rng.uniform(0.2, 1.2);
     const Vec3 com(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5));
-    const tree::Cell c = cell_at(com, rng.uniform(0, 1.5), theta, rng.uniform() < 0.5 ? 0.0 : rng.uniform(0, 0.8));
+    const tree::Cell c =
+        cell_at(com, rng.uniform(0, 1.5), theta, rng.uniform() < 0.5 ? 0.0 : rng.uniform(0, 0.8));
     const double box_radius = rng.uniform() < 0.5 ? 0.0 : rng.uniform(0, 0.8);
     const double d = distance_to_box(box, com);
     const double reach = c.b_max + c.max_radius + box_radius;
@@ -140,8 +141,8 @@ TEST(Accept, MatchesDefinitionOnRandomCells) {
     opened_by_sphere += !sphere_misses;
     opened_by_softening += sphere_misses && !reach_cleared;
   }
-  std::printf("random cells: %d accepted, %d opened by the sphere, %d by the softening reach (of %d)\n", accepted,
-              opened_by_sphere, opened_by_softening, n);
+  std::printf("random cells: %d accepted, %d opened by the sphere, %d by the softening reach (of %d)\n",
+              accepted, opened_by_sphere, opened_by_softening, n);
   // All three outcomes were exercised.
   EXPECT_GT(accepted, n / 20);
   EXPECT_GT(opened_by_sphere, n / 20);

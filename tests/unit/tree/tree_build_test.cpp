@@ -100,8 +100,9 @@ struct CheckOptions {
 
 /// Every structural and geometric invariant of a built tree, against brute-force sums over the particles.
 /// `input` is the set before build(), `p` after.
-void check_invariants(const tree::Tree& t, const particles::ParticleSet& input, const particles::ParticleSet& p,
-                      const tree::TreeParams& params, CheckOptions options = {}) {
+void check_invariants(const tree::Tree& t, const particles::ParticleSet& input,
+                      const particles::ParticleSet& p, const tree::TreeParams& params,
+                      CheckOptions options = {}) {
   const std::size_t n = p.size();
   ASSERT_EQ(n, input.size());
   const auto& cells = t.cells();
@@ -182,7 +183,8 @@ void check_invariants(const tree::Tree& t, const particles::ParticleSet& input, 
     const double slack = 1e-12 * scale;
     report(cell.b_max >= b - slack, c, "b_max below a particle's distance from the centre of mass");
     report(cell.b_max <= cell.box.max_distance(cell.com) + slack, c, "b_max beyond the farthest box corner");
-    if (cell.is_leaf()) report(std::abs(cell.b_max - b) <= slack, c, "leaf b_max is not the largest distance");
+    if (cell.is_leaf())
+      report(std::abs(cell.b_max - b) <= slack, c, "leaf b_max is not the largest distance");
     report(std::abs(cell.r_open - expected_r_open(cell.b_max, params.theta)) <= 1e-14 * cell.r_open, c,
            "r_open != max(b_max, 2 b_max / (sqrt(3) theta))");
   }
@@ -222,7 +224,8 @@ void check_invariants(const tree::Tree& t, const particles::ParticleSet& input, 
                       (!input.has(particles::Field::spin) ||
                        (p.spin[i] == input.spin[k] && p.spin_rate[i] == input.spin_rate[k] &&
                         p.color[i] == input.color[k] && p.potential[i] == input.potential[k]));
-    if (!same && ++mismatches <= 5) ADD_FAILURE() << "row " << i << " (id " << p.id[i] << ") not moved as a whole";
+    if (!same && ++mismatches <= 5)
+      ADD_FAILURE() << "row " << i << " (id " << p.id[i] << ") not moved as a whole";
   }
   for (std::size_t k = 0; k < n; ++k)
     if (seen[k] != 1) {
@@ -232,7 +235,8 @@ void check_invariants(const tree::Tree& t, const particles::ParticleSet& input, 
 }
 
 /// Builds and checks; returns the tree.
-tree::Tree build_and_check(particles::ParticleSet& p, const tree::TreeParams& params, CheckOptions options = {}) {
+tree::Tree build_and_check(particles::ParticleSet& p, const tree::TreeParams& params,
+                           CheckOptions options = {}) {
   const particles::ParticleSet input = p;
   tree::Tree t;
   t.build(p, params);
@@ -240,7 +244,9 @@ tree::Tree build_and_check(particles::ParticleSet& p, const tree::TreeParams& pa
   return t;
 }
 
-double log2_of(std::size_t n) { return n > 1 ? std::log2(static_cast<double>(n)) : 0.0; }
+double log2_of(std::size_t n) {
+  return n > 1 ? std::log2(static_cast<double>(n)) : 0.0;
+}
 
 }  // namespace
 
@@ -383,7 +389,7 @@ TEST(TreeDegenerate, CoincidentPairs) {
   auto base = testing_support::random_ball(1000, 1.0, 1.0, 0.0, 4);
   std::vector<Vec3> x;
   for (const auto& v : base.position) x.insert(x.end(), {v, v});  // every point twice
-  x.insert(x.end(), 40, Vec3(0.1, 0.1, 0.1));                      // and one point 40 times
+  x.insert(x.end(), 40, Vec3(0.1, 0.1, 0.1));                     // and one point 40 times
   auto p = points(x);
   const tree::TreeParams params{2, 4, 0.7};
   const auto t = build_and_check(p, params, {.spatial_splits = false});
@@ -410,7 +416,8 @@ TEST(TreeDegenerate, HugeMassRatio) {
   const auto t = build_and_check(p, params);
   expect_bounded(t, p.size(), "mass ratio 1e12");
   // The centre of mass sits essentially on the heavy particle.
-  EXPECT_LT((t.root().com - p.position[std::find(p.id.begin(), p.id.end(), 17u) - p.id.begin()]).norm(), 1e-8);
+  EXPECT_LT((t.root().com - p.position[std::find(p.id.begin(), p.id.end(), 17u) - p.id.begin()]).norm(),
+            1e-8);
 }
 
 TEST(TreeDegenerate, OneParticleFarOut) {
