@@ -92,7 +92,7 @@ set_source_files_properties(src/gravity/tree_kernels_avx2.cpp PROPERTIES COMPILE
 # Only called by `gravel bench kernels` (after checking the CPU), to compare float with double.
 set_source_files_properties(src/gravity/p2p_double.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma;-fopenmp-simd")
 # contact: the SSDEM broad phase, pair loop and histories (the law itself is header-only in dem/).
-gravel_module(contact   DEPENDS gravel_tree gravel_domain gravel_particles gravel_parallel gravel_config OpenMP::OpenMP_CXX)
+gravel_module(contact   DEPENDS gravel_tree gravel_domain gravel_integrate gravel_io gravel_particles gravel_parallel gravel_config OpenMP::OpenMP_CXX)
 target_compile_options(gravel_contact PRIVATE -fno-math-errno)
 # The pair kernel once per instruction set, chosen at run time like the gravity kernels. Its branches are
 # selects: -fno-trapping-math lets the compiler evaluate both sides (we never trap on FP exceptions); it

@@ -14,6 +14,7 @@
 #include "gravel/core/timer.hpp"
 #include "gravel/domain/balancer.hpp"
 #include "gravel/ic/dense_cluster.hpp"
+#include "gravel/integrate/kick_drift.hpp"
 #include "gravel/integrate/leapfrog.hpp"
 #include "gravel/sim/forces.hpp"
 
@@ -62,16 +63,22 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
   tree.theta = 0.7, tree.order = 4;
   sim::Forces forces(run.gravity ? gravity::Solver(gravity::TreeGravity(tree))
                                  : gravity::Solver(gravity::NoGravity{}));
-  forces.enable_contacts(contact::Ssdem(c, timing));
+  const contact::Ssdem& contacts = forces.set_collisions(std::make_unique<contact::Ssdem>(c, timing));
   forces.require_fields(p);
   if (comm.size() > 1) p.require(particles::Field::work);
   domain::Balancer balancer(config::Domain{}, comm.size());
+  contact::Collisions& collisions = forces.collisions();
   std::int64_t step = 0;
-  auto sync = [&] { balancer.sync(p, comm, step); };
-  forces.prepare(p, comm, dt, sync);
+  // As Simulation::sync_domain and Simulation::step.
+  auto sync_domain = [&] {
+    if (!collisions.sync_due(p, dt, comm)) return;
+    collisions.before_sync();
+    balancer.sync(p, comm, step);
+    collisions.after_sync(p, dt, comm);
+  };
+  sync_domain();
   forces.compute(p, comm, false, 0.0);
 
-  const contact::Ssdem& contacts = *forces.contacts();
   double touching = 0.0, max_overlap = 0.0;
   contact::ContactStats start;
   Stopwatch clock;
@@ -82,11 +89,11 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
       clock.reset();
     }
     ++step;
-    forces.kick_drift(p, dt);
-    forces.prepare(p, comm, dt, sync);
+    integrate::kick_drift(p, 0.5 * dt, dt, collisions.drift_watch(p));
+    sync_domain();
     forces.compute(p, comm, false, dt);
     integrate::kick(p, 0.5 * dt);
-    contacts.check_guards(step, static_cast<double>(step) * dt);
+    collisions.check(step, static_cast<double>(step) * dt);
     if (s >= run.warmup) {
       touching += static_cast<double>(contacts.stats().touching);
       max_overlap = std::max(max_overlap, contacts.stats().overlap.value);

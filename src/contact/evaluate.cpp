@@ -211,6 +211,7 @@ void Ssdem::pair_pass(double dt) {
 }
 
 void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {
+  follow_rows(p);
   const std::size_t n = bodies_.n_local;
   Stopwatch clock;
   if (comm.size() > 1) {

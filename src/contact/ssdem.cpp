@@ -130,11 +130,8 @@ Ssdem::Ssdem(const config::Ssdem& config, const ContactTiming& timing)
       law_(make_law(config, timing.k_n)),
       boundaries_(config.walls, config.fixed) {}
 
-void Ssdem::require_fields(particles::ParticleSet& p) {
-  p.require({particles::Field::spin, particles::Field::spin_rate});
-}
-
 bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {
+  follow_rows(p);
   int due = rebuild_requested_ || !built_ || p.size() != bodies_.n_local;
   if (!due && predicted_) {
     due = due_;
@@ -161,8 +158,10 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
                     const parallel::Communicator& comm) {
   Stopwatch clock;
   // Tree order for the local particles: neighbours in space are neighbours in memory.
+  p.track_permutations(true);  // so that the contacts can follow the next reordering (follow_rows)
   local_tree_.build(p, tree::TreeParams{16, 1, 0.7});
   row_of_body_.clear();
+  rows_seen_ = p.rows_version();
   const std::size_t n = p.size();
   bodies_.n_local = n;
   bodies_.id.assign(p.id.begin(), p.id.end());
@@ -266,6 +265,7 @@ void Ssdem::build_incidence(int threads) {
 }
 
 void Ssdem::predict(const particles::ParticleSet& p, double dt) {
+  follow_rows(p);
   if (std::exchange(predicted_, false) && dt == predict_dt_) return;  // kick_drift_predict did it
   predict_dt_ = dt;
   fast_.resize(bodies_.state.size());
@@ -288,44 +288,49 @@ void Ssdem::predict(const particles::ParticleSet& p, double dt) {
   moved2_ = std::max(moved2_, moved2);
 }
 
-bool Ssdem::kick_drift_predict(particles::ParticleSet& p, double h, double dt) {
-  if (!built_ || p.size() != bodies_.n_local) return false;
+integrate::DriftWatch* Ssdem::drift_watch(const particles::ParticleSet& p) {
+  follow_rows(p);
+  if (!built_ || p.size() != bodies_.n_local) return nullptr;
+  return this;
+}
+
+void Ssdem::begin(std::size_t blocks, double, double dt) {
   predict_dt_ = dt;
   fast_.resize(bodies_.state.size());
-  const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);
-  // Plain pointers: through the members, every store into a particle would make the compiler load them
-  // again (they might alias).
-  Vec3* __restrict x = p.position.data();
-  Vec3* __restrict v = p.velocity.data();
-  Vec3* __restrict w = p.spin.data();
+  drift_tally_.assign(blocks, DriftTally{});
+}
+
+void Ssdem::seen(std::size_t block, std::size_t first, std::size_t end, const particles::ParticleSet& p) {
+  const Vec3* __restrict x = p.position.data();
+  const Vec3* __restrict v = p.velocity.data();
+  const Vec3* __restrict w = p.spin.data();
   const Vec3* __restrict a = p.acceleration.data();
   const Vec3* __restrict dw = p.spin_rate.data();
   BodyState* __restrict state = bodies_.state.data();
-  const Vec3* __restrict reference = reference_.data();
-  const double* __restrict margin = margin_.data();
-  std::uint8_t* __restrict fast = fast_.data();
-  const std::uint32_t* rows = row_of_body_.empty() ? nullptr : row_of_body_.data();
-  int any = 0, due = 0;
-  double moved2 = 0.0;
-  // As integrate::kick and drift, element by element (the same bits), then as predict and rebuild_due.
-#pragma omp parallel for schedule(static) reduction(| : any, due) reduction(max : moved2) if (n > 20000)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const std::size_t r = rows != nullptr ? rows[k] : static_cast<std::size_t>(k);
-    const Vec3 half_spin = w[r] += h * dw[r];
-    const Vec3 velocity = v[r] += h * a[r];
-    const Vec3 position = x[r] += dt * velocity;
+  DriftTally t;
+  // As predict and rebuild_due, on the block the drift has just moved.
+  for (std::size_t k = first; k < end; ++k) {
+    const std::size_t r = row(k);
     BodyState& s = state[k];
-    moved2 = std::max(moved2, (position - s.position).squaredNorm());
-    set_motion(s, position, velocity, a[r], half_spin, dw[r], dt);
-    fast[k] = is_fast(s, dt);
-    any |= fast[k];
-    due |= beyond_margin(position, reference[k], velocity, margin[k], dt);
+    t.moved2 = std::max(t.moved2, (x[r] - s.position).squaredNorm());
+    set_motion(s, x[r], v[r], a[r], w[r], dw[r], predict_dt_);
+    fast_[k] = is_fast(s, predict_dt_);
+    t.fast |= fast_[k];
+    t.due |= beyond_margin(x[r], reference_[k], v[r], margin_[k], predict_dt_);
   }
-  any_local_fast_ = any != 0;
-  moved2_ = std::max(moved2_, moved2);
-  due_ = due != 0;
+  drift_tally_[block] = t;
+}
+
+void Ssdem::end() {
+  DriftTally all;
+  for (const DriftTally& t : drift_tally_) {
+    all.fast |= t.fast, all.due |= t.due;
+    all.moved2 = std::max(all.moved2, t.moved2);
+  }
+  any_local_fast_ = all.fast != 0;
+  moved2_ = std::max(moved2_, all.moved2);
+  due_ = all.due != 0;
   predicted_ = true;
-  return true;
 }
 
 bool Ssdem::flag_fast(std::size_t begin, std::size_t end, double dt) {
@@ -339,8 +344,16 @@ bool Ssdem::flag_fast(std::size_t begin, std::size_t end, double dt) {
   return any != 0;
 }
 
-void Ssdem::particles_reordered(std::span<const std::uint32_t> original) {
-  if (!built_) return;
+void Ssdem::follow_rows(const particles::ParticleSet& p) {
+  if (!built_ || p.rows_version() == rows_seen_) return;
+  const bool one_permutation = p.rows_version() == rows_seen_ + 1 &&
+                               p.permutation_version() == p.rows_version() && p.size() == bodies_.n_local;
+  rows_seen_ = p.rows_version();
+  if (!one_permutation) {  // rows added, removed or moved twice: the list is rebuilt from the ids
+    rebuild_requested_ = true;
+    return;
+  }
+  const std::span<const std::uint32_t> original = p.last_permutation();
   std::vector<std::uint32_t> new_row(original.size());
   for (std::size_t i = 0; i < original.size(); ++i) new_row[original[i]] = static_cast<std::uint32_t>(i);
   if (row_of_body_.empty()) {

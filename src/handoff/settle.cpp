@@ -20,6 +20,7 @@
 #include "gravel/handoff/aggregate.hpp"
 #include "gravel/ic/exact_sum.hpp"
 #include "gravel/ic/sphere_cloud.hpp"
+#include "gravel/integrate/kick_drift.hpp"
 #include "gravel/integrate/leapfrog.hpp"
 #include "gravel/parallel/communicator.hpp"
 
@@ -43,8 +44,8 @@ class HeldGravity {
     params.order = 2;  // quadrupole: force errors ~1e-3, far below what moves a settling grain
     tree_.emplace(params);
   }
-  /// Adds the held (or fresh) gravitational accelerations; returns true if the tree reordered p.
-  bool add(particles::ParticleSet& p, const parallel::Communicator& comm) {
+  /// Adds the held (or fresh) gravitational accelerations; a fresh one sorts p into the tree's order.
+  void add(particles::ParticleSet& p, const parallel::Communicator& comm) {
     const bool fresh = calls_++ % kGravityEvery == 0;
     if (fresh) {
       scratch_.swap(p.acceleration);  // the contact accelerations, in the current order
@@ -55,13 +56,9 @@ class HeldGravity {
         held_[p.id[i]] = p.acceleration[i];
         p.acceleration[i] += scratch_[original[i]];
       }
-      return true;
+      return;
     }
     for (std::size_t i = 0; i < p.size(); ++i) p.acceleration[i] += held_[p.id[i]];
-    return false;
-  }
-  [[nodiscard]] const std::vector<std::uint32_t>& original_index() const {
-    return tree_->tree().original_index();
   }
 
  private:
@@ -104,19 +101,15 @@ double kinetic_energy(const particles::ParticleSet& p) {
 }
 
 /// One kick-drift-kick step (sim::kdk_step with one rank and no domain), then the drag: velocities and
-/// spins times `drag` (exp(-dt / damping time)).
+/// spins times `drag` (exp(-dt / damping time)). The contacts follow the tree's reordering by themselves.
 template <class Gravity>
 void step(particles::ParticleSet& p, contact::Ssdem& contacts, Gravity& gravity,
           const parallel::Communicator& comm, double dt, double drag, double& gravity_seconds) {
-  if (!contacts.kick_drift_predict(p, 0.5 * dt, dt)) {
-    integrate::kick(p, 0.5 * dt);
-    integrate::drift(p, dt);
-  }
-  if (contacts.rebuild_due(p, dt, comm)) contacts.rebuild(p, dt, contacts.histories(), comm);
-  contacts.predict(p, dt);  // from a_n, before evaluate overwrites it
-  contacts.evaluate(p, dt, comm);
+  integrate::kick_drift(p, 0.5 * dt, dt, contacts.drift_watch(p));
+  if (contacts.sync_due(p, dt, comm)) contacts.rebuild(p, dt, contacts.histories(), comm);
+  contacts.set_forces(p, dt, comm);
   const Stopwatch gravity_clock;
-  if (gravity.add(p, comm)) contacts.particles_reordered(gravity.original_index());  // the tree sorted them
+  gravity.add(p, comm);
   gravity_seconds += gravity_clock.seconds();
   integrate::kick(p, 0.5 * dt);
   for (auto& v : p.velocity) v *= drag;
@@ -287,9 +280,8 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
 
   // Forces at step 0 (dt = 0: the springs stay put), as the Simulation does before its first step.
   contacts.rebuild(p, dt, {}, self);
-  contacts.predict(p, 0.0);
-  contacts.evaluate(p, 0.0, self);
-  if (gravity.add(p, self)) contacts.particles_reordered(gravity.original_index());
+  contacts.set_forces(p, 0.0, self);
+  gravity.add(p, self);
 
   std::int64_t step_count = 0;
   // The drag (PHYSICS.md §7.2 settles without one; we add it so that every friction comes to rest in a

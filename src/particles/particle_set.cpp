@@ -54,6 +54,7 @@ T zero_value() {
 }  // namespace
 
 void ParticleSet::resize(std::size_t n) {
+  ++rows_version_;
   for_each_column([n](const ColumnInfo&, auto& column) {
     using T = typename std::decay_t<decltype(column)>::value_type;
     column.resize(n, zero_value<T>());
@@ -88,13 +89,26 @@ void permute_columns(ParticleSet& p, std::span<const Index> order) {
 }  // namespace
 
 void ParticleSet::permute(std::span<const std::size_t> order) {
+  const bool all = order.size() == size();
   permute_columns(*this, order);
+  ++rows_version_;
+  if (track_permutations_ && all) {
+    last_permutation_.assign(order.begin(), order.end());
+    permutation_version_ = rows_version_;
+  }
 }
 void ParticleSet::permute(std::span<const std::uint32_t> order) {
+  const bool all = order.size() == size();
   permute_columns(*this, order);
+  ++rows_version_;
+  if (track_permutations_ && all) {
+    last_permutation_.assign(order.begin(), order.end());
+    permutation_version_ = rows_version_;
+  }
 }
 
 void ParticleSet::append(const ParticleSet& other, std::size_t i) {
+  ++rows_version_;
   id.push_back(other.id[i]);
   mass.push_back(other.mass[i]);
   radius.push_back(other.radius[i]);

@@ -49,8 +49,9 @@ HeadOnResult head_on_collision(const HeadOnCase& c) {
   const Vec3 momentum_before = 2.0 * p.velocity[0] + 3.0 * p.velocity[1];
 
   Forces forces{gravity::NoGravity{}};
-  forces.enable_contacts(contact::Ssdem(law, contact::contact_timing(law, p, self)));
-  forces.prepare(p, self, dt, [] {});
+  contact::Collisions& contacts =
+      forces.set_collisions(std::make_unique<contact::Ssdem>(law, contact::contact_timing(law, p, self)));
+  contacts.after_sync(p, dt, self);  // the pair list, before the forces at step 0
   forces.compute(p, self, false, 0.0);
   HeadOnResult r;
   r.dt = dt;

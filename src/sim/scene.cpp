@@ -2,6 +2,7 @@
 
 #include <variant>
 
+#include "gravel/contact/collisions.hpp"
 #include "gravel/core/constants.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/core/units.hpp"
@@ -50,22 +51,7 @@ std::vector<std::string> describe_modules(const config::Config& c) {
   out.push_back(std::string("integrator: leapfrog kick-drift-kick with spins, fixed dt = ") +
                 (c.run.dt_auto ? "auto (contact duration / contacts.ssdem.steps_per_contact)"
                                : units::format_time(c.run.dt)));
-  if (const auto* s = std::get_if<config::Ssdem>(&c.contacts)) {
-    std::string law =
-        "contacts: SSDEM soft spheres (Hooke spring + dashpot, eps_n = " + format_double(s->eps_n);
-    if (s->mu_s > 0)
-      law += std::string("; tangential spring, mu_s = ") + format_double(s->mu_s) + ", slip rule " +
-             (s->cundall_strack ? "Cundall-Strack" : "pkdgrav");
-    if (s->mu_r > 0) law += "; rolling mu_r = " + format_double(s->mu_r);
-    if (s->mu_t > 0 && s->mu_s > 0) law += "; twisting mu_t = " + format_double(s->mu_t);
-    if (s->mu_r > 0 || s->mu_t > 0 || s->cohesion > 0) law += ", beta = " + format_double(s->beta);
-    if (s->cohesion > 0) law += "; cohesion " + format_double(s->cohesion) + " Pa";
-    law += ")";
-    if (!s->walls.empty() || !s->fixed.empty())
-      law += ", " + std::to_string(s->walls.size()) + " wall(s), " + std::to_string(s->fixed.size()) +
-             " fixed sphere(s)";
-    out.push_back(law);
-  }
+  out.push_back(contact::describe(c.contacts));
   if (c.uniform_gravity != std::array<double, 3>{0, 0, 0})
     out.push_back("uniform gravity: (" + format_double(c.uniform_gravity[0]) + ", " +
                   format_double(c.uniform_gravity[1]) + ", " + format_double(c.uniform_gravity[2]) +
@@ -91,7 +77,7 @@ std::vector<std::string> describe_modules(const config::Config& c) {
   // The fields exactly as the run will allocate them.
   particles::ParticleSet probe;
   Forces(solver).require_fields(probe);
-  if (std::holds_alternative<config::Ssdem>(c.contacts)) contact::Ssdem::require_fields(probe);
+  probe.require(contact::fields_of(c.contacts));
   // The handoff's particles carry their material and the SPH group they came from.
   if (std::holds_alternative<config::FromHandoff>(c.initial))
     probe.require({particles::Field::spin, particles::Field::color, particles::Field::origin});

@@ -8,6 +8,7 @@
 
 #include "gravel/analysis/finite_check.hpp"
 #include "gravel/core/units.hpp"
+#include "gravel/integrate/kick_drift.hpp"
 #include "gravel/integrate/leapfrog.hpp"
 #include "gravel/sim/stop_signal.hpp"
 
@@ -47,31 +48,36 @@ Simulation::Simulation(config::Config config, const parallel::Communicator& comm
       progress_(progress_enabled(config_.diagnostics, comm.is_root())) {}
 
 void Simulation::step() {
+  const double dt = clock_.dt;
   Clock next = clock_;
   next.advance();
-  {
-    auto t = timers_.scope("integrate");
-    forces_.kick_drift(particles_, clock_.dt);
-  }
-  {
-    auto t = timers_.scope("domain");
-    forces_.prepare(particles_, comm_, clock_.dt, [&] { balancer_.sync(particles_, comm_, next.step); });
-  }
-  {
-    auto t = timers_.scope("forces");
-    forces_.compute(particles_, comm_, potential_wanted(next), clock_.dt);
-  }
-  if (const contact::Ssdem* contacts = forces_.contacts()) {
-    contacts->check_guards(next.step, next.time);
-    dissipated_energy_ += contacts->stats().dissipated;
-    largest_overlap_ = std::max(largest_overlap_, contacts->stats().overlap,
-                                [](const auto& a, const auto& b) { return a.value < b.value; });
-  }
-  {
-    auto t = timers_.scope("integrate");
-    integrate::kick(particles_, 0.5 * clock_.dt);
-  }
+  contact::Collisions& collisions = forces_.collisions();
+  const auto timed = [&](const char* phase, auto&& work) {
+    auto t = timers_.scope(phase);
+    work();
+  };
+  // Kick and drift in one pass, the collision model watching (the contacts predict and test margins).
+  timed("integrate",
+        [&] { integrate::kick_drift(particles_, 0.5 * dt, dt, collisions.drift_watch(particles_)); });
+  timed("domain", [&] { sync_domain(next.step, dt); });
+  timed("forces", [&] { forces_.compute(particles_, comm_, potential_wanted(next), dt); });
+  timed("integrate", [&] { integrate::kick(particles_, 0.5 * dt); });
   clock_ = next;
+  diagnose();
+}
+
+void Simulation::diagnose() {
+  forces_.collisions().check(clock_.step, clock_.time);
+  dissipated_energy_ += forces_.collisions().tally().dissipated;
+  analysis::require_finite(particles_, comm_, clock_.step, clock_.time);
+}
+
+void Simulation::sync_domain(std::int64_t step, double dt) {
+  contact::Collisions& collisions = forces_.collisions();
+  if (!collisions.sync_due(particles_, dt, comm_)) return;
+  collisions.before_sync();
+  balancer_.sync(particles_, comm_, step);
+  collisions.after_sync(particles_, dt, comm_);
 }
 
 bool Simulation::report_due(const Clock& c) const {
@@ -90,7 +96,6 @@ Outcome Simulation::run() {
   while (!run_complete(clock_, config_.run)) {
     step();
     ++steps_since_report_;
-    analysis::require_finite(particles_, comm_, clock_.step, clock_.time);
 
     const bool final = run_complete(clock_, config_.run);
     const bool snapshot = output_.snapshot_due(clock_, final);
@@ -142,7 +147,7 @@ Outcome Simulation::run() {
 analysis::EnergyBudget Simulation::measure_budget() const {
   analysis::EnergyBudget b = analysis::measure(particles_, comm_);
   b.external = -forces_.uniform_gravity().dot(b.mass * b.centre_of_mass);
-  if (const contact::Ssdem* contacts = forces_.contacts()) b.contact = contacts->stats().stored;
+  b.contact = forces_.collisions().tally().stored;
   return b;
 }
 

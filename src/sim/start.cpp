@@ -1,7 +1,6 @@
 // Simulation::start — the state at the first step: fresh from [initial], or from a checkpoint.
 #include <variant>
 
-#include "contact_checkpoint.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/core/units.hpp"
@@ -96,7 +95,7 @@ void Simulation::start_fresh(bool overwrite) {
   carry_the_same_fields(particles_, comm_);
   clock_.step = 0;
   clock_.dt = config_.run.dt;
-  setup_contacts(std::nullopt);      // may refuse the step: before anything is written
+  setup_collisions(std::nullopt);    // may refuse the step: before anything is written
   output_.prepare_fresh(overwrite);  // only now: a bad input leaves no output folder behind
   log_.tee_to(output_.dir() + "/log.txt");
   require_fields();
@@ -106,16 +105,12 @@ void Simulation::start_fresh(bool overwrite) {
             std::to_string(comm_.size()) + " rank(s)");
   for (const auto& line : describe_modules(config_)) log_.info("  " + line);
   if (!handoff_summary.empty()) log_.info("  " + handoff_summary);
-  if (const contact::Ssdem* contacts = forces_.contacts()) {
-    const auto& t = contacts->timing();
-    log_.info("  contacts: k_n = " + format_double(t.k_n) + " N/m, contact duration " +
-              units::format_time(t.duration) + ", dt = " + units::format_time(clock_.dt) + " (" +
-              format_double(t.duration / clock_.dt) + " steps per contact)");
-  }
+  if (const std::string line = forces_.collisions().describe_step(clock_.dt); !line.empty())
+    log_.info("  " + line);
 
-  forces_.prepare(particles_, comm_, clock_.dt, [&] { balancer_.sync(particles_, comm_, 0); });
+  sync_domain(0, clock_.dt);
   forces_.compute(particles_, comm_, true, 0.0);
-  if (const contact::Ssdem* contacts = forces_.contacts()) contacts->check_guards(0, clock_.time);
+  forces_.collisions().check(0, clock_.time);
   const auto budget = measure_budget();
   initial_energy_ = budget.total();
   initial_angular_momentum_ = analysis::angular_momentum_about_com(budget);
@@ -159,8 +154,8 @@ void Simulation::start_from_checkpoint(const std::string& which) {
     balancer_.restore(domain::Decomposition::deserialise(flat, comm_.size()), last_rebalance);
   }
   clock_ = Clock{s.step, s.time, config_.run.dt};
-  setup_contacts(s.dt);
-  if (contact::Ssdem* contacts = forces_.contacts()) contacts->seed(contact_entries(checkpoint.extras, path));
+  setup_collisions(s.dt);
+  forces_.collisions().restore(checkpoint.extras, path);
   rng_.set_state(s.rng_state);
   dissipated_energy_ = s.dissipated_energy;
   initial_energy_ = s.initial_energy;
@@ -178,24 +173,10 @@ void Simulation::start_from_checkpoint(const std::string& which) {
               units::format_time(s.dt) + "; continuing with run.dt (the continuation is not bit-identical)");
 }
 
-void Simulation::setup_contacts(std::optional<double> checkpoint_dt) {
-  const auto* c = std::get_if<config::Ssdem>(&config_.contacts);
-  if (!c) return;
-  const contact::ContactTiming timing = contact::contact_timing(*c, particles_, comm_);
-  if (config_.run.dt_auto) {
-    // A restart keeps the step the run was using (the same particles give the same step anyway).
-    clock_.dt = checkpoint_dt ? *checkpoint_dt : timing.max_dt;
-  } else if (clock_.dt > timing.max_dt * (1.0 + 1e-12)) {
-    throw ConfigError(config_.file + ": run.dt = " + units::format_time(clock_.dt) +
-                      " is too large for the contacts: their duration is " +
-                      units::format_time(timing.duration) + " (k_n = " + format_double(timing.k_n) +
-                      " N/m, lightest particle " + format_double(timing.smallest_mass) +
-                      " kg), so contacts.ssdem.steps_per_contact = " + format_double(c->steps_per_contact) +
-                      " allows at most dt = " + units::format_time(timing.max_dt) +
-                      " (or set run.dt = \"auto\").");
-  }
-  forces_.enable_contacts(contact::Ssdem(*c, timing));
-  forces_.contacts()->set_reproducible(config_.domain.reproducible);
+void Simulation::setup_collisions(std::optional<double> checkpoint_dt) {
+  contact::Collisions& collisions =
+      forces_.set_collisions(contact::make_collisions(config_, particles_, comm_));
+  clock_.dt = collisions.choose_step(clock_.dt, config_.run.dt_auto, checkpoint_dt, config_.file);
 }
 
 std::string Simulation::write_checkpoint(const char* why) {
@@ -215,12 +196,7 @@ std::string Simulation::write_checkpoint(const char* why) {
   io::NamedArray decomposition{kDecomposition, "", 1, std::vector<double>{}};
   if (comm_.is_root()) decomposition.values = balancer_.decomposition().serialise();
   std::vector<io::NamedArray> extras = {decomposition};
-  if (contact::Ssdem* contacts = forces_.contacts()) {
-    for (auto& a : contact_arrays(contacts->histories())) extras.push_back(std::move(a));
-    // The continuation rebuilds its pair list from these histories at its first step; so does this run,
-    // so that both go on bit-identically.
-    contacts->request_rebuild();
-  }
+  for (auto& a : forces_.collisions().checkpoint_arrays()) extras.push_back(std::move(a));
   const std::string path = output_.checkpoints().write(particles_, s, extras, comm_);
   since_checkpoint_.reset();
   progress_.clear();

@@ -264,7 +264,7 @@ TEST(SsdemExtreme, PileTenThousandTimesStifferConservesEnergyWithTheAutomaticSte
   while (s.t < t_end) {
     s.step();
     ++steps;
-    s.forces->contacts()->check_guards(steps, s.t);
+    s.contacts->check_guards(steps, s.t);
     ledger.after_step(s);
     largest_overlap = std::max(largest_overlap, s.stats().overlap.value);
     most_contacts = std::max(most_contacts, s.stats().touching);
@@ -326,7 +326,7 @@ TEST(SsdemExtreme, SmallSpheresRestOnAHundredTimesLargerOneAtTheStaticOverlaps) 
       static_cast<int>(4000.0 * s.timing.duration / s.dt);  // 4000 small-pair contact durations
   for (int step = 1; step <= n_steps; ++step) {
     s.step();
-    s.forces->contacts()->check_guards(step, s.t);
+    s.contacts->check_guards(step, s.t);
     ledger.after_step(s);
   }
   ASSERT_TRUE(all_finite(s.p));
@@ -446,7 +446,7 @@ Shot fire(double max_speed, double run_time_factor, double steps_per_contact = 3
       before = after;
       ledger.after_step(s);
       shot.largest_overlap = std::max(shot.largest_overlap, s.stats().overlap.value);
-      s.forces->contacts()->check_guards(shot.steps, s.t);  // as Simulation::step
+      s.contacts->check_guards(shot.steps, s.t);  // as Simulation::step
     }
   } catch (const PhysicsError& e) {
     shot.stopped = e.what();

@@ -109,7 +109,7 @@ Settled settle(std::int64_t n, std::int64_t max_steps, double fraction) {
     const bool sample = step % kSampleEvery == 0;
     sim::kdk_step(s.p, *s.forces, s.self, s.dt, sample);
     s.t += s.dt;
-    s.forces->contacts()->check_guards(step, s.t);  // as the Simulation does: throws on a runaway overlap
+    s.contacts->check_guards(step, s.t);  // as the Simulation does: throws on a runaway overlap
     dissipated += s.stats().dissipated;
     out.largest_overlap = std::max(out.largest_overlap, s.stats().overlap.value);
     const double k = kinetic_energy(s.p);

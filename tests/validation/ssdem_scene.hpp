@@ -26,9 +26,9 @@ class Scene {
     timing = contact::contact_timing(c, p, self);
     dt = timing.max_dt;
     forces = std::make_unique<sim::Forces>(std::move(solver), gravity);
-    forces->enable_contacts(contact::Ssdem(c, timing));
+    contacts = &forces->set_collisions(std::make_unique<contact::Ssdem>(c, timing));
     forces->require_fields(p);
-    forces->prepare(p, self, dt, [] {});
+    contacts->after_sync(p, dt, self);  // the pair list, before the forces at step 0
     forces->compute(p, self, false, 0.0);
   }
 
@@ -36,12 +36,13 @@ class Scene {
     sim::kdk_step(p, *forces, self, dt, false);
     t += dt;
   }
-  [[nodiscard]] const contact::ContactStats& stats() const { return forces->contacts()->stats(); }
+  [[nodiscard]] const contact::ContactStats& stats() const { return contacts->stats(); }
 
   parallel::Communicator self{MPI_COMM_SELF};
   particles::ParticleSet p;
   contact::ContactTiming timing;
   std::unique_ptr<sim::Forces> forces;
+  contact::Ssdem* contacts = nullptr;  // owned by forces
   double dt = 0.0;
   double t = 0.0;
 };

@@ -1,6 +1,7 @@
 // contact: the SSDEM module (PHYSICS.md §2) — owns the pair list, the ghosts of other ranks and the contact
 // histories; each step evaluates every contact once and adds the forces to the accelerations and the
-// torques to the spin rates. Only constructed when [contacts] model = "ssdem".
+// torques to the spin rates. Only constructed when [contacts] model = "ssdem"; the step drives it through
+// the Collisions interface (collisions.hpp).
 #pragma once
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include "gravel/config/config.hpp"
 #include "gravel/contact/bodies.hpp"
 #include "gravel/contact/boundaries.hpp"
+#include "gravel/contact/collisions.hpp"
 #include "gravel/contact/pair_list.hpp"
 #include "gravel/dem/law.hpp"
 #include "gravel/domain/ghosts.hpp"
@@ -21,13 +23,6 @@
 #include "gravel/tree/tree.hpp"
 
 namespace gravel::contact {
-
-/// The pair with the largest value of some measure (overlap, closing speed), on all ranks.
-struct Worst {
-  double value = 0.0;  // relative measure (0: none)
-  std::uint64_t id_a = 0, id_b = 0;
-  double detail = 0.0;  // the absolute size behind it [m]
-};
 
 /// What the contact pass did — for the log, the guards and the benchmarks. Counts and energies are totals
 /// over all ranks; the times are this rank's, accumulated since the start.
@@ -78,12 +73,40 @@ struct PairResults {
   [[nodiscard]] const double* operator[](std::size_t k) const { return records.data() + k * kDoubles; }
 };
 
-class Ssdem {
+class Ssdem final : public Collisions, private integrate::DriftWatch {
  public:
   Ssdem(const config::Ssdem& config, const ContactTiming& timing);
 
   /// Spins and spin rates: contacts apply torques.
   static void require_fields(particles::ParticleSet& p);
+
+  // The Collisions interface, for the step (collisions.hpp); built on the calls below.
+  [[nodiscard]] std::vector<particles::Field> fields() const override;
+  [[nodiscard]] double choose_step(double dt, bool automatic, std::optional<double> checkpoint_dt,
+                                   const std::string& file) const override;
+  [[nodiscard]] std::string describe_step(double dt) const override;
+  /// This module, when the pair list holds exactly the local particles: the drift then also does what
+  /// predict(p, dt) and rebuild_due's test of the margins would (the same bits; they use it).
+  [[nodiscard]] integrate::DriftWatch* drift_watch(const particles::ParticleSet& p) override;
+  [[nodiscard]] bool sync_due(const particles::ParticleSet& p, double dt,
+                              const parallel::Communicator& comm) override {
+    return rebuild_due(p, dt, comm);
+  }
+  void before_sync() override { carried_ = histories(); }
+  void after_sync(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override {
+    rebuild(p, dt, std::move(carried_), comm);
+  }
+  void set_forces(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override {
+    predict(p, dt);         // from a_n, before evaluate overwrites it
+    evaluate(p, dt, comm);  // sets a and dw/dt: no pass that zeroes them first
+  }
+  void check(std::int64_t step, double time) const override { check_guards(step, time); }
+  [[nodiscard]] CollisionTally tally() const override {
+    return {stats_.dissipated, stats_.stored, stats_.overlap};
+  }
+  /// The histories (ids, springs); and a rebuild at the next step, as the continuation will do.
+  [[nodiscard]] std::vector<io::NamedArray> checkpoint_arrays() override;
+  void restore(const std::vector<io::NamedArray>& extras, const std::string& path) override;
 
   /// Collective: whether the pair list must be rebuilt before the contacts at the current positions can
   /// be evaluated — never built, a rebuild asked for, or a body moved (with this step to come) beyond its
@@ -105,11 +128,6 @@ class Ssdem {
   /// §1: the velocities are v_{n+1/2}, the accelerations still a_n). Call before evaluate() overwrites
   /// the accelerations.
   void predict(const particles::ParticleSet& p, double dt);
-  /// The first half of a step in one pass over the local particles: the half kick v += h a, w += h dw/dt,
-  /// the drift x += dt v, and then what predict(p, dt) and rebuild_due's test of the margins would find
-  /// (the same bits as the four passes; the next rebuild_due and predict use them). Does nothing and
-  /// returns false unless the pair list holds exactly the local particles (then kick and drift apart).
-  bool kick_drift_predict(particles::ParticleSet& p, double h, double dt);
   /// Collective: evaluates every contact at the current positions (after predict()) and sets the
   /// accelerations to force / m and the spin rates to torque / I (I = 2/5 m R^2), overwriting them: the
   /// other forces add theirs afterwards, and no pass has to zero them first. dt = 0 (the force evaluation
@@ -118,8 +136,6 @@ class Ssdem {
   /// Throws PhysicsError (the same on every rank) if the last evaluate() found an overlap above
   /// kOverlapError of the smaller radius or a pair about to pass through each other.
   void check_guards(std::int64_t step, double time) const;
-  /// The local particles were reordered by someone else (tree gravity): new row i was row original[i].
-  void particles_reordered(std::span<const std::uint32_t> original);
 
   [[nodiscard]] const ContactStats& stats() const { return stats_; }
   [[nodiscard]] const ContactTiming& timing() const { return timing_; }
@@ -144,6 +160,15 @@ class Ssdem {
   void set_reproducible(bool on) { reproducible_ = on; }
 
  private:
+  // integrate::DriftWatch: the drift's pass also predicts, and tests the margins.
+  [[nodiscard]] std::span<const std::uint32_t> rows() const override { return row_of_body_; }
+  void begin(std::size_t blocks, double h, double dt) override;
+  void seen(std::size_t block, std::size_t first, std::size_t end, const particles::ParticleSet& p) override;
+  void end() override;
+  /// Follows a reordering of the local particles by someone else (a tree build: ParticleSet's row
+  /// bookkeeping); if the rows changed otherwise, asks for a rebuild.
+  void follow_rows(const particles::ParticleSet& p);
+
   /// The narrow phase, the law for every touching pair and the sums per body (evaluate.cpp).
   void pair_pass(double dt);
   /// For `threads` threads sharing the sweep: which sides of the pairs are deferred (pair_shared_: the
@@ -194,8 +219,15 @@ class Ssdem {
   std::vector<double> margin_;              // per body: how far it may move before the list is rebuilt [m]
   std::vector<Vec3> reference_;             // per local body: position at the rebuild
   std::vector<std::uint32_t> row_of_body_;  // local body -> particle row (empty: the identity)
-  HugeVector<Load> loads_;                  // per body (ghosts too), this step; zero between evaluates,
-                                            // which zero them as they read them
+  std::uint64_t rows_seen_ = 0;             // the particles' rows_version() that row_of_body_ matches
+  struct DriftTally {
+    int fast = 0, due = 0;
+    double moved2 = 0.0;
+  };
+  std::vector<DriftTally> drift_tally_;  // per block of the drift's pass
+  std::vector<Entry> carried_;           // the histories carried through a domain sync
+  HugeVector<Load> loads_;               // per body (ghosts too), this step; zero between evaluates,
+                                         // which zero them as they read them
   /// Per local body, from the last rebuild: 1 / m and 1 / I (I = 2/5 m R^2), which turn its load into
   /// accelerations. Apart from the bodies, whose second line evaluate would otherwise read for them alone.
   struct Inverse {

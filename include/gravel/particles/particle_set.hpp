@@ -80,6 +80,16 @@ class ParticleSet {
   /// Removes the particles whose `remove[i]` is true, keeping the order of the rest.
   void erase_if(std::span<const std::uint8_t> remove);
 
+  /// For a module that keeps row numbers from one step to the next (the contacts' pair list): every change
+  /// of the rows (resize, permute, append, erase_if) advances rows_version(). While tracking is on, a
+  /// permute of all the rows also keeps its order: after it, last_permutation() is valid exactly when
+  /// permutation_version() == rows_version(), and new row i is the old row last_permutation()[i].
+  /// Whoever reorders the particles (a tree build) thus tells nobody; the others follow.
+  [[nodiscard]] std::uint64_t rows_version() const { return rows_version_; }
+  [[nodiscard]] std::uint64_t permutation_version() const { return permutation_version_; }
+  [[nodiscard]] std::span<const std::uint32_t> last_permutation() const { return last_permutation_; }
+  void track_permutations(bool on) { track_permutations_ = on; }
+
   /// Calls visit(const ColumnInfo&, std::vector<T>&) for every allocated column, always in the same
   /// order: the single list that resize, permute, MPI migration and file I/O all follow.
   template <class Visitor>
@@ -110,6 +120,10 @@ class ParticleSet {
 
  private:
   std::array<bool, static_cast<std::size_t>(Field::count_)> enabled_{};
+  std::uint64_t rows_version_ = 0;
+  std::uint64_t permutation_version_ = 0;
+  bool track_permutations_ = false;
+  std::vector<std::uint32_t> last_permutation_;
 };
 
 }  // namespace gravel::particles

@@ -39,7 +39,7 @@ class Simulation {
   /// diagnostics as configured. After a signal, a checkpoint has been written.
   Outcome run();
 
-  /// One kick-drift-kick step (PHYSICS.md §1).
+  /// One kick-drift-kick step (PHYSICS.md §1): kick and drift, domain sync, forces, kick, diagnostics.
   void step();
 
   [[nodiscard]] const particles::ParticleSet& particles() const { return particles_; }
@@ -56,9 +56,15 @@ class Simulation {
   void report(const analysis::EnergyBudget& budget);
   /// Collective: the energy budget with the uniform field's potential and the contact springs' energy.
   [[nodiscard]] analysis::EnergyBudget measure_budget() const;
-  /// Collective, before the first force evaluation: builds the contact module if the config asks for one,
-  /// and checks or chooses the step. `checkpoint_dt`: the step a restarted run was using.
-  void setup_contacts(std::optional<double> checkpoint_dt);
+  /// Collective, after a step: the collision model's guards, the dissipated energy, and the NaN check (which
+  /// stops the run naming the step, the time and the particle).
+  void diagnose();
+  /// Collective, after the drift: the domain sync, when the collision model asks for it (with contacts,
+  /// only when the pair list is rebuilt), with the model's state carried through it.
+  void sync_domain(std::int64_t step, double dt);
+  /// Collective, before the first force evaluation: builds the collision model the config asks for, and
+  /// checks or chooses the step. `checkpoint_dt`: the step a restarted run was using.
+  void setup_collisions(std::optional<double> checkpoint_dt);
   /// Fields every run needs beyond those of the force modules.
   void require_fields();
   std::string write_checkpoint(const char* why);
@@ -78,7 +84,6 @@ class Simulation {
   double initial_energy_ = 0.0;
   Vec3 initial_angular_momentum_ = Vec3::Zero();
   double dissipated_energy_ = 0.0;
-  contact::Worst largest_overlap_;  // since the last report
   // Wall-clock bookkeeping for the log.
   Stopwatch since_report_;
   std::int64_t steps_since_report_ = 0;

@@ -1,6 +1,7 @@
-// A step with contacts opens with one pass over the particles (Ssdem::kick_drift_predict): the half kick,
-// the drift, the predicted velocities and the margin test of the pair list. It must give the bits of the
-// separate passes it replaces, through rebuilds, step after step.
+// A step with contacts opens with one pass over the particles (integrate::kick_drift watched by the
+// contacts): the half kick, the drift, the predicted velocities and the margin test of the pair list. It
+// must give the bits of the separate passes it replaces, through rebuilds, step after step. And the
+// contacts follow a reordering of the particles by someone else (a tree build) without being told.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -8,6 +9,8 @@
 
 #include "contact_scenes.hpp"
 #include "gravel/contact/ssdem.hpp"
+#include "gravel/core/rng.hpp"
+#include "gravel/integrate/kick_drift.hpp"
 
 namespace gravel::contact {
 namespace {
@@ -52,7 +55,8 @@ TEST(KickDriftPredict, GivesTheBitsOfTheSeparatePasses) {
     half_kick(p, h);
     drift(p, dt);
     finish_step(separate, p);
-    if (fused.kick_drift_predict(q, h, dt)) {
+    if (integrate::DriftWatch* watch = fused.drift_watch(q)) {
+      integrate::kick_drift(q, h, dt, watch);
       ++fused_steps;
     } else {
       half_kick(q, h);
@@ -72,6 +76,49 @@ TEST(KickDriftPredict, GivesTheBitsOfTheSeparatePasses) {
               static_cast<unsigned long long>(fused.stats().touching));
   EXPECT_EQ(fused_steps, steps) << "the list holds the particles after the first build: every step fuses";
   EXPECT_GE(fused.stats().rebuilds, 3u) << "the margin test must have called for rebuilds, or it is untested";
+}
+
+/// Each column of `x` in the order of increasing id.
+std::vector<Vec3> by_id(const std::vector<Vec3>& column, const particles::ParticleSet& x) {
+  std::vector<Vec3> out(column.size());
+  for (std::size_t i = 0; i < x.size(); ++i) out[x.id[i]] = column[i];
+  return out;
+}
+
+TEST(KickDriftPredict, FollowsAReorderingOfTheParticles) {
+  particles::ParticleSet p = test::pressed_cluster(2000, 1000, 11, 0.985);
+  particles::ParticleSet q = p;
+  parallel::Communicator self(MPI_COMM_SELF);
+  const config::Ssdem law = test::all_slots_law();
+  Ssdem still(law, contact_timing(law, p, self)), shuffled(law, contact_timing(law, q, self));
+  // Sums by partner id: the forces do not depend on the rows' order, so after a rebuild too the two runs
+  // may be compared bit for bit.
+  still.set_reproducible(true), shuffled.set_reproducible(true);
+  const double dt = still.timing().max_dt, h = 0.5 * dt;
+  Rng rng(5);
+  for (int step = 0; step < 80; ++step) {
+    for (auto [s, x] : {std::pair{&still, &p}, std::pair{&shuffled, &q}}) {
+      integrate::kick_drift(*x, h, dt, s->drift_watch(*x));
+      if (s->sync_due(*x, dt, self)) s->rebuild(*x, dt, s->histories(), self);
+      s->set_forces(*x, step == 0 ? 0.0 : dt, self);
+      half_kick(*x, h);
+    }
+    // Someone else (as a tree build would) puts q's particles in another order, and says nothing.
+    std::vector<std::uint32_t> order(q.size());
+    for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+    for (std::size_t i = order.size() - 1; i > 0; --i)
+      std::swap(order[i],
+                order[static_cast<std::size_t>(rng.uniform() * static_cast<double>(i + 1)) % (i + 1)]);
+    q.permute(order);
+    ASSERT_TRUE(same_bits(by_id(p.position, p), by_id(q.position, q))) << "positions differ at step " << step;
+    ASSERT_TRUE(same_bits(by_id(p.velocity, p), by_id(q.velocity, q)))
+        << "velocities differ at step " << step;
+    ASSERT_TRUE(same_bits(by_id(p.spin, p), by_id(q.spin, q))) << "spins differ at step " << step;
+    ASSERT_EQ(still.stats().touching, shuffled.stats().touching) << "step " << step;
+  }
+  // Followed, not rebuilt: a lost reordering would show as extra rebuilds.
+  EXPECT_EQ(still.stats().rebuilds, shuffled.stats().rebuilds);
+  EXPECT_GE(still.stats().rebuilds, 2u);
 }
 
 }  // namespace

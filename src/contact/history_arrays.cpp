@@ -1,15 +1,15 @@
-#include "contact_checkpoint.hpp"
+#include "history_arrays.hpp"
 
 #include "gravel/core/error.hpp"
 
-namespace gravel::sim {
+namespace gravel::contact {
 
-std::vector<io::NamedArray> contact_arrays(const std::vector<contact::Entry>& entries) {
+std::vector<io::NamedArray> history_arrays(const std::vector<Entry>& entries) {
   std::vector<std::uint64_t> ids;
   std::vector<double> springs;
   ids.reserve(3 * entries.size());
   springs.reserve(11 * entries.size());
-  for (const contact::Entry& e : entries) {
+  for (const Entry& e : entries) {
     const dem::History& h = e.history;
     ids.insert(ids.end(), {e.id_a, e.id_b, h.age});
     springs.insert(springs.end(), {h.shear.x(), h.shear.y(), h.shear.z(), h.normal_old.x(), h.normal_old.y(),
@@ -19,8 +19,7 @@ std::vector<io::NamedArray> contact_arrays(const std::vector<contact::Entry>& en
           io::NamedArray{kContactSprings, "", 11, std::move(springs)}};
 }
 
-std::vector<contact::Entry> contact_entries(const std::vector<io::NamedArray>& extras,
-                                            const std::string& path) {
+std::vector<Entry> histories_of(const std::vector<io::NamedArray>& extras, const std::string& path) {
   const std::vector<std::uint64_t>* ids = nullptr;
   const std::vector<double>* springs = nullptr;
   for (const auto& e : extras) {
@@ -32,11 +31,11 @@ std::vector<contact::Entry> contact_entries(const std::vector<io::NamedArray>& e
   if (!ids || !springs || ids->size() / 3 != springs->size() / 11)
     throw IoError(path + ": checkpoint contact histories are incomplete (" + kContactIds + " and " +
                   kContactSprings + " must have the same rows).");
-  std::vector<contact::Entry> out(ids->size() / 3);
+  std::vector<Entry> out(ids->size() / 3);
   for (std::size_t k = 0; k < out.size(); ++k) {
     const std::uint64_t* i = &(*ids)[3 * k];
     const double* s = &(*springs)[11 * k];
-    contact::Entry& e = out[k];
+    Entry& e = out[k];
     e.id_a = i[0], e.id_b = i[1];
     e.history.age = static_cast<std::uint32_t>(i[2]);
     e.history.shear = Vec3(s[0], s[1], s[2]);
@@ -48,4 +47,4 @@ std::vector<contact::Entry> contact_entries(const std::vector<io::NamedArray>& e
   return out;
 }
 
-}  // namespace gravel::sim
+}  // namespace gravel::contact

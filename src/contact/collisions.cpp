@@ -1,0 +1,51 @@
+// contact: the collision models a config can ask for, and the one without collisions.
+#include "gravel/contact/collisions.hpp"
+
+#include <variant>
+
+#include "gravel/contact/ssdem.hpp"
+#include "gravel/core/strings.hpp"
+
+namespace gravel::contact {
+
+void NoCollisions::set_forces(particles::ParticleSet& p, double, const parallel::Communicator&) {
+  for (auto& a : p.acceleration) a.setZero();
+  if (p.has(particles::Field::spin_rate))
+    for (auto& w : p.spin_rate) w.setZero();
+}
+
+std::unique_ptr<Collisions> make_collisions(const config::Config& config, const particles::ParticleSet& p,
+                                            const parallel::Communicator& comm) {
+  const auto* c = std::get_if<config::Ssdem>(&config.contacts);
+  if (c == nullptr) return std::make_unique<NoCollisions>();
+  auto ssdem = std::make_unique<Ssdem>(*c, contact_timing(*c, p, comm));
+  ssdem->set_reproducible(config.domain.reproducible);
+  return ssdem;
+}
+
+std::string describe(const config::Contacts& contacts) {
+  const auto* s = std::get_if<config::Ssdem>(&contacts);
+  if (s == nullptr) return "collisions: none (the particles pass through each other)";
+  std::string law =
+      "contacts: SSDEM soft spheres (Hooke spring + dashpot, eps_n = " + format_double(s->eps_n);
+  if (s->mu_s > 0)
+    law += std::string("; tangential spring, mu_s = ") + format_double(s->mu_s) + ", slip rule " +
+           (s->cundall_strack ? "Cundall-Strack" : "pkdgrav");
+  if (s->mu_r > 0) law += "; rolling mu_r = " + format_double(s->mu_r);
+  if (s->mu_t > 0 && s->mu_s > 0) law += "; twisting mu_t = " + format_double(s->mu_t);
+  if (s->mu_r > 0 || s->mu_t > 0 || s->cohesion > 0) law += ", beta = " + format_double(s->beta);
+  if (s->cohesion > 0) law += "; cohesion " + format_double(s->cohesion) + " Pa";
+  law += ")";
+  if (!s->walls.empty() || !s->fixed.empty())
+    law += ", " + std::to_string(s->walls.size()) + " wall(s), " + std::to_string(s->fixed.size()) +
+           " fixed sphere(s)";
+  return law;
+}
+
+std::vector<particles::Field> fields_of(const config::Contacts& contacts) {
+  if (std::holds_alternative<config::Ssdem>(contacts))
+    return {particles::Field::spin, particles::Field::spin_rate};
+  return {};
+}
+
+}  // namespace gravel::contact
