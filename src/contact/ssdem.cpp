@@ -266,7 +266,7 @@ void Ssdem::build_incidence(int threads) {
 
 void Ssdem::predict(const particles::ParticleSet& p, double dt) {
   follow_rows(p);
-  if (std::exchange(predicted_, false) && dt == predict_dt_) return;  // kick_drift_predict did it
+  if (std::exchange(predicted_, false) && dt == predict_dt_) return;  // the drift watch did it
   predict_dt_ = dt;
   fast_.resize(bodies_.state.size());
   const auto n = static_cast<std::ptrdiff_t>(bodies_.n_local);

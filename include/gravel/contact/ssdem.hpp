@@ -206,8 +206,8 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
   dem::Law law_;
   Boundaries boundaries_;
   double predict_dt_ = 0.0;
-  bool predicted_ = false;  // kick_drift_predict ran since the last predict: its state and due_ hold
-  bool due_ = false;        // some local body beyond its margin (kick_drift_predict)
+  bool predicted_ = false;  // the drift watch ran since the last predict: its state and due_ hold
+  bool due_ = false;        // some local body beyond its margin (the drift watch)
   bool rebuild_requested_ = true;
   bool built_ = false;
   bool reproducible_ = false;
