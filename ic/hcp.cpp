@@ -6,6 +6,7 @@
 
 #include "common.hpp"
 #include "gravel/core/constants.hpp"
+#include "gravel/core/strings.hpp"
 
 namespace gravel::ic {
 
@@ -20,8 +21,8 @@ particles::ParticleSet hcp_fill(const HcpLattice& lattice, const Vec3& lo, const
     if (!(lo[a] <= hi[a]) || !std::isfinite(lo[a]) || !std::isfinite(hi[a]) ||
         !std::isfinite(lattice.origin[a]))
       throw std::invalid_argument("hcp_fill: the region's box must have finite lo <= hi, got axis " +
-                                  std::to_string(a) + " from " + std::to_string(lo[a]) + " to " +
-                                  std::to_string(hi[a]));
+                                  std::to_string(a) + " from " + format_double(lo[a]) + " to " +
+                                  format_double(hi[a]));
   const double d = 2.0 * lattice.radius * (1.0 + lattice.separation);
   const double row = d * std::sqrt(3.0) / 2.0;          // between rows of a layer
   const double layer = d * std::sqrt(2.0 / 3.0);        // between layers

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "gravel/core/strings.hpp"
 #include "gravel/ic/packing.hpp"
 
 namespace gravel::ic {
@@ -17,8 +18,8 @@ particles::ParticleSet carve(const PeriodicPacking& packing, const Vec3& lo, con
   for (int a = 0; a < 3; ++a) {
     if (!(lo[a] <= hi[a]) || !std::isfinite(lo[a]) || !std::isfinite(hi[a]))
       throw std::invalid_argument("carve: the region's box must have lo <= hi, got axis " +
-                                  std::to_string(a) + " from " + std::to_string(lo[a]) + " to " +
-                                  std::to_string(hi[a]));
+                                  std::to_string(a) + " from " + format_double(lo[a]) + " to " +
+                                  format_double(hi[a]));
     const double t_lo = std::floor(lo[a] / box), t_hi = std::floor(hi[a] / box);
     tiles *= t_hi - t_lo + 1.0;
     if (tiles >= 2147483648.0) throw std::invalid_argument("carve: the region spans 2^31 tiles or more");
@@ -55,7 +56,7 @@ particles::ParticleSet carve(const PeriodicPacking& packing, const Vec3& lo, con
 particles::ParticleSet carve_ball(const PeriodicPacking& packing, double radius, Containment containment,
                                   const Vec3& centre) {
   if (!(radius > 0.0) || !std::isfinite(radius))
-    throw std::invalid_argument("carve_ball: the radius must be > 0, got " + std::to_string(radius));
+    throw std::invalid_argument("carve_ball: the radius must be > 0, got " + format_double(radius));
   const Vec3 reach = Vec3::Constant(radius);
   particles::ParticleSet out = carve(packing, centre - reach, centre + reach, [&](const Vec3& c, double r) {
     const double d = (c - centre).norm();

@@ -8,6 +8,7 @@
 #include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/rng.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/ic/random_packing.hpp"
 
 namespace gravel::ic {
@@ -43,7 +44,7 @@ particles::ParticleSet sphere_cloud(const config::SphereCloud& p, std::uint64_t 
   rp.density = p.density;
   const PeriodicPacking packing = random_close_packing(rp, seed);
   if (!packing.reached_target)
-    throw ConfigError("initial.packing_fraction = " + std::to_string(p.packing_fraction) +
+    throw ConfigError("initial.packing_fraction = " + format_double(p.packing_fraction) +
                       " was not reached by the random packing; use a smaller one.");
 
   // The n spheres nearest to the cube's centre (ties by index, so the choice is deterministic).

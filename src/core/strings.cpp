@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numeric>
 
 namespace gravel {
@@ -87,6 +89,36 @@ std::string format_double(double value) {
   // TOML needs a '.' or exponent to read a float back as a float.
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
   return s;
+}
+
+std::string format_sig(double value, int digits) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  if (value == 0.0) return "0";
+  digits = std::clamp(digits, 1, 17);
+  // printf rounds the decimal digits correctly; the mantissa's digits and the exponent are then laid out
+  // plainly or kept in exponent form.
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*e", digits - 1, std::abs(value));
+  const std::string text(buf);
+  const std::size_t e = text.find('e');
+  std::string mantissa;  // the significant digits, without the point
+  for (std::size_t k = 0; k < e; ++k)
+    if (text[k] != '.') mantissa += text[k];
+  while (mantissa.size() > 1 && mantissa.back() == '0') mantissa.pop_back();
+  const int exponent = std::atoi(text.c_str() + e + 1);
+  const std::string sign = value < 0 ? "-" : "";
+  if (exponent < -4 || exponent >= 6) {
+    std::string out = sign + mantissa.substr(0, 1);
+    if (mantissa.size() > 1) out += "." + mantissa.substr(1);
+    char tail[16];
+    std::snprintf(tail, sizeof tail, "e%c%02d", exponent < 0 ? '-' : '+', std::abs(exponent));
+    return out + tail;
+  }
+  if (exponent < 0) return sign + "0." + std::string(static_cast<std::size_t>(-exponent - 1), '0') + mantissa;
+  const std::size_t n_int = static_cast<std::size_t>(exponent) + 1;
+  if (mantissa.size() <= n_int) return sign + mantissa + std::string(n_int - mantissa.size(), '0');
+  return sign + mantissa.substr(0, n_int) + "." + mantissa.substr(n_int);
 }
 
 }  // namespace gravel

@@ -6,6 +6,8 @@
 #include <string>
 #include <type_traits>
 
+#include "gravel/core/strings.hpp"
+
 namespace gravel::domain {
 namespace {
 
@@ -37,7 +39,7 @@ std::vector<ImportRegion> gather_regions(const ImportRegion& mine, const particl
     regions[r].reach = static_cast<Reach>(static_cast<int>(v[7]));
     if (!(regions[r].margin >= 0.0))
       throw Error("ghost import: rank " + std::to_string(r) + " asked for a margin of " +
-                  std::to_string(regions[r].margin) + " m; it must be a non-negative length.");
+                  format_double(regions[r].margin) + " m; it must be a non-negative length.");
     if (regions[r].empty()) continue;
     if (first_with_particles < 0) first_with_particles = int(r);
     if (v[8] != all[std::size_t(first_with_particles) * kRegionDoubles + 8])

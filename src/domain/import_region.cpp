@@ -5,6 +5,7 @@
 #include <string>
 
 #include "gravel/core/error.hpp"
+#include "gravel/core/strings.hpp"
 
 namespace gravel::domain {
 namespace {
@@ -33,7 +34,7 @@ bool within(double d2, double t) {
 
 ImportRegion import_region(const particles::ParticleSet& local, double margin, Reach reach) {
   if (!(margin >= 0.0))
-    throw Error("ghost margin must be a non-negative length in m, got " + std::to_string(margin) + ".");
+    throw Error("ghost margin must be a non-negative length in m, got " + format_double(margin) + ".");
   ImportRegion region;
   region.margin = margin;
   region.reach = reach;

@@ -317,7 +317,7 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
   report.mass_relative_error = std::fabs(rescaled.value() - p.core_mass) / p.core_mass;
   if (!(report.mass_relative_error <= 1e-12))
     throw PhysicsError("handoff aggregate: the masses sum to M_core only within " +
-                       format_double(report.mass_relative_error) + " (relative), not 1e-12");
+                       format_sig(report.mass_relative_error) + " (relative), not 1e-12");
 
   const auto [r_min, r_max] = std::minmax_element(set.radius.begin(), set.radius.end());
   report.radius_min = *r_min;
@@ -328,7 +328,7 @@ Aggregate build_aggregate(const Shape& shape, const AggregateParams& p, std::uin
   report.check_seconds = clock.seconds();
   if (report.min_gap < 0.0)
     throw PhysicsError("handoff aggregate: carved spheres overlap (smallest gap " +
-                       format_double(report.min_gap) + " m)");
+                       format_sig(report.min_gap) + " m)");
   out.particles = std::move(set);
   return out;
 }

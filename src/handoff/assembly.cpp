@@ -218,7 +218,7 @@ Assembly assemble(const ic::SphState& sph, const Groups& groups, std::vector<Fra
   }
   if (fragments.front().spheres.empty())
     throw PhysicsError("handoff: no sphere centre fell inside the core's shape (sphere radius " +
-                       format_double(length) + " m)");
+                       format_sig(length) + " m)");
   ResampledIndex index(fragments);
   a.n_dropped_fragment = index.drop_across_fragments();
   // A fragment with fewer than kMinFragmentSpheres spheres, or whose spheres would be on average more than
@@ -235,7 +235,7 @@ Assembly assemble(const ic::SphState& sph, const Groups& groups, std::vector<Fra
         "fragment of " + std::to_string(fragments[f].group.rows.size()) + " SPH particles (first row " +
         std::to_string(fragments[f].group.label()) + ") has " +
         (n < kMinFragmentSpheres ? "fewer than " + std::to_string(kMinFragmentSpheres) + " spheres"
-                                 : "too few spheres (they would be " + format_double(density) +
+                                 : "too few spheres (they would be " + format_sig(density) +
                                        " times its materials' median density)") +
         " " + why + ", made spray");
     return true;

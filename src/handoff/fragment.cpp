@@ -101,9 +101,9 @@ void shape_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& 
     // A few points that the one-component alpha spans with a wide alpha (a short chain) give a blob of
     // several times their volume: no shape of them.
     if (!f.group.is_core && !(f.shape->volume() < kMaxShapeVolume * f.sph_volume))
-      throw PhysicsError("its shape holds " + format_double(f.shape->volume() / f.sph_volume) +
+      throw PhysicsError("its shape holds " + format_sig(f.shape->volume() / f.sph_volume) +
                          " times the particles' volume sum m / rho (more than " +
-                         format_double(kMaxShapeVolume) + ")");
+                         format_sig(kMaxShapeVolume) + ")");
   } catch (const PhysicsError& e) {
     if (f.group.is_core) throw;
     f.spray = true;

@@ -62,7 +62,7 @@ Packing Packing::settled(const SettleParams& params, std::uint64_t seed) {
     throw PhysicsError("handoff.aggregate.kind = \"settled\": the ball of " + std::to_string(params.n) +
                        " spheres " + (r.settled ? "came to rest" : "did not come to rest") + " after " +
                        std::to_string(r.steps) + " steps with an interior packing fraction of " +
-                       format_double(r.interior_packing_fraction) +
+                       format_sig(r.interior_packing_fraction, 4) +
                        " (a settled packing has 0.55-0.64); use kind = \"random\", or fewer spheres");
   p.bulk_fraction_ = r.interior_packing_fraction;
   p.mean_sphere_volume_ = 4.0 / 3.0 * pi;

@@ -234,8 +234,8 @@ PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& param
     const double particle_share = static_cast<double>(report.n_spray) / static_cast<double>(report.n_out);
     if (particle_share > 2.0 * spray_mass / total_mass && particle_share > 0.25)
       report.notes.push_back(
-          "the spray takes " + format_double(100.0 * particle_share) + " % of the particles for " +
-          format_double(100.0 * spray_mass / total_mass) +
+          "the spray takes " + format_sig(100.0 * particle_share) + " % of the particles for " +
+          format_sig(100.0 * spray_mass / total_mass) +
           " % of the mass: its isolated particles cannot be thinned (only groups are); the "
           "core has " +
           std::to_string(report.n_core) + " spheres, raise n_out for more");

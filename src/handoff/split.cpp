@@ -17,6 +17,7 @@
 #include "gravel/core/compensated_sum.hpp"
 #include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
 #include "point_kdtree.hpp"
 
@@ -137,13 +138,13 @@ void check(const SplitParams& p) {
     throw ConfigError(std::string("handoff.split.") + key + " must be " + what);
   };
   if (!(p.linking_factor > 0.0 && std::isfinite(p.linking_factor)))
-    fail("linking_factor", "finite and > 0, got " + std::to_string(p.linking_factor));
+    fail("linking_factor", "finite and > 0, got " + format_double(p.linking_factor));
   if (p.max_iterations < 1) fail("max_iterations", ">= 1, got " + std::to_string(p.max_iterations));
   if (!(p.density_fraction >= 0.0))
-    fail("density_fraction", ">= 0, got " + std::to_string(p.density_fraction));
+    fail("density_fraction", ">= 0, got " + format_double(p.density_fraction));
   if (!(p.reference_density >= 0.0))
-    fail("reference_density", ">= 0, got " + std::to_string(p.reference_density));
-  if (!(p.max_damage >= 0.0)) fail("max_damage", ">= 0, got " + std::to_string(p.max_damage));
+    fail("reference_density", ">= 0, got " + format_double(p.reference_density));
+  if (!(p.max_damage >= 0.0)) fail("max_damage", ">= 0, got " + format_double(p.max_damage));
 }
 
 /// Mass, centre of mass and velocity of a set, as compensated sums (independent of the order of terms).

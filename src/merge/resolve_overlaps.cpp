@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/merge/merge.hpp"
 #include "sphere_grid.hpp"
@@ -28,11 +29,11 @@ void validate(const ParticleSet& set, const MergeParams& params) {
   for (const double rho : params.material_density)
     if (!(rho >= 0.0 && std::isfinite(rho)))
       throw std::invalid_argument("resolve_overlaps: material densities must be >= 0, got " +
-                                  std::to_string(rho));
+                                  format_double(rho));
   for (std::size_t i = 0; i < set.size(); ++i) {
     if (!(set.mass[i] > 0.0 && std::isfinite(set.mass[i])))
       throw std::invalid_argument("resolve_overlaps: particle id " + std::to_string(set.id[i]) +
-                                  " has mass " + std::to_string(set.mass[i]) + " (must be > 0)");
+                                  " has mass " + format_double(set.mass[i]) + " (must be > 0)");
     if (!(set.radius[i] >= 0.0 && std::isfinite(set.radius[i])) || !set.position[i].allFinite())
       throw std::invalid_argument("resolve_overlaps: particle id " + std::to_string(set.id[i]) +
                                   " has a non-finite position or an invalid radius");

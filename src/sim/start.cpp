@@ -39,8 +39,8 @@ particles::ParticleSet from_handoff(const config::Handoff& h, const parallel::Co
             std::to_string(r.n_out) + " (" + std::to_string(r.n_core) + " core, " +
             std::to_string(r.n_fragment) + " in " + std::to_string(r.n_fragments) + " fragments, " +
             std::to_string(r.n_spray) + " spray), " + std::to_string(r.n_overlaps) +
-            " overlaps, KS distance of the speeds " + format_double(r.ks_speed) + ", " +
-            format_double(r.total_s) + " s" + (h.plot_dir.empty() ? "" : "; plots in " + h.plot_dir);
+            " overlaps, KS distance of the speeds " + format_sig(r.ks_speed) + ", " + format_sig(r.total_s) +
+            " s" + (h.plot_dir.empty() ? "" : "; plots in " + h.plot_dir);
   for (const std::string& note : r.notes) summary += "\nhandoff note: " + note;
   return std::move(result.particles);
 }
@@ -108,9 +108,9 @@ void Simulation::start_fresh(bool overwrite) {
   if (!handoff_summary.empty()) log_.info("  " + handoff_summary);
   if (const contact::Ssdem* contacts = forces_.contacts()) {
     const auto& t = contacts->timing();
-    log_.info("  contacts: k_n = " + format_double(t.k_n) + " N/m, contact duration " +
+    log_.info("  contacts: k_n = " + format_sig(t.k_n) + " N/m, contact duration " +
               units::format_time(t.duration) + ", dt = " + units::format_time(clock_.dt) + " (" +
-              format_double(t.duration / clock_.dt) + " steps per contact)");
+              format_sig(t.duration / clock_.dt) + " steps per contact)");
   }
 
   forces_.prepare(particles_, comm_, clock_.dt, [&] { balancer_.sync(particles_, comm_, 0); });
@@ -186,13 +186,12 @@ void Simulation::setup_contacts(std::optional<double> checkpoint_dt) {
     // A restart keeps the step the run was using (the same particles give the same step anyway).
     clock_.dt = checkpoint_dt ? *checkpoint_dt : timing.max_dt;
   } else if (clock_.dt > timing.max_dt * (1.0 + 1e-12)) {
-    throw ConfigError(config_.file + ": run.dt = " + units::format_time(clock_.dt) +
-                      " is too large for the contacts: their duration is " +
-                      units::format_time(timing.duration) + " (k_n = " + format_double(timing.k_n) +
-                      " N/m, lightest particle " + format_double(timing.smallest_mass) +
-                      " kg), so contacts.ssdem.steps_per_contact = " + format_double(c->steps_per_contact) +
-                      " allows at most dt = " + units::format_time(timing.max_dt) +
-                      " (or set run.dt = \"auto\").");
+    throw ConfigError(
+        config_.file + ": run.dt = " + units::format_time(clock_.dt) +
+        " is too large for the contacts: their duration is " + units::format_time(timing.duration) +
+        " (k_n = " + format_sig(timing.k_n) + " N/m, lightest particle " + format_sig(timing.smallest_mass) +
+        " kg), so contacts.ssdem.steps_per_contact = " + format_double(c->steps_per_contact) +
+        " allows at most dt = " + units::format_time(timing.max_dt) + " (or set run.dt = \"auto\").");
   }
   forces_.enable_contacts(contact::Ssdem(*c, timing));
   forces_.contacts()->set_reproducible(config_.domain.reproducible);

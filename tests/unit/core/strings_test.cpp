@@ -1,4 +1,5 @@
-// Tests of core/strings: edit distance, "did you mean" and the number printer the config writer relies on.
+// Tests of core/strings: edit distance, "did you mean", the number printer the config writer relies on,
+// and the one for measured values in logs.
 #include "gravel/core/strings.hpp"
 
 #include <gtest/gtest.h>
@@ -150,6 +151,67 @@ TEST(FormatDouble, NonFiniteUsesTomlSpelling) {
   EXPECT_EQ(format_double(-std::numeric_limits<double>::infinity()), "-inf");
   const std::string nan = format_double(std::numeric_limits<double>::quiet_NaN());
   EXPECT_TRUE(nan == "nan" || nan == "-nan") << nan;
+}
+
+TEST(FormatSig, TheLogLinesThatPrintedRoundOff) {
+  // What the log printed with format_double: a contact duration over dt, a KS distance, a spray share.
+  EXPECT_EQ(format_sig(29.999999999999996), "30");
+  EXPECT_EQ(format_sig(0.15177479347754552), "0.152");
+  EXPECT_EQ(format_sig(33.78808549340609), "33.8");
+}
+
+TEST(FormatSig, PlainForNormalMagnitudes) {
+  EXPECT_EQ(format_sig(1.0), "1");
+  EXPECT_EQ(format_sig(0.5), "0.5");
+  EXPECT_EQ(format_sig(100.0), "100");
+  EXPECT_EQ(format_sig(-2.5), "-2.5");
+  EXPECT_EQ(format_sig(12345.0), "12300");  // three digits, the rest zeros
+  EXPECT_EQ(format_sig(997654.0), "998000");
+  EXPECT_EQ(format_sig(0.0001234), "0.000123");
+  EXPECT_EQ(format_sig(0.0), "0");
+  EXPECT_EQ(format_sig(-0.0), "0");
+}
+
+TEST(FormatSig, RoundingCarriesIntoTheNextDecade) {
+  EXPECT_EQ(format_sig(999.6), "1000");
+  EXPECT_EQ(format_sig(0.099996), "0.1");
+  EXPECT_EQ(format_sig(999999.0), "1e+06");  // rounds to 1.00e6: exponent form from 1e6 on
+  EXPECT_EQ(format_sig(0.000099996), "0.0001");
+}
+
+TEST(FormatSig, ExponentFormForVerySmallAndLarge) {
+  EXPECT_EQ(format_sig(3.9e13), "3.9e+13");
+  EXPECT_EQ(format_sig(1.2345e-7), "1.23e-07");
+  EXPECT_EQ(format_sig(-6.674e-11), "-6.67e-11");
+  EXPECT_EQ(format_sig(1.0e-5), "1e-05");
+  EXPECT_EQ(format_sig(2.0e300), "2e+300");
+}
+
+TEST(FormatSig, DigitsAskedFor) {
+  EXPECT_EQ(format_sig(0.15177479347754552, 2), "0.15");
+  EXPECT_EQ(format_sig(0.15177479347754552, 5), "0.15177");
+  EXPECT_EQ(format_sig(3.14159, 1), "3");
+  EXPECT_EQ(format_sig(3.14159, 0), "3");                       // clamped to 1
+  EXPECT_EQ(format_sig(1.0 / 3.0, 40), "0.33333333333333331");  // clamped to 17: every digit of the double
+}
+
+TEST(FormatSig, AgreesWithTheValueToItsDigits) {
+  // Whatever the magnitude, the text reads back within half a unit of its last digit.
+  for (double v = 1.234567e-12; v < 1e15; v *= 7.3) {
+    for (int digits : {1, 3, 6}) {
+      const std::string s = format_sig(v, digits);
+      const double back = std::strtod(s.c_str(), nullptr);
+      EXPECT_LE(std::abs(back - v),
+                0.5 * std::pow(10.0, std::floor(std::log10(v)) - digits + 1) * (1 + 1e-12))
+          << v << " -> " << s;
+    }
+  }
+}
+
+TEST(FormatSig, NonFinite) {
+  EXPECT_EQ(format_sig(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(format_sig(-std::numeric_limits<double>::infinity()), "-inf");
+  EXPECT_EQ(format_sig(std::numeric_limits<double>::quiet_NaN()), "nan");
 }
 
 }  // namespace
