@@ -37,8 +37,7 @@ void Ssdem::pair_pass(double dt) {
   // A contact that began since the records were arranged has its record among those of the pairs apart,
   // outside the stream the sweep reads. Once such contacts are a tenth of all, and a hundredth of the
   // candidates (arranging passes over every candidate), the records are arranged again: at 10^5 spheres of
-  // the dense cluster every ~45 steps, for 39 against 41 ns per contact-step on one thread and 33 against 36
-  // on two ranks (bench contacts, medians of 3).
+  // the dense cluster every ~45 steps, and the sweep's streamed reads repay the copy (docs/performance.md).
   if (started_since_arranged_ > step_.touching / 10 + n_pairs / 100) {
     P.arrange_contacts();
     started_since_arranged_ = 0;
@@ -57,9 +56,9 @@ void Ssdem::pair_pass(double dt) {
   // order, and each body's forces summed in pair order, so that the bits are the same for any thread
   // count: one thread adds the forces per body as it goes; on several, each takes a contiguous run of
   // chunks and adds those of the bodies whose first pair is in its run, and lists the others' in pair
-  // order, to be added after the sweep, thread after thread. (Until 2026-12-24 each pair of a body on
-  // the seams wrote its forces at its place in an array of all candidates, gathered per body afterwards:
-  // 43.1 against 39.6 ns per contact-step at 10^5 spheres on 2 threads, medians of interleaved runs.)
+  // order, to be added after the sweep, thread after thread. Only the seam bodies' later sides are listed:
+  // a write per seam pair into an array of all candidates, gathered per body afterwards, costs more
+  // (docs/performance.md).
   const std::size_t n_chunks = chunk_count();
   chunk_totals_.assign(n_chunks, PairTotals{});
   chunk_sweeps_.assign(n_chunks, SweepResult{});

@@ -14,9 +14,8 @@
 
 namespace {
 
-// Touching pairs per block of the law. 16 rather than 32 since the sleeping pairs (2026-12-21, AVX2 VM,
-// with kTouchAhead 64 rather than 128: 77 against 80 ns per contact-step, medians of 3 twice): a block's
-// columns take 10 KB of the L1 instead of 20, beside the bodies asked for ahead.
+// Touching pairs per block of the law: 16, so that a block's columns take 10 KB of the L1 (32 would take
+// 20), beside the bodies asked for ahead; 32 measures no faster (docs/performance.md).
 constexpr int kBlock = 16;
 
 /// Round to nearest for |x| < 2^51 (no libm call, so that it vectorises).
@@ -119,9 +118,8 @@ inline void prefetch_body(const double* bodies, std::size_t i) {
 }
 
 /// The partner of a candidate pair is often far in memory: both its lines are asked for this many
-/// candidates early (about a DRAM latency ahead; 16 measured 25 % slower at 10^5 spheres, 256 no faster;
-/// 64 since only the pairs in contact or awake are tested, see kBlock).
-/// The law reads them too.
+/// candidates early, about a DRAM latency ahead of the touch test, which sees only the pairs in contact or
+/// awake (nearer is slower, farther no faster: docs/performance.md). The law reads them too.
 inline constexpr std::size_t kTouchAhead = 64;
 
 /// Asks for the history record at position p (one or two cache lines).
@@ -198,8 +196,8 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
 #if defined(__AVX2__)
   // Four lanes at a time, each record read as 4-double rows and turned into columns (vgatherdpd is slow
   // on AMD, and the compiler's scalar gathers insert one element at a time). The AVX-512 build too: eight
-  // lanes of whole-line masked loads transposed by permutes, and scalar sums and stores in finish, cost it
-  // 52 against 39.5 ns per contact-step at 10^5 spheres (2026-12-23, AMD EPYC family 26, medians of 3).
+  // lanes of whole-line masked loads transposed by permutes, with scalar sums and stores in finish, are
+  // slower on an AVX-512 AMD EPYC (docs/performance.md).
   static_assert(kBodyDoubles == 16 && kNormalX == 3 && kRollZ == 8);
   for (; first + 4 <= count; first += 4) {
     std::uint32_t ia[4], ib[4], is[4];
@@ -289,7 +287,7 @@ inline void apply_law(const Constants& law, Block& B) {
     B.stored[l] = stored;
   }
   // The torques and the springs' energy start with the tangential stage, which assigns them (zeroing
-  // them here and adding there compiled to rep stos, 6 % of the law); without it, from zero.
+  // them here and adding there compiles to rep stos); without it, from zero.
   if (!law.tangential) {
     for (int l = 0; l < count; ++l) {
       B.tax[l] = B.tay[l] = B.taz[l] = 0.0;
@@ -328,9 +326,9 @@ inline void apply_law(const Constants& law, Block& B) {
 
   // Tangential spring, dashpot and Coulomb limit (§2.3), its torques (§2.5); then the rolling spring
   // (§2.4). Each in three loops: the trial spring and force; the slipping lanes' scale; the outcome. The
-  // square root and division of the scale are on a chain of ~35 cycles that, inside one long loop, each
-  // lane waited for (the hottest instructions of the law); in a short loop of their own many are in
-  // flight. The slip tests compare squares, so a lane that sticks needs neither.
+  // square root and division of the scale are on a chain of ~35 cycles: inside one long loop each lane
+  // waits for its own (they would be the law's hottest instructions); in a short loop of their own many
+  // are in flight. The slip tests compare squares, so a lane that sticks needs neither.
   if (law.tangential) {
 #pragma omp simd
     for (int l = 0; l < count; ++l) {

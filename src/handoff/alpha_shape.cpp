@@ -22,11 +22,11 @@
 // in any process; tests/unit/handoff/alpha_shape_test.cpp). Nothing here is random (CGAL's
 // get_default_random(), seeded from the clock, is not reached: spatial_sort and the triangulation's walk use
 // fixed-seed generators, Side_of_triangle_mesh a fixed seed), no TBB / Parallel_tag, and the one hash map
-// keyed on a handle here is only looked up. What did vary was ORDER by address: CGAL's
+// keyed on a handle here is only looked up. What can vary is ORDER by address: CGAL's
 // Finite_facets_iterator reports a facet from whichever of its cells lies lower in memory, and
 // alpha_wrap_3 extracts its mesh with it; so sums over facets (the alpha shape's area, hence the first
-// offset; the wrap's volume and area, hence the secant step) changed in the last bits with the heap layout,
-// and the wrap, very sensitive to the offset, turned that into volumes ~0.2 % apart. Hence regular_facets,
+// offset; the wrap's volume and area, hence the secant step) change in the last bits with the heap layout,
+// and the wrap, very sensitive to the offset, turns that into volumes ~0.2 % apart. Hence regular_facets,
 // canonicalize, and the sorted input.
 #include <CGAL/Alpha_shape_3.h>
 #include <CGAL/Alpha_shape_cell_base_3.h>
@@ -283,9 +283,9 @@ double boundary_area(const AlphaShape& as) {
 /// Rebuilds `mesh` with its vertices in lexicographic (x, y, z) order and its triangles, each started at
 /// its smallest vertex (orientation kept), in lexicographic order: a function of the surface alone. CGAL's
 /// alpha_wrap_3 extracts its mesh through a Finite_facets_iterator, whose order follows the addresses of
-/// the triangulation's cells, so the same wrap came out in a different vertex and face order from build to
-/// build, and its volume and area (sums over the faces) differed in the last bits; the offset secant step
-/// then amplified that into a different second wrap (volumes ~0.2 % apart).
+/// the triangulation's cells, so the same wrap comes out in a different vertex and face order from run to
+/// run, and its volume and area (sums over the faces) differ in the last bits; the offset secant step
+/// would amplify that into a different second wrap (volumes ~0.2 % apart).
 void canonicalize(Mesh& mesh) {
   std::vector<Point> points;
   std::vector<std::size_t> old_index(mesh.num_vertices(), 0);  // Surface_mesh index -> points

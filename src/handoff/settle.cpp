@@ -190,16 +190,16 @@ std::vector<std::array<std::uint32_t, 2>> close_pairs(const std::vector<Vec3>& x
 /// overlap (and 1e-9 more), times kOverRelaxation once the largest overlap of the last sweep is below
 /// kOverRelaxFrom: the slow part of the push is the dilation of the whole ball (each push squeezes the
 /// neighbours, and the excess travels out to the surface), where the overlaps decay by ~1 % per sweep;
-/// over-relaxed, the tail takes 5x fewer sweeps (40,000 spheres: 742 instead of 3,647) and the interior
-/// phi is the same to 1e-4, as the gaps it opens are below 1e-2 of a radius (from the start, it opened
-/// gaps of several 1e-3 and phi fell by 0.003).
+/// over-relaxed, the tail takes a fifth of the sweeps (742 at 40,000 spheres) and the interior phi is the
+/// same to 1e-4, as the gaps it opens are below 1e-2 of a radius (over-relaxed from the start, it would
+/// open gaps of several 1e-3 and lower phi by 0.003).
 /// The pairs come from a Verlet list of reach 2 + 2 kPushMargin, rebuilt whenever a sphere has moved
 /// kPushMargin from where it was at the last build: a pair not in the list is then still at least 2 apart,
 /// so a sweep that finds no overlap in the list leaves none at all. (A sphere near the surface moves by
-/// the sum of the strains below it, ~0.01 R_out. With a list built once, of reach 2.1, the pairs that
-/// closed in from beyond it were never seen, and the whole ball was scaled for them: by 1.017 at 9,000
-/// spheres and 1.067 at 18,000, which was phi falling with size.) Returns the sweeps, or -1 if an overlap
-/// is left after max_sweeps; `rebuilds` counts the lists built.
+/// the sum of the strains below it, ~0.01 R_out: a list built once would miss the pairs that close in from
+/// beyond its reach, and the fallback would scale the whole ball apart for them, the more the larger the
+/// ball; docs/performance.md.) Returns the sweeps, or -1 if an overlap is left after max_sweeps;
+/// `rebuilds` counts the lists built.
 int push_apart(std::vector<Vec3>& x, int max_sweeps, int& rebuilds) {
   constexpr double kPushMargin = 0.05;
   constexpr double kOverRelaxation = 1.9;

@@ -5,12 +5,12 @@
 #     radius within 1 % of 1 rank, the contact count within 2 % (all defined in the Python below). The
 #     runs differ in round-off only (other essential trees, other pair orders), which the granular flow
 #     amplifies, so only statistics can agree. The contact count of a jammed pile of 1000 spheres is the
-#     noisiest of the three: at rest (step 10000 on), three round-off realisations (1, 2 and 4 ranks,
-#     2026-12-22) held 1609, 1627 and 1596 contacts, 1.1 % above and 0.8 % below 1 rank, while their
+#     noisiest of the three: at rest (step 10000 on), three round-off realisations (1, 2 and 4 ranks)
+#     held 1609, 1627 and 1596 contacts, 1.1 % above and 0.8 % below 1 rank, while their
 #     packing fractions and radii agreed to 0.06 %; 1 % would fail on chance alone (part 3 is the
 #     rank-count-independent answer). A larger pile does not help: 4000 spheres
 #     (max_speed 0.244 m/s, 24000 steps, at rest from step 20000) held 6285, 6318 and 6385 contacts on 1, 2
-#     and 4 ranks (2026-12-21), a spread of 1.6 %, with packing fractions and radii within 0.07 %;
+#     and 4 ranks, a spread of 1.6 %, with packing fractions and radii within 0.07 %;
 #  2. a restart on the same rank count continues bit for bit: each run writes a checkpoint half way, in
 #     the middle of the settling (about 1500 contacts with tangential, rolling and twisting springs in
 #     their histories); continuing from it must reproduce the final positions, velocities and spins of

@@ -19,8 +19,7 @@ namespace gravel::contact {
 
 /// The doubles of dem::History in a record, in this order: all but its age and the energy its springs
 /// hold, which follows from them (detail::held_energy). Without it a record is 80 bytes instead of 88, and
-/// the pair loop reads fewer lines: 39.6 against 36.9 ns per contact-step at 10^5 spheres on one thread
-/// (2026-12-24, medians of 5 interleaved runs; 38.9 against 37.8 on two threads, medians of 5).
+/// the pair loop reads fewer lines (docs/performance.md).
 enum HistoryField : int {
   kShearX,
   kShearY,
@@ -67,7 +66,7 @@ struct ContactArrays {
   /// contact that ends is cleared): only the contacts' records move, through a copy of them alone, and
   /// the pairs apart take the free positions in pair order, all zero. The same slots and histories as
   /// arrange(), for a fraction of its time (its cycles visit every record, at random). On all threads: the
-  /// sweep waits for it (at 10^5 spheres on 2 threads, 4-6 against 8.4 ms a call, every ~45 steps).
+  /// sweep waits for it (every ~45 steps at 10^5 spheres; docs/performance.md).
   void arrange_contacts() {
     std::size_t n_touching = 0;
     const std::vector<std::uint32_t> place = contacts_first(n_touching);

@@ -1,7 +1,6 @@
 // core: an allocator that asks Linux for 2 MiB pages (transparent huge pages) for large arrays. The
 // contact arrays are read by index all over tens of megabytes each step; with 4 KiB pages most of those
-// reads also miss the TLB (the 10^5-sphere dense cluster's pair loop: 94.8 -> 90.9 ns per contact-step,
-// medians of 3, AMD EPYC).
+// reads also miss the TLB, which costs the 10^5-sphere pair loop about 4 % (docs/performance.md).
 // Debian's default THP mode is "madvise", so an array has to ask; small ones do not bother.
 #pragma once
 

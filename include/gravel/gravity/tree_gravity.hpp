@@ -70,7 +70,7 @@ class TreeGravity {
   void add_replicated(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential);
 
   config::GravityTree params_;
-  int group_size_ = 64;  // measured best of 16..128 for N = 1e5..1e6 (README)
+  int group_size_ = 64;  // measured best of 16..128 for N = 1e5..1e6
   tree::Tree tree_;
   TreeStats stats_;
   std::vector<float> leaf_x_, leaf_y_, leaf_z_, mass_, radius_;
