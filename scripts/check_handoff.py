@@ -19,7 +19,7 @@ Reads both files itself (numpy, scipy, h5py) and prints what a scientist would l
     (the row that labels what it was made from: the core, a resampled fragment or a spray group). Mass
     the handoff moved from one group into another shows as a difference.
 
-Each acceptance threshold of the handoff (README "Handoff") is printed with PASS or FAIL; the exit status
+Each acceptance threshold of the handoff (docs/handoff.md, Acceptance) is printed with PASS or FAIL; the exit status
 is 1 if any fails. Only the SPH readers gravel's tests and data need are here: miluphcuda HDF5 (what
 `gravel ic sph-impact` writes) and text tables (plain or .gz) with [handoff.columns].
 """

@@ -36,7 +36,7 @@ gravel snapshot, with an XDMF sidecar; ids 0..n_core-1 are the core; colour = ma
 row labelling the group a sphere came from) and prints the report: counts, overlaps, the ledgers about the
 centre of mass and per material, the KS distances of the speeds, densities, the fragment spectrum,
 timings. The report values are also root attributes of IC.h5, named handoff_<key>. Only [handoff] is read
-(README, section "Handoff").
+(docs/handoff.md).
 
   --json           print the report as one JSON object
   --shape-out F    write the core's surface mesh (overrides handoff.shape.out)

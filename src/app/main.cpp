@@ -36,7 +36,7 @@ commands:
   help            this text;  gravel <command> --help for a command's options
   --version       print the version
 
-Documentation: README.md. Errors are one sentence on stderr and a non-zero exit status.
+Documentation: README.md and docs/. Errors are one sentence on stderr and a non-zero exit status.
 )";
 
 int dispatch(const std::vector<std::string>& words, const parallel::Communicator& comm) {

@@ -161,7 +161,7 @@ Config parse(const std::string& text, const std::string& file_name,
   }
   if (std::holds_alternative<FromHandoff>(c.initial) && !c.handoff)
     initial.fail("kind",
-                 "= \"handoff\" needs a [handoff] section naming the SPH end state (see README, Handoff)");
+                 "= \"handoff\" needs a [handoff] section naming the SPH end state (see docs/handoff.md)");
   return c;
 }
 

@@ -1,4 +1,4 @@
-// config: [handoff] — the SPH file and the choices of every handoff stage (README "Handoff").
+// config: [handoff] — the SPH file and the choices of every handoff stage (docs/handoff.md).
 #include <string>
 
 #include "gravel/core/strings.hpp"

@@ -172,11 +172,11 @@ struct Domain {
   std::int64_t rebalance_every = 0;  // ... or every this many steps (0: only by the threshold)
   // The same bits on any rank count: tree gravity from a copy of every particle on every rank, each
   // body's contact forces summed in the order of its partners' ids. Costs O(N) memory and traffic per
-  // rank and step: for validation and scenes up to ~1e5 particles (README, Running at scale).
+  // rank and step: for validation and scenes up to ~1e5 particles (docs/parallel.md).
   bool reproducible = false;
 };
 
-// ---- [handoff]: SPH end state -> initial conditions (PHYSICS.md §5.3; README "Handoff") ---------------
+// ---- [handoff]: SPH end state -> initial conditions (PHYSICS.md §5.3; docs/handoff.md) ---------------
 // Plain choices only (strings for the module's enums): src/handoff maps them onto its parameter structs.
 
 /// [handoff.columns]: text tables only, 0-based column numbers instead of the header names.

@@ -35,7 +35,7 @@ void print(const char* tag, const PipelineReport& r, const HandoffFigures& f) {
   for (const std::string& note : r.notes) std::printf("[%s]   note: %s\n", tag, note.c_str());
 }
 
-/// The acceptance numbers of the handoff (README "Handoff").
+/// The acceptance numbers of the handoff (docs/handoff.md, Acceptance).
 void expect_acceptance(const HandoffFigures& f, bool check_density = true) {
   constexpr double ks_limit = 0.05;
   EXPECT_LE(f.mass_rel_error, 1e-10);
