@@ -24,17 +24,17 @@ double Ssdem::choose_step(double dt, bool automatic, std::optional<double> check
   if (dt > timing_.max_dt * (1.0 + 1e-12))
     throw ConfigError(
         file + ": run.dt = " + units::format_time(dt) + " is too large for the contacts: their duration is " +
-        units::format_time(timing_.duration) + " (k_n = " + format_double(timing_.k_n) +
-        " N/m, lightest particle " + format_double(timing_.smallest_mass) +
+        units::format_time(timing_.duration) + " (k_n = " + format_sig(timing_.k_n) +
+        " N/m, lightest particle " + format_sig(timing_.smallest_mass) +
         " kg), so contacts.ssdem.steps_per_contact = " + format_double(config_.steps_per_contact) +
         " allows at most dt = " + units::format_time(timing_.max_dt) + " (or set run.dt = \"auto\").");
   return dt;
 }
 
 std::string Ssdem::describe_step(double dt) const {
-  return "contacts: k_n = " + format_double(timing_.k_n) + " N/m, contact duration " +
+  return "contacts: k_n = " + format_sig(timing_.k_n) + " N/m, contact duration " +
          units::format_time(timing_.duration) + ", dt = " + units::format_time(dt) + " (" +
-         format_double(timing_.duration / dt) + " steps per contact)";
+         format_sig(timing_.duration / dt) + " steps per contact)";
 }
 
 std::vector<io::NamedArray> Ssdem::checkpoint_arrays() {

@@ -38,8 +38,8 @@ particles::ParticleSet from_handoff(const config::Handoff& h, const parallel::Co
             std::to_string(r.n_out) + " (" + std::to_string(r.n_core) + " core, " +
             std::to_string(r.n_fragment) + " in " + std::to_string(r.n_fragments) + " fragments, " +
             std::to_string(r.n_spray) + " spray), " + std::to_string(r.n_overlaps) +
-            " overlaps, KS distance of the speeds " + format_double(r.ks_speed) + ", " +
-            format_double(r.total_s) + " s" + (h.plot_dir.empty() ? "" : "; plots in " + h.plot_dir);
+            " overlaps, KS distance of the speeds " + format_sig(r.ks_speed) + ", " + format_sig(r.total_s) +
+            " s" + (h.plot_dir.empty() ? "" : "; plots in " + h.plot_dir);
   for (const std::string& note : r.notes) summary += "\nhandoff note: " + note;
   return std::move(result.particles);
 }
