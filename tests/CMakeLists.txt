@@ -81,6 +81,8 @@ if(TARGET gravel_merge)
 endif()
 if(TARGET gravel_handoff)
   gravel_suite(handoff LIBS gravel_handoff gravel_ic)
+  # ~105 s on a quiet 2-core machine (the settled core of 5,000 spheres alone ~60 s): room for a busy one.
+  set_tests_properties(handoff_unit PROPERTIES TIMEOUT 900)
 endif()
 gravel_suite(integrate LIBS gravel_integrate gravel_gravity gravel_analysis gravel_ic)
 gravel_suite(analysis  LIBS gravel_analysis gravel_ic)
