@@ -322,7 +322,7 @@ SphImpactState sph_impact_sparse(const SphImpact& p, std::uint64_t seed) {
   require_parameter(p.max_ejecta_speed > 3.0 * v_esc, "max_ejecta_speed", "> 3 escape speeds of the core",
                     p.max_ejecta_speed);
 
-  SphState& s = out.state;
+  particles::SphState& s = out.state;
   s.resize(0, true);
   s.position.reserve(p.n);
   s.velocity.reserve(p.n);

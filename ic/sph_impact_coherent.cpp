@@ -53,7 +53,7 @@ struct Scene {
   const CoreShape& shape;
   CraterFrame crater;
   double d;
-  SphState& s;
+  particles::SphState& s;
   std::vector<SphComponent>& components;
   PointGrid contact;  // the core and the touching clump: sheets may touch them
   PointGrid apart;    // every other coherent piece: nothing else comes within 2.5 d of it

@@ -198,7 +198,7 @@ Packing make_packing(const PipelineParams& params, const std::vector<Fragment>& 
   return Packing::settled(settle, params.seed);
 }
 
-Assembly assemble(const ic::SphState& sph, const Groups& groups, std::vector<Fragment>& fragments,
+Assembly assemble(const particles::SphState& sph, const Groups& groups, std::vector<Fragment>& fragments,
                   const Packing& packing, const Packing* wide, double length, const PipelineParams& params,
                   const SprayParams& spray_base, PipelineReport& report) {
   Assembly a;

@@ -32,7 +32,7 @@ struct Assembly {
   double target_mass = 0.0;
 };
 
-Assembly assemble(const ic::SphState& sph, const Groups& groups, std::vector<Fragment>& fragments,
+Assembly assemble(const particles::SphState& sph, const Groups& groups, std::vector<Fragment>& fragments,
                   const Packing& packing, const Packing* wide, double length, const PipelineParams& params,
                   const SprayParams& spray_base, PipelineReport& report);
 

@@ -22,8 +22,8 @@ using particles::ParticleSet;
 constexpr double kMaxShapeVolume = 2.0;  // a fragment's shape over its SPH volume sum m / rho
 
 /// The fragment's SPH particles as a state of their own (rows in the fragment's order).
-ic::SphState fragment_state(const ic::SphState& sph, const SphGroup& g) {
-  ic::SphState out;
+particles::SphState fragment_state(const particles::SphState& sph, const SphGroup& g) {
+  particles::SphState out;
   out.resize(g.rows.size(), false);
   for (std::size_t a = 0; a < g.rows.size(); ++a) {
     const std::uint32_t i = g.rows[a];
@@ -48,7 +48,7 @@ double median(std::vector<double> values) {
 /// Density [kg/m^3] of the spray spheres by material id: the configured one, the grain density under
 /// the grain-density rule, else the median SPH density of the material's particles in fragments (its
 /// coherent, uncompressed-by-expansion state), or of all its particles if it is only spray.
-std::vector<double> spray_densities(const ic::SphState& sph, const std::vector<Fragment>& fragments,
+std::vector<double> spray_densities(const particles::SphState& sph, const std::vector<Fragment>& fragments,
                                     const PipelineParams& params) {
   std::vector<double> all = median_densities(sph);
   if (params.spray_density || params.aggregate.density_rule == BulkDensityRule::grain_density) {
@@ -65,7 +65,7 @@ std::vector<double> spray_densities(const ic::SphState& sph, const std::vector<F
   return coherent;
 }
 
-std::vector<double> median_densities(const ic::SphState& sph, std::span<const std::uint8_t> selected) {
+std::vector<double> median_densities(const particles::SphState& sph, std::span<const std::uint8_t> selected) {
   std::int32_t top = 0;
   for (const std::int32_t m : sph.material) top = std::max(top, m);
   std::vector<std::vector<double>> by(static_cast<std::size_t>(top) + 1);
@@ -79,8 +79,8 @@ std::vector<double> median_densities(const ic::SphState& sph, std::span<const st
 }
 
 /// Builds a fragment's shape; a fragment other than the core that cannot be shaped is made spray, noted.
-void shape_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& params, std::size_t index,
-                    PipelineReport& report) {
+void shape_fragment(const particles::SphState& sph, Fragment& f, const PipelineParams& params,
+                    std::size_t index, PipelineReport& report) {
   std::vector<Vec3> points;
   std::vector<double> spacings;
   CompensatedSum volume;
@@ -137,7 +137,8 @@ MassParams mass_params(const PipelineParams& params) {
   return m;
 }
 
-PlacedMasses place_fragment_masses(const ic::SphState& sph, Fragment& f, const PipelineParams& params) {
+PlacedMasses place_fragment_masses(const particles::SphState& sph, Fragment& f,
+                                   const PipelineParams& params) {
   ParticleSet& s = f.spheres;
   s.require({Field::spin, Field::color});
   PlacedMasses placed = place_masses(sph, f.group, s.position, s.radius, mass_params(params));
@@ -148,10 +149,10 @@ PlacedMasses place_fragment_masses(const ic::SphState& sph, Fragment& f, const P
 
 /// Velocities and spins of one fragment's spheres from its SPH particles of each sphere's material, then
 /// its momentum and angular momentum about its centre of mass made exact.
-void remap_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& params,
+void remap_fragment(const particles::SphState& sph, Fragment& f, const PipelineParams& params,
                     PipelineReport& report) {
   ParticleSet& s = f.spheres;
-  const ic::SphState own = fragment_state(sph, f.group);
+  const particles::SphState own = fragment_state(sph, f.group);
   std::map<std::int32_t, std::vector<std::size_t>> spheres_of;
   for (std::size_t k = 0; k < s.size(); ++k) spheres_of[s.color[k]].push_back(k);
   std::vector<std::uint8_t> mask(own.size(), 0);

@@ -39,26 +39,27 @@ struct Fragment {
 /// Density [kg/m^3] of the spray spheres by material id: the configured one, the grain density under
 /// the grain-density rule, else the median SPH density of the material's particles in fragments (its
 /// coherent, uncompressed-by-expansion state), or of all its particles if it is only spray.
-std::vector<double> spray_densities(const ic::SphState& sph, const std::vector<Fragment>& fragments,
+std::vector<double> spray_densities(const particles::SphState& sph, const std::vector<Fragment>& fragments,
                                     const PipelineParams& params);
 
 /// The median SPH density of each material's particles [kg/m^3] (those `selected`, all if it is empty), by
 /// material id; 0 for a material without one.
-std::vector<double> median_densities(const ic::SphState& sph, std::span<const std::uint8_t> selected = {});
+std::vector<double> median_densities(const particles::SphState& sph,
+                                     std::span<const std::uint8_t> selected = {});
 
 /// Builds a fragment's shape; a fragment other than the core that cannot be shaped is made spray, noted.
-void shape_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& params, std::size_t index,
-                    PipelineReport& report);
+void shape_fragment(const particles::SphState& sph, Fragment& f, const PipelineParams& params,
+                    std::size_t index, PipelineReport& report);
 
 /// The mass placement's parameters from the pipeline's.
 MassParams mass_params(const PipelineParams& params);
 
 /// The masses and materials of a fragment's spheres (mass_placement.hpp), set on f.spheres.
-PlacedMasses place_fragment_masses(const ic::SphState& sph, Fragment& f, const PipelineParams& params);
+PlacedMasses place_fragment_masses(const particles::SphState& sph, Fragment& f, const PipelineParams& params);
 
 /// Velocities and spins of one fragment's spheres from its SPH particles of each sphere's material, then
 /// its momentum and angular momentum about its centre of mass made exact.
-void remap_fragment(const ic::SphState& sph, Fragment& f, const PipelineParams& params,
+void remap_fragment(const particles::SphState& sph, Fragment& f, const PipelineParams& params,
                     PipelineReport& report);
 
 }  // namespace gravel::handoff::detail

@@ -8,7 +8,7 @@
 
 namespace gravel::handoff {
 
-SphGroup make_group(const ic::SphState& sph, std::vector<std::uint32_t> rows, bool is_core) {
+SphGroup make_group(const particles::SphState& sph, std::vector<std::uint32_t> rows, bool is_core) {
   SphGroup g;
   CompensatedSum mass;
   std::array<CompensatedSum, 3> mx, mv;
@@ -24,14 +24,14 @@ SphGroup make_group(const ic::SphState& sph, std::vector<std::uint32_t> rows, bo
   return g;
 }
 
-std::vector<double> linking_lengths(const ic::SphState& sph, const SplitParams& params) {
+std::vector<double> linking_lengths(const particles::SphState& sph, const SplitParams& params) {
   if (params.scale == LinkingScale::spacing) return {params.linking_factor * median_spacing(sph)};
   std::vector<double> lengths(sph.size());
   for (std::size_t i = 0; i < sph.size(); ++i) lengths[i] = params.linking_factor * sph.smoothing_length[i];
   return lengths;
 }
 
-Groups find_groups(const ic::SphState& sph, const SplitResult& split, const SplitParams& params,
+Groups find_groups(const particles::SphState& sph, const SplitResult& split, const SplitParams& params,
                    std::size_t min_fragment_sph) {
   Groups out;
   std::vector<std::uint32_t> core_rows, rest;

@@ -56,7 +56,7 @@ double density_at(const MaterialCloud& c, const Vec3& x, std::size_t k, double s
 
 }  // namespace
 
-PlacedMasses place_masses(const ic::SphState& sph, const SphGroup& fragment, std::span<const Vec3> x,
+PlacedMasses place_masses(const particles::SphState& sph, const SphGroup& fragment, std::span<const Vec3> x,
                           std::span<const double> r, const MassParams& params) {
   const std::size_t n = x.size();
   if (n == 0 || r.size() != n || fragment.rows.empty())

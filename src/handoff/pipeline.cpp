@@ -38,7 +38,7 @@ constexpr int kMaxSizings = 6;
 constexpr std::int32_t kMaxMaterial = 65535;
 
 /// Material ids in [0, kMaxMaterial], named in one sentence otherwise.
-void check_materials(const ic::SphState& sph) {
+void check_materials(const particles::SphState& sph) {
   for (std::size_t i = 0; i < sph.size(); ++i)
     if (sph.material[i] < 0 || sph.material[i] > kMaxMaterial)
       throw ConfigError("handoff: SPH particle " + std::to_string(i) +
@@ -49,7 +49,7 @@ void check_materials(const ic::SphState& sph) {
 
 }  // namespace
 
-PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& params) {
+PipelineResult run_pipeline(const particles::SphState& sph, const PipelineParams& params) {
   Stopwatch total;
   PipelineResult result;
   PipelineReport& report = result.report;

@@ -6,7 +6,7 @@
 
 namespace gravel::handoff {
 
-io::HandoffPlotData plot_data(const ic::SphState& sph, const PipelineResult& result) {
+io::HandoffPlotData plot_data(const particles::SphState& sph, const PipelineResult& result) {
   io::HandoffPlotData data;
   const PipelineReport& r = result.report;
   data.frame_velocity = result.frame_velocity;

@@ -38,7 +38,7 @@ struct Core {
   std::vector<double> volume, smoothing_length;
 };
 
-Core gather_core(const ic::SphState& sph, std::span<const std::uint8_t> is_core) {
+Core gather_core(const particles::SphState& sph, std::span<const std::uint8_t> is_core) {
   if (!is_core.empty() && is_core.size() != sph.size())
     throw std::invalid_argument("remap: is_core has " + std::to_string(is_core.size()) + " rows for " +
                                 std::to_string(sph.size()) + " SPH particles");
@@ -159,7 +159,7 @@ SpeedSummary summarise_speeds(std::span<const Vec3> velocities, std::span<const 
 
 }  // namespace
 
-Moments sph_core_moments(const ic::SphState& sph, std::span<const std::uint8_t> is_core) {
+Moments sph_core_moments(const particles::SphState& sph, std::span<const std::uint8_t> is_core) {
   if (!is_core.empty() && is_core.size() != sph.size())
     throw std::invalid_argument("sph_core_moments: is_core has " + std::to_string(is_core.size()) +
                                 " rows for " + std::to_string(sph.size()) + " SPH particles");
@@ -215,7 +215,7 @@ Moments sphere_moments(std::span<const Vec3> positions, std::span<const Vec3> ve
   return out;
 }
 
-FieldSample sample_velocity(const ic::SphState& sph, std::span<const std::uint8_t> is_core,
+FieldSample sample_velocity(const particles::SphState& sph, std::span<const std::uint8_t> is_core,
                             std::span<const Vec3> points, const RemapParams& params) {
   check(params);
   const Stopwatch tree_clock;
@@ -307,7 +307,7 @@ Correction conserve_momenta(std::span<const Vec3> positions, std::span<const dou
   return total;
 }
 
-Remapped remap_momentum(const ic::SphState& sph, std::span<const std::uint8_t> is_core,
+Remapped remap_momentum(const particles::SphState& sph, std::span<const std::uint8_t> is_core,
                         std::span<const Vec3> positions, std::span<const double> masses,
                         std::span<const double> radii, const RemapParams& params) {
   check(params);

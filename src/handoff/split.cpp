@@ -171,7 +171,7 @@ std::vector<std::uint32_t> friends_of_friends(std::span<const Vec3> positions,
   return labels_from(positions.size(), edges);
 }
 
-double median_spacing(const ic::SphState& state) {
+double median_spacing(const particles::SphState& state) {
   std::vector<double> d(state.size());
   for (std::size_t i = 0; i < d.size(); ++i) d[i] = std::cbrt(state.mass[i] / state.density[i]);
   return median(std::move(d));
@@ -184,7 +184,7 @@ bool two_body_bound(double mass, const Vec3& position, const Vec3& velocity, dou
   return (velocity - body_velocity).squaredNorm() < 2.0 * constants::G * (body_mass + mass) / r;
 }
 
-SplitResult split_core(const ic::SphState& state, const SplitParams& params) {
+SplitResult split_core(const particles::SphState& state, const SplitParams& params) {
   check(params);
   const Stopwatch total_clock;
   const std::size_t n = state.size();

@@ -28,8 +28,8 @@ double density_of(const SprayParams& params, std::int32_t material, std::uint32_
 /// Splits rows[begin, end) into k clusters of neighbours by recursive bisection: along the longest side of
 /// the cluster's box, at the mass fraction that gives each half its share of the k clusters. Appends the
 /// clusters' [begin, end) ranges (rows is reordered in place).
-void bisect(const ic::SphState& sph, std::vector<std::uint32_t>& rows, std::size_t begin, std::size_t end,
-            std::size_t k, std::vector<std::pair<std::size_t, std::size_t>>& clusters) {
+void bisect(const particles::SphState& sph, std::vector<std::uint32_t>& rows, std::size_t begin,
+            std::size_t end, std::size_t k, std::vector<std::pair<std::size_t, std::size_t>>& clusters) {
   if (k <= 1 || end - begin <= 1) {
     clusters.emplace_back(begin, end);
     return;
@@ -133,7 +133,7 @@ bool push_apart(particles::ParticleSet& s, std::size_t i, std::size_t j) {
   return true;
 }
 
-merge::Body particle_body(const ic::SphState& sph, std::uint32_t row, double density) {
+merge::Body particle_body(const particles::SphState& sph, std::uint32_t row, double density) {
   merge::Body b;
   b.mass = sph.mass[row];
   b.radius = std::cbrt(3.0 * b.mass / (4.0 * constants::pi * density));
@@ -144,7 +144,8 @@ merge::Body particle_body(const ic::SphState& sph, std::uint32_t row, double den
 
 }  // namespace
 
-Spray make_spray(const ic::SphState& sph, std::span<const SphGroup> groups, const SprayParams& params) {
+Spray make_spray(const particles::SphState& sph, std::span<const SphGroup> groups,
+                 const SprayParams& params) {
   Spray out;
   particles::ParticleSet& s = out.spheres;
   s.require({Field::spin, Field::color, Field::origin});

@@ -126,7 +126,7 @@ OverlapCount count_overlaps(std::span<const Vec3> x, std::span<const double> rad
 namespace detail {
 
 Vec3 verify(const VerifyInput& in, PipelineReport& report) {
-  const ic::SphState& sph = in.sph;
+  const particles::SphState& sph = in.sph;
   const particles::ParticleSet& out = in.out;
   const OverlapCount overlaps = count_overlaps(out.position, out.radius);
   report.n_overlaps = overlaps.n_overlaps;

@@ -12,7 +12,7 @@
 namespace gravel::handoff::detail {
 
 struct VerifyInput {
-  const ic::SphState& sph;
+  const particles::SphState& sph;
   const particles::ParticleSet& out;  // colour = material, origin = the label of the group it came from
   /// The SPH groups (the core, then every friends-of-friends group of the rest): label and mass.
   std::span<const std::pair<std::uint64_t, double>> sph_groups;

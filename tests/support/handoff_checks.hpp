@@ -14,8 +14,8 @@
 #include "fof.hpp"
 #include "gravel/core/vec3.hpp"
 #include "gravel/handoff/ks.hpp"
-#include "gravel/ic/sph_state.hpp"
 #include "gravel/particles/particle_set.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::testing_util {
 
@@ -115,7 +115,7 @@ struct HandoffFigures {
   double spectrum_top10_rel_error = 0, fragments_mass_rel_error = 0;
 };
 
-inline HandoffFigures measure_handoff(const ic::SphState& sph, const particles::ParticleSet& out,
+inline HandoffFigures measure_handoff(const particles::SphState& sph, const particles::ParticleSet& out,
                                       double link) {
   HandoffFigures f;
   const LongLedger a = long_ledger(sph.position, sph.velocity, sph.mass, sph.material);

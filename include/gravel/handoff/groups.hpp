@@ -10,7 +10,7 @@
 
 #include "gravel/core/vec3.hpp"
 #include "gravel/handoff/split.hpp"
-#include "gravel/ic/sph_state.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::handoff {
 
@@ -35,15 +35,16 @@ struct Groups {
 };
 
 /// The moments of the SPH particles `rows` (ascending), as a group.
-[[nodiscard]] SphGroup make_group(const ic::SphState& sph, std::vector<std::uint32_t> rows, bool is_core);
+[[nodiscard]] SphGroup make_group(const particles::SphState& sph, std::vector<std::uint32_t> rows,
+                                  bool is_core);
 
 /// The split's friends-of-friends linking length of every SPH particle [m]: one entry (b times the median
 /// spacing) or one per particle (b times its smoothing length), as split_core uses them.
-[[nodiscard]] std::vector<double> linking_lengths(const ic::SphState& sph, const SplitParams& params);
+[[nodiscard]] std::vector<double> linking_lengths(const particles::SphState& sph, const SplitParams& params);
 
 /// The core of `split` and the friends-of-friends groups (linking_lengths) of the particles that are not
 /// core, split into fragments and spray by size. Deterministic.
-[[nodiscard]] Groups find_groups(const ic::SphState& sph, const SplitResult& split, const SplitParams& params,
-                                 std::size_t min_fragment_sph);
+[[nodiscard]] Groups find_groups(const particles::SphState& sph, const SplitResult& split,
+                                 const SplitParams& params, std::size_t min_fragment_sph);
 
 }  // namespace gravel::handoff

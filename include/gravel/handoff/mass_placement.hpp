@@ -12,7 +12,7 @@
 
 #include "gravel/core/vec3.hpp"
 #include "gravel/handoff/groups.hpp"
-#include "gravel/ic/sph_state.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::handoff {
 
@@ -48,7 +48,7 @@ struct PlacedMasses {
 /// round-off, the masses of each material sum to that material's SPH mass in the fragment and the
 /// centre of mass is the fragment's. Deterministic. Throws std::invalid_argument for empty or mismatched
 /// arrays.
-[[nodiscard]] PlacedMasses place_masses(const ic::SphState& sph, const SphGroup& fragment,
+[[nodiscard]] PlacedMasses place_masses(const particles::SphState& sph, const SphGroup& fragment,
                                         std::span<const Vec3> x, std::span<const double> r,
                                         const MassParams& params);
 

@@ -18,9 +18,9 @@
 #include "gravel/handoff/remap.hpp"
 #include "gravel/handoff/shape.hpp"
 #include "gravel/handoff/split.hpp"
-#include "gravel/ic/sph_state.hpp"
 #include "gravel/io/sph_input.hpp"
 #include "gravel/particles/particle_set.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::handoff {
 
@@ -171,7 +171,7 @@ struct PipelineResult {
 ///     densities, the fragment spectrum (the report).
 /// Deterministic. Throws ConfigError (naming the handoff key) for inconsistent params (n_out too small),
 /// PhysicsError from a stage that cannot proceed (no core, a core that cannot be shaped).
-[[nodiscard]] PipelineResult run_pipeline(const ic::SphState& sph, const PipelineParams& params);
+[[nodiscard]] PipelineResult run_pipeline(const particles::SphState& sph, const PipelineParams& params);
 
 /// Pairs of spheres that overlap (|x_i - x_j| < R_i + R_j), counted once, and the smallest surface gap
 /// over the pairs closer than 2.5 times the larger radius (+infinity if none; touching pairs count).

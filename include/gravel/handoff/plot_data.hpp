@@ -3,8 +3,8 @@
 #pragma once
 
 #include "gravel/handoff/pipeline.hpp"
-#include "gravel/ic/sph_state.hpp"
 #include "gravel/io/handoff_plot_data.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::handoff {
 
@@ -12,6 +12,6 @@ namespace gravel::handoff {
 /// frame of the report's ks_speed) of both sides, the per-material KS distances and the spectrum; the
 /// input's radii are the equal-volume (3 m / (4 pi rho))^(1/3), the output's its spheres; output ids
 /// [0, n_core) are the core.
-[[nodiscard]] io::HandoffPlotData plot_data(const ic::SphState& sph, const PipelineResult& result);
+[[nodiscard]] io::HandoffPlotData plot_data(const particles::SphState& sph, const PipelineResult& result);
 
 }  // namespace gravel::handoff

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "gravel/core/vec3.hpp"
-#include "gravel/ic/sph_state.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::handoff {
 
@@ -60,7 +60,7 @@ struct Moments {
 
 /// Moments of the SPH particles with is_core[i] != 0 (all if is_core is empty), L about their own centre of
 /// mass. Throws std::invalid_argument if is_core has the wrong size or selects no mass.
-[[nodiscard]] Moments sph_core_moments(const ic::SphState& sph, std::span<const std::uint8_t> is_core);
+[[nodiscard]] Moments sph_core_moments(const particles::SphState& sph, std::span<const std::uint8_t> is_core);
 
 /// Moments of spheres, L about `about` (spins may be empty = 0; radii may be empty if spins are).
 [[nodiscard]] Moments sphere_moments(std::span<const Vec3> positions, std::span<const Vec3> velocities,
@@ -76,8 +76,9 @@ struct FieldSample {
   double tree_seconds = 0.0;
   double sample_seconds = 0.0;
 };
-[[nodiscard]] FieldSample sample_velocity(const ic::SphState& sph, std::span<const std::uint8_t> is_core,
-                                          std::span<const Vec3> points, const RemapParams& params);
+[[nodiscard]] FieldSample sample_velocity(const particles::SphState& sph,
+                                          std::span<const std::uint8_t> is_core, std::span<const Vec3> points,
+                                          const RemapParams& params);
 
 /// The corrections of §5.3 step 5, in place, so that afterwards sum m v = momentum and the angular momentum
 /// about `about` (orbital + (2/5) m R^2 omega) equals angular_momentum, to round-off: v += dV with
@@ -124,7 +125,7 @@ struct Remapped {
 /// split_core returns it; empty = every SPH particle): translate (option), sample the velocity field,
 /// correct (option), report. Throws ConfigError for invalid params, std::invalid_argument for arrays of
 /// the wrong size or empty sets.
-[[nodiscard]] Remapped remap_momentum(const ic::SphState& sph, std::span<const std::uint8_t> is_core,
+[[nodiscard]] Remapped remap_momentum(const particles::SphState& sph, std::span<const std::uint8_t> is_core,
                                       std::span<const Vec3> positions, std::span<const double> masses,
                                       std::span<const double> radii, const RemapParams& params = {});
 

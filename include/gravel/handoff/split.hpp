@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "gravel/core/vec3.hpp"
-#include "gravel/ic/sph_state.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::handoff {
 
@@ -73,7 +73,7 @@ struct SplitResult {
                                                             std::span<const double> linking_length);
 
 /// The median of (m / rho)^(1/3) [m] over the state's particles (the SPH spacing d of §5.3).
-[[nodiscard]] double median_spacing(const ic::SphState& state);
+[[nodiscard]] double median_spacing(const particles::SphState& state);
 
 /// The two-body escape test of miluphcuda's calc_aggregates (§5.2): a particle of mass m at x moving at v
 /// is bound to a body of mass M, centre of mass X and velocity V if |v - V|^2 < 2 G (M + m) / |x - X|.
@@ -90,6 +90,6 @@ struct SplitResult {
 ///     whole bound set; until A' == A (a fixed point) or max_iterations.
 /// The core is the final A. Deterministic (no threads, no dependence on the search order).
 /// Throws ConfigError naming the parameter for invalid params, PhysicsError if no particle is a candidate.
-[[nodiscard]] SplitResult split_core(const ic::SphState& state, const SplitParams& params = {});
+[[nodiscard]] SplitResult split_core(const particles::SphState& state, const SplitParams& params = {});
 
 }  // namespace gravel::handoff

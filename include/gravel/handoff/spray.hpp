@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "gravel/handoff/groups.hpp"
-#include "gravel/ic/sph_state.hpp"
 #include "gravel/particles/particle_set.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::handoff {
 
@@ -45,7 +45,7 @@ struct Spray {
 
 /// The spray of `groups` (each group's rows; any order of groups). Deterministic. Throws ConfigError if
 /// a material has no density in params.
-[[nodiscard]] Spray make_spray(const ic::SphState& sph, std::span<const SphGroup> groups,
+[[nodiscard]] Spray make_spray(const particles::SphState& sph, std::span<const SphGroup> groups,
                                const SprayParams& params);
 
 }  // namespace gravel::handoff

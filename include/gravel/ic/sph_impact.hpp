@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "gravel/core/vec3.hpp"
-#include "gravel/ic/sph_state.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::ic {
 
@@ -90,7 +90,7 @@ struct SphComponent {
 };
 
 struct SphImpactState {
-  SphState state;  // rows [0, n_core) the core, then the ejecta
+  particles::SphState state;  // rows [0, n_core) the core, then the ejecta
   std::uint64_t n_core = 0;
   std::uint64_t n_ejecta = 0;  // n - n_core (sparse: n_fast + n_slow; coherent: everything but the core)
   std::uint64_t n_slow = 0;    // the slow near-surface ejecta (coherent: of the spray), rows [n - n_slow, n)

@@ -7,12 +7,12 @@
 #include <string>
 #include <string_view>
 
-#include "gravel/ic/sph_state.hpp"
 #include "gravel/parallel/communicator.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::io {
 
-using ic::SphState;
+using particles::SphState;
 
 enum class SphFormat {
   automatic,   // detect_sph_format()

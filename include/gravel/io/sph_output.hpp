@@ -4,8 +4,8 @@
 
 #include <string>
 
-#include "gravel/ic/sph_state.hpp"
 #include "gravel/io/sph_input.hpp"
+#include "gravel/particles/sph_state.hpp"
 
 namespace gravel::io {
 

@@ -54,7 +54,7 @@ void expect_acceptance(const HandoffFigures& f, bool check_density = true) {
 }
 
 /// The split's linking length of the defaults: 1.5 times the median (m / rho)^(1/3).
-double default_link(const ic::SphState& s) {
+double default_link(const particles::SphState& s) {
   return 1.5 * median_spacing(s);
 }
 
@@ -161,8 +161,8 @@ TEST(PipelineParamsTest, NOutTooSmallForTheSprayIsAConfigError) {
 
 /// A ball of SPH particles on a jittered cubic lattice (spacing d, density rho) about `centre`, moving at
 /// `velocity` plus a rotation `spin` about its centre; material `material`.
-void add_ball(ic::SphState& s, const Vec3& centre, double radius, double d, double rho, std::int32_t material,
-              const Vec3& velocity, const Vec3& spin, Rng& rng) {
+void add_ball(particles::SphState& s, const Vec3& centre, double radius, double d, double rho,
+              std::int32_t material, const Vec3& velocity, const Vec3& spin, Rng& rng) {
   const int m = static_cast<int>(radius / d) + 1;
   for (int i = -m; i <= m; ++i)
     for (int j = -m; j <= m; ++j)
@@ -186,7 +186,7 @@ void add_ball(ic::SphState& s, const Vec3& centre, double radius, double d, doub
 /// sphere held a fifth of the mass at hundreds of times the SPH density, and the angular momentum about
 /// the centre of mass was off by tens of per cent.
 TEST(Pipeline, SheetOnTheCoreIsResampledNotPouredIntoOneSphere) {
-  ic::SphState s;
+  particles::SphState s;
   Rng rng(5);
   const double d = 100.0, rho = 2700.0, R = 20 * d;
   const Vec3 spin(0, 3e-4, 4e-4);  // 1 m/s at the surface; the escape speed is 2.4 m/s
@@ -194,7 +194,7 @@ TEST(Pipeline, SheetOnTheCoreIsResampledNotPouredIntoOneSphere) {
   add_ball(s, Vec3::Zero(), 0.4 * R, 0.7 * d, 7800.0, 1, Vec3::Zero(), spin, rng);  // an iron heart
   // The iron heart replaces the basalt there: drop the basalt particles inside it.
   {
-    ic::SphState kept;
+    particles::SphState kept;
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (s.material[i] == 0 && s.position[i].norm() < 0.4 * R + 0.5 * d) continue;
       kept.position.push_back(s.position[i]);
@@ -345,7 +345,7 @@ TEST(CoherentPipeline, SettledCoreOfFiveThousandSpheres) {
 TEST(Pipeline, AGroupThatCannotBeShapedIsSprayAndNoted) {
   // A core, and far from it a flat square of 16 particles at material density: a group of more than
   // min_fragment_sph particles whose points all lie in one plane, so no alpha shape.
-  ic::SphState s;
+  particles::SphState s;
   Rng rng(9);
   const double d = 100.0;
   add_ball(s, Vec3::Zero(), 12 * d, d, 2700.0, 0, Vec3::Zero(), Vec3(0, 0, 1e-4), rng);

@@ -45,8 +45,8 @@ LinearField rigid() {
 
 /// A jittered simple-cubic ball of radius `radius` spacings (spacing d), centred off the origin, moving
 /// with `field`; h = 1.5 d, masses rho d^3 (1 + 10 % noise) so the centre of mass is not the lattice centre.
-ic::SphState sph_ball(double radius, double d, const LinearField& field, std::uint64_t seed) {
-  ic::SphState s;
+particles::SphState sph_ball(double radius, double d, const LinearField& field, std::uint64_t seed) {
+  particles::SphState s;
   Rng rng(seed);
   const Vec3 centre(5e3, -3e3, 2e3);
   const int n = static_cast<int>(std::ceil(radius));
@@ -91,7 +91,7 @@ NewSpheres new_spheres(std::size_t n, double r, double total, std::uint64_t seed
   return p;
 }
 
-double total_mass(const ic::SphState& s) {
+double total_mass(const particles::SphState& s) {
   double m = 0.0;
   for (double x : s.mass) m += x;
   return m;
@@ -131,7 +131,7 @@ constexpr double kRadius = 14.0;  // spacings: ~11 500 SPH particles
 
 TEST(SampleVelocity, NearestIsTheBruteForceNearestParticle) {
   const LinearField field = rigid();
-  const ic::SphState sph = sph_ball(kRadius, kD, field, 1);
+  const particles::SphState sph = sph_ball(kRadius, kD, field, 1);
   const NewSpheres q = new_spheres(500, (kRadius + 0.5) * kD, total_mass(sph), 2);  // some just outside
   RemapParams p;
   p.interpolation = VelocityInterpolation::nearest;
@@ -155,7 +155,7 @@ TEST(SampleVelocity, ShepardIsExactForAUniformFieldAndAConvexAverageOtherwise) {
   uniform.translation = Vec3(3.0, -2.0, 1.5);
   const NewSpheres q = new_spheres(2000, kRadius * kD, 1.0, 3);
   {
-    const ic::SphState sph = sph_ball(kRadius, kD, uniform, 1);
+    const particles::SphState sph = sph_ball(kRadius, kD, uniform, 1);
     const FieldSample f = sample_velocity(sph, {}, q.position, RemapParams{});
     double worst = 0.0;
     for (std::size_t i = 0; i < q.position.size(); ++i)
@@ -165,7 +165,7 @@ TEST(SampleVelocity, ShepardIsExactForAUniformFieldAndAConvexAverageOtherwise) {
   // Rigid rotation: v - v(x) = omega x (x_bar_w - x), x_bar_w a weighted mean of the neighbours with
   // positive weight, which lie inside the kernel support 2 h = 3 d: |error| < |omega| 3 d, less inside.
   const LinearField field = rigid();
-  const ic::SphState sph = sph_ball(kRadius, kD, field, 1);
+  const particles::SphState sph = sph_ball(kRadius, kD, field, 1);
   const FieldSample f = sample_velocity(sph, {}, q.position, RemapParams{});
   double worst = 0.0, rms = 0.0;
   for (std::size_t i = 0; i < q.position.size(); ++i) {
@@ -188,7 +188,7 @@ TEST(SampleVelocity, LinearCorrectionAndCurlAreExactForLinearFields) {
   LinearField general = rigid();
   general.gradient << 1e-4, 3e-5, -2e-5, -4e-5, -5e-5, 6e-5, 1e-5, 2e-5, 7e-5;
   for (const LinearField& field : {rigid(), general}) {
-    const ic::SphState sph = sph_ball(kRadius, kD, field, 5);
+    const particles::SphState sph = sph_ball(kRadius, kD, field, 5);
     const FieldSample f = sample_velocity(sph, {}, q.position, p);
     const Mat3& a = field.gradient;
     const Vec3 omega = 0.5 * Vec3(a(2, 1) - a(1, 2), a(0, 2) - a(2, 0), a(1, 0) - a(0, 1));
@@ -208,8 +208,8 @@ TEST(SampleVelocity, LinearCorrectionAndCurlAreExactForLinearFields) {
 
 /// Checks P and L of the remapped spheres against the SPH core's, about its centre of mass; returns the
 /// independently measured relative errors {P, L}.
-std::pair<double, double> expect_conserved(const ic::SphState& sph, const Remapped& r, const NewSpheres& q,
-                                           double tolerance) {
+std::pair<double, double> expect_conserved(const particles::SphState& sph, const Remapped& r,
+                                           const NewSpheres& q, double tolerance) {
   Exact first;
   for (std::size_t i = 0; i < sph.size(); ++i)
     first.add(sph.mass[i], sph.position[i], sph.velocity[i], Vec3::Zero());
@@ -232,7 +232,7 @@ std::pair<double, double> expect_conserved(const ic::SphState& sph, const Remapp
 
 TEST(RemapMomentum, CorrectionsReproduceTheSphMomentaToRoundOff) {
   const LinearField field = rigid();
-  const ic::SphState sph = sph_ball(kRadius, kD, field, 6);
+  const particles::SphState sph = sph_ball(kRadius, kD, field, 6);
   // Off-centre and smaller than the SPH ball, so the translation and both corrections have work to do.
   NewSpheres q = new_spheres(3000, (kRadius - 1.0) * kD, total_mass(sph), 7);
   for (auto& x : q.position) x += Vec3(300.0, -200.0, 100.0);
@@ -278,7 +278,7 @@ TEST(RemapMomentum, CorrectionsReproduceTheSphMomentaToRoundOff) {
 
 TEST(RemapMomentum, ACoreSubsetIsUsedAlone) {
   const LinearField field = rigid();
-  ic::SphState sph = sph_ball(kRadius, kD, field, 8);
+  particles::SphState sph = sph_ball(kRadius, kD, field, 8);
   std::vector<std::uint8_t> core(sph.size(), 1);
   // Ejecta far away and fast: if they leaked into the core's moments, P and L would be far off.
   for (int e = 0; e < 50; ++e) {
@@ -290,7 +290,7 @@ TEST(RemapMomentum, ACoreSubsetIsUsedAlone) {
     sph.material.push_back(0);
     core.push_back(0);
   }
-  ic::SphState core_only = sph;
+  particles::SphState core_only = sph;
   core_only.resize(core.size() - 50, false);
   const NewSpheres q = new_spheres(1000, kRadius * kD, total_mass(core_only), 9);
   const Remapped r = remap_momentum(sph, core, q.position, q.mass, q.radius);
@@ -301,7 +301,7 @@ TEST(RemapMomentum, ACoreSubsetIsUsedAlone) {
 TEST(RemapMomentum, FiftyThousandFromFourHundredThousandInWellUnderAFewSeconds) {
   const LinearField field = rigid();
   const double radius = 45.7;  // spacings: (4/3) pi 45.7^3 = 4.0e5 particles
-  const ic::SphState sph = sph_ball(radius, kD, field, 10);
+  const particles::SphState sph = sph_ball(radius, kD, field, 10);
   ASSERT_GT(sph.size(), 390000u);
   const NewSpheres q = new_spheres(50000, (radius - 0.5) * kD, total_mass(sph), 11);
   RemapParams p;
@@ -324,7 +324,7 @@ TEST(RemapMomentum, FiftyThousandFromFourHundredThousandInWellUnderAFewSeconds) 
 }
 
 TEST(RemapMomentum, RejectsBadInput) {
-  const ic::SphState sph = sph_ball(4.0, kD, rigid(), 1);
+  const particles::SphState sph = sph_ball(4.0, kD, rigid(), 1);
   const NewSpheres q = new_spheres(10, 3.0 * kD, total_mass(sph), 2);
   RemapParams p;
   p.n_neighbours = 3;

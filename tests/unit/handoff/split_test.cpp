@@ -90,7 +90,7 @@ constexpr double kSpacing = 100.0;  // m
 constexpr double kDensity = 2700.0;
 constexpr int kBallRadius = 10;  // lattice spacings
 
-void add_particle(ic::SphState& s, const Vec3& x, const Vec3& v) {
+void add_particle(particles::SphState& s, const Vec3& x, const Vec3& v) {
   s.position.push_back(x);
   s.velocity.push_back(v);
   s.mass.push_back(kDensity * kSpacing * kSpacing * kSpacing);
@@ -101,8 +101,8 @@ void add_particle(ic::SphState& s, const Vec3& x, const Vec3& v) {
 }
 
 /// A ball of simple-cubic sites at rest, symmetric about the origin (centre of mass 0).
-ic::SphState ball() {
-  ic::SphState s;
+particles::SphState ball() {
+  particles::SphState s;
   for (int i = -kBallRadius; i <= kBallRadius; ++i)
     for (int j = -kBallRadius; j <= kBallRadius; ++j)
       for (int k = -kBallRadius; k <= kBallRadius; ++k)
@@ -111,25 +111,25 @@ ic::SphState ball() {
   return s;
 }
 
-double total_mass(const ic::SphState& s) {
+double total_mass(const particles::SphState& s) {
   return std::accumulate(s.mass.begin(), s.mass.end(), 0.0);
 }
 
 /// Two-body escape speed from the ball (plus the particle) at x.
-double escape_speed(const ic::SphState& ball_state, const Vec3& x) {
+double escape_speed(const particles::SphState& ball_state, const Vec3& x) {
   const double m = kDensity * kSpacing * kSpacing * kSpacing;
   return std::sqrt(2.0 * constants::G * (total_mass(ball_state) + m) / x.norm());
 }
 
 TEST(SplitCore, ParticleTouchingTheBallIsCoreJustBelowEscapeAndEjectaJustAbove) {
-  const ic::SphState b = ball();
+  const particles::SphState b = ball();
   const std::size_t n_ball = b.size();
   // One lattice spacing above the top site: a friend of the ball, so in the largest group (the seed).
   const Vec3 x(0.0, 0.0, (kBallRadius + 1) * kSpacing);
   const double v_esc = escape_speed(b, x);
   ASSERT_GT(v_esc, 0.5);  // m/s: ~1.2 for this ball
   for (const double f : {1.0 - 1e-6, 1.0 + 1e-6}) {
-    ic::SphState s = b;
+    particles::SphState s = b;
     add_particle(s, x, Vec3(f * v_esc, 0.0, 0.0));
     const SplitResult r = split_core(s);
     EXPECT_EQ(r.n_largest_group, n_ball + 1) << "the particle touches the ball";
@@ -156,13 +156,13 @@ TEST(SplitCore, ParticleTouchingTheBallIsCoreJustBelowEscapeAndEjectaJustAbove) 
 }
 
 TEST(SplitCore, DetachedParticleFollowsTheEscapeSpeedOnlyWithoutConnectivity) {
-  const ic::SphState b = ball();
+  const particles::SphState b = ball();
   const Vec3 x(3.0 * kBallRadius * kSpacing, 0.0, 0.0);  // far outside the linking length
   const double v_esc = escape_speed(b, x);
   SplitParams any_bound;
   any_bound.connected_only = false;
   for (const double f : {0.999, 1.001}) {
-    ic::SphState s = b;
+    particles::SphState s = b;
     add_particle(s, x, Vec3(0.0, 0.0, -f * v_esc));
     const bool bound = f < 1.0;
     const SplitResult connected = split_core(s);
@@ -174,7 +174,7 @@ TEST(SplitCore, DetachedParticleFollowsTheEscapeSpeedOnlyWithoutConnectivity) {
 }
 
 TEST(SplitCore, DetachedBoundClumpStaysEjecta) {
-  ic::SphState s = ball();
+  particles::SphState s = ball();
   const std::size_t n_ball = s.size();
   // A 7-particle clump (a site and its 6 lattice neighbours) at 3 ball radii, moving at 0.3 v_esc.
   const Vec3 centre(0.0, 3.0 * kBallRadius * kSpacing, 0.0);
@@ -193,7 +193,7 @@ TEST(SplitCore, DetachedBoundClumpStaysEjecta) {
 }
 
 TEST(SplitCore, ThresholdsExcludeParticles) {
-  ic::SphState s = ball();
+  particles::SphState s = ball();
   const std::size_t n_ball = s.size();
   const Vec3 x(0.0, 0.0, (kBallRadius + 1) * kSpacing);
   add_particle(s, x, Vec3::Zero());  // touching and at rest: core without thresholds
@@ -215,7 +215,7 @@ TEST(SplitCore, ThresholdsExcludeParticles) {
 }
 
 TEST(SplitCore, RejectsInvalidParameters) {
-  const ic::SphState s = ball();
+  const particles::SphState s = ball();
   SplitParams p;
   p.linking_factor = 0.0;
   EXPECT_THROW((void)split_core(s, p), ConfigError);
@@ -241,7 +241,7 @@ const ic::SphImpactState& impact() {
 
 /// Bound to the aggregate `core` by the rule split_core uses: members against the aggregate without
 /// themselves. Sums in long double, independently of the code under test.
-std::vector<std::uint8_t> bound_to(const ic::SphState& s, const std::vector<std::uint8_t>& core) {
+std::vector<std::uint8_t> bound_to(const particles::SphState& s, const std::vector<std::uint8_t>& core) {
   long double m = 0, mx[3] = {0, 0, 0}, mv[3] = {0, 0, 0};
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!core[i]) continue;
@@ -336,7 +336,7 @@ TEST(SplitCore, DeterministicAndIndependentOfOrder) {
 
   // The same particles in reverse order: the same partition; mass and centre of mass to round-off
   // (compensated sums).
-  ic::SphState reversed = g.state;
+  particles::SphState reversed = g.state;
   std::reverse(reversed.position.begin(), reversed.position.end());
   std::reverse(reversed.velocity.begin(), reversed.velocity.end());
   std::reverse(reversed.mass.begin(), reversed.mass.end());

@@ -25,6 +25,7 @@ namespace gravel::ic {
 namespace {
 
 using Kind = SphComponent::Kind;
+using particles::SphState;
 constexpr std::uint64_t kN = 50000;
 
 SphImpact coherent(std::uint64_t n) {

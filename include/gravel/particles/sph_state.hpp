@@ -1,5 +1,7 @@
-// ic: the end state of an SPH simulation as plain SI arrays — what io/ reads from miluphcuda, SWIFT or text
-// files and what ic/ synthesises for tests. Knows no file format, no MPI and no N-body particles.
+// particles: the end state of an SPH simulation as plain SI arrays — what io/ reads from miluphcuda, SWIFT or
+// text files, what ic/ synthesises for tests and what handoff/ turns into N-body particles. Here, below all
+// three, so that none of them depends on another for it. Knows no file format, no MPI and no N-body
+// particles.
 #pragma once
 
 #include <cstddef>
@@ -9,7 +11,7 @@
 
 #include "gravel/core/vec3.hpp"
 
-namespace gravel::ic {
+namespace gravel::particles {
 
 /// One SPH snapshot, particle i in row i of every array. All arrays but `damage` have size() rows;
 /// `damage` has size() rows or none. Readers guarantee finite values, mass, density and smoothing length
@@ -40,4 +42,4 @@ struct SphState {
   }
 };
 
-}  // namespace gravel::ic
+}  // namespace gravel::particles
