@@ -27,6 +27,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(CGAL REQUIRED)          # used only by src/handoff (CGAL is slow to compile)
 find_package(ZLIB REQUIRED)          # gzip-compressed SPH tables (src/io/sph_text.cpp); comes with libhdf5-dev
+find_package(nanoflann QUIET)        # header-only k-d trees of src/handoff; Debian ships its CMake config
+if(NOT nanoflann_FOUND)
+  message(FATAL_ERROR "gravel needs nanoflann (Debian: libnanoflann-dev; scripts/setup installs it)")
+endif()
 if(GRAVEL_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
@@ -46,21 +50,34 @@ if(GRAVEL_NATIVE)
 endif()
 
 # ---- modules: one library per layer, each linked only to the layers below it ----------------------------
-# Order (ARCHITECTURE.md): core, parallel, particles, config, ic, io, domain, tree, gravity, contact, dem,
-# merge, integrate, handoff, analysis, sim, app. config holds the typed parameter structs of every module
-# (plain data) so that it sits low; ic/ (generators) sits right above it.
-# gravel_module(name [SOURCES ...] [DEPENDS ...]) creates gravel_<name> from src/<name>/*.cpp.
+# Order (docs/architecture.md, "Module graph"): core, parallel, particles, config, ic, io, domain, tree,
+# gravity, dem, contact, merge, integrate, handoff, analysis, sim, app. config holds the typed parameter
+# structs of every module (plain data) so that it sits low; ic/ (generators) sits right above it.
+# gravel_module(name [INTERFACE] [DIR dir] [DEPENDS ...] [EXTRA ...]) creates gravel_<name> from
+# <dir>/*.cpp (dir: src/<name> unless given); INTERFACE makes a header-only module. The module's public
+# headers are <dir>/include/gravel/<name>/*.hpp, included as "gravel/<name>/x.hpp"; its private ones sit
+# beside its sources. Each module sees its own include/ and those of the modules it links (DEPENDS:
+# public, EXTRA: private, e.g. CGAL), and no other: an include of an undeclared module fails to compile
+# (tests/layering checks that it does). Declare every module whose headers a module includes, even one
+# that arrives through another's public header: scripts/check_modules (run by scripts/test) checks the
+# includes against these declarations, and the declarations against the graph in docs/architecture.md.
 function(gravel_module name)
-  cmake_parse_arguments(M "" "DIR" "DEPENDS;EXTRA" ${ARGN})
+  cmake_parse_arguments(M "INTERFACE" "DIR" "DEPENDS;EXTRA" ${ARGN})
   if(NOT M_DIR)
     set(M_DIR src/${name})
+  endif()
+  if(M_INTERFACE)
+    add_library(gravel_${name} INTERFACE)
+    target_include_directories(gravel_${name} INTERFACE ${PROJECT_SOURCE_DIR}/${M_DIR}/include)
+    target_link_libraries(gravel_${name} INTERFACE gravel_flags ${M_DEPENDS})
+    return()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${M_DIR}/*.cpp)
   if(NOT sources)  # a module still being written
     return()
   endif()
   add_library(gravel_${name} STATIC ${sources})
-  target_include_directories(gravel_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_include_directories(gravel_${name} PUBLIC ${PROJECT_SOURCE_DIR}/${M_DIR}/include)
   target_link_libraries(gravel_${name} PUBLIC gravel_flags ${M_DEPENDS} PRIVATE ${M_EXTRA})
 endfunction()
 
@@ -68,15 +85,15 @@ gravel_module(core      DEPENDS Eigen3::Eigen)
 gravel_module(parallel  DEPENDS gravel_core MPI::MPI_CXX)
 gravel_module(particles DEPENDS gravel_core)
 gravel_module(config    DEPENDS gravel_core toml11::toml11)
-gravel_module(ic        DEPENDS gravel_particles gravel_parallel gravel_config DIR ic)
-gravel_module(io        DEPENDS gravel_particles gravel_parallel EXTRA gravel_hdf5 ZLIB::ZLIB)
+gravel_module(ic        DEPENDS gravel_particles gravel_parallel gravel_config gravel_core DIR ic)
+gravel_module(io        DEPENDS gravel_particles gravel_parallel gravel_core EXTRA gravel_hdf5 ZLIB::ZLIB)
 # `gravel handoff --plot` and handoff.plot_dir run scripts/plot_handoff.py from here (GRAVEL_SCRIPTS_DIR in
 # the environment overrides it at run time).
 set_source_files_properties(src/io/handoff_plot_script.cpp PROPERTIES
   COMPILE_DEFINITIONS "GRAVEL_SCRIPTS_DIR=\"${PROJECT_SOURCE_DIR}/scripts\"")
-gravel_module(domain    DEPENDS gravel_particles gravel_parallel gravel_config)
-gravel_module(tree      DEPENDS gravel_particles OpenMP::OpenMP_CXX)
-gravel_module(gravity   DEPENDS gravel_tree gravel_domain gravel_particles gravel_parallel gravel_config)
+gravel_module(domain    DEPENDS gravel_particles gravel_parallel gravel_config gravel_core)
+gravel_module(tree      DEPENDS gravel_particles gravel_core OpenMP::OpenMP_CXX)
+gravel_module(gravity   DEPENDS gravel_tree gravel_particles gravel_parallel gravel_config gravel_core)
 # errno from sqrt is never read; without this flag GCC will not vectorise loops that call sqrt.
 target_compile_options(gravel_gravity PRIVATE -fno-math-errno)
 # The direct-summation tile kernel: its test for softened (overlapping) pairs is a select, which GCC keeps as
@@ -91,8 +108,11 @@ set_source_files_properties(src/gravity/tree_kernels_avx512.cpp PROPERTIES
 set_source_files_properties(src/gravity/tree_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 # Only called by `gravel bench kernels` (after checking the CPU), to compare float with double.
 set_source_files_properties(src/gravity/p2p_double.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma;-fopenmp-simd")
+# dem: the SSDEM contact law, header-only (pure kernel functions that contact/'s loops inline).
+gravel_module(dem       INTERFACE DEPENDS gravel_core)
 # contact: the SSDEM broad phase, pair loop and histories (the law itself is header-only in dem/).
-gravel_module(contact   DEPENDS gravel_tree gravel_domain gravel_particles gravel_parallel gravel_config OpenMP::OpenMP_CXX)
+gravel_module(contact   DEPENDS gravel_dem gravel_tree gravel_domain gravel_particles gravel_parallel
+                                gravel_config gravel_core OpenMP::OpenMP_CXX)
 target_compile_options(gravel_contact PRIVATE -fno-math-errno)
 # The pair kernel once per instruction set, chosen at run time like the gravity kernels. Its branches are
 # selects: -fno-trapping-math lets the compiler evaluate both sides (we never trap on FP exceptions); it
@@ -105,14 +125,20 @@ set_source_files_properties(src/contact/pair_kernel_avx2.cpp PROPERTIES COMPILE_
 set_source_files_properties(src/contact/pair_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 # merge: hard-sphere merging with mass, momentum and angular momentum conserved (handoff ejecta, and the
 # perfect-merging collision mode).
-gravel_module(merge     DEPENDS gravel_particles)
+gravel_module(merge     DEPENDS gravel_particles gravel_core)
 gravel_module(integrate DEPENDS gravel_particles OpenMP::OpenMP_CXX)
 # handoff: SPH end state -> initial conditions. The only module that includes CGAL. The settled aggregate
-# (settle.cpp) runs our own SSDEM and tree gravity.
-gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate gravel_merge gravel_tree gravel_io gravel_ic gravel_particles gravel_config EXTRA CGAL::CGAL)
-gravel_module(analysis  DEPENDS gravel_particles gravel_parallel)
-gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis gravel_io gravel_ic gravel_handoff)
-gravel_module(app       DEPENDS gravel_sim gravel_handoff)
+# (settle.cpp) runs our own SSDEM and tree gravity; its k-d trees are nanoflann's (point_kdtree.hpp).
+gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate gravel_merge gravel_io gravel_ic
+                                gravel_particles gravel_parallel gravel_config gravel_core
+                        EXTRA CGAL::CGAL nanoflann::nanoflann)
+gravel_module(analysis  DEPENDS gravel_particles gravel_parallel gravel_core)
+gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_dem gravel_domain gravel_integrate
+                                gravel_analysis gravel_io gravel_ic gravel_handoff gravel_particles
+                                gravel_parallel gravel_config gravel_core)
+gravel_module(app       DEPENDS gravel_sim gravel_handoff gravel_gravity gravel_contact gravel_domain
+                                gravel_integrate gravel_io gravel_ic gravel_particles gravel_parallel
+                                gravel_config gravel_core)
 # `gravel accuracy --plot` runs scripts/plot_accuracy.py from the source tree.
 # `gravel bench contacts --ranks R` started on one rank runs itself under this mpirun.
 target_compile_definitions(gravel_app PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAVEL_MPIEXEC="${MPIEXEC_EXECUTABLE}")

@@ -68,8 +68,8 @@ gravel_suite(ic        LIBS gravel_ic)
 gravel_suite(io        LIBS gravel_io gravel_ic gravel_config)
 gravel_suite(domain    LIBS gravel_domain gravel_ic NP 1 2 3 4)
 gravel_suite(tree      LIBS gravel_tree gravel_gravity gravel_ic)
-gravel_suite(gravity   LIBS gravel_gravity gravel_analysis gravel_ic NP 1 2 3 4)
-gravel_suite(dem       LIBS gravel_core)
+gravel_suite(gravity   LIBS gravel_gravity gravel_domain gravel_analysis gravel_ic NP 1 2 3 4)
+gravel_suite(dem       LIBS gravel_dem)
 gravel_suite(contact   LIBS gravel_contact gravel_ic NP 1 2 3 4)
 foreach(target contact_unit contact_mpi)
   if(TARGET ${target})  # the pair-kernel tests read the kernel's internal header
@@ -105,6 +105,16 @@ add_test(NAME validation_ssdem_rubble_pile_5000
          COMMAND $<TARGET_FILE:validation> --gtest_also_run_disabled_tests
                  --gtest_filter=SsdemRubblePile.DISABLED_FiveThousandSpheresSettleFromALooseCloud)
 set_tests_properties(validation_ssdem_rubble_pile_5000 PROPERTIES LABELS "validation;long" TIMEOUT 5400)
+
+# Layering: the module graph (scripts/check_modules, also run by scripts/test before the build) passes,
+# and fails, naming the edge, when CMakeLists.txt is made to declare one that the documented graph lacks.
+add_test(NAME layering_check_modules COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_modules)
+add_test(NAME layering_check_modules_added_edge
+         COMMAND sh -c "\"$0\" --add-edge tree:handoff; echo \"exit status $?\""
+                 ${PROJECT_SOURCE_DIR}/scripts/check_modules)
+set_tests_properties(layering_check_modules_added_edge PROPERTIES PASS_REGULAR_EXPRESSION
+  "declares tree -> handoff, which the graph in docs/architecture.md does not have.*exit status 1")
+set_tests_properties(layering_check_modules layering_check_modules_added_edge PROPERTIES LABELS layering TIMEOUT 60)
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
 foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot)

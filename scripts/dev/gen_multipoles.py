@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Generates include/gravel/tree/multipole_terms.hpp: monomial tables and straight-line code for the
-Cartesian multipole field of orders 2..4 (the expansion is described in include/gravel/tree/multipoles.hpp).
+"""Generates src/tree/include/gravel/tree/multipole_terms.hpp: monomial tables and straight-line code for
+the Cartesian multipole field of orders 2..4 (the expansion is described in
+src/tree/include/gravel/tree/multipoles.hpp).
 
 Run from the repository root:
-    python3 scripts/dev/gen_multipoles.py > include/gravel/tree/multipole_terms.hpp
+    python3 scripts/dev/gen_multipoles.py > src/tree/include/gravel/tree/multipole_terms.hpp
 """
 from math import factorial
 

@@ -1,5 +1,5 @@
 // io (internal): ownership of HDF5 identifiers, and HDF5 failures turned into one-sentence IoErrors.
-// <hdf5.h> is included only by src/io's internal headers, never by a public one (include/gravel/io).
+// <hdf5.h> is included only by src/io's internal headers, never by a public one (src/io/include/gravel/io).
 #pragma once
 
 #include <hdf5.h>
