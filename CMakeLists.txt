@@ -51,8 +51,8 @@ endif()
 
 # ---- modules: one library per layer, each linked only to the layers below it ----------------------------
 # Order (docs/architecture.md, "Module graph"): core, parallel, particles, config, ic, io, domain, tree,
-# gravity, dem, contact, merge, integrate, handoff, analysis, sim, app. config holds the typed parameter
-# structs of every module (plain data) so that it sits low; ic/ (generators) sits right above it.
+# gravity, dem, contact, merge, integrate, handoff, analysis, sim, cli, bench, app. config holds the typed
+# parameter structs of every module (plain data) so that it sits low; ic/ (generators) sits right above it.
 # gravel_module(name [INTERFACE] [DIR dir] [DEPENDS ...] [EXTRA ...]) creates gravel_<name> from
 # <dir>/*.cpp (dir: src/<name> unless given); INTERFACE makes a header-only module. The module's public
 # headers are <dir>/include/gravel/<name>/*.hpp, included as "gravel/<name>/x.hpp"; its private ones sit
@@ -106,8 +106,6 @@ set_source_files_properties(src/gravity/tree_kernels_avx512.cpp PROPERTIES
   COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;-mavx2;-mfma;-Wno-maybe-uninitialized")
 # (GCC 12 warns inside its own AVX-512 headers about _mm512_undefined_ps: GCC bug 105593.)
 set_source_files_properties(src/gravity/tree_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-# Only called by `gravel bench kernels` (after checking the CPU), to compare float with double.
-set_source_files_properties(src/gravity/p2p_double.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma;-fopenmp-simd")
 # dem: the SSDEM contact law, header-only (pure kernel functions that contact/'s loops inline).
 gravel_module(dem       INTERFACE DEPENDS gravel_core)
 # contact: the SSDEM broad phase, pair loop and histories (the law itself is header-only in dem/).
@@ -129,19 +127,31 @@ gravel_module(merge     DEPENDS gravel_particles gravel_core)
 gravel_module(integrate DEPENDS gravel_particles OpenMP::OpenMP_CXX)
 # handoff: SPH end state -> initial conditions. The only module that includes CGAL. The settled aggregate
 # (settle.cpp) runs our own SSDEM and tree gravity; its k-d trees are nanoflann's (point_kdtree.hpp).
-gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate gravel_merge gravel_io gravel_ic
-                                gravel_particles gravel_parallel gravel_config gravel_core
+gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate gravel_merge gravel_io
+                                gravel_ic gravel_particles gravel_parallel gravel_config gravel_core
                         EXTRA CGAL::CGAL nanoflann::nanoflann)
 gravel_module(analysis  DEPENDS gravel_particles gravel_parallel gravel_core)
-gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_dem gravel_domain gravel_integrate
-                                gravel_analysis gravel_io gravel_ic gravel_handoff gravel_particles
-                                gravel_parallel gravel_config gravel_core)
-gravel_module(app       DEPENDS gravel_sim gravel_handoff gravel_gravity gravel_contact gravel_domain
-                                gravel_integrate gravel_io gravel_ic gravel_particles gravel_parallel
+gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis
+                                gravel_io gravel_ic gravel_handoff gravel_particles gravel_parallel
                                 gravel_config gravel_core)
+# cli: what the subcommands of app and bench share — the option reader, configs read collectively.
+gravel_module(cli       DEPENDS gravel_config gravel_parallel gravel_core)
+# bench: the benchmark and accuracy commands and their scenes (kernel timings, the head-on collision),
+# kept out of the physics libraries. The kernels' timings drive gravity's kernels through the public
+# kernel interface gravel/gravity/interaction_list.hpp.
+gravel_module(bench     DEPENDS gravel_cli gravel_sim gravel_handoff gravel_gravity gravel_contact
+                                gravel_dem gravel_domain gravel_integrate gravel_tree gravel_io gravel_ic
+                                gravel_particles gravel_parallel gravel_config gravel_core)
+# Only called by `gravel bench kernels` (after checking the CPU), to compare float with double.
+set_source_files_properties(src/bench/p2p_double.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx512f;-mfma;-fopenmp-simd")
 # `gravel accuracy --plot` runs scripts/plot_accuracy.py from the source tree.
 # `gravel bench contacts --ranks R` started on one rank runs itself under this mpirun.
-target_compile_definitions(gravel_app PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRAVEL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+target_compile_definitions(gravel_bench PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                GRAVEL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+# app: the `gravel` command; thin, it dispatches to the commands (its own, and bench's).
+gravel_module(app       DEPENDS gravel_bench gravel_cli gravel_sim gravel_handoff gravel_io gravel_ic
+                                gravel_parallel gravel_config gravel_core)
 
 # libgravel: everything but main()
 add_library(libgravel INTERFACE)

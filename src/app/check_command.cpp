@@ -3,6 +3,7 @@
 #include <variant>
 
 #include "commands.hpp"
+#include "gravel/cli/load_config.hpp"
 #include "gravel/config/load.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/parallel/agree.hpp"
@@ -39,7 +40,7 @@ int check_command(Arguments& args, const parallel::Communicator& comm) {
   const auto files = args.positional();
   if (files.size() != 1)
     throw UsageError("gravel check needs exactly one CONFIG file (see gravel check --help).");
-  const config::Config c = load_config(files[0], overrides, comm);
+  const config::Config c = cli::load_config(files[0], overrides, comm);
   parallel::agree(comm, [&] { check_input_files(c); });
   if (comm.is_root()) {
     std::fputs(config::to_toml(c).c_str(), stdout);

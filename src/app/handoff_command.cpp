@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
-#include "bench.hpp"
 #include "commands.hpp"
+#include "gravel/bench/handoff_report.hpp"
+#include "gravel/bench/report.hpp"
+#include "gravel/cli/load_config.hpp"
 #include "gravel/config/load.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/timer.hpp"
@@ -17,7 +19,6 @@
 #include "gravel/io/snapshot.hpp"
 #include "gravel/io/sph_input.hpp"
 #include "gravel/parallel/agree.hpp"
-#include "handoff_report.hpp"
 
 namespace gravel::app {
 
@@ -52,10 +53,11 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-BenchReport report_of(const handoff::PipelineReport& r, const std::string& input, const std::string& output) {
-  BenchReport out;
+bench::BenchReport report_of(const handoff::PipelineReport& r, const std::string& input,
+                             const std::string& output) {
+  bench::BenchReport out;
   out.add("input", input).add("output", output);
-  add_handoff_report(out, r);
+  bench::add_handoff_report(out, r);
   return out;
 }
 
@@ -117,7 +119,7 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
     throw UsageError("gravel handoff: --shape-out must end in .off or .ply, got \"" + *shape_option + "\".");
   const std::string& path = words[0];
 
-  const std::string text = shared_text(path, comm);
+  const std::string text = cli::shared_text(path, comm);
   config::Handoff h;
   parallel::agree(comm, [&] { h = config::parse_handoff(text, path, overrides); });
   const std::string shape_out = shape_option.value_or(h.shape_out);
@@ -173,11 +175,11 @@ int handoff_command(Arguments& args, const parallel::Communicator& comm) {
   const double plot_s = clock.seconds();
   if (comm.is_root()) {
     if (!json) std::printf("gravel handoff: wrote %zu particles to %s\n", report.n_out, output->c_str());
-    BenchReport printed = report_of(report, h.input, *output);
+    bench::BenchReport printed = report_of(report, h.input, *output);
     if (!plot_dir.empty()) printed.add("plot_dir", plot_dir).add("plot_s", plot_s);
     printed.print(json);
     if (!json) {
-      print_handoff_spectrum(report);
+      bench::print_handoff_spectrum(report);
       for (const std::string& png : plots) std::printf("plot: %s\n", png.c_str());
     }
     for (const std::string& note : report.notes)

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "arguments.hpp"
 #include "commands.hpp"
+#include "gravel/bench/commands.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/parallel/communicator.hpp"
 
@@ -54,8 +54,8 @@ int dispatch(const std::vector<std::string>& words, const parallel::Communicator
   if (words[0] == "ic") return ic_command(args, comm);
   if (words[0] == "handoff") return handoff_command(args, comm);
   if (words[0] == "compare") return compare_command(args, comm);
-  if (words[0] == "bench") return bench_command(args, comm);
-  if (words[0] == "accuracy") return accuracy_command(args, comm);
+  if (words[0] == "bench") return bench::bench_command(args, comm);
+  if (words[0] == "accuracy") return bench::accuracy_command(args, comm);
   throw UsageError("unknown command \"" + words[0] + "\" (gravel help lists the commands).");
 }
 

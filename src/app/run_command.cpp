@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "gravel/cli/load_config.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/log.hpp"
 #include "gravel/sim/simulation.hpp"
@@ -43,7 +44,7 @@ int run_command(Arguments& args, const parallel::Communicator& comm) {
     throw UsageError("gravel run needs exactly one CONFIG file (see gravel run --help).");
 
   Log log(comm.is_root(), quiet ? LogLevel::quiet : verbose ? LogLevel::debug : LogLevel::info);
-  sim::Simulation simulation(load_config(files[0], overrides, comm), comm, log);
+  sim::Simulation simulation(cli::load_config(files[0], overrides, comm), comm, log);
   simulation.start(start);
   return simulation.run() == sim::Outcome::finished ? 0 : kExitStoppedBySignal;
 }

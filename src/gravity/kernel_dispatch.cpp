@@ -1,7 +1,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "interaction_list.hpp"
+#include "gravel/gravity/interaction_list.hpp"
 
 namespace gravel::gravity::detail {
 

@@ -7,8 +7,8 @@
 
 #include "essential_tree.hpp"
 #include "gravel/core/timer.hpp"
+#include "gravel/gravity/interaction_list.hpp"
 #include "gravel/tree/opening.hpp"
-#include "interaction_list.hpp"
 
 namespace gravel::gravity {
 

@@ -1,7 +1,7 @@
 // PHYSICS.md §9.1 through the whole contact module (pair list, law, sums, integrator): two spheres head
 // on. Restitution, contact duration and largest overlap against the analytic linear spring-dashpot,
-// written out here independently of sim::head_on_analytic.
-#include "gravel/sim/head_on.hpp"
+// written out here independently of bench::head_on_analytic.
+#include "gravel/bench/head_on.hpp"
 
 #include <gtest/gtest.h>
 
@@ -34,7 +34,7 @@ TEST(SsdemHeadOn, RestitutionDurationAndOverlapMatchTheAnalyticSpringDashpot) {
   for (double eps : {0.2, 0.5, 0.8, 0.95}) {
     const Analytic a = analytic(eps);
     for (double steps : {30.0, 50.0}) {
-      const sim::HeadOnResult o = sim::head_on_collision({eps, steps, 0.5});
+      const bench::HeadOnResult o = bench::head_on_collision({eps, steps, 0.5});
       std::printf(
           "eps_n %.2f, %2.0f steps/contact: eps %+.2f %%, duration %+.2f %%, max overlap %+.2f %%, momentum "
           "%.1e\n",
@@ -56,7 +56,7 @@ TEST(SsdemHeadOn, AnyPhaseOfTheContactStartWithinAStep) {
   for (double eps : {0.2, 0.5, 0.8, 0.95}) {
     const Analytic a = analytic(eps);
     for (double phase : {0.0, 0.25, 0.75}) {
-      const sim::HeadOnResult o = sim::head_on_collision({eps, 30.0, phase});
+      const bench::HeadOnResult o = bench::head_on_collision({eps, 30.0, phase});
       std::printf(
           "eps_n %.2f, 30 steps/contact, phase %.2f: eps %+.2f %%, duration %+.2f %%, max overlap %+.2f %%\n",
           eps, phase, 100 * (o.eps_n / eps - 1), 100 * (o.duration / a.duration - 1),

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "../../../src/gravity/interaction_list.hpp"
 #include "gravel/core/rng.hpp"
+#include "gravel/gravity/interaction_list.hpp"
 #include "gravel/gravity/softening.hpp"
 #include "gravel/tree/tree.hpp"
 #include "test_scenes.hpp"

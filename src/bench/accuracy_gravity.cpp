@@ -7,7 +7,6 @@
 #include <numeric>
 
 #include "bench.hpp"
-#include "commands.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/rng.hpp"
 #include "gravel/core/timer.hpp"
@@ -15,7 +14,7 @@
 #include "gravel/gravity/tree_gravity.hpp"
 #include "gravel/io/atomic_file.hpp"
 
-namespace gravel::app {
+namespace gravel::bench {
 
 namespace {
 
@@ -189,4 +188,4 @@ int accuracy_command(Arguments& args, const parallel::Communicator& comm) {
                    "\" (available: gravity, contacts, handoff).");
 }
 
-}  // namespace gravel::app
+}  // namespace gravel::bench

@@ -1,11 +1,11 @@
-#include "handoff_report.hpp"
+#include "gravel/bench/handoff_report.hpp"
 
 #include <cstdio>
 
 #include <algorithm>
 #include <string>
 
-namespace gravel::app {
+namespace gravel::bench {
 
 void add_handoff_report(BenchReport& out, const handoff::PipelineReport& r) {
   out.add("n_sph", r.n_sph).add("n_core_sph", r.n_core_sph).add("n_ejecta_sph", r.n_ejecta_sph);
@@ -69,4 +69,4 @@ void print_handoff_spectrum(const handoff::PipelineReport& r) {
   }
 }
 
-}  // namespace gravel::app
+}  // namespace gravel::bench

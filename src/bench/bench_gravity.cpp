@@ -6,7 +6,6 @@
 #include <cstdio>
 
 #include "bench.hpp"
-#include "commands.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/rng.hpp"
 #include "gravel/core/timer.hpp"
@@ -17,7 +16,7 @@
 #include "gravel/ic/plummer.hpp"
 #include "gravel/ic/uniform_sphere.hpp"
 
-namespace gravel::app {
+namespace gravel::bench {
 
 namespace {
 
@@ -180,4 +179,4 @@ ForceErrors force_errors(const particles::ParticleSet& p, double G, std::int64_t
   return e;
 }
 
-}  // namespace gravel::app
+}  // namespace gravel::bench

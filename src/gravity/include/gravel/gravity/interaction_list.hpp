@@ -1,6 +1,7 @@
-// gravity (internal): what the tree walk hands to the kernels for one group of target particles — the
-// opened leaves (P2P) and the accepted cells (M2P), as references to precomputed float data — and the
-// kernels' entry points, one set per instruction set.
+// gravity (kernel interface): what the tree walk hands to the kernels for one group of target particles —
+// the opened leaves (P2P) and the accepted cells (M2P), as references to precomputed float data — and the
+// kernels' entry points, one set per instruction set. Public only so that bench/ (`gravel bench kernels`)
+// and the kernel tests can drive the kernels alone; physics modules use tree_gravity.hpp, never this.
 #pragma once
 
 #include <cstddef>

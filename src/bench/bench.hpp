@@ -1,19 +1,20 @@
-// app (internal): shared pieces of the benchmark and accuracy commands — option parsing, medians, JSON.
+// bench (internal): shared pieces of the benchmark and accuracy commands — option parsing, medians.
 #pragma once
 
 #include <cstdint>
 #include <string>
-#include <type_traits>
-#include <utility>
-#include <variant>
 #include <vector>
 
-#include "arguments.hpp"
+#include "gravel/bench/commands.hpp"
+#include "gravel/bench/report.hpp"
+#include "gravel/cli/arguments.hpp"
 #include "gravel/ic/range.hpp"
 #include "gravel/parallel/communicator.hpp"
 #include "gravel/particles/particle_set.hpp"
 
-namespace gravel::app {
+namespace gravel::bench {
+
+using cli::Arguments;
 
 /// Numeric options with UsageErrors naming the option.
 class BenchOptions {
@@ -29,27 +30,6 @@ class BenchOptions {
 };
 
 [[nodiscard]] double median(std::vector<double> values);
-
-/// Key-value results printed as one JSON object (--json) or as aligned text.
-class BenchReport {
- public:
-  using Value = std::variant<std::int64_t, double, std::string>;
-  template <class T>
-  BenchReport& add(const std::string& key, const T& value) {
-    if constexpr (std::is_integral_v<T>)
-      entries_.emplace_back(key, Value(static_cast<std::int64_t>(value)));
-    else if constexpr (std::is_floating_point_v<T>)
-      entries_.emplace_back(key, Value(static_cast<double>(value)));
-    else
-      entries_.emplace_back(key, Value(std::string(value)));
-    return *this;
-  }
-  void print(bool json) const;
-  [[nodiscard]] std::string json() const;
-
- private:
-  std::vector<std::pair<std::string, Value>> entries_;
-};
 
 struct ForceErrors {
   double rms = 0.0, p99 = 0.0, max = 0.0;  // relative force error |a - a_exact| / |a_exact|
@@ -105,5 +85,6 @@ int bench_kernels(Arguments& args, const parallel::Communicator& comm);
 int bench_contacts(Arguments& args, const parallel::Communicator& comm);
 int accuracy_gravity(Arguments& args, const parallel::Communicator& comm);
 int accuracy_contacts(Arguments& args, const parallel::Communicator& comm);
+int accuracy_handoff(Arguments& args, const parallel::Communicator& comm);
 
-}  // namespace gravel::app
+}  // namespace gravel::bench

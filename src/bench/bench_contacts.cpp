@@ -8,7 +8,6 @@
 #include <string>
 
 #include "bench.hpp"
-#include "commands.hpp"
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/timer.hpp"
@@ -17,7 +16,7 @@
 #include "gravel/integrate/leapfrog.hpp"
 #include "gravel/sim/forces.hpp"
 
-namespace gravel::app {
+namespace gravel::bench {
 namespace {
 
 constexpr const char* kHelp =
@@ -175,4 +174,4 @@ int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   return 0;
 }
 
-}  // namespace gravel::app
+}  // namespace gravel::bench

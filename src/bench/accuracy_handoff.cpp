@@ -9,7 +9,8 @@
 #include <vector>
 
 #include "bench.hpp"
-#include "commands.hpp"
+#include "gravel/bench/handoff_report.hpp"
+#include "gravel/cli/load_config.hpp"
 #include "gravel/config/load.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
@@ -17,9 +18,8 @@
 #include "gravel/handoff/pipeline.hpp"
 #include "gravel/io/sph_input.hpp"
 #include "gravel/parallel/agree.hpp"
-#include "handoff_report.hpp"
 
-namespace gravel::app {
+namespace gravel::bench {
 namespace {
 
 constexpr const char* kHelp =
@@ -177,7 +177,7 @@ int accuracy_handoff(Arguments& args, const parallel::Communicator& comm) {
     throw UsageError("gravel accuracy handoff needs one CONFIG file (see gravel accuracy handoff --help).");
   const std::string& path = words[0];
 
-  const config::Handoff base = load_handoff_config(path, overrides, comm);
+  const config::Handoff base = cli::load_handoff_config(path, overrides, comm);
 
   Stopwatch clock;
   const io::SphState sph = io::read_sph(base.input, handoff::sph_read_options(base), comm);
@@ -260,4 +260,4 @@ int accuracy_handoff(Arguments& args, const parallel::Communicator& comm) {
   return 0;
 }
 
-}  // namespace gravel::app
+}  // namespace gravel::bench

@@ -8,12 +8,11 @@
 #include <cstdio>
 
 #include "bench.hpp"
-#include "commands.hpp"
+#include "gravel/bench/head_on.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/io/atomic_file.hpp"
-#include "gravel/sim/head_on.hpp"
 
-namespace gravel::app {
+namespace gravel::bench {
 namespace {
 
 constexpr const char* kHelp =
@@ -43,9 +42,9 @@ struct Row {
 Row errors_at(double steps) {
   Row row{steps};
   for (double eps : kEps) {
-    const sim::HeadOnAnalytic exact = sim::head_on_analytic(eps);
+    const HeadOnAnalytic exact = head_on_analytic(eps);
     for (double phase : kPhases) {
-      const sim::HeadOnResult r = sim::head_on_collision({eps, steps, phase});
+      const HeadOnResult r = head_on_collision({eps, steps, phase});
       const double e = std::abs(r.eps_n / eps - 1), d = std::abs(r.duration / exact.duration - 1),
                    x = std::abs(r.max_overlap / exact.max_overlap - 1);
       row.eps_any = std::max(row.eps_any, e);
@@ -132,4 +131,4 @@ int accuracy_contacts(Arguments& args, const parallel::Communicator& comm) {
   return 0;
 }
 
-}  // namespace gravel::app
+}  // namespace gravel::bench

@@ -1,11 +1,11 @@
-// gravity: measure the tree kernels themselves — interaction rates per instruction set, and what float
-// arithmetic costs in accuracy against double. `gravel bench kernels` prints it.
+// bench (internal): measure the tree kernels themselves — interaction rates per instruction set, and what
+// float arithmetic costs in accuracy against double. `gravel bench kernels` prints it.
 #pragma once
 
 #include <string>
 #include <vector>
 
-namespace gravel::gravity {
+namespace gravel::bench {
 
 struct KernelRate {
   std::string kernel;  // "p2p", "m2p order 4", "p2p double (reference)"
@@ -24,4 +24,4 @@ struct KernelBenchmark {
 /// `seconds` each, single-threaded.
 [[nodiscard]] KernelBenchmark benchmark_kernels(double seconds = 0.2);
 
-}  // namespace gravel::gravity
+}  // namespace gravel::bench

@@ -1,11 +1,11 @@
-// app (internal): a small command-line reader shared by the subcommands.
+// cli: a small command-line reader, shared by the subcommands of app/ and bench/. Knows no command.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace gravel::app {
+namespace gravel::cli {
 
 /// The words after the subcommand. Options are "--name value" or "--name=value"; everything else is
 /// positional. Unknown options are a UsageError naming them and the subcommand.
@@ -33,4 +33,4 @@ class Arguments {
   std::vector<bool> used_;
 };
 
-}  // namespace gravel::app
+}  // namespace gravel::cli

@@ -1,4 +1,4 @@
-#include "gravel/sim/head_on.hpp"
+#include "gravel/bench/head_on.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "gravel/dem/law.hpp"
 #include "gravel/sim/forces.hpp"
 
-namespace gravel::sim {
+namespace gravel::bench {
 namespace {
 
 constexpr double kStiffness = 1e4;    // N/m
@@ -48,7 +48,7 @@ HeadOnResult head_on_collision(const HeadOnCase& c) {
   p.position = {Vec3(-kRadius - half_gap, 0.1, 0), Vec3(kRadius + half_gap, 0.1, 0)};
   const Vec3 momentum_before = 2.0 * p.velocity[0] + 3.0 * p.velocity[1];
 
-  Forces forces{gravity::NoGravity{}};
+  sim::Forces forces{gravity::NoGravity{}};
   forces.enable_contacts(contact::Ssdem(law, contact::contact_timing(law, p, self)));
   forces.prepare(p, self, dt, [] {});
   forces.compute(p, self, false, 0.0);
@@ -57,7 +57,7 @@ HeadOnResult head_on_collision(const HeadOnCase& c) {
   double t = 0.0, previous = -1.0, separated = -1.0;
   const int limit = static_cast<int>(std::ceil(10.0 * c.steps_per_contact)) + 2;
   for (int step = 0; step < limit && separated < 0.0; ++step) {
-    kdk_step(p, forces, self, dt, false);
+    sim::kdk_step(p, forces, self, dt, false);
     t += dt;
     ++r.steps;
     const double overlap = 2.0 * kRadius - (p.position[1] - p.position[0]).norm();
@@ -73,4 +73,4 @@ HeadOnResult head_on_collision(const HeadOnCase& c) {
   return r;
 }
 
-}  // namespace gravel::sim
+}  // namespace gravel::bench

@@ -1,8 +1,8 @@
-#include "arguments.hpp"
+#include "gravel/cli/arguments.hpp"
 
 #include "gravel/core/error.hpp"
 
-namespace gravel::app {
+namespace gravel::cli {
 
 Arguments::Arguments(std::string command, std::vector<std::string> words)
     : command_(std::move(command)), words_(std::move(words)), used_(words_.size(), false) {}
@@ -65,4 +65,4 @@ std::vector<std::string> Arguments::positional() {
   return out;
 }
 
-}  // namespace gravel::app
+}  // namespace gravel::cli

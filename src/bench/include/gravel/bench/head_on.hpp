@@ -1,8 +1,8 @@
-// sim: the two-sphere head-on collision of PHYSICS.md §9.1 run through the whole contact module (pair list,
+// bench: the two-sphere head-on collision of PHYSICS.md §9.1 run through the whole contact module (pair list,
 // law, sums, leapfrog) — what the SSDEM validation test and `gravel accuracy contacts` measure.
 #pragma once
 
-namespace gravel::sim {
+namespace gravel::bench {
 
 /// Spheres of 2 and 3 kg (reduced mass 1.2 kg), radius 0.5 m, approaching at 0.1 m/s along x, k_n = 1e4 N/m,
 /// only the normal slot on. They touch `phase` steps (in [0, 1)) after the step that starts the run, so
@@ -36,4 +36,4 @@ struct HeadOnAnalytic {
 /// contact durations.
 [[nodiscard]] HeadOnResult head_on_collision(const HeadOnCase& c);
 
-}  // namespace gravel::sim
+}  // namespace gravel::bench

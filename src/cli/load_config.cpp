@@ -1,8 +1,9 @@
-#include "commands.hpp"
+#include "gravel/cli/load_config.hpp"
+
 #include "gravel/config/load.hpp"
 #include "gravel/parallel/agree.hpp"
 
-namespace gravel::app {
+namespace gravel::cli {
 
 std::string shared_text(const std::string& path, const parallel::Communicator& comm) {
   std::string text;
@@ -29,4 +30,4 @@ config::Handoff load_handoff_config(const std::string& path, const std::vector<s
   return handoff;
 }
 
-}  // namespace gravel::app
+}  // namespace gravel::cli

@@ -1,16 +1,16 @@
-#include "gravel/gravity/kernel_bench.hpp"
+#include "kernel_bench.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "gravel/core/rng.hpp"
 #include "gravel/core/timer.hpp"
+#include "gravel/gravity/interaction_list.hpp"
 #include "gravel/tree/multipoles.hpp"
-#include "interaction_list.hpp"
 
-namespace gravel::gravity {
+namespace gravel::bench {
 
-namespace detail {
+namespace detail {  // p2p_double.cpp
 void p2p_double(const double* tx, const double* ty, const double* tz, std::size_t n_targets, const double* sx,
                 const double* sy, const double* sz, const double* sm, std::size_t n_sources, double* ax,
                 double* ay, double* az);
@@ -18,7 +18,8 @@ void p2p_double(const double* tx, const double* ty, const double* tz, std::size_
 
 namespace {
 
-using namespace detail;
+using namespace gravity::detail;
+using detail::p2p_double;
 
 struct Scene {
   GroupTargets targets;
@@ -139,4 +140,4 @@ KernelBenchmark benchmark_kernels(double seconds) {
   return out;
 }
 
-}  // namespace gravel::gravity
+}  // namespace gravel::bench

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstddef>
 
-namespace gravel::gravity::detail {
+namespace gravel::bench::detail {
 
 /// Newtonian P2P of `n_sources` sources on `n_targets` targets (no softening), accumulating into a*.
 void p2p_double(const double* tx, const double* ty, const double* tz, std::size_t n_targets, const double* sx,
@@ -21,4 +21,4 @@ void p2p_double(const double* tx, const double* ty, const double* tz, std::size_
   }
 }
 
-}  // namespace gravel::gravity::detail
+}  // namespace gravel::bench::detail
