@@ -114,7 +114,30 @@ add_test(NAME layering_check_modules_added_edge
                  ${PROJECT_SOURCE_DIR}/scripts/check_modules)
 set_tests_properties(layering_check_modules_added_edge PROPERTIES PASS_REGULAR_EXPRESSION
   "declares tree -> handoff, which the graph in docs/architecture.md does not have.*exit status 1")
-set_tests_properties(layering_check_modules layering_check_modules_added_edge PROPERTIES LABELS layering TIMEOUT 60)
+set_tests_properties(layering_check_modules layering_check_modules_added_edge PROPERTIES
+                     LABELS layering TIMEOUT 60)
+
+# An include of a module the target does not declare fails to compile: two one-line sources, each built
+# against gravel_tree alone (which declares particles and core, not handoff). They are outside `all`; the
+# tests compile just the one object (make's <target>/fast: no dependent targets, no build-system check), so
+# they need no library built and touch nothing that ctest's other tests or a build use. (Other generators
+# have no /fast and build gravel_tree first: the lock keeps the two probes from building it at once.)
+add_library(layering_probe_undeclared OBJECT EXCLUDE_FROM_ALL layering/undeclared_include.cpp)
+add_library(layering_probe_declared OBJECT EXCLUDE_FROM_ALL layering/declared_include.cpp)
+foreach(probe undeclared declared)
+  target_link_libraries(layering_probe_${probe} PRIVATE gravel_tree)
+  set(target layering_probe_${probe})
+  if(CMAKE_GENERATOR MATCHES "Makefiles")
+    string(APPEND target "/fast")
+  endif()
+  add_test(NAME layering_${probe}_include
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${target})
+  set_tests_properties(layering_${probe}_include PROPERTIES LABELS layering TIMEOUT 120
+                       RESOURCE_LOCK layering_probe_build)
+endforeach()
+# Passes only on the compiler's complaint about that header, not on any other failure.
+set_tests_properties(layering_undeclared_include PROPERTIES
+                     PASS_REGULAR_EXPRESSION "gravel/handoff/pipeline\\.hpp: No such file")
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
 foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot)
