@@ -114,8 +114,16 @@ add_test(NAME layering_check_modules_added_edge
                  ${PROJECT_SOURCE_DIR}/scripts/check_modules)
 set_tests_properties(layering_check_modules_added_edge PROPERTIES PASS_REGULAR_EXPRESSION
   "declares tree -> handoff, which the graph in docs/architecture.md does not have.*exit status 1")
-set_tests_properties(layering_check_modules layering_check_modules_added_edge PROPERTIES
-                     LABELS layering TIMEOUT 60)
+# And it names an include that relies on an undeclared module: told that gravity does not declare tree, it
+# lists gravity's includes of tree headers.
+add_test(NAME layering_check_modules_dropped_edge
+         COMMAND sh -c "\"$0\" --drop-edge gravity:tree; echo \"exit status $?\""
+                 ${PROJECT_SOURCE_DIR}/scripts/check_modules)
+set_tests_properties(layering_check_modules_dropped_edge PROPERTIES PASS_REGULAR_EXPRESSION
+  "src/gravity/[a-z_/]+\\.[ch]pp:[0-9]+: includes gravel/tree/[a-z_]+\\.hpp, but gravity does not declare tree.*\
+exit status 1")
+set_tests_properties(layering_check_modules layering_check_modules_added_edge
+                     layering_check_modules_dropped_edge PROPERTIES LABELS layering TIMEOUT 60)
 
 # An include of a module the target does not declare fails to compile: two one-line sources, each built
 # against gravel_tree alone (which declares particles and core, not handoff). They are outside `all`; the
