@@ -68,8 +68,8 @@ gravel_suite(ic        LIBS gravel_ic)
 gravel_suite(io        LIBS gravel_io gravel_ic gravel_config)
 gravel_suite(domain    LIBS gravel_domain gravel_ic NP 1 2 3 4)
 gravel_suite(tree      LIBS gravel_tree gravel_gravity gravel_ic)
-gravel_suite(gravity   LIBS gravel_gravity gravel_analysis gravel_ic NP 1 2 3 4)
-gravel_suite(dem       LIBS gravel_core)
+gravel_suite(gravity   LIBS gravel_gravity gravel_domain gravel_analysis gravel_ic NP 1 2 3 4)
+gravel_suite(dem       LIBS gravel_dem)
 gravel_suite(contact   LIBS gravel_contact gravel_ic NP 1 2 3 4)
 foreach(target contact_unit contact_mpi)
   if(TARGET ${target})  # the pair-kernel tests read the kernel's internal header
@@ -107,6 +107,47 @@ add_test(NAME validation_ssdem_rubble_pile_5000
          COMMAND $<TARGET_FILE:validation> --gtest_also_run_disabled_tests
                  --gtest_filter=SsdemRubblePile.DISABLED_FiveThousandSpheresSettleFromALooseCloud)
 set_tests_properties(validation_ssdem_rubble_pile_5000 PROPERTIES LABELS "validation;long" TIMEOUT 5400)
+
+# Layering: the module graph (scripts/check_modules, also run by scripts/test before the build) passes,
+# and fails, naming the edge, when CMakeLists.txt is made to declare one that the documented graph lacks.
+add_test(NAME layering_check_modules COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_modules)
+add_test(NAME layering_check_modules_added_edge
+         COMMAND sh -c "\"$0\" --add-edge tree:handoff; echo \"exit status $?\""
+                 ${PROJECT_SOURCE_DIR}/scripts/check_modules)
+set_tests_properties(layering_check_modules_added_edge PROPERTIES PASS_REGULAR_EXPRESSION
+  "declares tree -> handoff, which the graph in docs/architecture.md does not have.*exit status 1")
+# And it names an include that relies on an undeclared module: told that gravity does not declare tree, it
+# lists gravity's includes of tree headers.
+add_test(NAME layering_check_modules_dropped_edge
+         COMMAND sh -c "\"$0\" --drop-edge gravity:tree; echo \"exit status $?\""
+                 ${PROJECT_SOURCE_DIR}/scripts/check_modules)
+set_tests_properties(layering_check_modules_dropped_edge PROPERTIES PASS_REGULAR_EXPRESSION
+  "src/gravity/[a-z_/]+\\.[ch]pp:[0-9]+: includes gravel/tree/[a-z_]+\\.hpp, but gravity does not declare tree.*\
+exit status 1")
+set_tests_properties(layering_check_modules layering_check_modules_added_edge
+                     layering_check_modules_dropped_edge PROPERTIES LABELS layering TIMEOUT 60)
+
+# An include of a module the target does not declare fails to compile: two one-line sources, each built
+# against gravel_tree alone (which declares particles and core, not handoff). They are outside `all`; the
+# tests compile just the one object (make's <target>/fast: no dependent targets, no build-system check), so
+# they need no library built and touch nothing that ctest's other tests or a build use. (Other generators
+# have no /fast and build gravel_tree first: the lock keeps the two probes from building it at once.)
+add_library(layering_probe_undeclared OBJECT EXCLUDE_FROM_ALL layering/undeclared_include.cpp)
+add_library(layering_probe_declared OBJECT EXCLUDE_FROM_ALL layering/declared_include.cpp)
+foreach(probe undeclared declared)
+  target_link_libraries(layering_probe_${probe} PRIVATE gravel_tree)
+  set(target layering_probe_${probe})
+  if(CMAKE_GENERATOR MATCHES "Makefiles")
+    string(APPEND target "/fast")
+  endif()
+  add_test(NAME layering_${probe}_include
+           COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target ${target})
+  set_tests_properties(layering_${probe}_include PROPERTIES LABELS layering TIMEOUT 120
+                       RESOURCE_LOCK layering_probe_build)
+endforeach()
+# Passes only on the compiler's complaint about that header, not on any other failure.
+set_tests_properties(layering_undeclared_include PROPERTIES
+                     PASS_REGULAR_EXPRESSION "gravel/handoff/pipeline\\.hpp: No such file")
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
 foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot)

@@ -1,0 +1,118 @@
+#include "bench.hpp"
+
+#include <unistd.h>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <climits>
+#include <string>
+#include <vector>
+
+#include "gravel/core/error.hpp"
+#include "kernel_bench.hpp"
+
+namespace gravel::bench {
+
+std::int64_t BenchOptions::integer(const std::string& name, std::int64_t fallback) {
+  const auto text = args_.option(name);
+  if (!text) return fallback;
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(*text, &used);  // accepts 1e6
+    if (used == text->size() && value == static_cast<double>(static_cast<std::int64_t>(value)))
+      return static_cast<std::int64_t>(value);
+  } catch (const std::exception&) {
+  }
+  throw UsageError("gravel " + args_.command() + ": " + name + " needs a whole number, got \"" + *text +
+                   "\".");
+}
+
+double BenchOptions::number(const std::string& name, double fallback) {
+  const auto text = args_.option(name);
+  if (!text) return fallback;
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(*text, &used);
+    if (used == text->size()) return value;
+  } catch (const std::exception&) {
+  }
+  throw UsageError("gravel " + args_.command() + ": " + name + " needs a number, got \"" + *text + "\".");
+}
+
+void BenchOptions::finish() {
+  const auto rest = args_.positional();
+  if (!rest.empty()) throw UsageError("gravel " + args_.command() + ": unexpected \"" + rest.front() + "\".");
+}
+
+std::string relaunch_under_mpirun(std::int64_t ranks) {
+  char self[PATH_MAX];
+  const ssize_t length = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (length <= 0)
+    throw IoError("gravel: cannot find its own executable (/proc/self/exe) to start it under mpirun.");
+  self[length] = '\0';
+  // This process is an MPI singleton: the variables its runtime set would confuse the new mpirun.
+  std::vector<std::string> inherited;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string entry(*e);
+    for (const char* prefix : {"OMPI_", "PMIX_", "OPAL_", "PRTE_", "ORTE_"})
+      if (entry.rfind(prefix, 0) == 0) inherited.push_back(entry.substr(0, entry.find('=')));
+  }
+  for (const std::string& name : inherited) unsetenv(name.c_str());
+  std::string command = std::string(GRAVEL_MPIEXEC) + " -np " + std::to_string(ranks) + " --oversubscribe";
+  if (geteuid() == 0) command += " --allow-run-as-root";
+  return command + " \"" + self + "\"";
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t m = values.size() / 2;
+  return values.size() % 2 ? values[m] : 0.5 * (values[m - 1] + values[m]);
+}
+
+int bench_command(Arguments& args, const parallel::Communicator& comm) {
+  const auto what = args.positional_first();
+  if (what == "gravity") return bench_gravity(args, comm);
+  if (what == "kernels") return bench_kernels(args, comm);
+  if (what == "contacts") return bench_contacts(args, comm);
+  if (args.wants_help() || what.empty()) {
+    if (comm.is_root())
+      std::puts(
+          "usage: gravel bench gravity|kernels|contacts [options] [--json]   (gravel bench gravity --help "
+          "for the options)");
+    return what.empty() && !args.wants_help() ? 2 : 0;
+  }
+  throw UsageError("gravel bench: unknown benchmark \"" + what +
+                   "\" (available: gravity, kernels, contacts).");
+}
+
+int bench_kernels(Arguments& args, const parallel::Communicator& comm) {
+  if (args.wants_help()) {
+    if (comm.is_root())
+      std::puts(
+          "usage: gravel bench kernels [--json]\n\nThe tree kernels alone, one core, data in cache: "
+          "interactions per second for "
+          "each instruction set this CPU has, a double-precision P2P for comparison, and the float kernels' "
+          "largest relative error against double on the same inputs.");
+    return 0;
+  }
+  const bool json = args.flag("--json");
+  BenchOptions(args).finish();
+  const auto b = benchmark_kernels();
+  if (!comm.is_root()) return 0;
+  BenchReport r;
+  r.add("isa_used", b.best_isa);
+  for (const auto& k : b.rates) {
+    std::string key = k.kernel + " " + k.isa;
+    for (char& c : key)
+      if (c == ' ' || c == '(' || c == ')' || c == '-') c = '_';
+    r.add(key, k.interactions_per_second);
+  }
+  r.add("p2p_float_vs_double_max_rel", b.p2p_float_vs_double)
+      .add("m2p_float_vs_double_max_rel", b.m2p_float_vs_double);
+  r.print(json);
+  return 0;
+}
+
+}  // namespace gravel::bench
