@@ -64,6 +64,9 @@ endfunction()
 gravel_suite(core      LIBS gravel_core gravel_parallel)
 gravel_suite(particles LIBS gravel_particles)
 gravel_suite(config    LIBS gravel_config)
+if(TARGET config_unit)  # the key-table tests read the reader's internal header (describe_range)
+  target_include_directories(config_unit PRIVATE ${PROJECT_SOURCE_DIR}/src/config)
+endif()
 gravel_suite(ic        LIBS gravel_ic)
 gravel_suite(io        LIBS gravel_io gravel_ic gravel_config)
 gravel_suite(domain    LIBS gravel_domain gravel_ic NP 1 2 3 4)
@@ -107,7 +110,8 @@ add_test(NAME validation_ssdem_rubble_pile_5000
 set_tests_properties(validation_ssdem_rubble_pile_5000 PROPERTIES LABELS "validation;long" TIMEOUT 5400)
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
-foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot)
+foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot
+               config_reference)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh)
     continue()
   endif()

@@ -13,10 +13,15 @@ namespace gravel::app {
 namespace {
 
 constexpr const char* kHelp = R"(usage: gravel check CONFIG [--set section.key=value ...]
+       gravel check --reference
 
 Validates CONFIG without running it: prints the fully resolved configuration (every key, defaults
 filled in, values in SI) and the modules the run would construct. Exit status 1 with one sentence on
 stderr if anything is wrong, so it can guard a batch submission.
+
+--reference prints the reference of every section and key (type, unit, default, allowed values, one
+line of help) as Markdown, from the key tables of include/gravel/config/keys.hpp. docs/config.md is its
+output: after changing a key, run  build/gravel check --reference > docs/config.md
 )";
 
 /// Input files named by the config must exist now, not hours into a queued job.
@@ -33,6 +38,12 @@ void check_input_files(const config::Config& c) {
 int check_command(Arguments& args, const parallel::Communicator& comm) {
   if (args.wants_help()) {
     if (comm.is_root()) std::fputs(kHelp, stdout);
+    return 0;
+  }
+  if (args.flag("--reference")) {
+    if (!args.positional().empty())
+      throw UsageError("gravel check --reference takes no CONFIG (see gravel check --help).");
+    if (comm.is_root()) std::fputs(config::reference_markdown().c_str(), stdout);
     return 0;
   }
   const auto overrides = args.options("--set");

@@ -24,6 +24,7 @@ usage: gravel <command> [options]        (under MPI: mpirun -np N gravel <comman
 commands:
   run CONFIG      run a simulation (TOML config); checkpoints, restarts, snapshots
   check CONFIG    validate a config; print it fully resolved and the modules it builds
+  check --reference  every config key with its type, default and range (the text of docs/config.md)
   handoff CONFIG  turn an SPH end state into N-body initial conditions (-o IC.h5; the [handoff] section)
   ic KIND ...     generate initial conditions (uniform_sphere, plummer, kepler, sphere_cloud, sph-impact)
   compare A B     compare two snapshots particle by particle (e.g. a restart against a full run)
@@ -36,7 +37,7 @@ commands:
   help            this text;  gravel <command> --help for a command's options
   --version       print the version
 
-Documentation: README.md. Errors are one sentence on stderr and a non-zero exit status.
+Documentation: README.md; every config key: docs/config.md. Errors are one sentence on stderr and a non-zero exit status.
 )";
 
 int dispatch(const std::vector<std::string>& words, const parallel::Communicator& comm) {

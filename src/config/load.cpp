@@ -36,9 +36,11 @@ ConfigError syntax_error(const toml::exception& e, const std::string& file) {
   return ConfigError(one_line(location + ": TOML syntax error: " + first + "."));
 }
 
-// The top-level tables a config may have.
-constexpr const char* kSections[] = {"run",        "initial",     "gravity", "contacts", "output",
-                                     "checkpoint", "diagnostics", "domain",  "handoff"};
+/// The top-level tables a config may have: those of the key tables' paths without a dot.
+void allow_sections(Section& top) {
+  for (const Table& t : keys::all)
+    if (t.path.find('.') == std::string_view::npos) top.allow(t.path);
+}
 
 toml::value parse_toml(const std::string& text, const std::string& name) {
   std::istringstream in(text);
@@ -119,41 +121,41 @@ Config parse(const std::string& text, const std::string& file_name,
   c.overrides = overrides;
   Section top(&root, "", file_name, &c.resolved);
   // A misspelt section first: [initail] must be reported as a typo, not as "initial.kind is required".
-  for (const char* name : kSections) top.allow(name);
+  allow_sections(top);
   top.reject_unknown_keys();
 
   // Each section's unknown keys right after it is read, so errors come roughly in file order.
-  Section run = top.sub("run");
+  Section run = top.sub(keys::run);
   if (!run.present()) run.fail("dt", "is required: the config needs a [run] section with dt and t_end");
   read_run(run, c.run);
   run.reject_unknown_keys();
-  Section initial = top.sub("initial");
+  Section initial = top.sub(keys::initial);
   read_initial(initial, c.initial);
   initial.reject_unknown_keys();
-  Section gravity = top.sub("gravity");
+  Section gravity = top.sub(keys::gravity);
   read_gravity(gravity, c.gravity);
-  c.uniform_gravity = gravity.vector3("uniform", units::acceleration, std::array<double, 3>{0, 0, 0});
+  c.uniform_gravity = gravity.vector3(keys::gravity["uniform"]);
   gravity.reject_unknown_keys();
-  Section contacts = top.sub("contacts");
+  Section contacts = top.sub(keys::contacts);
   read_contacts(contacts, c.run, c.contacts);
   contacts.reject_unknown_keys();
-  Section output = top.sub("output");
+  Section output = top.sub(keys::output);
   read_output(output, c.run, c.output);
   output.reject_unknown_keys();
-  Section checkpoint = top.sub("checkpoint");
+  Section checkpoint = top.sub(keys::checkpoint);
   read_checkpoint(checkpoint, c.checkpoint);
   checkpoint.reject_unknown_keys();
-  Section diagnostics = top.sub("diagnostics");
+  Section diagnostics = top.sub(keys::diagnostics);
   read_diagnostics(diagnostics, c.diagnostics);
   diagnostics.reject_unknown_keys();
-  Section domain = top.sub("domain");
+  Section domain = top.sub(keys::domain);
   read_domain(domain, c.domain);
   domain.reject_unknown_keys();
   if (c.domain.reproducible && std::holds_alternative<GravityDirect>(c.gravity))
     domain.fail("reproducible",
                 "= true works with gravity.solver = \"tree\" or \"none\", not \"direct\" "
                 "(its ring of ranks sums in an order that depends on the rank count)");
-  Section handoff = top.sub("handoff");
+  Section handoff = top.sub(keys::handoff);
   if (handoff.present()) {
     c.handoff.emplace();
     read_handoff(handoff, *c.handoff);
@@ -170,9 +172,9 @@ Handoff parse_handoff(const std::string& text, const std::string& file_name,
   toml::value root = parse_toml(text, file_name);
   for (const auto& o : overrides) apply_override(root, o);
   Section top(&root, "", file_name, resolved);
-  for (const char* name : kSections) top.allow(name);
+  allow_sections(top);
   top.reject_unknown_keys();
-  Section section = top.sub("handoff");
+  Section section = top.sub(keys::handoff);
   if (!section.present())
     section.fail("input", "is required: the config needs a [handoff] section naming the SPH file");
   Handoff h;

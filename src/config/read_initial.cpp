@@ -1,137 +1,112 @@
-#include "readers.hpp"
-
-#include <algorithm>
 #include <cmath>
 #include <string_view>
 #include <vector>
 
 #include "gravel/core/strings.hpp"
+#include "readers.hpp"
 
 namespace gravel::config {
 namespace {
 
-std::int64_t particle_count(Section& s) {
-  const std::int64_t n = s.integer("n", std::nullopt);
-  if (n < 1) s.fail("n", "must be >= 1, got " + std::to_string(n));
-  return n;
+/// The table of an initial.kind (keys::initial_kinds is in the order of the kind's options).
+const Table& kind_table(std::string_view kind) {
+  const std::vector<std::string> kinds = options_of(keys::initial["kind"]);
+  for (std::size_t k = 0; k < kinds.size(); ++k)
+    if (kinds[k] == kind) return keys::initial_kinds[k];
+  throw std::logic_error("config: initial.kind \"" + std::string(kind) + "\" has no table");
 }
 
-double positive(Section& s, std::string_view key, units::Dimension d, std::optional<double> fallback = {}) {
-  const double v = s.quantity(key, d, fallback);
-  if (!(v > 0.0)) s.fail(key, "must be > 0, got " + with_unit(v, d));
-  return v;
-}
-
-struct KindKeys {
-  const char* kind;
-  std::vector<std::string_view> keys;
-};
-
-// The keys of each kind, so that a key of another kind is refused naming that kind (scale_radius with
-// kind = "uniform_sphere" is a mix-up, not a typo). Keep in step with the readers below.
-const std::vector<KindKeys>& kind_keys() {
-  static const std::vector<KindKeys> table = {
-      {"uniform_sphere", {"n", "total_mass", "radius", "particle_radius", "spin_period"}},
-      {"plummer", {"n", "total_mass", "scale_radius", "particle_radius", "cutoff"}},
-      {"kepler",
-       {"primary_mass", "secondary_mass", "semi_major_axis", "eccentricity", "start", "particle_radius"}},
-      {"sphere_cloud", {"n", "radius", "density", "packing_fraction", "velocity_dispersion", "spin_period"}},
-      {"snapshot", {"file"}},
-      {"ss", {"file"}},
-      {"handoff", {}},
-  };
-  return table;
-}
-
+// A key of another kind is refused naming that kind (scale_radius with kind = "uniform_sphere" is a
+// mix-up, not a typo).
 void reject_keys_of_other_kinds(const Section& s, const std::string& kind) {
-  const auto belongs = [](const KindKeys& k, std::string_view key) {
-    return std::find(k.keys.begin(), k.keys.end(), key) != k.keys.end();
-  };
-  const auto& table = kind_keys();
-  const auto own =
-      std::find_if(table.begin(), table.end(), [&](const KindKeys& k) { return k.kind == kind; });
-  for (const auto& other : table) {
-    for (std::string_view key : other.keys) {
-      if (belongs(*own, key) || !s.has(key)) continue;
+  const std::vector<std::string> kinds = options_of(keys::initial["kind"]);
+  const Table& own = kind_table(kind);
+  for (const Table& other : keys::initial_kinds) {
+    for (const KeySpec& key : other.keys) {
+      if (own.find(key.name) || !s.has(key.name)) continue;
       std::vector<std::string> owners;
-      for (const auto& k : table)
-        if (belongs(k, key)) owners.push_back(std::string("\"") + k.kind + "\"");
-      s.fail(key, "belongs to initial.kind = " + join(owners, " or ") + ", not to kind = \"" + kind + "\"");
+      for (std::size_t k = 0; k < kinds.size(); ++k)
+        if (keys::initial_kinds[k].find(key.name)) owners.push_back("\"" + kinds[k] + "\"");
+      s.fail(key.name,
+             "belongs to initial.kind = " + join(owners, " or ") + ", not to kind = \"" + kind + "\"");
     }
   }
+}
+
+void read(Section& s, UniformSphere& p) {
+  constexpr const Table& K = keys::uniform_sphere;
+  p.n = s.integer(K["n"]);
+  p.total_mass = s.quantity(K["total_mass"]);
+  p.radius = s.quantity(K["radius"]);
+  // Derived: the particles fill 1 % of the sphere's volume (a small softening for a cold collapse).
+  const double filling = std::cbrt(0.01 / static_cast<double>(p.n));
+  p.particle_radius = s.quantity(K["particle_radius"], p.radius * filling);
+  p.spin_period = s.optional_quantity(K["spin_period"]);
+}
+
+void read(Section& s, Plummer& p) {
+  constexpr const Table& K = keys::plummer;
+  p.n = s.integer(K["n"]);
+  p.total_mass = s.quantity(K["total_mass"]);
+  p.scale_radius = s.quantity(K["scale_radius"]);
+  p.particle_radius = s.quantity(K["particle_radius"], 1e-3 * p.scale_radius);
+  p.cutoff = s.number(K["cutoff"]);
+}
+
+void read(Section& s, Kepler& p) {
+  constexpr const Table& K = keys::kepler;
+  p.primary_mass = s.quantity(K["primary_mass"]);
+  p.secondary_mass = s.quantity(K["secondary_mass"]);
+  p.semi_major_axis = s.quantity(K["semi_major_axis"]);
+  p.eccentricity = s.number(K["eccentricity"]);
+  p.start_at_apocentre = s.choice(K["start"]) == "apocentre";
+  p.particle_radius = s.quantity(K["particle_radius"]);
+  const double pericentre = p.semi_major_axis * (1.0 - p.eccentricity);
+  if (2.0 * p.particle_radius >= pericentre)
+    s.fail("particle_radius", "makes the two bodies touch at pericentre (2 R >= a (1 - e))");
+}
+
+void read(Section& s, SphereCloud& p) {
+  constexpr const Table& K = keys::sphere_cloud;
+  p.n = s.integer(K["n"]);
+  p.radius = s.quantity(K["radius"]);
+  p.density = s.quantity(K["density"]);
+  p.packing_fraction = s.number(K["packing_fraction"]);
+  p.velocity_dispersion = s.quantity(K["velocity_dispersion"]);
+  p.spin_period = s.optional_quantity(K["spin_period"]);
+}
+
+template <class Kind>
+Kind read_kind(Section& s) {
+  Kind kind;
+  read(s, kind);
+  return kind;
 }
 
 }  // namespace
 
 void read_initial(Section& s, Initial& initial) {
-  std::vector<std::string> kinds;
-  for (const auto& k : kind_keys()) kinds.emplace_back(k.kind);
+  constexpr const KeySpec& kind_key = keys::initial["kind"];
   if (!s.present())
-    s.fail("kind", "is required: add an [initial] section with kind = one of \"" + join(kinds, "\", \"") +
-                       "\" to say where the particles come from");
-  const std::string kind = s.choice("kind", kinds, std::nullopt);
+    s.fail("kind", "is required: add an [initial] section with kind = one of \"" +
+                       join(options_of(kind_key), "\", \"") + "\" to say where the particles come from");
+  const std::string kind = s.choice(kind_key);
   reject_keys_of_other_kinds(s, kind);
 
   if (kind == "uniform_sphere") {
-    UniformSphere p;
-    p.n = particle_count(s);
-    p.total_mass = positive(s, "total_mass", units::mass);
-    p.radius = positive(s, "radius", units::length);
-    // Default: the particles fill 1 % of the sphere's volume (a small softening for a cold collapse).
-    const double filling = std::cbrt(0.01 / static_cast<double>(p.n));
-    p.particle_radius = positive(s, "particle_radius", units::length, p.radius * filling);
-    p.spin_period = s.optional_quantity("spin_period", units::time);
-    if (p.spin_period && !(*p.spin_period > 0.0))
-      s.fail("spin_period", "must be > 0, got " + with_unit(*p.spin_period, units::time));
-    initial = p;
+    initial = read_kind<UniformSphere>(s);
   } else if (kind == "plummer") {
-    Plummer p;
-    p.n = particle_count(s);
-    p.total_mass = positive(s, "total_mass", units::mass);
-    p.scale_radius = positive(s, "scale_radius", units::length);
-    p.particle_radius = positive(s, "particle_radius", units::length, 1e-3 * p.scale_radius);
-    p.cutoff = s.number("cutoff", 10.0);
-    if (!(p.cutoff > 1.0)) s.fail("cutoff", "must be > 1 (scale radii), got " + format_double(p.cutoff));
-    initial = p;
+    initial = read_kind<Plummer>(s);
   } else if (kind == "kepler") {
-    Kepler p;
-    p.primary_mass = positive(s, "primary_mass", units::mass);
-    p.secondary_mass = positive(s, "secondary_mass", units::mass);
-    p.semi_major_axis = positive(s, "semi_major_axis", units::length);
-    p.eccentricity = s.number("eccentricity", 0.0);
-    if (!(p.eccentricity >= 0.0 && p.eccentricity < 1.0))
-      s.fail("eccentricity", "must be in [0, 1) for a bound orbit, got " + format_double(p.eccentricity));
-    p.start_at_apocentre = s.choice("start", {"pericentre", "apocentre"}, "pericentre") == "apocentre";
-    p.particle_radius = s.quantity("particle_radius", units::length, 0.0);
-    if (p.particle_radius < 0.0)
-      s.fail("particle_radius",
-             "must be >= 0 (0: point masses), got " + with_unit(p.particle_radius, units::length));
-    const double pericentre = p.semi_major_axis * (1.0 - p.eccentricity);
-    if (2.0 * p.particle_radius >= pericentre)
-      s.fail("particle_radius", "makes the two bodies touch at pericentre (2 R >= a (1 - e))");
-    initial = p;
+    initial = read_kind<Kepler>(s);
   } else if (kind == "sphere_cloud") {
-    SphereCloud p;
-    p.n = particle_count(s);
-    p.radius = positive(s, "radius", units::length);
-    p.density = positive(s, "density", units::density);
-    p.packing_fraction = s.number("packing_fraction", 0.2);
-    if (!(p.packing_fraction > 0.0 && p.packing_fraction <= 0.6))
-      s.fail("packing_fraction", "must be in (0, 0.6] (a random packing jams near 0.64), got " +
-                                     format_double(p.packing_fraction));
-    p.velocity_dispersion = s.quantity("velocity_dispersion", units::speed, 0.0);
-    if (!(p.velocity_dispersion >= 0.0))
-      s.fail("velocity_dispersion", "must be >= 0, got " + with_unit(p.velocity_dispersion, units::speed));
-    p.spin_period = s.optional_quantity("spin_period", units::time);
-    if (p.spin_period && !(*p.spin_period > 0.0))
-      s.fail("spin_period", "must be > 0, got " + with_unit(*p.spin_period, units::time));
-    initial = p;
+    initial = read_kind<SphereCloud>(s);
   } else if (kind == "snapshot") {
-    initial = SnapshotFile{s.text("file", std::nullopt)};
+    initial = SnapshotFile{s.text(keys::snapshot["file"])};
   } else if (kind == "handoff") {
     initial = FromHandoff{};  // load.cpp checks that [handoff] is there
   } else {
-    initial = SsFile{s.text("file", std::nullopt)};
+    initial = SsFile{s.text(keys::ss["file"])};
   }
 }
 

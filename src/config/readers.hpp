@@ -16,9 +16,6 @@ void read_domain(Section& section, Domain& domain);
 void read_contacts(Section& section, const Run& run, Contacts& contacts);
 void read_handoff(Section& section, Handoff& handoff);
 
-/// "3600 s" style rendering of a value for messages.
-[[nodiscard]] std::string with_unit(double value, units::Dimension dimension);
-
 /// Fails if `key` is present although `condition` does not hold; `why` completes "... is given but <why>".
 void forbid_unless(const Section& section, std::string_view key, bool condition, const std::string& why);
 

@@ -77,7 +77,58 @@ std::optional<std::string> out_of_range(const toml::value& v) {
   return std::nullopt;
 }
 
+const char* type_word(Type t) {
+  switch (t) {
+    case Type::number:
+      return "number";
+    case Type::integer:
+      return "integer";
+    case Type::quantity:
+      return "quantity";
+    case Type::boolean:
+      return "boolean";
+    case Type::text:
+      return "string";
+    case Type::choice:
+      return "choice";
+    default:
+      return "vector3";
+  }
+}
+
+/// A bound of a range as the messages and the docs show it: whole numbers without ".0".
+std::string bound(double v) {
+  if (v == std::nearbyint(v) && std::abs(v) < 1e15) return std::to_string(static_cast<std::int64_t>(v));
+  return format_double(v);
+}
+
 }  // namespace
+
+std::vector<std::string> options_of(const KeySpec& key) {
+  std::vector<std::string> out;
+  std::string_view rest = key.options;
+  while (!rest.empty()) {
+    const std::size_t end = rest.find(' ');
+    out.emplace_back(rest.substr(0, end));
+    if (end == std::string_view::npos) break;
+    rest.remove_prefix(end + 1);
+  }
+  return out;
+}
+
+std::string describe_range(const Range& r) {
+  if (r.has_lo() && r.has_hi())
+    return std::string("in ") + (r.lo_open ? "(" : "[") + bound(r.lo) + ", " + bound(r.hi) +
+           (r.hi_open ? ")" : "]");
+  if (r.has_lo()) return (r.lo_open ? "> " : ">= ") + bound(r.lo);
+  if (r.has_hi()) return (r.hi_open ? "< " : "<= ") + bound(r.hi);
+  return "any";
+}
+
+std::string with_unit(double value, units::Dimension dimension) {
+  const std::string unit = units::si_unit(dimension);
+  return format_double(value) + (unit.empty() ? "" : " " + unit);
+}
 
 std::string toml_string(std::string_view text) {
   std::string out = "\"";
@@ -128,6 +179,12 @@ std::string one_line(std::string_view text) {
   return out;
 }
 
+void Section::expect(const KeySpec& key, Type type, std::initializer_list<Need> needs) const {
+  if (key.type == type && std::find(needs.begin(), needs.end(), key.need) != needs.end()) return;
+  throw std::logic_error("config: " + dotted(key.name) + " is declared as a " + type_word(key.type) +
+                         " and read as a " + type_word(type) + " (or with another default)");
+}
+
 Section::Section(const toml::value* table, std::string path, std::string file,
                  std::vector<ResolvedKey>* resolved)
     : table_(table), path_(std::move(path)), file_(std::move(file)), resolved_(resolved) {}
@@ -173,7 +230,8 @@ void Section::allow(std::string_view key) {
   known_.emplace_back(key);
 }
 
-double Section::quantity(std::string_view key, units::Dimension dimension, std::optional<double> fallback) {
+double Section::read_quantity(std::string_view key, units::Dimension dimension,
+                              std::optional<double> fallback) {
   const toml::value* v = find(key);
   const std::string unit = units::si_unit(dimension);
   if (!v) {
@@ -203,15 +261,7 @@ double Section::quantity(std::string_view key, units::Dimension dimension, std::
   return value;
 }
 
-std::optional<double> Section::optional_quantity(std::string_view key, units::Dimension dimension) {
-  if (!has(key)) {
-    allow(key);
-    return std::nullopt;
-  }
-  return quantity(key, dimension, std::nullopt);
-}
-
-double Section::number(std::string_view key, std::optional<double> fallback) {
+double Section::read_number(std::string_view key, std::optional<double> fallback) {
   const toml::value* v = find(key);
   if (!v) {
     if (!fallback) fail(key, "is required (a number)");
@@ -231,7 +281,7 @@ double Section::number(std::string_view key, std::optional<double> fallback) {
   return value;
 }
 
-std::int64_t Section::integer(std::string_view key, std::optional<std::int64_t> fallback) {
+std::int64_t Section::read_integer(std::string_view key, std::optional<std::int64_t> fallback) {
   const toml::value* v = find(key);
   if (!v) {
     if (!fallback) fail(key, "is required (an integer)");
@@ -255,27 +305,7 @@ std::int64_t Section::integer(std::string_view key, std::optional<std::int64_t> 
   return v->as_integer();
 }
 
-std::optional<std::int64_t> Section::optional_integer(std::string_view key) {
-  if (!has(key)) {
-    allow(key);
-    return std::nullopt;
-  }
-  return integer(key, std::nullopt);
-}
-
-bool Section::boolean(std::string_view key, std::optional<bool> fallback) {
-  const toml::value* v = find(key);
-  if (!v) {
-    if (!fallback) fail(key, "is required (true or false)");
-    record(key, *fallback ? "true" : "false", "", true);
-    return *fallback;
-  }
-  if (!v->is_boolean()) fail(key, "must be true or false, got " + type_name(*v));
-  record(key, v->as_boolean() ? "true" : "false", "", false);
-  return v->as_boolean();
-}
-
-std::string Section::text(std::string_view key, std::optional<std::string> fallback) {
+std::string Section::read_text(std::string_view key, std::optional<std::string> fallback) {
   const toml::value* v = find(key);
   if (!v) {
     if (!fallback) fail(key, "is required (a string)");
@@ -287,41 +317,123 @@ std::string Section::text(std::string_view key, std::optional<std::string> fallb
   return v->as_string().str;
 }
 
-std::optional<std::string> Section::optional_text(std::string_view key) {
-  if (!has(key)) {
-    allow(key);
-    return std::nullopt;
-  }
-  return text(key, std::nullopt);
+void Section::check_range(const KeySpec& key, double value, const std::string& shown) const {
+  if (key.range.contains(value)) return;
+  fail(key.name, "must be " + describe_range(key.range) +
+                     (key.hint.empty() ? "" : " (" + std::string(key.hint) + ")") + ", got " + shown);
 }
 
-std::string Section::choice(std::string_view key, const std::vector<std::string>& options,
-                            std::optional<std::string> fallback) {
-  const toml::value* v = find(key);
-  if (v && !v->is_string()) {
-    fail(key, "must be one of \"" + join(options, "\", \"") + "\", got " + type_name(*v));
+double Section::number(const KeySpec& key) {
+  expect(key, Type::number, {Need::value, Need::required});
+  const double v = read_number(key.name, key.need == Need::value ? std::optional(key.number) : std::nullopt);
+  check_range(key, v, format_double(v));
+  return v;
+}
+
+double Section::quantity(const KeySpec& key) {
+  expect(key, Type::quantity, {Need::value, Need::required});
+  const double v = read_quantity(key.name, key.dimension,
+                                 key.need == Need::value ? std::optional(key.number) : std::nullopt);
+  check_range(key, v, with_unit(v, key.dimension));
+  return v;
+}
+
+double Section::quantity(const KeySpec& key, double derived) {
+  expect(key, Type::quantity, {Need::derived});
+  const double v = read_quantity(key.name, key.dimension, derived);
+  check_range(key, v, with_unit(v, key.dimension));
+  return v;
+}
+
+std::optional<double> Section::optional_quantity(const KeySpec& key) {
+  expect(key, Type::quantity, {Need::optional, Need::derived});
+  if (!has(key.name)) {
+    allow(key.name);
+    return std::nullopt;
   }
-  if (!v && !fallback) fail(key, "is required: one of \"" + join(options, "\", \"") + "\"");
-  const std::string value = text(key, fallback);
+  const double v = read_quantity(key.name, key.dimension, std::nullopt);
+  check_range(key, v, with_unit(v, key.dimension));
+  return v;
+}
+
+std::int64_t Section::integer(const KeySpec& key) {
+  expect(key, Type::integer, {Need::value, Need::required});
+  const std::int64_t v =
+      read_integer(key.name, key.need == Need::value ? std::optional(key.integer) : std::nullopt);
+  check_range(key, static_cast<double>(v), std::to_string(v));
+  return v;
+}
+
+std::optional<std::int64_t> Section::optional_integer(const KeySpec& key) {
+  expect(key, Type::integer, {Need::optional});
+  if (!has(key.name)) {
+    allow(key.name);
+    return std::nullopt;
+  }
+  const std::int64_t v = read_integer(key.name, std::nullopt);
+  check_range(key, static_cast<double>(v), std::to_string(v));
+  return v;
+}
+
+bool Section::boolean(const KeySpec& key) {
+  expect(key, Type::boolean, {Need::value, Need::required});
+  const toml::value* v = find(key.name);
+  if (!v) {
+    if (key.need == Need::required) fail(key.name, "is required (true or false)");
+    record(key.name, key.flag ? "true" : "false", "", true);
+    return key.flag;
+  }
+  if (!v->is_boolean()) fail(key.name, "must be true or false, got " + type_name(*v));
+  record(key.name, v->as_boolean() ? "true" : "false", "", false);
+  return v->as_boolean();
+}
+
+std::string Section::text(const KeySpec& key) {
+  expect(key, Type::text, {Need::value, Need::required});
+  return read_text(key.name, key.need == Need::value ? std::optional(std::string(key.text)) : std::nullopt);
+}
+
+std::string Section::text(const KeySpec& key, const std::string& derived) {
+  expect(key, Type::text, {Need::derived});
+  return read_text(key.name, derived);
+}
+
+std::string Section::choice(const KeySpec& key) {
+  expect(key, Type::choice, {Need::value, Need::required});
+  const std::vector<std::string> options = options_of(key);
+  const toml::value* v = find(key.name);
+  if (v && !v->is_string()) {
+    fail(key.name, "must be one of \"" + join(options, "\", \"") + "\", got " + type_name(*v));
+  }
+  if (!v && key.need == Need::required)
+    fail(key.name, "is required: one of \"" + join(options, "\", \"") + "\"");
+  const std::string value = read_text(key.name, std::string(key.text));
   if (std::find(options.begin(), options.end(), value) == options.end()) {
     std::string what = "must be one of \"" + join(options, "\", \"") + "\", got \"" + value + "\"";
     if (auto guess = closest_match(value, options)) what += " (did you mean \"" + *guess + "\"?)";
-    fail(key, what);
+    fail(key.name, what);
   }
   return value;
 }
 
-bool Section::is_string(std::string_view key) const {
-  const toml::value* v = find(key);
+void Section::word(const KeySpec& key) {
+  if (key.word.empty() || peek_text(key) != key.word)
+    throw std::logic_error("config: " + dotted(key.name) + " does not hold its word");
+  read_text(key.name, std::nullopt);
+}
+
+bool Section::is_string(const KeySpec& key) const {
+  const toml::value* v = find(key.name);
   return v && v->is_string();
 }
 
-std::string Section::peek_text(std::string_view key) const {
-  const toml::value* v = find(key);
+std::string Section::peek_text(const KeySpec& key) const {
+  const toml::value* v = find(key.name);
   return v && v->is_string() ? v->as_string().str : std::string();
 }
 
-std::vector<Section> Section::table_array(std::string_view key) {
+std::vector<Section> Section::table_array(const Table& table) {
+  const std::string_view key = table.name();
   known_.emplace_back(key);
   std::vector<Section> out;
   const toml::value* v = find(key);
@@ -335,17 +447,18 @@ std::vector<Section> Section::table_array(std::string_view key) {
   return out;
 }
 
-std::array<double, 3> Section::vector3(std::string_view key, units::Dimension dimension,
-                                       std::optional<std::array<double, 3>> fallback) {
+std::array<double, 3> Section::vector3(const KeySpec& spec) {
+  expect(spec, Type::vector3, {Need::value, Need::required});
+  const std::string_view key = spec.name;
   const toml::value* v = find(key);
-  const std::string unit = units::si_unit(dimension);
+  const std::string unit = units::si_unit(spec.dimension);
   const auto show = [](const std::array<double, 3>& a) {
     return "[" + format_double(a[0]) + ", " + format_double(a[1]) + ", " + format_double(a[2]) + "]";
   };
   if (!v) {
-    if (!fallback) fail(key, "is required (three numbers, e.g. [0, 0, 1])");
-    record(key, show(*fallback), unit, true);
-    return *fallback;
+    if (spec.need == Need::required) fail(key, "is required (three numbers, e.g. [0, 0, 1])");
+    record(key, show(spec.vector), unit, true);
+    return spec.vector;
   }
   if (!v->is_array() || v->as_array().size() != 3) fail(key, "must be three numbers, e.g. [0, 0, 1]");
   std::array<double, 3> out{};
@@ -357,7 +470,7 @@ std::array<double, 3> Section::vector3(std::string_view key, units::Dimension di
       out[k] = e.as_floating();
     else if (e.is_string()) {
       try {
-        out[k] = units::parse_as(e.as_string().str, dimension);
+        out[k] = units::parse_as(e.as_string().str, spec.dimension);
       } catch (const std::invalid_argument& x) {
         fail(key, std::string("has an invalid component: ") + x.what());
       }
@@ -369,7 +482,8 @@ std::array<double, 3> Section::vector3(std::string_view key, units::Dimension di
   return out;
 }
 
-Section Section::sub(std::string_view key) {
+Section Section::sub(const Table& table) {
+  const std::string_view key = table.name();
   known_.emplace_back(key);
   const toml::value* v = find(key);
   if (v && !v->is_table()) fail(key, "must be a table ([" + dotted(key) + "]), got " + type_name(*v));

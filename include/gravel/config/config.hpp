@@ -1,24 +1,30 @@
 // config: the typed, validated configuration of one run — plain data, one struct per module.
-// Everything here is in SI. Readers live in src/config; modules only ever see these structs.
+// Everything here is in SI. Readers live in src/config; modules only ever see these structs. Every default
+// comes from the key tables (keys.hpp), where each key is declared once; members without one are
+// required, optional or derived keys (their tables say which), or placeholders the reader fills in.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
+
+#include "gravel/config/keys.hpp"
 
 namespace gravel::config {
 
 /// [run]: how long and with which step. Exactly one of t_end / n_steps.
 struct Run {
-  std::string name = "run";
+  std::string name{keys::run["name"].text};
   std::optional<double> t_end;          // s, simulated time at which the run stops
   std::optional<std::int64_t> n_steps;  // or: number of steps to take
   double dt = 0.0;                      // s, fixed step (with dt_auto: chosen at the start)
-  bool dt_auto = false;    // dt = "auto": the contact duration / contacts.ssdem.steps_per_contact
-  std::uint64_t seed = 1;  // for every random choice of the run (initial conditions too)
+  bool dt_auto = false;  // dt = "auto": the contact duration / contacts.ssdem.steps_per_contact
+  std::uint64_t seed =
+      keys::run["seed"].integer;  // for every random choice of the run (initial conditions too)
 };
 
 // ---- [initial]: where the particles come from --------------------------------------------------------
@@ -35,10 +41,10 @@ struct UniformSphere {
 /// Plummer sphere in virial equilibrium (Aarseth, Hénon & Wielen 1974), truncated at `cutoff` scale radii.
 struct Plummer {
   std::int64_t n = 0;
-  double total_mass = 0.0;       // kg
-  double scale_radius = 0.0;     // m
-  double particle_radius = 0.0;  // m (default: 1e-3 scale radii)
-  double cutoff = 10.0;          // in scale radii
+  double total_mass = 0.0;                         // kg
+  double scale_radius = 0.0;                       // m
+  double particle_radius = 0.0;                    // m (default: 1e-3 scale radii)
+  double cutoff = keys::plummer["cutoff"].number;  // in scale radii
 };
 
 /// Two bodies on a Kepler orbit, centre of mass at rest at the origin, orbit in the x-y plane.
@@ -46,9 +52,9 @@ struct Kepler {
   double primary_mass = 0.0;     // kg
   double secondary_mass = 0.0;   // kg
   double semi_major_axis = 0.0;  // m
-  double eccentricity = 0.0;
-  bool start_at_apocentre = false;  // default: pericentre
-  double particle_radius = 0.0;     // m (0: point masses, pure Newtonian gravity)
+  double eccentricity = keys::kepler["eccentricity"].number;
+  bool start_at_apocentre = keys::kepler["start"].text == "apocentre";  // else at pericentre
+  double particle_radius = keys::kepler["particle_radius"].number;      // m (0: point masses)
 };
 
 /// Equal spheres that do not overlap, at random in a ball (a loose cloud for settling and collision scenes):
@@ -56,11 +62,11 @@ struct Kepler {
 /// velocities of `velocity_dispersion` per axis, plus rigid rotation about z if `spin_period` is set.
 struct SphereCloud {
   std::int64_t n = 0;
-  double radius = 0.0;                // m, of each sphere
-  double density = 0.0;               // kg/m^3, of the spheres' material
-  double packing_fraction = 0.2;      // of the cloud
-  double velocity_dispersion = 0.0;   // m/s, per axis
-  std::optional<double> spin_period;  // s
+  double radius = 0.0;   // m, of each sphere
+  double density = 0.0;  // kg/m^3, of the spheres' material
+  double packing_fraction = keys::sphere_cloud["packing_fraction"].number;        // of the cloud
+  double velocity_dispersion = keys::sphere_cloud["velocity_dispersion"].number;  // m/s, per axis
+  std::optional<double> spin_period;                                              // s
 };
 
 /// A gravel HDF5 snapshot (or checkpoint) used as initial conditions.
@@ -85,56 +91,67 @@ using Initial = std::variant<UniformSphere, Plummer, Kepler, SphereCloud, Snapsh
 /// spheres no longer overlap (pkdgrav with collisions). Plummer: constant length epsilon.
 struct Softening {
   enum class Kernel { spline, plummer };
-  Kernel kernel = Kernel::spline;
-  double plummer_length = 0.0;  // m, only for Kernel::plummer
+  /// The kernel of a gravity.softening choice.
+  [[nodiscard]] static constexpr Kernel kernel_of(std::string_view choice) {
+    return choice == "plummer" ? Kernel::plummer : Kernel::spline;
+  }
+  Kernel kernel = kernel_of(keys::gravity["softening"].text);
+  double plummer_length = 0.0;  // m, only for Kernel::plummer (then required)
 };
 
 struct GravityNone {};
 /// Exact O(N^2) direct summation, parallel by ring exchange: the reference solver.
 struct GravityDirect {
-  double G = 6.674e-11;  // m^3 kg^-1 s^-2
+  double G = keys::gravity["G"].number;  // m^3 kg^-1 s^-2
   Softening softening;
 };
 /// Barnes-Hut tree with multipoles about each cell's centre of mass (PHYSICS.md §4): the default.
 struct GravityTree {
-  double G = 6.674e-11;  // m^3 kg^-1 s^-2
-  Softening softening;   // spline only (the tree's cells are exactly Newtonian)
-  double theta = 0.7;    // opening angle: r_open = max(b_max, 2 b_max / (sqrt(3) theta))
-  int order = 4;         // multipole order 1..4 (4: hexadecapole)
-  int bucket_size = 16;  // most particles in a leaf
+  double G = keys::gravity["G"].number;  // m^3 kg^-1 s^-2
+  Softening softening;                   // spline only (the tree's cells are exactly Newtonian)
+  double theta =
+      keys::gravity["theta"].number;  // opening angle: r_open = max(b_max, 2 b_max / (sqrt(3) theta))
+  int order = static_cast<int>(keys::gravity["order"].integer);  // multipole order 1..4 (4: hexadecapole)
+  int bucket_size = static_cast<int>(keys::gravity["bucket_size"].integer);  // most particles in a leaf
 };
 using Gravity = std::variant<GravityNone, GravityDirect, GravityTree>;
 
 // ---- [output], [checkpoint], [diagnostics] ---------------------------------------------------------------
 
 struct Output {
-  std::string dir;                          // default: out/<run.name>
-  std::int64_t snapshot_every = 0;          // steps between snapshots (0: off)
-  std::optional<double> snapshot_interval;  // s of simulated time between snapshots
-  bool initial_snapshot = true;             // write step 0
-  bool final_snapshot = true;               // write the last step
-  bool ss_copy = false;                     // also write each snapshot as a pkdgrav .ss file
+  std::string dir;                                                       // derived: out/<run.name>
+  std::int64_t snapshot_every = keys::output["snapshot_every"].integer;  // steps between snapshots (0: off)
+  std::optional<double> snapshot_interval;                        // s of simulated time between snapshots
+  bool initial_snapshot = keys::output["initial_snapshot"].flag;  // write step 0
+  bool final_snapshot = keys::output["final_snapshot"].flag;      // write the last step
+  bool ss_copy = keys::output["ss_copy"].flag;  // also write each snapshot as a pkdgrav .ss file
 };
 
 struct Checkpoint {
-  std::int64_t every = 0;         // steps between checkpoints (0: off)
-  double wall_interval = 3600.0;  // s of wall-clock time between checkpoints (0: off)
-  int keep = 3;                   // how many of the newest checkpoints to keep
-  bool at_end = true;             // write one when the run ends (also on SIGTERM / SIGINT)
+  std::int64_t every = keys::checkpoint["every"].integer;  // steps between checkpoints (0: off)
+  double wall_interval =
+      keys::checkpoint["wall_interval"].number;  // s of wall-clock time between them (0: off)
+  int keep = static_cast<int>(keys::checkpoint["keep"].integer);  // how many of the newest to keep
+  bool at_end = keys::checkpoint["at_end"].flag;  // write one when the run ends (also on SIGTERM / SIGINT)
 };
 
 struct Diagnostics {
-  std::int64_t every = 10;  // steps between energy/momentum reports
+  std::int64_t every = keys::diagnostics["every"].integer;  // steps between energy/momentum reports
   enum class Progress { automatic, on, off };
-  Progress progress = Progress::automatic;  // progress bar on a terminal
+  /// The Progress of a diagnostics.progress choice.
+  [[nodiscard]] static constexpr Progress progress_of(std::string_view choice) {
+    return choice == "on" ? Progress::on : choice == "off" ? Progress::off : Progress::automatic;
+  }
+  Progress progress = progress_of(keys::diagnostics["progress"].text);  // progress bar on a terminal
 };
 
 // ---- [contacts] -----------------------------------------------------------------------------------------
 
 /// An infinite plane wall (validation scenes): particles live on the side `normal` points to.
 struct Wall {
-  double point[3] = {0, 0, 0};   // m
-  double normal[3] = {0, 0, 1};  // unit after reading
+  double point[3] = {keys::walls["point"].vector[0], keys::walls["point"].vector[1],
+                     keys::walls["point"].vector[2]};  // m
+  double normal[3] = {0, 0, 1};                        // unit after reading; required in the config
 };
 
 /// An immovable sphere (infinite mass; validation scenes).
@@ -145,20 +162,21 @@ struct FixedSphere {
 
 /// pkdgrav's soft-sphere DEM (PHYSICS.md §2): parameters in SI.
 struct Ssdem {
-  std::optional<double> k_n;        // N/m; or derived from max_overlap and max_speed (§2.8)
-  double max_overlap = 0.01;        // fraction of the smallest radius, for the derived k_n
-  std::optional<double> max_speed;  // m/s, for the derived k_n
-  std::optional<double> k_t;        // N/m (default 2/7 k_n)
-  double eps_n = 0.5;
-  double eps_t = 1.0;
-  double mu_s = 0.0;
-  double mu_r = 0.0;
-  double mu_t = 0.0;
-  double beta = 0.5;
-  double cohesion = 0.0;          // Pa (Zhang et al. 2018)
-  bool cundall_strack = false;    // slip rule; default pkdgrav's
-  double steps_per_contact = 30;  // the timestep guard: dt <= contact duration / this
-  double skin = 0.1;              // Verlet-list margin, in units of the smallest radius
+  std::optional<double> k_n;  // N/m; or derived from max_overlap and max_speed (§2.8, contact::spring_scales)
+  double max_overlap =
+      keys::ssdem["max_overlap"].number;  // fraction of the smallest radius, for the derived k_n
+  std::optional<double> max_speed;        // m/s, for the derived k_n
+  std::optional<double> k_t;              // N/m; absent: derived (contact::spring_scales)
+  double eps_n = keys::ssdem["eps_n"].number;
+  double eps_t = keys::ssdem["eps_t"].number;
+  double mu_s = keys::ssdem["mu_s"].number;
+  double mu_r = keys::ssdem["mu_r"].number;
+  double mu_t = keys::ssdem["mu_t"].number;
+  double beta = keys::ssdem["beta"].number;
+  double cohesion = keys::ssdem["cohesion"].number;                    // Pa (Zhang et al. 2018)
+  bool cundall_strack = keys::ssdem["slip"].text == "cundall_strack";  // the slip rule (else pkdgrav's)
+  double steps_per_contact = keys::ssdem["steps_per_contact"].number;  // dt <= contact duration / this
+  double skin = keys::ssdem["skin"].number;  // Verlet-list margin, in units of the smallest radius
   std::vector<Wall> walls;
   std::vector<FixedSphere> fixed;
 };
@@ -168,12 +186,14 @@ using Contacts = std::variant<ContactsNone, Ssdem>;
 
 /// [domain]: how the particles are shared out over MPI ranks (orthogonal recursive bisection by work).
 struct Domain {
-  double rebalance_threshold = 0.1;  // recompute the ORB when (max rank work / mean) - 1 exceeds this
-  std::int64_t rebalance_every = 0;  // ... or every this many steps (0: only by the threshold)
+  // Recompute the ORB when (max rank work / mean) - 1 exceeds this, or every rebalance_every steps (0:
+  // only by the threshold).
+  double rebalance_threshold = keys::domain["rebalance_threshold"].number;
+  std::int64_t rebalance_every = keys::domain["rebalance_every"].integer;
   // The same bits on any rank count: tree gravity from a copy of every particle on every rank, each
   // body's contact forces summed in the order of its partners' ids. Costs O(N) memory and traffic per
   // rank and step: for validation and scenes up to ~1e5 particles (README, Running at scale).
-  bool reproducible = false;
+  bool reproducible = keys::domain["reproducible"].flag;
 };
 
 // ---- [handoff]: SPH end state -> initial conditions (PHYSICS.md §5.3; README "Handoff") ---------------
@@ -181,52 +201,57 @@ struct Domain {
 
 /// [handoff.columns]: text tables only, 0-based column numbers instead of the header names.
 struct HandoffColumns {
-  std::int64_t x = 0, y = 1, z = 2, vx = 3, vy = 4, vz = 5, mass = 6, density = 7, smoothing_length = 8;
+  std::int64_t x = keys::handoff_columns["x"].integer, y = keys::handoff_columns["y"].integer,
+               z = keys::handoff_columns["z"].integer, vx = keys::handoff_columns["vx"].integer,
+               vy = keys::handoff_columns["vy"].integer, vz = keys::handoff_columns["vz"].integer,
+               mass = keys::handoff_columns["mass"].integer,
+               density = keys::handoff_columns["density"].integer,
+               smoothing_length = keys::handoff_columns["smoothing_length"].integer;
   std::optional<std::int64_t> material, damage;
 };
 
 struct Handoff {
-  std::string input;            // the SPH end state
-  std::string format = "auto";  // auto | miluphcuda | swift | text
-  double length_unit = 1.0;     // m: SI value of one file unit of length ([handoff.units] length)
-  double mass_unit = 1.0;       // kg
-  double time_unit = 1.0;       // s
+  std::string input;                                          // the SPH end state
+  std::string format{keys::handoff["format"].text};           // auto | miluphcuda | swift | gadget | text
+  double length_unit = keys::handoff_units["length"].number;  // m: SI value of one file unit of length
+  double mass_unit = keys::handoff_units["mass"].number;      // kg
+  double time_unit = keys::handoff_units["time"].number;      // s
   std::optional<HandoffColumns> columns;
-  std::uint64_t seed = 1;  // of the packing's placement
-  std::string plot_dir;    // "" = no plots; else the PNGs of the handoff go there (io/handoff_plot_data.hpp)
+  std::uint64_t seed = keys::handoff["seed"].integer;    // of the packing's placement
+  std::string plot_dir{keys::handoff["plot_dir"].text};  // "" = no plots (io/handoff_plot_data.hpp)
   // [handoff.split]
-  std::string split_scale = "spacing";  // spacing | smoothing_length
-  double linking_factor = 1.5;
-  std::string split_rule = "add_remove";  // add_remove | add_only
-  bool connected_only = true;
-  double density_fraction = 0.0;       // 0 = off
-  double reference_density = 0.0;      // kg/m^3, 0 = the median SPH density
-  double max_damage = 1.0;             // >= 1 = off
-  std::int64_t min_fragment_sph = 10;  // groups of the rest this large are resampled like the core
+  std::string split_scale{keys::handoff_split["scale"].text};  // spacing | smoothing_length
+  double linking_factor = keys::handoff_split["linking_factor"].number;
+  std::string split_rule{keys::handoff_split["rule"].text};  // add_remove | add_only
+  bool connected_only = keys::handoff_split["connected_only"].flag;
+  double density_fraction = keys::handoff_split["density_fraction"].number;    // 0 = off
+  double reference_density = keys::handoff_split["reference_density"].number;  // kg/m^3, 0 = the median
+  double max_damage = keys::handoff_split["max_damage"].number;                // >= 1 = off
+  std::int64_t min_fragment_sph = keys::handoff_split["min_fragment_sph"].integer;
   // [handoff.shape]
-  double alpha_multiple = 2.0;
-  std::string shape_out;  // "" = not written
+  double alpha_multiple = keys::handoff_shape["alpha_multiple"].number;
+  std::string shape_out{keys::handoff_shape["out"].text};  // "" = not written
   // [handoff.aggregate]: exactly one of n_core / n_out
-  std::string aggregate_kind = "hcp";  // hcp | random | settled
+  std::string aggregate_kind{keys::handoff_aggregate["kind"].text};  // hcp | random | settled
   std::optional<std::int64_t> n_core;
-  std::optional<std::int64_t> n_out;             // n_core = n_out - (ejecta SPH particles)
-  double packing_fraction = 0.6;                 // random only
-  std::string density_rule = "mass_consistent";  // mass_consistent | grain_density
-  double grain_density = 0.0;                    // kg/m^3, grain_density rule only
-  double settle_mu_s = 0.5;  // settled only: friction of the settling run (handoff::SettleParams)
-  double settle_mu_r = 0.5;
-  double settle_eps_n = 0.3;
-  std::int64_t settle_max_n = 250000;  // settled only: most spheres it may settle (a bound on the time)
-  std::int64_t settle_max_steps = 100000;
+  std::optional<std::int64_t> n_out;  // n_core = n_out - (ejecta SPH particles)
+  double packing_fraction = keys::handoff_aggregate["packing_fraction"].number;  // random only
+  std::string density_rule{keys::handoff_aggregate["density_rule"].text};  // mass_consistent | grain_density
+  double grain_density = 0.0;  // kg/m^3, grain_density rule only (then required)
+  // settled only: the settling run (handoff::SettleParams)
+  double settle_mu_s = keys::handoff_aggregate["mu_s"].number;
+  double settle_mu_r = keys::handoff_aggregate["mu_r"].number;
+  double settle_eps_n = keys::handoff_aggregate["eps_n"].number;
+  std::int64_t settle_max_n = keys::handoff_aggregate["settle_max_n"].integer;
+  std::int64_t settle_max_steps = keys::handoff_aggregate["settle_max_steps"].integer;
   // [handoff.remap]
-  std::string interpolation = "nearest";  // nearest | shepard | linear
-  std::int64_t neighbours = 32;
-  double kernel_support = 2.0;  // in smoothing lengths
-  std::string spins = "none";   // none | curl
+  std::string interpolation{keys::handoff_remap["interpolation"].text};  // nearest | shepard | linear
+  std::int64_t neighbours = keys::handoff_remap["neighbours"].integer;
+  double kernel_support = keys::handoff_remap["kernel_support"].number;  // in smoothing lengths
+  std::string spins{keys::handoff_remap["spins"].text};                  // none | curl
   // [handoff.spray]
-  std::optional<double>
-      spray_density;  // kg/m^3, all materials; absent: each material's (handoff::PipelineParams)
-  std::string spray_thin = "auto";  // auto | always | never
+  std::optional<double> spray_density;                       // kg/m^3, all materials; absent: each material's
+  std::string spray_thin{keys::handoff_spray["thin"].text};  // auto | always | never
 };
 
 /// One key as it was resolved, for `gravel check` (value in TOML syntax, SI).
@@ -245,7 +270,8 @@ struct Config {
   Run run;
   Initial initial;
   Gravity gravity;
-  std::array<double, 3> uniform_gravity = {0, 0, 0};  // m/s^2, [gravity] uniform (validation scenes)
+  std::array<double, 3> uniform_gravity =
+      keys::gravity["uniform"].vector;  // m/s^2, [gravity] uniform (validation scenes)
   Contacts contacts;
   Output output;
   Checkpoint checkpoint;

@@ -28,4 +28,7 @@ namespace gravel::config {
 /// The resolved configuration as TOML (every key, defaults filled in, values in SI).
 [[nodiscard]] std::string to_toml(const Config& config);
 
+/// docs/config.md: every section and key of the key tables (keys.hpp) as Markdown.
+[[nodiscard]] std::string reference_markdown();
+
 }  // namespace gravel::config
