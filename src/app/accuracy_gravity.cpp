@@ -8,8 +8,10 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
+#include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/rng.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/gravity/direct_sum.hpp"
 #include "gravel/gravity/tree_gravity.hpp"
@@ -19,11 +21,14 @@ namespace gravel::app {
 
 namespace {
 
+/// The opening angles of the table (its rows, and the list in the help).
+constexpr double kOpeningAngles[] = {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0};
+
 constexpr const char* kHelp =
     R"(usage: gravel accuracy gravity [--n N] [--dist uniform|plummer|clumpy] [--repeat R] [--sample S]
                               [--threads K] [--plot FILE.png] [--csv FILE] [--json]
 
-The error of tree gravity against its run time: for theta in {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0} and
+The error of tree gravity against its run time: for theta in {{angles}} and
 multipole order 1..4, one complete force evaluation on N particles (median of R runs), with its rms, 99th
 percentile and largest relative force error against exact direct summation on S random particles.
 Defaults: N = 100000, uniform sphere, R = 3, S = 2000, all threads. --plot draws error (log) against
@@ -54,7 +59,10 @@ std::string csv_of(const std::vector<Row>& rows) {
 
 int accuracy_gravity(Arguments& args, const parallel::Communicator& comm) {
   if (args.wants_help()) {
-    if (comm.is_root()) std::fputs(kHelp, stdout);
+    std::vector<std::string> angles;
+    for (double theta : kOpeningAngles) angles.push_back(format_double(theta));
+    const std::string help = fill_in(kHelp, {{"angles", join(angles, ", ")}});
+    if (comm.is_root()) std::fputs(help.c_str(), stdout);
     return 0;
   }
   BenchOptions o(args);
@@ -73,12 +81,12 @@ int accuracy_gravity(Arguments& args, const parallel::Communicator& comm) {
 
   const ic::Range all = ic::whole(static_cast<std::uint64_t>(n));
   const ReferenceSample reference =
-      reference_sample(bench_distribution(dist, n, 12345, all), 6.674e-11, sample);
+      reference_sample(bench_distribution(dist, n, 12345, all), constants::G, sample);
   std::vector<Row> rows;
   if (!json)
     std::printf("%6s %5s %10s %11s %11s %11s %8s %8s\n", "theta", "order", "time [s]", "rms err", "p99 err",
                 "max err", "pp/N", "pc/N");
-  for (double theta : {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 1.0}) {
+  for (double theta : kOpeningAngles) {
     for (int order = 1; order <= 4; ++order) {
       config::GravityTree params;
       params.theta = theta;

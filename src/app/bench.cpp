@@ -42,6 +42,16 @@ double BenchOptions::number(const std::string& name, double fallback) {
   throw UsageError("gravel " + args_.command() + ": " + name + " needs a number, got \"" + *text + "\".");
 }
 
+std::string fill_in(std::string text,
+                    std::initializer_list<std::pair<std::string_view, std::string>> values) {
+  for (const auto& [name, value] : values) {
+    const std::string token = "{" + std::string(name) + "}";
+    for (auto at = text.find(token); at != std::string::npos; at = text.find(token, at + value.size()))
+      text.replace(at, token.size(), value);
+  }
+  return text;
+}
+
 void BenchOptions::finish() {
   const auto rest = args_.positional();
   if (!rest.empty()) throw UsageError("gravel " + args_.command() + ": unexpected \"" + rest.front() + "\".");

@@ -2,13 +2,16 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
 
 #include "arguments.hpp"
+#include "gravel/config/keys.hpp"
 #include "gravel/ic/range.hpp"
 #include "gravel/parallel/communicator.hpp"
 #include "gravel/particles/particle_set.hpp"
@@ -29,6 +32,11 @@ class BenchOptions {
 };
 
 [[nodiscard]] double median(std::vector<double> values);
+
+/// A help text with "{name}" replaced by each value: the defaults a bench takes from the config's key
+/// tables (keys.hpp) are printed from there, not written again.
+[[nodiscard]] std::string fill_in(std::string text,
+                                  std::initializer_list<std::pair<std::string_view, std::string>> values);
 
 /// Key-value results printed as one JSON object (--json) or as aligned text.
 class BenchReport {
@@ -85,7 +93,7 @@ struct DenseClusterRun {
   std::int64_t steps = 500, warmup = 50;
   int threads = 1;
   bool gravity = false;
-  double steps_per_contact = 30.0;
+  double steps_per_contact = config::keys::ssdem["steps_per_contact"].number;  // contacts.ssdem's default
 };
 struct DenseClusterResult {
   std::uint64_t n = 0;

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/error.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/domain/balancer.hpp"
 #include "gravel/ic/dense_cluster.hpp"
@@ -25,10 +26,12 @@ constexpr const char* kHelp =
                             [--threads K] [--ranks R] [--gravity] [--json]
 
 Steps an SSDEM scene with every contact slot on (Hooke + dashpot eps_n 0.5, tangential spring mu_s 0.5,
-rolling mu_r 0.1, twisting mu_t 0.1, beta 0.5, cohesion) and dt = contact duration / 30:
+rolling mu_r 0.1, twisting mu_t 0.1, beta 0.5, cohesion) and dt = contact duration / {steps_per_contact}
+(contacts.ssdem.steps_per_contact's default):
   dense-cluster: N equal spheres (R = 1 m, 2000 kg/m^3) of a random close packing (jammed, phi ~0.637) filling a
   ball, speeds uniform in [0, 0.1 m/s]; k_n from max_overlap = 1 % and max_speed = 0.14 m/s (so that the
-  fastest head-on pair overlaps about 1 % of a radius); no gravity unless --gravity (tree, theta 0.7, order 4).
+  fastest head-on pair overlaps about 1 % of a radius); no gravity unless --gravity (tree gravity with the
+  [gravity] defaults: theta {theta}, order {order}).
 Defaults: N = 100000, S = 500 measured steps after W = 50, K = the cores / R. Under mpirun, the ranks share the
 scene (ORB domains, ghosts); --ranks R started on one rank runs itself under mpirun -np R. With --json, prints one JSON object:
   n, ranks, threads, steps, dt_s, k_n, s_per_step, particle_steps_per_s, contacts_per_particle (mean
@@ -58,8 +61,7 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
   c.cohesion = 0.02 * timing.k_n * 0.01 * cluster.radius / std::pow(2.0 * c.beta * 0.5 * cluster.radius, 2);
   const double dt = timing.max_dt;
 
-  config::GravityTree tree;
-  tree.theta = 0.7, tree.order = 4;
+  const config::GravityTree tree;  // the [gravity] defaults
   sim::Forces forces(run.gravity ? gravity::Solver(gravity::TreeGravity(tree))
                                  : gravity::Solver(gravity::NoGravity{}));
   forces.enable_contacts(contact::Ssdem(c, timing));
@@ -118,7 +120,12 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
 
 int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   if (args.wants_help()) {
-    if (comm.is_root()) std::fputs(kHelp, stdout);
+    const config::GravityTree tree;
+    const std::string help =
+        fill_in(kHelp, {{"steps_per_contact", format_double(DenseClusterRun{}.steps_per_contact)},
+                        {"theta", format_double(tree.theta)},
+                        {"order", std::to_string(tree.order)}});
+    if (comm.is_root()) std::fputs(help.c_str(), stdout);
     return 0;
   }
   BenchOptions o(args);

@@ -7,8 +7,10 @@
 
 #include "bench.hpp"
 #include "commands.hpp"
+#include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/rng.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/domain/decomposition.hpp"
 #include "gravel/gravity/direct_sum.hpp"
@@ -27,8 +29,8 @@ constexpr const char* kHelp =
 
 Times one complete tree-gravity force evaluation (build + moments + walk) on N particles, R times from the
 same unsorted initial order (medians reported), and measures its relative force error against direct
-summation on S random particles. Defaults: N = 100000, uniform, theta = 0.7, order 4, bucket 16,
-all threads, R = 5, S = 2000. With --json, prints one JSON object:
+summation on S random particles. Defaults: N = 100000, uniform, theta = {theta}, order {order}, bucket
+{bucket} (the [gravity] defaults), all threads, R = 5, S = 2000. With --json, prints one JSON object:
   n, ranks, threads, dist, theta, order, bucket_size, isa, build_s, moments_s, walk_s, decompose_s
   (routing + migration), exchange_s (essential trees), total_s (medians: everything a step of a run does,
   on all ranks), rebalance_s (recomputing the ORB), initial_decompose_s (from blocks of ids),
@@ -49,8 +51,8 @@ particles::ParticleSet bench_distribution(const std::string& dist, std::int64_t 
   }
   if (dist == "plummer") {
     config::Plummer p;
-    p.n = n, p.total_mass = mass, p.scale_radius = radius / 10, p.particle_radius = 0.0, p.cutoff = 10.0;
-    return ic::plummer(p, 6.674e-11, seed, range);
+    p.n = n, p.total_mass = mass, p.scale_radius = radius / 10, p.particle_radius = 0.0;
+    return ic::plummer(p, constants::G, seed, range);
   }
   if (dist == "clumpy") {
     ic::ClumpyCloud c;
@@ -62,16 +64,20 @@ particles::ParticleSet bench_distribution(const std::string& dist, std::int64_t 
 
 int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
   if (args.wants_help()) {
-    if (comm.is_root()) std::fputs(kHelp, stdout);
+    const config::GravityTree defaults;
+    const std::string help = fill_in(kHelp, {{"theta", format_double(defaults.theta)},
+                                             {"order", std::to_string(defaults.order)},
+                                             {"bucket", std::to_string(defaults.bucket_size)}});
+    if (comm.is_root()) std::fputs(help.c_str(), stdout);
     return 0;
   }
   BenchOptions o(args);
   const std::int64_t n = o.integer("--n", 100000);
   const std::string dist = args.option("--dist").value_or("uniform");
-  config::GravityTree params;
-  params.theta = o.number("--theta", 0.7);
-  params.order = static_cast<int>(o.integer("--order", 4));
-  params.bucket_size = static_cast<int>(o.integer("--bucket", 16));
+  config::GravityTree params;  // the [gravity] defaults unless the options say otherwise
+  params.theta = o.number("--theta", params.theta);
+  params.order = static_cast<int>(o.integer("--order", params.order));
+  params.bucket_size = static_cast<int>(o.integer("--bucket", params.bucket_size));
   const int threads = static_cast<int>(o.integer("--threads", omp_get_max_threads()));
   const int repeat = static_cast<int>(o.integer("--repeat", 5));
   const std::int64_t sample = o.integer("--sample", 2000);

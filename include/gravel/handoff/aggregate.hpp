@@ -8,6 +8,7 @@
 #include <limits>
 #include <span>
 
+#include "gravel/config/keys.hpp"
 #include "gravel/core/vec3.hpp"
 #include "gravel/handoff/settle.hpp"
 #include "gravel/handoff/shape.hpp"
@@ -46,18 +47,21 @@ struct AggregateParams {
   double hcp_separation = 1e-6;  // relative lattice stretch (ic::HcpLattice::separation), >= 0
 
   // random
-  double packing_fraction = 0.6;  // target of the random packing, in (0, 0.7); equal spheres jam at ~0.637
-                                  // (then the jammed packing is used and its phi reported)
+  double packing_fraction = config::keys::handoff_aggregate["packing_fraction"]
+                                .number;  // target of the random packing, in (0, 0.7); equal spheres jam at
+                                          // ~0.637 (then the jammed packing is used and its phi reported)
   ic::RadiusDistribution radii = ic::RadiiEqual{};  // relative sizes only: the packing is scaled as a whole
   std::int64_t packing_cell = 20000;  // at most this many spheres in the periodic cube that is tiled
 
   // settled: friction and damping of the settling run (settle.n is set from n_core, see build_aggregate);
   // equal spheres only (radii is not used)
   SettleParams settle;
-  std::int64_t settle_max_n = 250000;  // refuse (ConfigError) to settle more spheres than this: a bound on
-                                       // the time, which grows as n^(4/3) (130,942 spheres, the ball for
-                                       // n_core 50,000 in an ellipsoid 1 : 0.8 : 0.6, took 115 s on 2 cores)
-  double settle_margin = 0.02;         // settle this fraction more than the sizing estimate needs
+  std::int64_t settle_max_n =
+      config::keys::handoff_aggregate["settle_max_n"]
+          .integer;             // refuse (ConfigError) to settle more spheres than this: a bound on
+                                // the time, which grows as n^(4/3) (130,942 spheres, the ball for
+                                // n_core 50,000 in an ellipsoid 1 : 0.8 : 0.6, took 115 s on 2 cores)
+  double settle_margin = 0.02;  // settle this fraction more than the sizing estimate needs
 
   // sizing: after the first carve, one more with the length scale times (n_carved / n_core)^(1/3) if the
   // count is off by more than count_tolerance (relative)

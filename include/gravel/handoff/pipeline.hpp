@@ -37,8 +37,11 @@ struct PipelineParams {
   SplitParams split;
   /// Friends-of-friends groups (at the split's linking length) of the material that is not core, with at
   /// least this many SPH particles, are resampled like the core; smaller ones are spray.
-  std::size_t min_fragment_sph = 10;
-  double alpha_multiple = 2.0;  // ShapeParams::alpha_multiple (spacing and volume from each fragment's SPH)
+  std::size_t min_fragment_sph =
+      static_cast<std::size_t>(config::keys::handoff_split["min_fragment_sph"].integer);
+  double alpha_multiple =
+      config::keys::handoff_shape["alpha_multiple"]
+          .number;  // ShapeParams::alpha_multiple (spacing and volume from each fragment's SPH)
   /// The packing (kind, its parameters) and the density rule; n_core / core_mass are not used here.
   AggregateParams aggregate;
   /// Exactly one > 0: the spheres of the core (every fragment gets spheres of the same size), or the
@@ -51,7 +54,7 @@ struct PipelineParams {
   /// material's median SPH density over the fragments' particles (over all its particles if it is only
   /// spray), or the grain density under the grain_density rule.
   std::optional<double> spray_density;
-  std::uint64_t seed = 1;  // the packing's placement
+  std::uint64_t seed = config::keys::handoff["seed"].integer;  // the packing's placement
 };
 
 /// The config's choices as the stages' parameters (every value was validated by config/).

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "gravel/config/keys.hpp"
 #include "gravel/core/vec3.hpp"
 #include "gravel/ic/sph_state.hpp"
 
@@ -38,11 +39,14 @@ enum class SpinEstimate : std::uint8_t {
 struct RemapParams {
   VelocityInterpolation interpolation = VelocityInterpolation::nearest;
   SpinEstimate spin = SpinEstimate::none;
-  int n_neighbours = 32;        // k for shepard, linear and curl; >= 4
-  double kernel_support = 2.0;  // support radius of W in smoothing lengths: 2 for Monaghan's h (W(r, h)
-                                // > 0 for r < 2h), 1 if the SPH code's h is the support (miluphcuda's sml)
-  bool translate = true;        // first move the new particles so that their centre of mass is the SPH core's
-  bool conserve = true;         // the exact momentum and angular momentum corrections
+  int n_neighbours = static_cast<int>(
+      config::keys::handoff_remap["neighbours"].integer);  // k for shepard, linear and curl; >= 4
+  double kernel_support =
+      config::keys::handoff_remap["kernel_support"]
+          .number;        // support radius of W in smoothing lengths: 2 for Monaghan's h (W(r, h)
+                          // > 0 for r < 2h), 1 if the SPH code's h is the support (miluphcuda's sml)
+  bool translate = true;  // first move the new particles so that their centre of mass is the SPH core's
+  bool conserve = true;   // the exact momentum and angular momentum corrections
 };
 
 /// Mass, centre of mass, momentum and angular momentum about the centre of mass of a set of particles

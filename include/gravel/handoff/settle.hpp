@@ -5,6 +5,7 @@
 
 #include <cstdint>
 
+#include "gravel/config/keys.hpp"
 #include "gravel/particles/particle_set.hpp"
 
 namespace gravel::handoff {
@@ -14,17 +15,19 @@ struct SettleParams {
   std::int64_t n = 0;                   // spheres; >= 100
   double cloud_packing_fraction = 0.5;  // the loose, overlap-free start (ic::sphere_cloud), in (0, 0.6]
   // Friction (PHYSICS.md §2.3-2.4): what decides phi; the dashpots only decide how fast it comes to rest.
-  double mu_s = 0.5;
-  double mu_r = 0.5;
+  double mu_s = config::keys::handoff_aggregate["mu_s"].number;
+  double mu_r = config::keys::handoff_aggregate["mu_r"].number;
   double mu_t = 0.0;
   double beta = 0.5;
-  double eps_n = 0.3;  // strong normal damping: the pile comes to rest in few bounces
+  double eps_n = config::keys::handoff_aggregate["eps_n"]
+                     .number;  // strong normal damping: the pile comes to rest in few bounces
   double eps_t = 0.3;
-  double max_overlap = 0.01;        // of a radius, at the pile's gravitational pressure (§2.8 static rule)
-  double steps_per_contact = 20;    // dt = contact duration / this (§2.8: 10-20 minimum)
-  double damping_time = 0.25;       // drag: velocities and spins decay by e in this many free-fall times
-  double kinetic_fraction = 1e-6;   // settled: kinetic energy below this fraction of its peak
-  std::int64_t max_steps = 100000;  // then stop and report not settled
+  double max_overlap = 0.01;       // of a radius, at the pile's gravitational pressure (§2.8 static rule)
+  double steps_per_contact = 20;   // dt = contact duration / this (§2.8: 10-20 minimum)
+  double damping_time = 0.25;      // drag: velocities and spins decay by e in this many free-fall times
+  double kinetic_fraction = 1e-6;  // settled: kinetic energy below this fraction of its peak
+  std::int64_t max_steps =
+      config::keys::handoff_aggregate["settle_max_steps"].integer;  // then stop and report not settled
 };
 
 struct SettleReport {
@@ -67,9 +70,9 @@ inline constexpr double kSettleSkin = 3.0;
 
 /// Settles p.n equal spheres into a self-gravitating ball (PHYSICS.md §7.2, what pkdgrav users do with
 /// rpg + pkdgrav). The start is ic::sphere_cloud at cloud_packing_fraction (no overlaps, at rest).
-/// Gravity: the tree (theta 0.7, quadrupole), refreshed every 10 steps and held in between (the field
-/// changes on the free-fall time, hundreds of steps; a tree costs more than a contact pass). Contacts: our
-/// SSDEM with k_n from the static rule of PHYSICS.md §2.8, k_n = phi rho g H R / max_overlap with g the
+/// Gravity: the tree ([gravity] defaults but quadrupole), refreshed every 10 steps and held in between (the
+/// field changes on the free-fall time, hundreds of steps; a tree costs more than a contact pass). Contacts:
+/// our SSDEM with k_n from the static rule of PHYSICS.md §2.8, k_n = phi rho g H R / max_overlap with g the
 /// surface gravity and H the radius of the settled ball (phi = 0.6 assumed), dt = contact duration /
 /// steps_per_contact. A drag multiplies velocities and spins by exp(-dt / (damping_time t_ff)) each step:
 /// without it, grains on the surface of a weakly bound pile roll and spin for 10^5 steps with moderate

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "gravel/config/keys.hpp"
 #include "gravel/core/vec3.hpp"
 
 namespace gravel::handoff {
@@ -29,8 +30,10 @@ enum class ShapeSurface : std::uint8_t {
 };
 
 struct ShapeParams {
-  double spacing = 0.0;         // m: SPH particle spacing d, e.g. the median (m / rho)^(1/3); > 0
-  double alpha_multiple = 2.0;  // alpha radius = alpha_multiple * spacing (CGAL's alpha is its square);
+  double spacing = 0.0;  // m: SPH particle spacing d, e.g. the median (m / rho)^(1/3); > 0
+  double alpha_multiple =
+      config::keys::handoff_shape["alpha_multiple"]
+          .number;              // alpha radius = alpha_multiple * spacing (CGAL's alpha is its square);
                                 // raised to CGAL's optimal alpha for one solid component if smaller
   double surface_offset = 0.5;  // alpha_wrap only: surface distance outside the points, in spacings (> 0)
   double volume = 0.0;          // m^3, alpha_wrap only: the body's volume if known (SPH: sum of m / rho).

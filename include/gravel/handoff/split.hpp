@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "gravel/config/keys.hpp"
 #include "gravel/core/vec3.hpp"
 #include "gravel/ic/sph_state.hpp"
 
@@ -32,16 +33,21 @@ enum class BoundnessRule : std::uint8_t {
 
 struct SplitParams {
   LinkingScale scale = LinkingScale::spacing;
-  double linking_factor = 1.5;  // b, > 0 (§5.2: 1.0-1.5 spacings, or ~1 smoothing length)
+  double linking_factor = config::keys::handoff_split["linking_factor"]
+                              .number;  // b, > 0 (§5.2: 1.0-1.5 spacings, or ~1 smoothing length)
   BoundnessRule rule = BoundnessRule::add_remove;
-  bool connected_only = true;  // core = bound AND FoF-connected to the largest group (§5.2); false: every
-                               // bound candidate is core (detached bound clumps too)
-  int max_iterations = 100;    // of the boundness iteration, >= 1
+  bool connected_only = config::keys::handoff_split["connected_only"]
+                            .flag;  // core = bound AND FoF-connected to the largest group (§5.2); false:
+                                    // every bound candidate is core (detached bound clumps too)
+  int max_iterations = 100;         // of the boundness iteration, >= 1
   // Optional thresholds (§5.2 option 3). A particle that fails one is never core: it takes no part in the
   // friends-of-friends, the boundness test or the connectivity (it is ejecta).
-  double density_fraction = 0.0;   // f: candidates need rho > f rho_0; 0 = off
-  double reference_density = 0.0;  // rho_0 [kg/m^3]; 0 = the median SPH density
-  double max_damage = 1.0;         // D_max: candidates need D < D_max; >= 1 = off (or no damage column)
+  double density_fraction =
+      config::keys::handoff_split["density_fraction"].number;  // f: candidates need rho > f rho_0; 0 = off
+  double reference_density =
+      config::keys::handoff_split["reference_density"].number;  // rho_0 [kg/m^3]; 0 = the median SPH density
+  double max_damage = config::keys::handoff_split["max_damage"]
+                          .number;  // D_max: candidates need D < D_max; >= 1 = off (or no damage column)
 };
 
 struct SplitResult {

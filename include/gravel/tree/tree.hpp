@@ -12,10 +12,12 @@
 
 namespace gravel::tree {
 
+/// Set by the caller: tree gravity passes config::GravityTree's, whose defaults are the [gravity] keys'
+/// (config/keys.hpp); the tree has none of its own.
 struct TreeParams {
-  int bucket_size = 16;  // most particles in a leaf
-  int order = 4;         // multipole order 1..4 (1: monopole only)
-  double theta = 0.7;    // opening angle, for Cell::r_open
+  int bucket_size = 0;  // most particles in a leaf
+  int order = 0;        // multipole order 1..4 (1: monopole only)
+  double theta = 0.0;   // opening angle, for Cell::r_open
 };
 
 /// A binary spatial tree (pkdgrav-style k-d tree): each cell's tight bounding box is split at the midpoint
