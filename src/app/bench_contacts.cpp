@@ -56,15 +56,15 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
   c.max_speed = std::sqrt(2.0) * cluster.max_speed;
   c.eps_n = 0.5, c.eps_t = 0.5, c.mu_s = 0.5, c.mu_r = 0.1, c.mu_t = 0.1, c.beta = 0.5;
   c.steps_per_contact = run.steps_per_contact;
-  const contact::ContactTiming timing = contact::contact_timing(c, p, comm);
+  const contact::SpringScales scales = contact::spring_scales(c, p, comm);
   // Cohesion at a few per cent of the normal force at 1 % overlap: present, not dominant.
-  c.cohesion = 0.02 * timing.k_n * 0.01 * cluster.radius / std::pow(2.0 * c.beta * 0.5 * cluster.radius, 2);
-  const double dt = timing.max_dt;
+  c.cohesion = 0.02 * scales.k_n * 0.01 * cluster.radius / std::pow(2.0 * c.beta * 0.5 * cluster.radius, 2);
+  const double dt = scales.max_dt;
 
   const config::GravityTree tree;  // the [gravity] defaults
   sim::Forces forces(run.gravity ? gravity::Solver(gravity::TreeGravity(tree))
                                  : gravity::Solver(gravity::NoGravity{}));
-  forces.enable_contacts(contact::Ssdem(c, timing));
+  forces.enable_contacts(contact::Ssdem(c, scales));
   forces.require_fields(p);
   if (comm.size() > 1) p.require(particles::Field::work);
   domain::Balancer balancer(config::Domain{}, comm.size());
@@ -103,7 +103,7 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
   DenseClusterResult r;
   r.n = n;
   r.dt = dt;
-  r.k_n = timing.k_n;
+  r.k_n = scales.k_n;
   r.s_per_step = wall / steps;
   r.particle_steps_per_s = double(n) * steps / wall;
   r.contacts_per_particle = touching / steps / double(n);

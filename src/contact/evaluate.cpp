@@ -66,7 +66,6 @@ void Ssdem::pair_pass(double dt) {
   fast_pairs_.resize(n_chunks);
   for (auto& list : fast_pairs_) list.clear();
   const double* flat = reinterpret_cast<const double*>(state.data());
-  const detail::KernelLaw law = detail::flatten(law_, dt);
   const detail::PairSweep sweep = detail::best_pair_kernels().sweep;
   const std::uint8_t* fast = any_fast ? fast_.data() : nullptr;
   const int threads = omp_get_max_threads();
@@ -105,7 +104,7 @@ void Ssdem::pair_pass(double dt) {
       detail::KernelOutput mine = out;
       mine.totals = &chunk_totals_[c];
       if (deferring) mine.deferred = &deferred_[static_cast<std::size_t>(t)];
-      chunk_sweeps_[c] = sweep(law, flat, P, begin, end, travel_, fast, &fast_pairs_[c], mine);
+      chunk_sweeps_[c] = sweep(law_, dt, flat, P, begin, end, travel_, fast, &fast_pairs_[c], mine);
     }
   }
   if (deferring) {
@@ -178,29 +177,28 @@ void Ssdem::pair_pass(double dt) {
 
   // Walls and fixed spheres (validation scenes only): the reference law, one body at a time.
   if (!boundaries_.empty()) {
-    std::visit(
-        [&](const auto& tangential, const auto& rolling, const auto& twisting, const auto& cohesion) {
-          for (BoundaryContact& c : boundaries_.contacts()) {
-            const BodyState& A = state[c.body];
-            dem::Geometry g;
-            dem::Motion m;
-            if (!boundaries_.contact(A, c.boundary, g, m)) {
-              if (c.history.age > 0 && dt > 0.0) dissipated += c.history.energy;
-              c.history = dem::History{};
-              continue;
-            }
-            const dem::Response r = dem::contact_response(law_.normal, tangential, rolling, twisting,
-                                                          cohesion, g, m, c.history, dt);
-            dissipated += r.dissipated;
-            stored += r.stored;
-            loads_[c.body].force += r.force;
-            loads_[c.body].torque += r.torque_i;
-            ++touching;
-            overlap.offer(g.overlap / boundaries_.partner_radius(A, c.boundary), id[c.body],
-                          boundary_id(c.boundary), g.overlap);
-          }
-        },
-        law_.tangential, law_.rolling, law_.twisting, law_.cohesion);
+    dem::with_slots(law_, [&](auto tangential, auto rolling, auto twisting, auto cohesion) {
+      for (BoundaryContact& c : boundaries_.contacts()) {
+        const BodyState& A = state[c.body];
+        dem::Geometry g;
+        dem::Motion m;
+        if (!boundaries_.contact(A, c.boundary, g, m)) {
+          if (c.history.age > 0 && dt > 0.0) dissipated += c.history.energy;
+          c.history = dem::History{};
+          continue;
+        }
+        const dem::Response r = dem::contact_response<decltype(tangential)::value, decltype(rolling)::value,
+                                                      decltype(twisting)::value, decltype(cohesion)::value>(
+            law_, g, m, c.history, dt);
+        dissipated += r.dissipated;
+        stored += r.stored;
+        loads_[c.body].force += r.force;
+        loads_[c.body].torque += r.torque_i;
+        ++touching;
+        overlap.offer(g.overlap / boundaries_.partner_radius(A, c.boundary), id[c.body],
+                      boundary_id(c.boundary), g.overlap);
+      }
+    });
   }
 
   step_.touching = touching;

@@ -50,7 +50,7 @@ void Ssdem::check_guards(std::int64_t step, double time) const {
   std::snprintf(head, sizeof head, "step %lld, t = %.6g s: ", static_cast<long long>(step), time);
   char allowed[160];
   std::snprintf(allowed, sizeof allowed, " (the contact duration is %.3g s; k_n = %.4g N/m)",
-                timing_.duration, timing_.k_n);
+                scales_.duration, scales_.k_n);
   if (stats_.tunnel.value > 0.0) {
     char body[256];
     std::snprintf(

@@ -13,35 +13,14 @@
 
 namespace gravel::contact::detail {
 
-/// The law flattened into numbers: slots that are off have their flag false.
-struct KernelLaw {
-  double dt = 0.0;
-  double k_n = 0.0, normal_damping = 0.0;  // C_n / sqrt(mu)
-  bool tangential = false, cundall_strack = false;
-  double k_t = 0.0, tangential_damping = 0.0, mu_s = 0.0;
-  bool rolling = false;
-  double mu_r = 0.0, beta_r = 0.0;
-  bool twisting = false;
-  double mu_t = 0.0, beta_t = 0.0;
-  bool cohesion = false;
-  double cohesion_c = 0.0, beta_c = 0.0;
-};
-[[nodiscard]] KernelLaw flatten(const dem::Law& law, double dt);
-
 /// The energy a contact's friction springs hold (dem::History::energy as dem::contact_response leaves it),
 /// from the springs, for bodies of radii ra and rb: the records keep only the springs (ContactArrays).
-[[nodiscard]] inline double held_energy(const KernelLaw& law, const dem::History& h, double ra, double rb) {
+[[nodiscard]] inline double held_energy(const dem::Law& law, const dem::History& h, double ra, double rb) {
   const double r_star = ra * rb / (ra + rb);
   double held = 0.0;
   if (law.tangential) held += 0.5 * law.k_t * h.shear.squaredNorm();
-  if (law.rolling) {
-    const double br = law.beta_r * r_star;
-    held += 0.5 * (law.k_n * br * br) * h.roll.squaredNorm();
-  }
-  if (law.twisting) {
-    const double bt = law.beta_t * r_star;
-    held += 0.5 * (2.0 * law.k_t * bt * bt) * h.twist * h.twist;
-  }
+  if (law.rolling) held += 0.5 * dem::rolling_scaled(law.k_n, law.beta_r * r_star) * h.roll.squaredNorm();
+  if (law.twisting) held += 0.5 * dem::twisting_scaled(law.k_t, law.beta_t * r_star) * h.twist * h.twist;
   return held;
 }
 
@@ -71,10 +50,10 @@ struct KernelOutput {
   PairTotals* totals = nullptr;
 };
 
-/// Evaluates touching pairs [begin, end) of `touching` (pair indices into `pairs`): reads the bodies
-/// (`bodies`: kBodyDoubles doubles per body, the layout of BodyState), updates the pairs' histories and
-/// writes the results at the same positions in `out`.
-using PairKernel = void (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs,
+/// Evaluates touching pairs [begin, end) of `touching` (pair indices into `pairs`) for a step of dt (0:
+/// the forces only): reads the bodies (`bodies`: kBodyDoubles doubles per body, the layout of BodyState),
+/// updates the pairs' histories and writes the results at the same positions in `out`.
+using PairKernel = void (*)(const dem::Law& law, double dt, const double* bodies, ContactArrays& pairs,
                             const std::uint32_t* touching, std::size_t begin, std::size_t end,
                             const KernelOutput& out);
 
@@ -86,7 +65,7 @@ using PairKernel = void (*)(const KernelLaw& law, const double* bodies, ContactA
 /// loses its history (age 0) and its springs' energy goes to `ended`. Candidates with a body flagged in
 /// `fast` (if not null) are appended to `fast_pairs` for the tunnelling check. `totals` (required) gets
 /// the sums; its `deepest` is a pair index (pairs.size() if nothing overlaps).
-using PairSweep = SweepResult (*)(const KernelLaw& law, const double* bodies, ContactArrays& pairs,
+using PairSweep = SweepResult (*)(const dem::Law& law, double dt, const double* bodies, ContactArrays& pairs,
                                   std::size_t begin, std::size_t end, double travel, const std::uint8_t* fast,
                                   std::vector<std::uint32_t>* fast_pairs, const KernelOutput& out);
 

@@ -99,17 +99,9 @@ inline void transport(const Block& B, int l, double& vx, double& vy, double& vz)
   }
 }
 
-/// The law's numbers as plain values: the vectoriser must see that no store into the block changes them.
-struct Constants {
-  double dt, k_n, normal_damping, k_t, tangential_damping, mu_s, mu_r, beta_r, mu_t, beta_t;
-  double cohesion;  // F_c = c (2 beta R*)^2 as a coefficient of R*^2 (zero without cohesion)
-  bool tangential, cundall_strack, rolling, twisting;
-};
-
-Constants constants_of(const gravel::contact::detail::KernelLaw& law) {
-  return {law.dt, law.k_n, law.normal_damping, law.k_t, law.tangential_damping, law.mu_s, law.mu_r, law.beta_r,
-          law.mu_t, law.beta_t, law.cohesion ? law.cohesion_c * 4.0 * law.beta_c * law.beta_c : 0.0,
-          law.tangential, law.cundall_strack, law.rolling, law.twisting};
+/// The cohesive force F_c = c (2 beta R*)^2 as a coefficient of R*^2 (zero without cohesion).
+inline double cohesion_per_r_star2(const gravel::dem::Law& law) {
+  return law.cohesion ? law.cohesion_c * 4.0 * law.beta_c * law.beta_c : 0.0;
 }
 
 /// Asks for both cache lines of body i.
@@ -248,13 +240,16 @@ inline void gather(Block& B, const double* __restrict bodies, const double* __re
 /// the whole block (whole_block pads a short one): its vector loops then have no scalar remainder, whose
 /// contractions into FMAs can round otherwise, so a pair's result does not depend on its lane — the bits
 /// that domain.reproducible needs from other pair orders.
-inline void apply_law(const Constants& law, Block& B) {
+/// `law` is the caller's own copy (evaluate_pairs, sweep_pairs): the vectoriser must see that no store into
+/// the block changes it. cohesion: cohesion_per_r_star2(law).
+inline void apply_law(const gravel::dem::Law& law, double dt, double cohesion, Block& B) {
+  using gravel::dem::rolling_scaled;
+  using gravel::dem::twisting_scaled;
   constexpr int count = kBlock;
-  const double dt = law.dt, k_n = law.k_n, normal_damping = law.normal_damping;
+  const double k_n = law.k_n, normal_damping = law.normal_damping;
   const double k_t = law.k_t, tangential_damping = law.tangential_damping, mu_s = law.mu_s;
   const bool cundall_strack = law.cundall_strack;
   const double mu_r = law.mu_r, beta_r = law.beta_r, mu_t = law.mu_t, beta_t = law.beta_t;
-  const double cohesion = law.cohesion;
   // Geometry, surface velocity, normal force and cohesion (§2.1, 2.2, 2.6).
 #pragma omp simd
   for (int l = 0; l < count; ++l) {
@@ -408,7 +403,7 @@ inline void apply_law(const Constants& law, Block& B) {
 #pragma omp simd
     for (int l = 0; l < count; ++l) {
       const double br = beta_r * B.rstar[l];
-      const double k_r = k_n * br * br, limit = mu_r * br * B.fn_size[l];
+      const double k_r = rolling_scaled(k_n, br), limit = mu_r * br * B.fn_size[l];
       const double Mx = k_r * B.rox[l], My = k_r * B.roy[l], Mz = k_r * B.roz[l];  // as the next loop
       const double size2 = Mx * Mx + My * My + Mz * Mz;
       B.scale[l] = size2 > limit * limit ? limit / std::sqrt(size2) : 1.0;
@@ -418,8 +413,8 @@ inline void apply_law(const Constants& law, Block& B) {
       const double wrx = B.wxb[l] - B.wxa[l], wry = B.wyb[l] - B.wya[l], wrz = B.wzb[l] - B.wza[l];
       const double rx = B.rrx[l], ry = B.rry[l], rz = B.rrz[l];
       const double br = beta_r * B.rstar[l];
-      const double k_r = k_n * br * br;
-      const double c_r = normal_damping * B.sqrt_mu[l] * br * br;
+      const double k_r = rolling_scaled(k_n, br);
+      const double c_r = rolling_scaled(normal_damping * B.sqrt_mu[l], br);
       double thx = B.rox[l], thy = B.roy[l], thz = B.roz[l];
       double Mx = k_r * thx, My = k_r * thy, Mz = k_r * thz;
       const double limit = mu_r * br * B.fn_size[l];
@@ -448,8 +443,8 @@ inline void apply_law(const Constants& law, Block& B) {
       const double nx = B.nx[l], ny = B.ny[l], nz = B.nz[l];
       const double twist_rate = (B.wxb[l] - B.wxa[l]) * nx + (B.wyb[l] - B.wya[l]) * ny + (B.wzb[l] - B.wza[l]) * nz;
       const double bt = beta_t * B.rstar[l];
-      const double k_q = 2.0 * k_t * bt * bt;
-      const double c_q = 2.0 * tangential_damping * B.sqrt_mu[l] * bt * bt;
+      const double k_q = twisting_scaled(k_t, bt);
+      const double c_q = twisting_scaled(tangential_damping * B.sqrt_mu[l], bt);
       const double theta_old = B.twist[l];
       double theta = theta_old + dt * twist_rate;
       double torque = k_q * theta;
@@ -470,12 +465,11 @@ inline void apply_law(const Constants& law, Block& B) {
 
 /// Where the block's results go: out_at[l] (or first + l without out_at) in the per-pair arrays, or added
 /// to the loads; the sums into totals; the springs back to their records.
-inline void finish(const Constants& law, const Block& B, int count, const std::uint32_t* __restrict pa,
+inline void finish(double dt, const Block& B, int count, const std::uint32_t* __restrict pa,
                    const std::uint32_t* __restrict pb, const std::uint32_t* idx, std::size_t first,
                    const std::uint32_t* out_at, double* __restrict records, const std::uint32_t* __restrict slot,
                    const gravel::contact::detail::KernelOutput& out) {
   using namespace gravel::contact;
-  const double dt = law.dt;
   const auto at = [&](int l) { return out_at != nullptr ? static_cast<std::size_t>(out_at[l]) : first + static_cast<std::size_t>(l); };
   if (PairTotals* totals = out.totals) {
     // The block's sums (in a fixed order: the same bits for any thread count), then the deepest overlap:
@@ -598,10 +592,11 @@ inline const std::uint32_t* whole_block(const std::uint32_t* idx, int count, std
   return padded;
 }
 
-void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const double* bodies,
+void evaluate_pairs(const gravel::dem::Law& shared_law, double dt, const double* bodies,
                     gravel::contact::ContactArrays& P, const std::uint32_t* touching, std::size_t begin,
                     std::size_t end, const gravel::contact::detail::KernelOutput& out) {
-  const Constants law = constants_of(kernel_law);
+  const gravel::dem::Law law = shared_law;  // this call's own copy (apply_law)
+  const double cohesion = cohesion_per_r_star2(law);
   const std::uint32_t* pa = P.a.data();
   const std::uint32_t* pb = P.b.data();
   double* records = P.records.data();
@@ -616,8 +611,8 @@ void evaluate_pairs(const gravel::contact::detail::KernelLaw& kernel_law, const 
     for (std::size_t t = first + kBlock; t < next_end; ++t) prefetch_record(records, slot[touching[t]]);
     alignas(64) std::uint32_t padded[kBlock];
     gather(B, bodies, records, slot, pa, pb, whole_block(idx, count, padded), kBlock);
-    apply_law(law, B);
-    finish(law, B, count, pa, pb, idx, first, nullptr, records, slot, out);
+    apply_law(law, dt, cohesion, B);
+    finish(dt, B, count, pa, pb, idx, first, nullptr, records, slot, out);
   }
 }
 
@@ -737,13 +732,14 @@ inline void touch_candidates(const double* __restrict bodies, const std::uint32_
   }
 }
 
-gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLaw& kernel_law,
-                                                 const double* bodies, gravel::contact::ContactArrays& P,
-                                                 std::size_t begin, std::size_t end, double travel,
-                                                 const std::uint8_t* fast, std::vector<std::uint32_t>* fast_pairs,
-                                                 const gravel::contact::detail::KernelOutput& out) {
+gravel::contact::SweepResult sweep_pairs(const gravel::dem::Law& shared_law, double dt, const double* bodies,
+                                         gravel::contact::ContactArrays& P, std::size_t begin, std::size_t end,
+                                         double travel, const std::uint8_t* fast,
+                                         std::vector<std::uint32_t>* fast_pairs,
+                                         const gravel::contact::detail::KernelOutput& out) {
   using namespace gravel::contact;
-  const Constants law = constants_of(kernel_law);
+  const gravel::dem::Law law = shared_law;  // this call's own copy (apply_law)
+  const double cohesion = cohesion_per_r_star2(law);
   const std::uint32_t* __restrict pa = P.a.data();
   const std::uint32_t* __restrict pb = P.b.data();
   std::uint32_t* __restrict age = P.age.data();
@@ -770,8 +766,8 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
   alignas(64) std::uint32_t padded[kBlock];
   auto run_block = [&](const std::uint32_t* idx, int count) {
     gather(B, bodies, records, slot, pa, pb, whole_block(idx, count, padded), kBlock);
-    apply_law(law, B);
-    finish(law, B, count, pa, pb, idx, 0, idx, records, slot, out);
+    apply_law(law, dt, cohesion, B);
+    finish(dt, B, count, pa, pb, idx, 0, idx, records, slot, out);
   };
   for (std::size_t s = 0; s < n_test; s += kSpan) {
     const int m = static_cast<int>(std::min<std::size_t>(kSpan, n_test - s));
@@ -783,7 +779,7 @@ gravel::contact::SweepResult sweep_pairs(const gravel::contact::detail::KernelLa
       // force), and the pair starts afresh.
       const double ra = bodies[kBodyDoubles * static_cast<std::size_t>(pa[ended[e]]) + 3];
       const double rb = bodies[kBodyDoubles * static_cast<std::size_t>(pb[ended[e]]) + 3];
-      result.ended += gravel::contact::detail::held_energy(kernel_law, P.history(ended[e]), ra, rb);
+      result.ended += gravel::contact::detail::held_energy(law, P.history(ended[e]), ra, rb);
       P.set_history(ended[e], gravel::dem::History{});
     }
     result.touching += static_cast<std::size_t>(n - pending);

@@ -181,7 +181,7 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
   contacts_.arrange();
 }
 
-std::vector<Entry> PairList::touching(const Bodies& bodies, const detail::KernelLaw& law) const {
+std::vector<Entry> PairList::touching(const Bodies& bodies, const dem::Law& law) const {
   std::vector<Entry> out;
   for (std::size_t k = 0; k < owned_; ++k) {
     if (contacts_.age[k] == 0) continue;

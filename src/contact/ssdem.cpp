@@ -76,15 +76,15 @@ particles::ParticleSet positions_of(std::span<const BodyState> states, std::span
 
 }  // namespace
 
-ContactTiming contact_timing(const config::Ssdem& c, const particles::ParticleSet& p,
-                             const parallel::Communicator& comm) {
+SpringScales spring_scales(const config::Ssdem& c, const particles::ParticleSet& p,
+                           const parallel::Communicator& comm) {
   double m_min = INFINITY, m_max = 0.0, r_min = INFINITY;
   for (std::size_t i = 0; i < p.size(); ++i) {
     m_min = std::min(m_min, p.mass[i]);
     m_max = std::max(m_max, p.mass[i]);
     r_min = std::min(r_min, p.radius[i]);
   }
-  ContactTiming t;
+  SpringScales t;
   t.smallest_mass = comm.min(m_min);
   t.smallest_radius = comm.min(r_min);
   m_max = comm.max(m_max);
@@ -99,35 +99,39 @@ ContactTiming contact_timing(const config::Ssdem& c, const particles::ParticleSe
     const double x_max = c.max_overlap * t.smallest_radius;
     t.k_n = m_max * (*c.max_speed / x_max) * (*c.max_speed / x_max);
   }
+  t.k_t = c.k_t ? *c.k_t : 2.0 / 7.0 * t.k_n;  // contacts.ssdem.k_t's derived default (config/keys.hpp)
   const double mu = 0.5 * t.smallest_mass;
   const double f = dem::dashpot_factor(t.k_n, c.eps_n);  // C_n = f sqrt(mu): (C_n / 2mu)^2 = f^2 / 4mu
   double duration = std::numbers::pi / std::sqrt((t.k_n - 0.25 * f * f) / mu);
-  const double k_t = c.k_t ? *c.k_t : 2.0 / 7.0 * t.k_n;
-  if (c.mu_s > 0.0 && k_t > 0.0)  // tangential oscillation: omega^2 = 7/2 k_t / mu (Schwartz 2012 Eq. 30)
-    duration = std::min(duration, std::numbers::pi * std::sqrt(mu / (3.5 * k_t)));
+  if (c.mu_s > 0.0 && t.k_t > 0.0)  // tangential oscillation: omega^2 = 7/2 k_t / mu (Schwartz 2012 Eq. 30)
+    duration = std::min(duration, std::numbers::pi * std::sqrt(mu / (3.5 * t.k_t)));
   t.duration = duration;
   t.max_dt = duration / c.steps_per_contact;
   return t;
 }
 
-dem::Law make_law(const config::Ssdem& c, double k_n) {
+dem::Law make_law(const config::Ssdem& c, const SpringScales& scales) {
   dem::Law law;
-  law.normal = {k_n, c.eps_n, dem::dashpot_factor(k_n, c.eps_n)};
-  const double k_t = c.k_t ? *c.k_t : 2.0 / 7.0 * k_n;
-  // pkdgrav: with mu_s = 0 there is no tangential force at all (PHYSICS.md §2.3).
-  if (c.mu_s > 0.0)
-    law.tangential =
-        dem::TangentialSpring{k_t, c.eps_t, dem::dashpot_factor(k_t, c.eps_t), c.mu_s, c.cundall_strack};
-  if (c.mu_r > 0.0) law.rolling = dem::RollingSds{c.mu_r, c.beta};
-  if (c.mu_t > 0.0 && c.mu_s > 0.0) law.twisting = dem::TwistingSds{c.mu_t, c.beta};
-  if (c.cohesion > 0.0) law.cohesion = dem::CohesionZhang{c.cohesion, c.beta};
+  law.k_n = scales.k_n;
+  law.normal_damping = dem::dashpot_factor(scales.k_n, c.eps_n);
+  // pkdgrav: with mu_s = 0 there is no tangential force at all (PHYSICS.md §2.3), and no twisting either.
+  if (c.mu_s > 0.0) {
+    law.tangential = true;
+    law.cundall_strack = c.cundall_strack;
+    law.k_t = scales.k_t;
+    law.tangential_damping = dem::dashpot_factor(scales.k_t, c.eps_t);
+    law.mu_s = c.mu_s;
+  }
+  if (c.mu_r > 0.0) law.rolling = true, law.mu_r = c.mu_r, law.beta_r = c.beta;
+  if (c.mu_t > 0.0 && law.tangential) law.twisting = true, law.mu_t = c.mu_t, law.beta_t = c.beta;
+  if (c.cohesion > 0.0) law.cohesion = true, law.cohesion_c = c.cohesion, law.beta_c = c.beta;
   return law;
 }
 
-Ssdem::Ssdem(const config::Ssdem& config, const ContactTiming& timing)
+Ssdem::Ssdem(const config::Ssdem& config, const SpringScales& scales)
     : config_(config),
-      timing_(timing),
-      law_(make_law(config, timing.k_n)),
+      scales_(scales),
+      law_(make_law(config, scales)),
       boundaries_(config.walls, config.fixed) {}
 
 void Ssdem::require_fields(particles::ParticleSet& p) {
@@ -151,7 +155,7 @@ bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parall
 
 std::vector<Entry> Ssdem::histories() const {
   if (!built_) return seeded_;
-  std::vector<Entry> out = pairs_.touching(bodies_, detail::flatten(law_, 0.0));
+  std::vector<Entry> out = pairs_.touching(bodies_, law_);
   const std::vector<Entry> walls = boundaries_.touching(bodies_);
   out.insert(out.end(), walls.begin(), walls.end());
   return out;

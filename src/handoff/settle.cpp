@@ -278,11 +278,11 @@ SettledBall settle_ball(const SettleParams& params, std::uint64_t seed) {
   c.steps_per_contact = params.steps_per_contact;
 
   const parallel::Communicator self{MPI_COMM_SELF};
-  const contact::ContactTiming timing = contact::contact_timing(c, p, self);
-  const double dt = timing.max_dt;
+  const contact::SpringScales scales = contact::spring_scales(c, p, self);
+  const double dt = scales.max_dt;
   report.dt = dt;
-  report.k_n = timing.k_n;
-  contact::Ssdem contacts(c, timing);
+  report.k_n = scales.k_n;
+  contact::Ssdem contacts(c, scales);
   HeldGravity gravity(p.size());
 
   // Forces at step 0 (dt = 0: the springs stay put), as the Simulation does before its first step.

@@ -49,7 +49,7 @@ HeadOnResult head_on_collision(const HeadOnCase& c) {
   const Vec3 momentum_before = 2.0 * p.velocity[0] + 3.0 * p.velocity[1];
 
   Forces forces{gravity::NoGravity{}};
-  forces.enable_contacts(contact::Ssdem(law, contact::contact_timing(law, p, self)));
+  forces.enable_contacts(contact::Ssdem(law, contact::spring_scales(law, p, self)));
   forces.prepare(p, self, dt, [] {});
   forces.compute(p, self, false, 0.0);
   HeadOnResult r;

@@ -107,7 +107,7 @@ void Simulation::start_fresh(bool overwrite) {
   for (const auto& line : describe_modules(config_)) log_.info("  " + line);
   if (!handoff_summary.empty()) log_.info("  " + handoff_summary);
   if (const contact::Ssdem* contacts = forces_.contacts()) {
-    const auto& t = contacts->timing();
+    const auto& t = contacts->scales();
     log_.info("  contacts: k_n = " + format_double(t.k_n) + " N/m, contact duration " +
               units::format_time(t.duration) + ", dt = " + units::format_time(clock_.dt) + " (" +
               format_double(t.duration / clock_.dt) + " steps per contact)");
@@ -181,20 +181,20 @@ void Simulation::start_from_checkpoint(const std::string& which) {
 void Simulation::setup_contacts(std::optional<double> checkpoint_dt) {
   const auto* c = std::get_if<config::Ssdem>(&config_.contacts);
   if (!c) return;
-  const contact::ContactTiming timing = contact::contact_timing(*c, particles_, comm_);
+  const contact::SpringScales scales = contact::spring_scales(*c, particles_, comm_);
   if (config_.run.dt_auto) {
     // A restart keeps the step the run was using (the same particles give the same step anyway).
-    clock_.dt = checkpoint_dt ? *checkpoint_dt : timing.max_dt;
-  } else if (clock_.dt > timing.max_dt * (1.0 + 1e-12)) {
+    clock_.dt = checkpoint_dt ? *checkpoint_dt : scales.max_dt;
+  } else if (clock_.dt > scales.max_dt * (1.0 + 1e-12)) {
     throw ConfigError(config_.file + ": run.dt = " + units::format_time(clock_.dt) +
                       " is too large for the contacts: their duration is " +
-                      units::format_time(timing.duration) + " (k_n = " + format_double(timing.k_n) +
-                      " N/m, lightest particle " + format_double(timing.smallest_mass) +
+                      units::format_time(scales.duration) + " (k_n = " + format_double(scales.k_n) +
+                      " N/m, lightest particle " + format_double(scales.smallest_mass) +
                       " kg), so contacts.ssdem.steps_per_contact = " + format_double(c->steps_per_contact) +
-                      " allows at most dt = " + units::format_time(timing.max_dt) +
+                      " allows at most dt = " + units::format_time(scales.max_dt) +
                       " (or set run.dt = \"auto\").");
   }
-  forces_.enable_contacts(contact::Ssdem(*c, timing));
+  forces_.enable_contacts(contact::Ssdem(*c, scales));
   forces_.contacts()->set_reproducible(config_.domain.reproducible);
 }
 

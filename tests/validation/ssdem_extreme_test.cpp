@@ -254,10 +254,10 @@ TEST(SsdemExtreme, PileTenThousandTimesStifferConservesEnergyWithTheAutomaticSte
   // 2. The same pile with k_n 1e4 times stiffer, on the automatic step.
   c.k_n = 1e4 * *c.k_n;
   Scene s(c, std::move(p));
-  EXPECT_DOUBLE_EQ(s.dt, s.timing.max_dt);
+  EXPECT_DOUBLE_EQ(s.dt, s.scales.max_dt);
   EnergyLedger ledger(s);
   const double kinetic0 = kinetic_energy(s.p);
-  const double t_end = 1000.0 * s.timing.duration;  // 10 contact durations of the spring of the speeds
+  const double t_end = 1000.0 * s.scales.duration;  // 10 contact durations of the spring of the speeds
   double largest_overlap = 0.0;
   std::int64_t steps = 0;
   std::uint64_t most_contacts = 0;
@@ -277,7 +277,7 @@ TEST(SsdemExtreme, PileTenThousandTimesStifferConservesEnergyWithTheAutomaticSte
       "the "
       "end %+.2e E0; largest rise of E alone %.2e of the initial kinetic energy; largest overlap %.3g R; "
       "%.1f s\n",
-      s.p.size(), stretch - 1.0, *c.k_n, *c.k_n / 1e4, s.dt, s.timing.duration / s.dt,
+      s.p.size(), stretch - 1.0, *c.k_n, *c.k_n / 1e4, s.dt, s.scales.duration / s.dt,
       static_cast<long long>(steps), static_cast<unsigned long long>(most_contacts), total, kinetic0, kinetic,
       ledger.dissipated(), ledger.max_rise() / total, ledger.max_rise() / kinetic0,
       (ledger.last() - total) / total, ledger.created() / kinetic0, largest_overlap, wall.seconds());
@@ -323,7 +323,7 @@ TEST(SsdemExtreme, SmallSpheresRestOnAHundredTimesLargerOneAtTheStaticOverlaps) 
   EnergyLedger ledger(s);
   const double released = n_small * m * kG * 0.2 * r;  // by the drops, before the contacts dissipate it
   const int n_steps =
-      static_cast<int>(4000.0 * s.timing.duration / s.dt);  // 4000 small-pair contact durations
+      static_cast<int>(4000.0 * s.scales.duration / s.dt);  // 4000 small-pair contact durations
   for (int step = 1; step <= n_steps; ++step) {
     s.step();
     s.forces->contacts()->check_guards(step, s.t);
@@ -352,7 +352,7 @@ TEST(SsdemExtreme, SmallSpheresRestOnAHundredTimesLargerOneAtTheStaticOverlaps) 
       "theta %.4f, fastest small sphere %.2e m/s; big overlap %.6e m vs (M + 7m) g / k_n = %.6e m "
       "(%+.2e); E + dissipated: largest rise %.2e of the drops' %.3e J (largest change %.2e, at the end "
       "%+.2e), %.2e of E0 = %.4g J; E alone: largest rise %.2e of the drops' energy; %.1f s\n",
-      M / m, k_n, s.dt, n_steps, n_steps * s.dt / s.timing.duration, s.t, worst_small, m * kG / k_n,
+      M / m, k_n, s.dt, n_steps, n_steps * s.dt / s.scales.duration, s.t, worst_small, m * kG / k_n,
       m * kG / k_n / r, worst_theta, fastest, big_overlap, big_expected, big_overlap / big_expected - 1.0,
       ledger.max_rise() / released, released, ledger.max_change() / released,
       (ledger.last() - ledger.initial()) / released, ledger.max_rise() / ledger.initial(), ledger.initial(),

@@ -102,7 +102,7 @@ Settled settle(std::int64_t n, std::int64_t max_steps, double fraction) {
   };
   Settled out;
   out.dt = s.dt;
-  out.k_n = s.timing.k_n;
+  out.k_n = s.scales.k_n;
   out.initial_energy = energy(0.0);
   double dissipated = 0.0;
   for (std::int64_t step = 1; step <= max_steps; ++step) {

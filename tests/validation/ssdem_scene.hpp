@@ -23,10 +23,10 @@ class Scene {
   Scene(const config::Ssdem& c, particles::ParticleSet particles, Vec3 gravity = Vec3(0, 0, -kG),
         gravity::Solver solver = gravity::NoGravity{})
       : p(std::move(particles)) {
-    timing = contact::contact_timing(c, p, self);
-    dt = timing.max_dt;
+    scales = contact::spring_scales(c, p, self);
+    dt = scales.max_dt;
     forces = std::make_unique<sim::Forces>(std::move(solver), gravity);
-    forces->enable_contacts(contact::Ssdem(c, timing));
+    forces->enable_contacts(contact::Ssdem(c, scales));
     forces->require_fields(p);
     forces->prepare(p, self, dt, [] {});
     forces->compute(p, self, false, 0.0);
@@ -40,7 +40,7 @@ class Scene {
 
   parallel::Communicator self{MPI_COMM_SELF};
   particles::ParticleSet p;
-  contact::ContactTiming timing;
+  contact::SpringScales scales;
   std::unique_ptr<sim::Forces> forces;
   double dt = 0.0;
   double t = 0.0;

@@ -31,7 +31,7 @@ TEST(SsdemTetrahedron, TopSphereSettlesAtTheStaticOverlapOnThreeFixedSpheres) {
   Scene s(c, one_sphere(m, R, Vec3(0, 0, 2.0 * R * std::sqrt(2.0 / 3.0))));
   const double expected = m * kG / (std::sqrt(6.0) * k_n);
   double largest_overlap = 0.0;
-  const int n_steps = static_cast<int>(200.0 * s.timing.duration / s.dt);  // 200 contact durations
+  const int n_steps = static_cast<int>(200.0 * s.scales.duration / s.dt);  // 200 contact durations
   for (int step = 0; step < n_steps; ++step) {
     s.step();
     largest_overlap = std::max(largest_overlap, s.stats().overlap.value * R);

@@ -13,9 +13,6 @@
 #include "gravel/tree/tree.hpp"
 
 namespace gravel::contact {
-namespace detail {
-struct KernelLaw;
-}
 
 /// A contact's history keyed by the two global ids (id_a < id_b; a boundary partner has id_b =
 /// boundary_id(k)): the form in which histories migrate, are checkpointed and seed a rebuilt list.
@@ -50,7 +47,7 @@ class PairList {
 
   /// The histories of the owned pairs in contact (age > 0), by ids; their energies from their springs
   /// under `law` (the records do not keep them).
-  [[nodiscard]] std::vector<Entry> touching(const Bodies& bodies, const detail::KernelLaw& law) const;
+  [[nodiscard]] std::vector<Entry> touching(const Bodies& bodies, const dem::Law& law) const;
 
  private:
   ContactArrays contacts_;

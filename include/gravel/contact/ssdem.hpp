@@ -51,22 +51,26 @@ inline constexpr double kOverlapError = 0.5;
 /// A pair closing by more than this fraction of R_a + R_b in one step could pass through its partner.
 inline constexpr double kTunnelFraction = 0.25;
 
-/// The contact duration and the step limits that follow from it (PHYSICS.md §2.8).
-struct ContactTiming {
+/// The scales of the contacts for one set of particles (PHYSICS.md §2.8): the spring constants, the
+/// contact duration and the step limit that follows from it.
+struct SpringScales {
   double k_n = 0.0;              // N/m (given or derived)
+  double k_t = 0.0;              // N/m (given or derived)
   double duration = 0.0;         // s, damped contact time of the lightest pair
   double max_dt = 0.0;           // s, duration / steps_per_contact
   double smallest_mass = 0.0;    // kg
   double smallest_radius = 0.0;  // m
 };
 
-/// Collective: k_n (given, or m_max (max_speed / (max_overlap R_min))^2) and the contact duration of the
-/// lightest pair (reduced mass m_min / 2; the tangential spring's period if it is shorter).
-[[nodiscard]] ContactTiming contact_timing(const config::Ssdem& c, const particles::ParticleSet& p,
-                                           const parallel::Communicator& comm);
+/// Collective: k_n (given, or m_max (max_speed / (max_overlap R_min))^2), k_t (given, or 2/7 k_n: the one
+/// place it is derived) and the contact duration of the lightest pair (reduced mass m_min / 2; the
+/// tangential spring's period if it is shorter).
+[[nodiscard]] SpringScales spring_scales(const config::Ssdem& c, const particles::ParticleSet& p,
+                                         const parallel::Communicator& comm);
 
-/// The contact law for these parameters (k_t defaults to 2/7 k_n).
-[[nodiscard]] dem::Law make_law(const config::Ssdem& c, double k_n);
+/// The contact law for these parameters and spring constants: the one step from the config to the
+/// numbers the kernels read (the dashpots from the restitutions, the slots that are on).
+[[nodiscard]] dem::Law make_law(const config::Ssdem& c, const SpringScales& scales);
 
 /// The pair kernel's force and torques per candidate pair of one step (written for the touching ones), as
 /// one record of nine doubles per pair — force on a, torque on a, torque on b — so that gathering a body's
@@ -80,7 +84,7 @@ struct PairResults {
 
 class Ssdem {
  public:
-  Ssdem(const config::Ssdem& config, const ContactTiming& timing);
+  Ssdem(const config::Ssdem& config, const SpringScales& scales);
 
   /// Spins and spin rates: contacts apply torques.
   static void require_fields(particles::ParticleSet& p);
@@ -122,7 +126,7 @@ class Ssdem {
   void particles_reordered(std::span<const std::uint32_t> original);
 
   [[nodiscard]] const ContactStats& stats() const { return stats_; }
-  [[nodiscard]] const ContactTiming& timing() const { return timing_; }
+  [[nodiscard]] const SpringScales& scales() const { return scales_; }
   [[nodiscard]] const dem::Law& law() const { return law_; }
   [[nodiscard]] const PairList& pairs() const { return pairs_; }
   [[nodiscard]] const Bodies& bodies() const { return bodies_; }
@@ -177,7 +181,7 @@ class Ssdem {
   }
 
   config::Ssdem config_;
-  ContactTiming timing_;
+  SpringScales scales_;
   dem::Law law_;
   Boundaries boundaries_;
   double predict_dt_ = 0.0;

@@ -1,11 +1,12 @@
-// dem: the soft-sphere contact law of pkdgrav (PHYSICS.md §2) as slots — normal, tangential, rolling,
-// twisting, cohesion — each a parameter struct, with a "none" alternative where the physics allows one.
-// Plain data; no particles, no MPI.
+// dem: the soft-sphere contact law of pkdgrav (PHYSICS.md §2) — normal, tangential, rolling, twisting,
+// cohesion — as one flat record of numbers, the form both the reference (pair_force.hpp) and the
+// vectorised kernel read; a slot that is off has its flag false. contact::make_law fills it from the config
+// (the one place k_t and the dashpots are derived); the per-pair stiffnesses of rolling and twisting are
+// the two functions below. Plain data; no particles, no MPI.
 #pragma once
 
 #include <cmath>
 #include <numbers>
-#include <variant>
 
 namespace gravel::dem {
 
@@ -17,58 +18,40 @@ namespace gravel::dem {
   return -2.0 * l * std::sqrt(k / (std::numbers::pi * std::numbers::pi + l * l));
 }
 
-/// Hooke spring and linear dashpot along the normal (§2.2); the dashpot is not clipped, as in pkdgrav.
-struct Normal {
-  double k_n = 0.0;      // N/m
-  double eps_n = 1.0;    // normal restitution
-  double damping = 0.0;  // C_n / sqrt(mu), from dashpot_factor(k_n, eps_n)
-};
-
-struct TangentialNone {};
-/// Tangential spring + dashpot with a Coulomb limit mu_s |F_N| (§2.3). pkdgrav's slip rule (the spring is
-/// reset and only the dashpot force, capped at the limit, remains) or the Cundall-Strack rule (the spring
-/// is rescaled to the limit).
-struct TangentialSpring {
-  double k_t = 0.0;  // N/m (default 2/7 k_n)
-  double eps_t = 1.0;
-  double damping = 0.0;  // C_t / sqrt(mu)
-  double mu_s = 0.0;     // static friction
-  bool cundall_strack = false;
-};
-using Tangential = std::variant<TangentialNone, TangentialSpring>;
-
-struct RollingNone {};
-/// Spring-dashpot-slider rolling resistance with shape parameter beta (Zhang et al. 2017; §2.4).
-struct RollingSds {
-  double mu_r = 0.0;
-  double beta = 0.5;
-};
-using Rolling = std::variant<RollingNone, RollingSds>;
-
-struct TwistingNone {};
-/// Spring-dashpot-slider twisting resistance; its limit carries pkdgrav's extra mu_s: mu_t mu_s beta R*
-/// |F_N|.
-struct TwistingSds {
-  double mu_t = 0.0;
-  double beta = 0.5;
-};
-using Twisting = std::variant<TwistingNone, TwistingSds>;
-
-struct CohesionNone {};
-/// Zhang et al. (2018) cohesion: an attraction c (2 beta R*)^2 added to the normal force while touching.
-struct CohesionZhang {
-  double c = 0.0;  // Pa: interparticle cohesive strength
-  double beta = 0.5;
-};
-using Cohesion = std::variant<CohesionNone, CohesionZhang>;
-
-/// The whole law: one alternative per slot.
+/// The whole law, every slot's numbers side by side.
 struct Law {
-  Normal normal;
-  Tangential tangential = TangentialNone{};
-  Rolling rolling = RollingNone{};
-  Twisting twisting = TwistingNone{};
-  Cohesion cohesion = CohesionNone{};
+  // Normal: Hooke spring and linear dashpot (§2.2); the dashpot is not clipped, as in pkdgrav.
+  double k_n = 0.0;             // N/m
+  double normal_damping = 0.0;  // C_n / sqrt(mu), dashpot_factor(k_n, eps_n)
+  // Tangential: spring + dashpot with a Coulomb limit mu_s |F_N| (§2.3). pkdgrav's slip rule (the spring
+  // is reset and only the dashpot force, capped at the limit, remains) or the Cundall-Strack rule (the
+  // spring is rescaled to the limit).
+  bool tangential = false, cundall_strack = false;
+  double k_t = 0.0;                 // N/m
+  double tangential_damping = 0.0;  // C_t / sqrt(mu), dashpot_factor(k_t, eps_t)
+  double mu_s = 0.0;                // static friction
+  // Rolling: spring-dashpot-slider with shape parameter beta (Zhang et al. 2017; §2.4).
+  bool rolling = false;
+  double mu_r = 0.0, beta_r = 0.0;
+  // Twisting: spring-dashpot-slider; its limit carries pkdgrav's extra mu_s: mu_t mu_s beta R* |F_N|.
+  // Only with the tangential slot (its spring and dashpot are 2 (beta R*)^2 times the tangential ones).
+  bool twisting = false;
+  double mu_t = 0.0, beta_t = 0.0;
+  // Cohesion (Zhang et al. 2018): an attraction c (2 beta R*)^2 added to the normal force while touching.
+  bool cohesion = false;
+  double cohesion_c = 0.0, beta_c = 0.0;  // c in Pa
 };
+
+/// The rolling spring k_r = k_n (beta R*)^2 from k_n, and its dashpot from C_n alike: x (beta R*)^2 with
+/// br = beta R* (§2.4).
+[[nodiscard]] constexpr double rolling_scaled(double x, double br) {
+  return x * br * br;
+}
+
+/// The twisting spring k_q = 2 k_t (beta R*)^2 from k_t, and its dashpot from C_t alike: 2 x (beta R*)^2
+/// with bt = beta R* (§2.4).
+[[nodiscard]] constexpr double twisting_scaled(double x, double bt) {
+  return 2.0 * x * bt * bt;
+}
 
 }  // namespace gravel::dem

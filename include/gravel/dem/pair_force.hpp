@@ -1,6 +1,6 @@
 // dem: the force and torques of one contact (PHYSICS.md §2.1-2.6) — a pure function of the geometry, the
 // (predicted) surface velocities and spins, and the contact's history, which it updates. The inner loop of
-// SSDEM: header-only, templated on the slots so each law compiles to straight-line code.
+// SSDEM: header-only, templated on the slots so each law compiles to straight-line code (with_slots).
 #pragma once
 
 #include <algorithm>
@@ -83,13 +83,41 @@ struct Response {
   return s;
 }
 
+/// Calls f(tangential, rolling, twisting, cohesion) with std::true_type or std::false_type for each slot
+/// of the law that is on or off: one dispatch, after which contact_response<...> compiles each law to
+/// straight-line code.
+template <class F>
+void with_slots(const Law& law, F&& f) {
+  const auto last = [&](auto t, auto r, auto q) {
+    if (law.cohesion)
+      f(t, r, q, std::true_type{});
+    else
+      f(t, r, q, std::false_type{});
+  };
+  const auto twisting = [&](auto t, auto r) {
+    if (law.twisting)
+      last(t, r, std::true_type{});
+    else
+      last(t, r, std::false_type{});
+  };
+  const auto rolling = [&](auto t) {
+    if (law.rolling)
+      twisting(t, std::true_type{});
+    else
+      twisting(t, std::false_type{});
+  };
+  if (law.tangential)
+    rolling(std::true_type{});
+  else
+    rolling(std::false_type{});
+}
+
 /// One step of one contact: updates `h` and returns the force on i and both torques. Call only while the
-/// spheres touch (g.overlap > 0); a contact that ended must have its history reset by the caller.
-template <class Tan, class Roll, class Twist, class Coh>
-[[nodiscard]] inline Response contact_response(const Normal& normal, const Tan& tangential,
-                                               const Roll& rolling, const Twist& twisting,
-                                               const Coh& cohesion, const Geometry& g, const Motion& m,
-                                               History& h, double dt) {
+/// spheres touch (g.overlap > 0); a contact that ended must have its history reset by the caller. The
+/// template arguments say which slots of `law` are on (with_slots: as its flags say).
+template <bool Tangential, bool Rolling, bool Twisting, bool Cohesion>
+[[nodiscard]] inline Response contact_response(const Law& law, const Geometry& g, const Motion& m, History& h,
+                                               double dt) {
   Response r;
   const Vec3& n = g.n;
   const Vec3& u = m.relative_velocity;
@@ -98,47 +126,47 @@ template <class Tan, class Roll, class Twist, class Coh>
   const double sqrt_mu = std::sqrt(m.reduced_mass);
 
   // Normal: spring plus (unclipped) dashpot.
-  Vec3 f_n = (-normal.k_n * g.overlap) * n + (normal.damping * sqrt_mu * un) * n;
+  Vec3 f_n = (-law.k_n * g.overlap) * n + (law.normal_damping * sqrt_mu * un) * n;
   const double f_n_size = f_n.norm();  // the friction limits use |F_N|, before cohesion (as pkdgrav)
-  if constexpr (std::is_same_v<Coh, CohesionZhang>) {
-    const double side = 2.0 * cohesion.beta * g.reduced_radius;
-    f_n += (cohesion.c * side * side) * n;  // attractive: towards j
+  if constexpr (Cohesion) {
+    const double side = 2.0 * law.beta_c * g.reduced_radius;
+    f_n += (law.cohesion_c * side * side) * n;  // attractive: towards j
   }
   r.force = f_n;
-  double dissipated = normal.damping * sqrt_mu * un * un * dt;
-  double stored = 0.5 * normal.k_n * g.overlap * g.overlap;  // normal spring and cohesion: elastic
-  if constexpr (std::is_same_v<Coh, CohesionZhang>) {
-    const double side = 2.0 * cohesion.beta * g.reduced_radius;
-    stored -= cohesion.c * side * side * g.overlap;  // a constant attraction: potential -F_c x
+  double dissipated = law.normal_damping * sqrt_mu * un * un * dt;
+  double stored = 0.5 * law.k_n * g.overlap * g.overlap;  // normal spring and cohesion: elastic
+  if constexpr (Cohesion) {
+    const double side = 2.0 * law.beta_c * g.reduced_radius;
+    stored -= law.cohesion_c * side * side * g.overlap;  // a constant attraction: potential -F_c x
   }
 
   double held = 0.0;  // by the springs that have a friction limit
 
   // Tangential: the spring is transported with the contact, then stretched by the tangential motion.
-  if constexpr (std::is_same_v<Tan, TangentialSpring>) {
+  if constexpr (Tangential) {
     Vec3 s = transport(h.shear, h.normal_old, n, m.half_spin_i, m.half_spin_j, dt) + dt * ut;
-    const double c_t = tangential.damping * sqrt_mu;
-    Vec3 f_t = tangential.k_t * s + c_t * ut;
-    const double limit = tangential.mu_s * f_n_size;
+    const double c_t = law.tangential_damping * sqrt_mu;
+    Vec3 f_t = law.k_t * s + c_t * ut;
+    const double limit = law.mu_s * f_n_size;
     const double size = f_t.norm();
     const double old_size2 = h.shear.squaredNorm();  // the transport rotates: |s| is kept
     if (size > limit) {
-      if (tangential.cundall_strack) {
+      if (law.cundall_strack) {
         // Rescale the spring so the spring force sits at the limit, along the trial force.
         f_t = size > 0.0 ? Vec3(f_t * (limit / size)) : Vec3::Zero();
-        s = tangential.k_t > 0.0 ? Vec3((f_t - c_t * ut) / tangential.k_t) : Vec3::Zero();
+        s = law.k_t > 0.0 ? Vec3((f_t - c_t * ut) / law.k_t) : Vec3::Zero();
       } else {
         // pkdgrav: the spring lets go; only the dashpot remains, capped at the limit.
         s = Vec3::Zero();
         const double ut_size = ut.norm();
         f_t = ut_size > 0.0 ? Vec3(std::min(limit, c_t * ut_size) / ut_size * ut) : Vec3::Zero();
       }
-      dissipated += f_t.dot(u) * dt + 0.5 * tangential.k_t * (old_size2 - s.squaredNorm());
+      dissipated += f_t.dot(u) * dt + 0.5 * law.k_t * (old_size2 - s.squaredNorm());
     } else {
       dissipated += c_t * ut.squaredNorm() * dt;
     }
     h.shear = s;
-    held += 0.5 * tangential.k_t * s.squaredNorm();
+    held += 0.5 * law.k_t * s.squaredNorm();
     r.force += f_t;
     // Torques of the tangential force about each centre: f_t at l_i n on i; -f_t at -l_j n on j (§2.5).
     const Vec3 n_cross_f = n.cross(f_t);
@@ -149,14 +177,14 @@ template <class Tan, class Roll, class Twist, class Coh>
   // Rolling and twisting: spring-dashpot-sliders on the relative spin (predicted spins).
   const Vec3 w_rel = m.spin_j - m.spin_i;
   const double twist_rate = w_rel.dot(n);
-  if constexpr (std::is_same_v<Roll, RollingSds>) {
-    const double br = rolling.beta * g.reduced_radius;
-    const double k_r = normal.k_n * br * br;
-    const double c_r = normal.damping * sqrt_mu * br * br;
+  if constexpr (Rolling) {
+    const double br = law.beta_r * g.reduced_radius;
+    const double k_r = rolling_scaled(law.k_n, br);
+    const double c_r = rolling_scaled(law.normal_damping * sqrt_mu, br);
     const Vec3 w_roll = w_rel - twist_rate * n + g.roll_correction * n.cross(u);
     Vec3 theta = transport(h.roll, h.normal_old, n, m.half_spin_i, m.half_spin_j, dt) + dt * w_roll;
     Vec3 torque = k_r * theta;
-    const double limit = rolling.mu_r * br * f_n_size;  // mu_r beta R* |F_N|
+    const double limit = law.mu_r * br * f_n_size;  // mu_r beta R* |F_N|
     const double size = torque.norm();
     const double old_size2 = h.roll.squaredNorm();
     if (size > limit) {
@@ -172,18 +200,18 @@ template <class Tan, class Roll, class Twist, class Coh>
     r.torque_i += torque;
     r.torque_j -= torque;
   }
-  if constexpr (std::is_same_v<Twist, TwistingSds>) {
-    const double bt = twisting.beta * g.reduced_radius;
+  if constexpr (Twisting) {
+    const double bt = law.beta_t * g.reduced_radius;
     double k_t = 0.0, c_t = 0.0, mu_s = 0.0;
-    if constexpr (std::is_same_v<Tan, TangentialSpring>) {
-      k_t = tangential.k_t, c_t = tangential.damping * sqrt_mu, mu_s = tangential.mu_s;
+    if constexpr (Tangential) {
+      k_t = law.k_t, c_t = law.tangential_damping * sqrt_mu, mu_s = law.mu_s;
     }
-    const double k_q = 2.0 * k_t * bt * bt;
-    const double c_q = 2.0 * c_t * bt * bt;
+    const double k_q = twisting_scaled(k_t, bt);
+    const double c_q = twisting_scaled(c_t, bt);
     const double theta_old = h.twist;
     double theta = theta_old + dt * twist_rate;
     double torque = k_q * theta;
-    const double limit = twisting.mu_t * mu_s * bt * f_n_size;  // mu_t mu_s beta R* |F_N|
+    const double limit = law.mu_t * mu_s * bt * f_n_size;  // mu_t mu_s beta R* |F_N|
     if (std::abs(torque) > limit) {
       torque = std::copysign(limit, theta);
       theta -= dt * twist_rate;

@@ -61,10 +61,10 @@ class Run {
     for (auto f : all.fields()) p.require(f);
     for (std::uint64_t i = mine.first; i < mine.end(); ++i) p.append(all, i);
     const config::Ssdem c = law();
-    const contact::ContactTiming timing = contact::contact_timing(c, p, comm);
-    dt = timing.max_dt;
-    k_n = timing.k_n;
-    ssdem = std::make_unique<contact::Ssdem>(c, timing);
+    const contact::SpringScales scales = contact::spring_scales(c, p, comm);
+    dt = scales.max_dt;
+    k_n = scales.k_n;
+    ssdem = std::make_unique<contact::Ssdem>(c, scales);
     ssdem->set_reproducible(reproducible);
     prepare();
     compute(0.0);  // the force evaluation before the first step

@@ -31,8 +31,8 @@ TEST(KickDriftPredict, GivesTheBitsOfTheSeparatePasses) {
   particles::ParticleSet q = p;
   parallel::Communicator self(MPI_COMM_SELF);
   const config::Ssdem law = test::all_slots_law();
-  Ssdem separate(law, contact_timing(law, p, self)), fused(law, contact_timing(law, q, self));
-  const double dt = separate.timing().max_dt, h = 0.5 * dt;
+  Ssdem separate(law, spring_scales(law, p, self)), fused(law, spring_scales(law, q, self));
+  const double dt = separate.scales().max_dt, h = 0.5 * dt;
   // The forces before the first step, as a run evaluates them.
   for (auto [s, x] : {std::pair{&separate, &p}, std::pair{&fused, &q}}) {
     s->rebuild(*x, dt, {}, self);

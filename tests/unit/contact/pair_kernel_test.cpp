@@ -33,7 +33,6 @@ static_assert(std::is_same_v<decltype(&test_copy::sweep_pairs), gravel::contact:
 using namespace gravel;
 using contact::BodyState;
 using contact::ContactArrays;
-using contact::detail::KernelLaw;
 using contact::detail::KernelOutput;
 using contact::detail::PairKernels;
 
@@ -52,22 +51,24 @@ constexpr double kCosSinTolerance = 4e-16;  // absolute, |angle| up to 100 rad
 
 constexpr double kKn = 1e5;  // N/m
 
-dem::TangentialSpring tangential(bool cundall_strack, double eps_t = 0.5) {
+/// Turns on the tangential slot: k_t = 2/7 k_n, mu_s = 0.5.
+void set_tangential(dem::Law& law, bool cundall_strack, double eps_t = 0.5) {
   const double k_t = 2.0 / 7.0 * kKn;
-  return dem::TangentialSpring{k_t, eps_t, dem::dashpot_factor(k_t, eps_t), 0.5, cundall_strack};
+  law.tangential = true, law.cundall_strack = cundall_strack;
+  law.k_t = k_t, law.tangential_damping = dem::dashpot_factor(k_t, eps_t), law.mu_s = 0.5;
 }
 
 dem::Law normal_only() {
   dem::Law law;
-  law.normal = {kKn, 0.5, dem::dashpot_factor(kKn, 0.5)};
+  law.k_n = kKn, law.normal_damping = dem::dashpot_factor(kKn, 0.5);
   return law;
 }
 
 dem::Law all_slots(bool cundall_strack) {
   dem::Law law = normal_only();
-  law.tangential = tangential(cundall_strack);
-  law.rolling = dem::RollingSds{0.1, 0.5};
-  law.twisting = dem::TwistingSds{0.3, 0.4};
+  set_tangential(law, cundall_strack);
+  law.rolling = true, law.mu_r = 0.1, law.beta_r = 0.5;
+  law.twisting = true, law.mu_t = 0.3, law.beta_t = 0.4;
   return law;
 }
 
@@ -86,18 +87,18 @@ std::vector<Variant> variants() {
   v.push_back({"all slots, Cundall-Strack", all_slots(true), dt});
   v.push_back({"normal only", normal_only(), dt});
   dem::Law t = normal_only();
-  t.tangential = tangential(false);
+  set_tangential(t, false);
   v.push_back({"tangential, no rolling or twisting", t, dt});
-  t.tangential = tangential(true, 1.0);
+  set_tangential(t, true, 1.0);
   v.push_back({"tangential without dashpot, Cundall-Strack", t, dt});
-  t.tangential = tangential(false, 1.0);
+  set_tangential(t, false, 1.0);
   v.push_back({"tangential without dashpot, pkdgrav slip", t, dt});
   dem::Law c = all_slots(false);
-  c.cohesion = dem::CohesionZhang{1e6, 0.45};
+  c.cohesion = true, c.cohesion_c = 1e6, c.beta_c = 0.45;
   v.push_back({"all slots and cohesion", c, dt});
   v.push_back({"all slots, dt = 0", all_slots(false), 0.0});
   dem::Law c0 = all_slots(true);
-  c0.cohesion = dem::CohesionZhang{1e6, 0.5};
+  c0.cohesion = true, c0.cohesion_c = 1e6, c0.beta_c = 0.5;
   v.push_back({"all slots, Cundall-Strack, cohesion, dt = 0", c0, 0.0});
   return v;
 }
@@ -146,9 +147,6 @@ Pairs random_pairs(std::size_t n_pairs, std::uint64_t seed, bool grid = true) {
     std::swap(slot[i], slot[static_cast<std::size_t>(rng.uniform() * static_cast<double>(i + 1))]);
 
   const dem::Law law = all_slots(false);
-  const auto& t = std::get<dem::TangentialSpring>(law.tangential);
-  const auto& r = std::get<dem::RollingSds>(law.rolling);
-  const auto& q = std::get<dem::TwistingSds>(law.twisting);
   for (std::size_t k = 0; k < n_pairs; ++k) {
     BodyState A, B;
     A.radius = rng.uniform(0.005, 0.015);
@@ -198,11 +196,11 @@ Pairs random_pairs(std::size_t n_pairs, std::uint64_t seed, bool grid = true) {
       }
       const double f_n = kKn * overlap;  // |F_N| but for the dashpot
       const double r_star = A.radius * B.radius / (A.radius + B.radius);
-      h.shear = rng.uniform(0.0, 2.0) * t.mu_s * f_n / t.k_t * random_perpendicular(rng, h.normal_old);
-      const double br = r.beta * r_star, k_r = kKn * br * br;
-      h.roll = rng.uniform(0.0, 2.0) * r.mu_r * br * f_n / k_r * random_perpendicular(rng, h.normal_old);
-      const double bt = q.beta * r_star, k_q = 2.0 * t.k_t * bt * bt;
-      h.twist = rng.uniform(-2.0, 2.0) * q.mu_t * t.mu_s * bt * f_n / k_q;
+      h.shear = rng.uniform(0.0, 2.0) * law.mu_s * f_n / law.k_t * random_perpendicular(rng, h.normal_old);
+      const double br = law.beta_r * r_star, k_r = kKn * br * br;
+      h.roll = rng.uniform(0.0, 2.0) * law.mu_r * br * f_n / k_r * random_perpendicular(rng, h.normal_old);
+      const double bt = law.beta_t * r_star, k_q = 2.0 * law.k_t * bt * bt;
+      h.twist = rng.uniform(-2.0, 2.0) * law.mu_t * law.mu_s * bt * f_n / k_q;
       h.age = 1 + static_cast<std::uint32_t>(100.0 * rng.uniform());
     }
     s.pairs.set_history(k, h);
@@ -242,11 +240,11 @@ Reference reference(const dem::Law& law, double dt, const BodyState& A, const Bo
   dem::Motion m;
   geometry_and_motion(A, B, g, m);
   Reference out;
-  std::visit(
-      [&](const auto& t, const auto& r, const auto& q, const auto& c) {
-        out.response = dem::contact_response(law.normal, t, r, q, c, g, m, h, dt);
-      },
-      law.tangential, law.rolling, law.twisting, law.cohesion);
+  dem::with_slots(law, [&](auto t, auto r, auto q, auto c) {
+    out.response =
+        dem::contact_response<decltype(t)::value, decltype(r)::value, decltype(q)::value, decltype(c)::value>(
+            law, g, m, h, dt);
+  });
   out.history = h;
   out.dissipated = out.response.dissipated;
   out.overlap_ratio = g.overlap / std::min(A.radius, B.radius);
@@ -259,7 +257,7 @@ struct Scales {
   double force, torque, shear, roll, twist, energy, dissipated, overlap_ratio;
 };
 
-Scales scales(const KernelLaw& k, const BodyState& A, const BodyState& B, const dem::History& h) {
+Scales scales(const dem::Law& k, double dt, const BodyState& A, const BodyState& B, const dem::History& h) {
   dem::Geometry g;
   dem::Motion m;
   geometry_and_motion(A, B, g, m);
@@ -273,7 +271,7 @@ Scales scales(const KernelLaw& k, const BodyState& A, const BodyState& B, const 
   const double f_c = k.cohesion ? k.cohesion_c * std::pow(2.0 * k.beta_c * g.reduced_radius, 2) : 0.0;
   double force = k.k_n * g.overlap + k.normal_damping * sqrt_mu * std::abs(un) + f_c;
   double energy = 0.5 * k.k_n * g.overlap * g.overlap + f_c * g.overlap + std::abs(h.energy);
-  const double shear = h.shear.norm() + k.dt * ut;
+  const double shear = h.shear.norm() + dt * ut;
   double moments = 0.0;
   double shear_scale = shear;
   if (k.tangential) {
@@ -282,13 +280,13 @@ Scales scales(const KernelLaw& k, const BodyState& A, const BodyState& B, const 
     if (k.k_t > 0.0) shear_scale += f_t / k.k_t;  // Cundall-Strack sets the spring from the force
     energy += 0.5 * k.k_t * shear_scale * shear_scale;
   }
-  const double roll = h.roll.norm() + k.dt * w_roll;
+  const double roll = h.roll.norm() + dt * w_roll;
   if (k.rolling) {
     const double br = k.beta_r * g.reduced_radius;
     moments += k.k_n * br * br * roll + k.normal_damping * sqrt_mu * br * br * w_roll;
     energy += 0.5 * k.k_n * br * br * roll * roll;
   }
-  const double twist = std::abs(h.twist) + k.dt * rate;
+  const double twist = std::abs(h.twist) + dt * rate;
   if (k.twisting) {
     const double bt = k.beta_t * g.reduced_radius;
     moments += 2.0 * k.k_t * bt * bt * twist + 2.0 * k.tangential_damping * sqrt_mu * bt * bt * rate;
@@ -301,7 +299,7 @@ Scales scales(const KernelLaw& k, const BodyState& A, const BodyState& B, const 
   s.roll = roll;
   s.twist = twist;
   s.energy = energy;
-  s.dissipated = energy + k.dt * (force * u + moments * w_rel);
+  s.dissipated = energy + dt * (force * u + moments * w_rel);
   s.overlap_ratio = (A.radius + B.radius) / std::min(A.radius, B.radius);
   return s;
 }
@@ -320,19 +318,16 @@ Branches branches(const dem::Law& law, double dt, const BodyState& A, const Body
   const Vec3& u = m.relative_velocity;
   const Vec3 ut = u - u.dot(n) * n;
   const double sqrt_mu = std::sqrt(m.reduced_mass);
-  const double f_n = std::abs(-law.normal.k_n * g.overlap + law.normal.damping * sqrt_mu * u.dot(n));
-  const auto& t = std::get<dem::TangentialSpring>(law.tangential);
-  const auto& r = std::get<dem::RollingSds>(law.rolling);
-  const auto& q = std::get<dem::TwistingSds>(law.twisting);
+  const double f_n = std::abs(-law.k_n * g.overlap + law.normal_damping * sqrt_mu * u.dot(n));
   const Vec3 s = dem::transport(h.shear, h.normal_old, n, m.half_spin_i, m.half_spin_j, dt) + dt * ut;
   const Vec3 w_rel = m.spin_j - m.spin_i;
   const double rate = w_rel.dot(n);
   const Vec3 w_roll = w_rel - rate * n + g.roll_correction * n.cross(u);
   const Vec3 theta = dem::transport(h.roll, h.normal_old, n, m.half_spin_i, m.half_spin_j, dt) + dt * w_roll;
-  const double br = r.beta * g.reduced_radius, bt = q.beta * g.reduced_radius;
-  return {(t.k_t * s + t.damping * sqrt_mu * ut).norm() > t.mu_s * f_n,
-          law.normal.k_n * br * br * theta.norm() > r.mu_r * br * f_n,
-          std::abs(2.0 * t.k_t * bt * bt * (h.twist + dt * rate)) > q.mu_t * t.mu_s * bt * f_n};
+  const double br = law.beta_r * g.reduced_radius, bt = law.beta_t * g.reduced_radius;
+  return {(law.k_t * s + law.tangential_damping * sqrt_mu * ut).norm() > law.mu_s * f_n,
+          law.k_n * br * br * theta.norm() > law.mu_r * br * f_n,
+          std::abs(2.0 * law.k_t * bt * bt * (h.twist + dt * rate)) > law.mu_t * law.mu_s * bt * f_n};
 }
 
 // ---- running the kernel and comparing -----------------------------------------------------------------
@@ -386,13 +381,12 @@ double rel(const Vec3& a, const Vec3& b, double scale) {
 /// histories before the call. Adds to `e`.
 void compare(const dem::Law& law, double dt, const Pairs& s, const std::vector<dem::History>& before,
              const ContactArrays& after, Outputs& out, std::size_t begin, std::size_t end, Errors& e) {
-  const KernelLaw k = contact::detail::flatten(law, dt);
   for (std::size_t t = begin; t < end; ++t) {
     const std::uint32_t p = s.touching[t];
     const BodyState& A = s.bodies[s.pairs.a[p]];
     const BodyState& B = s.bodies[s.pairs.b[p]];
     const Reference ref = reference(law, dt, A, B, before[p]);
-    const Scales sc = scales(k, A, B, before[p]);
+    const Scales sc = scales(law, dt, A, B, before[p]);
     const dem::History h = after.history(p);
     const auto& r = ref.response;
     e.force = std::max(e.force, rel(Vec3(out.fx[t], out.fy[t], out.fz[t]), r.force, sc.force));
@@ -403,7 +397,7 @@ void compare(const dem::Law& law, double dt, const Pairs& s, const std::vector<d
     e.roll = std::max(e.roll, rel(h.roll, ref.history.roll, sc.roll));
     e.twist = std::max(e.twist, rel(h.twist, ref.history.twist, sc.twist));
     // The records keep the springs, not their energy: it follows from them.
-    const double held = contact::detail::held_energy(k, h, A.radius, B.radius);
+    const double held = contact::detail::held_energy(law, h, A.radius, B.radius);
     e.energy = std::max(e.energy, rel(held, ref.history.energy, sc.energy));
     e.stored = std::max(e.stored, rel(out.stored[t], r.stored, sc.energy));
     e.dissipated = std::max(e.dissipated, rel(out.dissipated[t], ref.dissipated, sc.dissipated));
@@ -453,11 +447,11 @@ void check_isa(const std::string& isa) {
     ASSERT_GT(s.touching.size(), bounds.back());
     const std::vector<dem::History> before = histories(s.pairs);
     Outputs out(s.touching.size());
-    const KernelLaw law = contact::detail::flatten(v.law, v.dt);
+    const dem::Law& law = v.law;
     std::vector<std::size_t> chunks = bounds;
     chunks.push_back(s.touching.size());
     for (std::size_t c = 0; c + 1 < chunks.size(); ++c)
-      kernel.evaluate(law, reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(),
+      kernel.evaluate(law, v.dt, reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(),
                       chunks[c], chunks[c + 1], out.view());
     Errors e;
     compare(v.law, v.dt, s, before, s.pairs, out, 0, s.touching.size(), e);
@@ -530,7 +524,6 @@ TEST(PairKernel, Avx512MatchesReference) {
 TEST(PairKernel, RangeInTheMiddleTouchesOnlyItself) {
   const dem::Law law = all_slots(true);
   const double dt = kDt;
-  const KernelLaw k = contact::detail::flatten(law, dt);
   for (const std::string isa : {"sse2", "avx2", "avx512"}) {
     if (!supported(isa)) continue;
     SCOPED_TRACE(isa);
@@ -541,9 +534,9 @@ TEST(PairKernel, RangeInTheMiddleTouchesOnlyItself) {
       Pairs whole = s;
       const std::vector<dem::History> before = histories(s.pairs);
       Outputs out(s.touching.size()), all(s.touching.size());
-      kernel.evaluate(k, reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(), begin,
-                      end, out.view());
-      kernel.evaluate(k, reinterpret_cast<const double*>(whole.bodies.data()), whole.pairs,
+      kernel.evaluate(law, dt, reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(),
+                      begin, end, out.view());
+      kernel.evaluate(law, dt, reinterpret_cast<const double*>(whole.bodies.data()), whole.pairs,
                       whole.touching.data(), 0, whole.touching.size(), all.view());
       Errors e;
       compare(law, dt, s, before, s.pairs, out, begin, end, e);
@@ -583,17 +576,17 @@ TEST(PairKernel, APairsBitsDoNotDependOnItsLane) {
     const PairKernels& kernel = kernels(isa);
     for (const Variant& v : variants()) {
       SCOPED_TRACE(isa + ": " + v.name);
-      const KernelLaw law = contact::detail::flatten(v.law, v.dt);
+      const dem::Law& law = v.law;
       Pairs forward = random_pairs(1000, 4242);
       Pairs backward = forward;
       std::reverse(backward.touching.begin(), backward.touching.end());
       const std::size_t n = forward.touching.size();
       Outputs in_order(n), reversed(n);
-      kernel.evaluate(law, reinterpret_cast<const double*>(forward.bodies.data()), forward.pairs,
+      kernel.evaluate(law, v.dt, reinterpret_cast<const double*>(forward.bodies.data()), forward.pairs,
                       forward.touching.data(), 0, n, in_order.view());
       // Pieces of 1, 2, 3, ... pairs: every lane position and many short blocks.
       for (std::size_t begin = 0, size = 1; begin < n; begin += size, ++size)
-        kernel.evaluate(law, reinterpret_cast<const double*>(backward.bodies.data()), backward.pairs,
+        kernel.evaluate(law, v.dt, reinterpret_cast<const double*>(backward.bodies.data()), backward.pairs,
                         backward.touching.data(), begin, std::min(n, begin + size), reversed.view());
       std::size_t differ = 0;
       for (std::size_t t = 0; t < n; ++t) {
@@ -618,9 +611,8 @@ TEST(PairKernel, OffGridOverlapAgreesToTheRoundOffOfTheDistance) {
     Pairs s = random_pairs(4000, 7, /*grid=*/false);
     const std::vector<dem::History> before = histories(s.pairs);
     Outputs out(s.touching.size());
-    kernels(isa).evaluate(contact::detail::flatten(law, kDt),
-                          reinterpret_cast<const double*>(s.bodies.data()), s.pairs, s.touching.data(), 0,
-                          s.touching.size(), out.view());
+    kernels(isa).evaluate(law, kDt, reinterpret_cast<const double*>(s.bodies.data()), s.pairs,
+                          s.touching.data(), 0, s.touching.size(), out.view());
     Errors e;
     compare(law, kDt, s, before, s.pairs, out, 0, s.touching.size(), e);
     e.print(isa.c_str(), "off the grid (only the overlap is asserted)");
@@ -634,7 +626,6 @@ TEST(PairKernel, OffGridOverlapAgreesToTheRoundOffOfTheDistance) {
 // reported as ended) and list the candidates with a fast body.
 TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
   const dem::Law law = all_slots(false);
-  const KernelLaw k = contact::detail::flatten(law, kDt);
   for (const std::string isa : {"sse2", "avx2", "avx512"}) {
     if (!supported(isa)) continue;
     SCOPED_TRACE(isa);
@@ -653,10 +644,10 @@ TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
         // The springs' energy: 1/2 k_t |s|^2 + 1/2 k_r |theta_r|^2 + 1/2 k_q theta_t^2 (PHYSICS.md §2.3-2.4).
         const dem::History h = s.pairs.history(p);
         const double r_star = A.radius * B.radius / (A.radius + B.radius);
-        const double k_r = k.k_n * std::pow(k.beta_r * r_star, 2),
-                     k_q = 2.0 * k.k_t * std::pow(k.beta_t * r_star, 2);
+        const double k_r = law.k_n * std::pow(law.beta_r * r_star, 2),
+                     k_q = 2.0 * law.k_t * std::pow(law.beta_t * r_star, 2);
         const double held =
-            0.5 * (k.k_t * h.shear.squaredNorm() + k_r * h.roll.squaredNorm() + k_q * h.twist * h.twist);
+            0.5 * (law.k_t * h.shear.squaredNorm() + k_r * h.roll.squaredNorm() + k_q * h.twist * h.twist);
         if (h.age > 0) ended_expected += held, ++ended_count;
       }
       if (p % 97 == 3) fast[s.pairs.b[p]] = 1, fast_expected.push_back(p);
@@ -667,10 +658,10 @@ TEST(PairKernel, SweepFindsTheTouchingPairsAndEndsTheOthers) {
     const std::size_t split = 1111;  // two sweeps, as two chunks of the pair pass
     std::vector<std::uint32_t> fast_found;
     const auto* bodies = reinterpret_cast<const double*>(s.bodies.data());
-    const contact::SweepResult first =
-        kernels(isa).sweep(k, bodies, s.pairs, 0, split, 0.0, fast.data(), &fast_found, by_pair.view());
-    const contact::SweepResult second = kernels(isa).sweep(k, bodies, s.pairs, split, s.pairs.size(), 0.0,
-                                                           fast.data(), &fast_found, by_pair.view());
+    const contact::SweepResult first = kernels(isa).sweep(law, kDt, bodies, s.pairs, 0, split, 0.0,
+                                                          fast.data(), &fast_found, by_pair.view());
+    const contact::SweepResult second = kernels(isa).sweep(law, kDt, bodies, s.pairs, split, s.pairs.size(),
+                                                           0.0, fast.data(), &fast_found, by_pair.view());
     EXPECT_EQ(first.touching + second.touching, s.touching.size());
     EXPECT_EQ(fast_found, fast_expected);
     EXPECT_NEAR(first.ended + second.ended, ended_expected, 1e-14 * ended_expected);

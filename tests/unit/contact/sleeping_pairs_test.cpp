@@ -16,8 +16,8 @@ TEST(SleepingPairs, ContactsAreThoseATestOfAllPairsFinds) {
   particles::ParticleSet p = test::pressed_cluster(2000, 1000, 11, 0.985);
   parallel::Communicator self(MPI_COMM_SELF);
   const config::Ssdem law = test::all_slots_law();
-  Ssdem ssdem(law, contact_timing(law, p, self));
-  const double dt = ssdem.timing().max_dt;
+  Ssdem ssdem(law, spring_scales(law, p, self));
+  const double dt = ssdem.scales().max_dt;
   std::uint64_t candidate_steps = 0, first_touching = 0, ended_or_new = 0, before = 0;
   const int steps = 120;
   for (int step = 0; step < steps; ++step) {

@@ -26,8 +26,8 @@ Outcome run(int threads) {
   particles::ParticleSet p = test::pressed_cluster(12000, 6000, 5);
   parallel::Communicator self(MPI_COMM_SELF);
   const config::Ssdem law = test::all_slots_law();
-  Ssdem ssdem(law, contact_timing(law, p, self));
-  const double dt = ssdem.timing().max_dt;
+  Ssdem ssdem(law, spring_scales(law, p, self));
+  const double dt = ssdem.scales().max_dt;
   Outcome out;
   for (int step = 0; step < 10; ++step) {
     for (std::size_t i = 0; i < p.size(); ++i) {  // drift with the half-step velocities (kick omitted)

@@ -32,8 +32,9 @@ struct Measured {
 Measured simulate(double eps, int steps_per_contact, double phase) {
   const double m1 = 2.0, m2 = 3.0, R = 0.5, k = 1e4, v0 = 0.1;
   const double mu = m1 * m2 / (m1 + m2);
-  Normal normal{k, eps, dashpot_factor(k, eps)};
-  const Analytic a = analytic(k, normal.damping * std::sqrt(mu), mu, v0);
+  Law law;
+  law.k_n = k, law.normal_damping = dashpot_factor(k, eps);
+  const Analytic a = analytic(k, law.normal_damping * std::sqrt(mu), mu, v0);
   const double dt = a.duration / steps_per_contact;
   const double gap = phase * dt * v0;
   double x1 = -R - gap / 2, x2 = R + gap / 2, v1 = 0.07, v2 = v1 - v0, a1 = 0, a2 = 0;
@@ -52,8 +53,7 @@ Measured simulate(double eps, int steps_per_contact, double phase) {
       const double lever = R - overlap / 2;
       Geometry g{Vec3::UnitX(), overlap, lever, lever, R / 2, 0.0};
       Motion mo{Vec3(vp2 - vp1, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), mu};
-      const Response r = contact_response(normal, TangentialNone{}, RollingNone{}, TwistingNone{},
-                                          CohesionNone{}, g, mo, h, dt);
+      const Response r = contact_response<false, false, false, false>(law, g, mo, h, dt);
       a1 = r.force.x() / m1, a2 = -r.force.x() / m2;
     } else {
       t_end = t - dt + dt * previous / (previous - overlap);
