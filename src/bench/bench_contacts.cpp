@@ -10,6 +10,7 @@
 #include "bench.hpp"
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/error.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/domain/balancer.hpp"
 #include "gravel/ic/dense_cluster.hpp"
@@ -25,10 +26,12 @@ constexpr const char* kHelp =
                             [--threads K] [--ranks R] [--gravity] [--json]
 
 Steps an SSDEM scene with every contact slot on (Hooke + dashpot eps_n 0.5, tangential spring mu_s 0.5,
-rolling mu_r 0.1, twisting mu_t 0.1, beta 0.5, cohesion) and dt = contact duration / 30:
+rolling mu_r 0.1, twisting mu_t 0.1, beta 0.5, cohesion) and dt = contact duration / {steps_per_contact}
+(contacts.ssdem.steps_per_contact's default):
   dense-cluster: N equal spheres (R = 1 m, 2000 kg/m^3) of a random close packing (jammed, phi ~0.637) filling a
   ball, speeds uniform in [0, 0.1 m/s]; k_n from max_overlap = 1 % and max_speed = 0.14 m/s (so that the
-  fastest head-on pair overlaps about 1 % of a radius); no gravity unless --gravity (tree, theta 0.7, order 4).
+  fastest head-on pair overlaps about 1 % of a radius); no gravity unless --gravity (tree gravity with the
+  [gravity] defaults: theta {theta}, order {order}).
 Defaults: N = 100000, S = 500 measured steps after W = 50, K = the cores / R. Under mpirun, the ranks share the
 scene (ORB domains, ghosts); --ranks R started on one rank runs itself under mpirun -np R. With --json, prints one JSON object:
   n, ranks, threads, steps, dt_s, k_n, s_per_step, particle_steps_per_s, contacts_per_particle (mean
@@ -53,16 +56,15 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
   c.max_speed = std::sqrt(2.0) * cluster.max_speed;
   c.eps_n = 0.5, c.eps_t = 0.5, c.mu_s = 0.5, c.mu_r = 0.1, c.mu_t = 0.1, c.beta = 0.5;
   c.steps_per_contact = run.steps_per_contact;
-  const contact::ContactTiming timing = contact::contact_timing(c, p, comm);
+  const contact::SpringScales scales = contact::spring_scales(c, p, comm);
   // Cohesion at a few per cent of the normal force at 1 % overlap: present, not dominant.
-  c.cohesion = 0.02 * timing.k_n * 0.01 * cluster.radius / std::pow(2.0 * c.beta * 0.5 * cluster.radius, 2);
-  const double dt = timing.max_dt;
+  c.cohesion = 0.02 * scales.k_n * 0.01 * cluster.radius / std::pow(2.0 * c.beta * 0.5 * cluster.radius, 2);
+  const double dt = scales.max_dt;
 
-  config::GravityTree tree;
-  tree.theta = 0.7, tree.order = 4;
+  const config::GravityTree tree;  // the [gravity] defaults
   sim::Forces forces(run.gravity ? gravity::Solver(gravity::TreeGravity(tree))
                                  : gravity::Solver(gravity::NoGravity{}));
-  const contact::Ssdem& contacts = forces.set_collisions(std::make_unique<contact::Ssdem>(c, timing));
+  const contact::Ssdem& contacts = forces.set_collisions(std::make_unique<contact::Ssdem>(c, scales));
   forces.require_fields(p);
   if (comm.size() > 1) p.require(particles::Field::work);
   domain::Balancer balancer(config::Domain{}, comm.size());
@@ -107,7 +109,7 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
   DenseClusterResult r;
   r.n = n;
   r.dt = dt;
-  r.k_n = timing.k_n;
+  r.k_n = scales.k_n;
   r.s_per_step = wall / steps;
   r.particle_steps_per_s = double(n) * steps / wall;
   r.contacts_per_particle = touching / steps / double(n);
@@ -124,7 +126,12 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
 
 int bench_contacts(Arguments& args, const parallel::Communicator& comm) {
   if (args.wants_help()) {
-    if (comm.is_root()) std::fputs(kHelp, stdout);
+    const config::GravityTree tree;
+    const std::string help =
+        fill_in(kHelp, {{"steps_per_contact", format_double(DenseClusterRun{}.steps_per_contact)},
+                        {"theta", format_double(tree.theta)},
+                        {"order", std::to_string(tree.order)}});
+    if (comm.is_root()) std::fputs(help.c_str(), stdout);
     return 0;
   }
   BenchOptions o(args);

@@ -18,7 +18,7 @@ std::unique_ptr<Collisions> make_collisions(const config::Config& config, const 
                                             const parallel::Communicator& comm) {
   const auto* c = std::get_if<config::Ssdem>(&config.contacts);
   if (c == nullptr) return std::make_unique<NoCollisions>();
-  auto ssdem = std::make_unique<Ssdem>(*c, contact_timing(*c, p, comm));
+  auto ssdem = std::make_unique<Ssdem>(*c, spring_scales(*c, p, comm));
   ssdem->set_reproducible(config.domain.reproducible);
   return ssdem;
 }

@@ -20,21 +20,21 @@ void Ssdem::require_fields(particles::ParticleSet& p) {
 double Ssdem::choose_step(double dt, bool automatic, std::optional<double> checkpoint_dt,
                           const std::string& file) const {
   // A restart keeps the step the run was using (the same particles give the same step anyway).
-  if (automatic) return checkpoint_dt ? *checkpoint_dt : timing_.max_dt;
-  if (dt > timing_.max_dt * (1.0 + 1e-12))
+  if (automatic) return checkpoint_dt ? *checkpoint_dt : scales_.max_dt;
+  if (dt > scales_.max_dt * (1.0 + 1e-12))
     throw ConfigError(
         file + ": run.dt = " + units::format_time(dt) + " is too large for the contacts: their duration is " +
-        units::format_time(timing_.duration) + " (k_n = " + format_sig(timing_.k_n) +
-        " N/m, lightest particle " + format_sig(timing_.smallest_mass) +
+        units::format_time(scales_.duration) + " (k_n = " + format_sig(scales_.k_n) +
+        " N/m, lightest particle " + format_sig(scales_.smallest_mass) +
         " kg), so contacts.ssdem.steps_per_contact = " + format_double(config_.steps_per_contact) +
-        " allows at most dt = " + units::format_time(timing_.max_dt) + " (or set run.dt = \"auto\").");
+        " allows at most dt = " + units::format_time(scales_.max_dt) + " (or set run.dt = \"auto\").");
   return dt;
 }
 
 std::string Ssdem::describe_step(double dt) const {
-  return "contacts: k_n = " + format_sig(timing_.k_n) + " N/m, contact duration " +
-         units::format_time(timing_.duration) + ", dt = " + units::format_time(dt) + " (" +
-         format_sig(timing_.duration / dt) + " steps per contact)";
+  return "contacts: k_n = " + format_sig(scales_.k_n) + " N/m, contact duration " +
+         units::format_time(scales_.duration) + ", dt = " + units::format_time(dt) + " (" +
+         format_sig(scales_.duration / dt) + " steps per contact)";
 }
 
 std::vector<io::NamedArray> Ssdem::checkpoint_arrays() {

@@ -23,10 +23,10 @@ class Scene {
   Scene(const config::Ssdem& c, particles::ParticleSet particles, Vec3 gravity = Vec3(0, 0, -kG),
         gravity::Solver solver = gravity::NoGravity{})
       : p(std::move(particles)) {
-    timing = contact::contact_timing(c, p, self);
-    dt = timing.max_dt;
+    scales = contact::spring_scales(c, p, self);
+    dt = scales.max_dt;
     forces = std::make_unique<sim::Forces>(std::move(solver), gravity);
-    contacts = &forces->set_collisions(std::make_unique<contact::Ssdem>(c, timing));
+    contacts = &forces->set_collisions(std::make_unique<contact::Ssdem>(c, scales));
     forces->require_fields(p);
     contacts->after_sync(p, dt, self);  // the pair list, before the forces at step 0
     forces->compute(p, self, false, 0.0);
@@ -40,7 +40,7 @@ class Scene {
 
   parallel::Communicator self{MPI_COMM_SELF};
   particles::ParticleSet p;
-  contact::ContactTiming timing;
+  contact::SpringScales scales;
   std::unique_ptr<sim::Forces> forces;
   contact::Ssdem* contacts = nullptr;  // owned by forces
   double dt = 0.0;

@@ -34,8 +34,8 @@ TEST(KickDriftPredict, GivesTheBitsOfTheSeparatePasses) {
   particles::ParticleSet q = p;
   parallel::Communicator self(MPI_COMM_SELF);
   const config::Ssdem law = test::all_slots_law();
-  Ssdem separate(law, contact_timing(law, p, self)), fused(law, contact_timing(law, q, self));
-  const double dt = separate.timing().max_dt, h = 0.5 * dt;
+  Ssdem separate(law, spring_scales(law, p, self)), fused(law, spring_scales(law, q, self));
+  const double dt = separate.scales().max_dt, h = 0.5 * dt;
   // The forces before the first step, as a run evaluates them.
   for (auto [s, x] : {std::pair{&separate, &p}, std::pair{&fused, &q}}) {
     s->rebuild(*x, dt, {}, self);
@@ -90,11 +90,11 @@ TEST(KickDriftPredict, FollowsAReorderingOfTheParticles) {
   particles::ParticleSet q = p;
   parallel::Communicator self(MPI_COMM_SELF);
   const config::Ssdem law = test::all_slots_law();
-  Ssdem still(law, contact_timing(law, p, self)), shuffled(law, contact_timing(law, q, self));
+  Ssdem still(law, spring_scales(law, p, self)), shuffled(law, spring_scales(law, q, self));
   // Sums by partner id: the forces do not depend on the rows' order, so after a rebuild too the two runs
   // may be compared bit for bit.
   still.set_reproducible(true), shuffled.set_reproducible(true);
-  const double dt = still.timing().max_dt, h = 0.5 * dt;
+  const double dt = still.scales().max_dt, h = 0.5 * dt;
   Rng rng(5);
   for (int step = 0; step < 80; ++step) {
     for (auto [s, x] : {std::pair{&still, &p}, std::pair{&shuffled, &q}}) {
