@@ -21,8 +21,8 @@ filled in, values in SI) and the modules the run would construct. Exit status 1 
 stderr if anything is wrong, so it can guard a batch submission.
 
 --reference prints the reference of every section and key (type, unit, default, allowed values, one
-line of help) as Markdown, from the key tables of include/gravel/config/keys.hpp. docs/config.md is its
-output: after changing a key, run  build/gravel check --reference > docs/config.md
+line of help) as Markdown, from the key tables of src/config/include/gravel/config/keys.hpp.
+docs/config.md is its output: after changing a key, run  build/gravel check --reference > docs/config.md
 )";
 
 /// Input files named by the config must exist now, not hours into a queued job.

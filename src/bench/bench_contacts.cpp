@@ -75,7 +75,7 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
     if (!collisions.sync_due(p, dt, comm)) return;
     collisions.before_sync();
     balancer.sync(p, comm, step);
-    collisions.after_sync(p, dt, comm);
+    collisions.after_sync(p, dt, comm, [&] { return forces.sort_particles(p); });
   };
   sync_domain();
   forces.compute(p, comm, false, 0.0);

@@ -51,7 +51,7 @@ HeadOnResult head_on_collision(const HeadOnCase& c) {
   sim::Forces forces{gravity::NoGravity{}};
   contact::Collisions& contacts =
       forces.set_collisions(std::make_unique<contact::Ssdem>(law, contact::spring_scales(law, p, self)));
-  contacts.after_sync(p, dt, self);  // the pair list, before the forces at step 0
+  contacts.after_sync(p, dt, self, {});  // the pair list, before the forces at step 0
   forces.compute(p, self, false, 0.0);
   HeadOnResult r;
   r.dt = dt;

@@ -6,7 +6,7 @@
 #include "gravel/core/rng.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/gravity/interaction_list.hpp"
-#include "gravel/tree/multipoles.hpp"
+#include "gravel/gravity/multipoles.hpp"
 
 namespace gravel::bench {
 
@@ -45,20 +45,20 @@ Scene make_scene() {
   }
   for (int l = 0; l < n_sources / 16; ++l) s.leaves.push_back({0.0f, 0.0f, 0.0f, std::uint32_t(16 * l), 16});
   // Cells: random clusters' real moments, at distances 3..10 cell sizes.
-  s.g.resize(static_cast<std::size_t>(tree::terms::n_gradient_coefficients) * n_cells);
+  s.g.resize(static_cast<std::size_t>(gravity::terms::n_gradient_coefficients) * n_cells);
   for (int c = 0; c < n_cells; ++c) {
-    tree::RawMoments raw{};
+    gravity::RawMoments raw{};
     double mass = 0.0, b = 0.0;
     for (int k = 0; k < 16; ++k) {
       const double d[3] = {rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
-      tree::add_particle(raw, 1.0, d);
+      gravity::add_particle(raw, 1.0, d);
       mass += 1.0;
       b = std::max(b, std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
     }
-    tree::kernel_coefficients(raw, 4, mass, b, &s.g[c * tree::terms::n_gradient_coefficients]);
+    gravity::kernel_coefficients(raw, 4, mass, b, &s.g[c * gravity::terms::n_gradient_coefficients]);
     const double dist = rng.uniform(3.0, 10.0) * b;
     s.cells.push_back({float(dist), float(rng.uniform(-b, b)), float(rng.uniform(-b, b)), float(mass),
-                       float(b), &s.g[c * tree::terms::n_gradient_coefficients]});
+                       float(b), &s.g[c * gravity::terms::n_gradient_coefficients]});
   }
   return s;
 }
@@ -131,7 +131,7 @@ KernelBenchmark benchmark_kernels(double seconds) {
     for (const CellRef& c : s.cells) {
       const double x[3] = {tx[i] - c.x, ty[i] - c.y, tz[i] - c.z};
       double ac[3], phi;
-      tree::evaluate_reference(c.g, c.mass, c.size, 4, x, ac, phi);
+      gravity::evaluate_reference(c.g, c.mass, c.size, 4, x, ac, phi);
       for (int k = 0; k < 3; ++k) a[k] += ac[k];
     }
     const double d = std::hypot(s.targets.ax[i] - a[0], s.targets.ay[i] - a[1], s.targets.az[i] - a[2]);

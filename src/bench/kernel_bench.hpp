@@ -17,7 +17,7 @@ struct KernelBenchmark {
   std::vector<KernelRate> rates;
   std::string best_isa;              // the one runs use on this CPU
   double p2p_float_vs_double = 0.0;  // largest relative difference of a target's P2P acceleration
-  double m2p_float_vs_double = 0.0;  // the same for M2P (order 4) against tree::evaluate_reference
+  double m2p_float_vs_double = 0.0;  // the same for M2P (order 4) against gravity::evaluate_reference
 };
 
 /// Runs each kernel on synthetic lists (64 targets, 640 source particles, 200 cells) for about

@@ -16,6 +16,8 @@ namespace {
 
 // How far ahead a body's margin looks: a fast body keeps its list for about this many steps.
 constexpr double kLookaheadSteps = 4.0;
+// Leaves of the trees the pair search walks: small enough that a leaf's box stays near its spheres.
+constexpr int kTreeLeafSize = 16;
 
 /// The per-body margin: a skin in units of the body's radius, plus what it travels in a few steps.
 double margin_of(const BodyState& s, const Vec3& velocity, double skin, double dt) {
@@ -159,11 +161,14 @@ std::vector<Entry> Ssdem::histories() const {
 }
 
 void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> histories,
-                    const parallel::Communicator& comm) {
+                    const parallel::Communicator& comm, const tree::Tree* sorted) {
   Stopwatch clock;
   // Tree order for the local particles: neighbours in space are neighbours in memory.
   p.track_permutations(true);  // so that the contacts can follow the next reordering (follow_rows)
-  local_tree_.build(p, tree::TreeParams{16, 1, 0.7});
+  const bool reuse =
+      sorted != nullptr && (sorted->empty() ? p.size() == 0 : sorted->root().count == p.size());
+  if (!reuse) local_tree_.build(p, kTreeLeafSize);
+  const tree::Tree& local_tree = reuse ? *sorted : local_tree_;
   row_of_body_.clear();
   rows_seen_ = p.rows_version();
   const std::size_t n = p.size();
@@ -195,7 +200,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
     }
     particles::ParticleSet copy =
         positions_of(std::span(bodies_.state).subspan(n), std::span(bodies_.id).subspan(n));
-    ghost_tree_.build(copy, tree::TreeParams{16, 1, 0.7});
+    ghost_tree_.build(copy, kTreeLeafSize);
     histories = route_histories(std::move(histories), std::span(bodies_.id).first(n), comm, reproducible_);
   }
   // The pair kernel's gathers take 32-bit offsets of 16 doubles per body (pair_kernel.inc).
@@ -203,7 +208,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
     throw ConfigError(
         "contacts: a rank holds " + std::to_string(bodies_.size()) +
         " bodies with its ghosts, more than the 134,217,727 the pair kernel indexes; use more ranks.");
-  pairs_.rebuild(bodies_, margin_, local_tree_, parallel ? &ghost_tree_ : nullptr, histories,
+  pairs_.rebuild(bodies_, margin_, local_tree, parallel ? &ghost_tree_ : nullptr, histories,
                  reproducible_ && parallel);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
   loads_.resize(bodies_.size());

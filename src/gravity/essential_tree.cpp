@@ -3,12 +3,12 @@
 #include <cstring>
 
 #include "gravel/core/error.hpp"
-#include "gravel/tree/opening.hpp"
+#include "gravel/gravity/opening.hpp"
 
 namespace gravel::gravity::detail {
 namespace {
 
-constexpr int kCoefficients = tree::terms::n_gradient_coefficients;
+constexpr int kCoefficients = terms::n_gradient_coefficients;
 
 /// A cell as it travels: plain doubles and integers, no padding surprises.
 struct PackedCell {
@@ -39,8 +39,8 @@ T take(std::span<const char> bytes, std::size_t& at) {
 
 }  // namespace
 
-void pack_essential_tree(const tree::Tree& t, const particles::ParticleSet& p, const Domain& domain,
-                         std::uint32_t min_cell_particles, std::vector<char>& out) {
+void pack_essential_tree(const tree::Tree& t, const CellMoments& moments, const particles::ParticleSet& p,
+                         const Domain& domain, std::uint32_t min_cell_particles, std::vector<char>& out) {
   if (t.empty() || domain.count == 0) return;
   // Depth first, children after their parent; indices are those of the message's own cell list.
   std::vector<PackedCell> cells;
@@ -52,12 +52,13 @@ void pack_essential_tree(const tree::Tree& t, const particles::ParticleSet& p, c
     PackedCell packed{};
     for (int a = 0; a < 3; ++a)
       packed.lo[a] = cell.box.lo[a], packed.hi[a] = cell.box.hi[a], packed.com[a] = cell.com[a];
-    packed.mass = cell.mass, packed.b_max = cell.b_max, packed.r_open = cell.r_open,
+    packed.mass = cell.mass, packed.b_max = cell.b_max, packed.r_open = moments.r_open(c),
     packed.max_radius = cell.max_radius;
     packed.count = cell.count, packed.particles = 0, packed.left = -1, packed.right = -1;
     cells.push_back(packed);
     source.push_back(c);
-    if (cell.count >= min_cell_particles && tree::accept(cell, domain.box, domain.max_radius)) return index;
+    if (cell.count >= min_cell_particles && accept(cell, moments.r_open(c), domain.box, domain.max_radius))
+      return index;
     if (cell.is_leaf()) {
       cells[index].particles = cell.count;
       for (std::uint32_t j = cell.first; j < cell.first + cell.count; ++j)
@@ -76,7 +77,7 @@ void pack_essential_tree(const tree::Tree& t, const particles::ParticleSet& p, c
   append(out, static_cast<std::uint64_t>(particles.size()));
   for (const auto& c : cells) append(out, c);
   for (std::uint32_t c : source) {
-    const float* g = t.multipoles(c);
+    const float* g = moments.multipoles(c);
     out.insert(out.end(), reinterpret_cast<const char*>(g), reinterpret_cast<const char*>(g + kCoefficients));
   }
   for (const auto& q : particles) append(out, q);
@@ -89,14 +90,16 @@ RemoteTree unpack_essential_tree(std::span<const char> bytes) {
   const auto n_cells = take<std::uint64_t>(bytes, at);
   const auto n_particles = take<std::uint64_t>(bytes, at);
   r.cells.resize(n_cells);
+  r.r_open.resize(n_cells);
   std::uint32_t next_particle = 0;
-  for (auto& cell : r.cells) {
+  for (std::uint64_t c = 0; c < n_cells; ++c) {
+    tree::Cell& cell = r.cells[c];
     const auto packed = take<PackedCell>(bytes, at);
     cell.box.lo = Vec3(packed.lo[0], packed.lo[1], packed.lo[2]);
     cell.box.hi = Vec3(packed.hi[0], packed.hi[1], packed.hi[2]);
     cell.com = Vec3(packed.com[0], packed.com[1], packed.com[2]);
-    cell.mass = packed.mass, cell.b_max = packed.b_max, cell.r_open = packed.r_open,
-    cell.max_radius = packed.max_radius;
+    cell.mass = packed.mass, cell.b_max = packed.b_max, cell.max_radius = packed.max_radius;
+    r.r_open[c] = packed.r_open;
     // A cell sent without children and without particles was accepted for our whole domain: the count
     // keeps it a multipole for the walk; `first` and the particle count say where its particles are.
     cell.count = packed.count;

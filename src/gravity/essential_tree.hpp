@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "gravel/gravity/cell_moments.hpp"
 #include "gravel/particles/particle_set.hpp"
 #include "gravel/tree/box.hpp"
 #include "gravel/tree/tree.hpp"
@@ -20,19 +21,20 @@ struct Domain {
   std::uint64_t count = 0;
 };
 
-/// Serialises the part of `t` (built over `p`) that a rank with `domain` needs, into `out` (appended).
-/// Accepted cells travel as childless cells with multipoles; opened leaves with their particles.
-void pack_essential_tree(const tree::Tree& t, const particles::ParticleSet& p, const Domain& domain,
-                         std::uint32_t min_cell_particles, std::vector<char>& out);
+/// Serialises the part of `t` (built over `p`, with `moments`) that a rank with `domain` needs, into `out`
+/// (appended). Accepted cells travel as childless cells with multipoles; opened leaves with their particles.
+void pack_essential_tree(const tree::Tree& t, const CellMoments& moments, const particles::ParticleSet& p,
+                         const Domain& domain, std::uint32_t min_cell_particles, std::vector<char>& out);
 
 /// Cell::first of a childless remote cell that came without particles (accepted for the whole domain).
 inline constexpr std::uint32_t kNoParticles = 0xffffffffu;
 
 /// Another rank's essential tree, unpacked: cells in depth-first order (root first) whose leaves' particle
-/// ranges index `position` / `mass` / `radius`, and the cells' kernel coefficients.
+/// ranges index `position` / `mass` / `radius`, and the cells' opening radii and kernel coefficients.
 struct RemoteTree {
   std::vector<tree::Cell> cells;
-  std::vector<float> multipoles;  // tree::terms::n_gradient_coefficients per cell
+  std::vector<double> r_open;
+  std::vector<float> multipoles;  // terms::n_gradient_coefficients per cell
   std::vector<Vec3> position;
   std::vector<double> mass, radius;
 };

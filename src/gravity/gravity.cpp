@@ -18,6 +18,13 @@ Solver make_solver(const config::Gravity& config) {
       config);
 }
 
+const tree::Tree* sort_particles(Solver& solver, particles::ParticleSet& p) {
+  auto* tree = std::get_if<TreeGravity>(&solver);
+  if (tree == nullptr || !tree->reorders_particles()) return nullptr;
+  tree->prepare(p);
+  return &tree->tree();
+}
+
 std::string describe(const Solver& solver) {
   if (std::holds_alternative<NoGravity>(solver)) return "none";
   if (const auto* t = std::get_if<TreeGravity>(&solver)) {

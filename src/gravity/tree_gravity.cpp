@@ -8,7 +8,7 @@
 #include "essential_tree.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/gravity/interaction_list.hpp"
-#include "gravel/tree/opening.hpp"
+#include "gravel/gravity/opening.hpp"
 
 namespace gravel::gravity {
 
@@ -41,11 +41,17 @@ float as_float(double x) {
 /// A tree the walk visits: this rank's, or another rank's essential tree.
 struct TreeGravity::WalkTree {
   std::span<const tree::Cell> cells;
-  const float* multipoles;    // tree::terms::n_gradient_coefficients per cell
+  const double* r_open;       // per cell
+  const float* multipoles;    // terms::n_gradient_coefficients per cell
   std::uint32_t source_base;  // its particles' first index in the combined source arrays
 };
 
 TreeGravity::TreeGravity(config::GravityTree params) : params_(params) {}
+
+TreeGravity::WalkTree TreeGravity::local_walk_tree() const {
+  if (tree_.empty()) return {tree_.cells(), nullptr, nullptr, 0};
+  return {tree_.cells(), moments_.r_open().data(), moments_.multipoles(0), 0};
+}
 
 void TreeGravity::add_sources(std::span<const tree::Cell> cells, std::span<const Vec3> position,
                               std::span<const double> mass, std::span<const double> radius) {
@@ -139,12 +145,12 @@ void TreeGravity::evaluate(particles::ParticleSet& p, bool with_potential, std::
           const tree::Cell& c = t.cells[ci];
           const bool no_particles = c.is_leaf() && c.first == detail::kNoParticles;
           if (no_particles ||
-              (c.count >= kMinCellParticles && tree::accept(c, group.box, group.max_radius))) {
+              (c.count >= kMinCellParticles && accept(c, t.r_open[ci], group.box, group.max_radius))) {
             if (c.mass > 0.0) {
               const Vec3 d = c.com - centre;
               s.cells.push_back({as_float(d.x()), as_float(d.y()), as_float(d.z()), as_float(c.mass),
                                  as_float(c.b_max),
-                                 t.multipoles + std::size_t(ci) * tree::terms::n_gradient_coefficients});
+                                 t.multipoles + std::size_t(ci) * terms::n_gradient_coefficients});
             }
           } else if (c.is_leaf()) {
             const Vec3 d = c.box.centre() - centre;
@@ -186,12 +192,20 @@ void TreeGravity::evaluate(particles::ParticleSet& p, bool with_potential, std::
 }
 
 void TreeGravity::build_local_tree(particles::ParticleSet& p) {
-  tree_.build(p, tree::TreeParams{params_.bucket_size, params_.order, params_.theta});
+  tree_.build(p, params_.bucket_size);
+  moments_.compute(tree_, p, params_.order, params_.theta);
   stats_.build_seconds = tree_.build_seconds();
-  stats_.moments_seconds = tree_.moments_seconds();
+  stats_.moments_seconds = moments_.seconds();
   for (auto* v : {&leaf_x_, &leaf_y_, &leaf_z_, &mass_, &radius_}) v->clear();
   add_sources(tree_.cells(), p.position, p.mass, p.radius);
   find_groups();
+}
+
+void TreeGravity::prepare(particles::ParticleSet& p) {
+  if (replicated_) return;
+  build_local_tree(p);
+  prepared_ = true;
+  prepared_rows_ = p.rows_version();
 }
 
 void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::Communicator& comm,
@@ -200,10 +214,13 @@ void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::C
     add_replicated(p, comm, with_potential);
     return;
   }
-  build_local_tree(p);
+  const bool still_prepared = prepared_ && p.rows_version() == prepared_rows_ &&
+                              (tree_.empty() ? p.size() == 0 : tree_.root().count == p.size());
+  if (!still_prepared) build_local_tree(p);
+  prepared_ = false;
   Stopwatch clock;
   std::vector<WalkTree> trees;
-  trees.push_back({tree_.cells(), tree_.cells().empty() ? nullptr : tree_.multipoles(0), 0});
+  trees.push_back(local_walk_tree());
 
   std::vector<detail::RemoteTree> remote;
   stats_.exchange_seconds = 0.0;
@@ -222,7 +239,7 @@ void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::C
       const double* d = &all[8 * static_cast<std::size_t>(r)];
       detail::Domain theirs{
           {Vec3(d[0], d[1], d[2]), Vec3(d[3], d[4], d[5])}, d[6], static_cast<std::uint64_t>(d[7])};
-      detail::pack_essential_tree(tree_, p, theirs, kMinCellParticles, send[r]);
+      detail::pack_essential_tree(tree_, moments_, p, theirs, kMinCellParticles, send[r]);
       stats_.bytes_sent += send[r].size();
     }
     std::vector<int> counts;
@@ -236,13 +253,14 @@ void TreeGravity::add_accelerations(particles::ParticleSet& p, const parallel::C
     for (const auto& t : remote) {
       const auto base = static_cast<std::uint32_t>(leaf_x_.size());
       add_sources(t.cells, t.position, t.mass, t.radius);
-      trees.push_back({t.cells, t.multipoles.data(), base});
+      trees.push_back({t.cells, t.r_open.data(), t.multipoles.data(), base});
     }
     stats_.exchange_seconds = exchange.seconds();
   }
   evaluate(p, with_potential, trees);
   stats_.walk_seconds = clock.seconds() - stats_.exchange_seconds;
-  stats_.tree_bytes = tree_.bytes() + (leaf_x_.capacity() * 5 + groups_.capacity()) * sizeof(float);
+  stats_.tree_bytes =
+      tree_.bytes() + moments_.bytes() + (leaf_x_.capacity() * 5 + groups_.capacity()) * sizeof(float);
   stats_.depth = tree_.depth();
 }
 
@@ -280,7 +298,7 @@ void TreeGravity::add_replicated(particles::ParticleSet& p, const parallel::Comm
   const std::vector<std::uint64_t> sorted_ids = all.id;  // before the tree reorders them
   build_local_tree(all);
   Stopwatch clock;
-  const WalkTree whole{tree_.cells(), tree_.cells().empty() ? nullptr : tree_.multipoles(0), 0};
+  const WalkTree whole = local_walk_tree();
   evaluate(all, with_potential, std::span(&whole, 1));
 
   // Back to the local particles, found by id (all is in tree order: its row of sorted row s is row_of[s]).
@@ -296,7 +314,8 @@ void TreeGravity::add_replicated(particles::ParticleSet& p, const parallel::Comm
     if (p.has(particles::Field::work)) p.work[i] = all.work[r];
   }
   stats_.walk_seconds = clock.seconds();
-  stats_.tree_bytes = tree_.bytes() + (leaf_x_.capacity() * 5 + groups_.capacity()) * sizeof(float);
+  stats_.tree_bytes =
+      tree_.bytes() + moments_.bytes() + (leaf_x_.capacity() * 5 + groups_.capacity()) * sizeof(float);
   stats_.depth = tree_.depth();
 }
 

@@ -125,7 +125,7 @@ void m2p_block(GroupTargets& t, int t0, std::span<const CellRef> cells) {
       V p = one;         // minus the potential, in units of m / r
       if constexpr (Order >= 2) {
         V grad[3][3], value[3];
-        tree::terms::field<Order>(c.g, ux, uy, uz, grad, value);
+        terms::field<Order>(c.g, ux, uy, uz, grad, value);
         const V rho = b * rinv;
         const V rho2 = rho * rho;
         const V w2 = rho2 * V(3.0f);  // d_2 = 3, d_3 = -15

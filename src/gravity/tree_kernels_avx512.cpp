@@ -1,6 +1,6 @@
 // The tree kernels for avx512 (compile flags set in CMakeLists.txt).
 #include "gravel/gravity/interaction_list.hpp"
-#include "gravel/tree/multipole_terms.hpp"
+#include "gravel/gravity/multipole_terms.hpp"
 #include "simd.hpp"
 
 namespace gravel::gravity::detail {

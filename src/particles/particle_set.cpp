@@ -88,7 +88,8 @@ void permute_columns(ParticleSet& p, std::span<const Index> order) {
 
 }  // namespace
 
-void ParticleSet::permute(std::span<const std::size_t> order) {
+template <class Index>
+void ParticleSet::permute_rows(std::span<const Index> order) {
   const bool all = order.size() == size();
   permute_columns(*this, order);
   ++rows_version_;
@@ -97,14 +98,12 @@ void ParticleSet::permute(std::span<const std::size_t> order) {
     permutation_version_ = rows_version_;
   }
 }
+
+void ParticleSet::permute(std::span<const std::size_t> order) {
+  permute_rows(order);
+}
 void ParticleSet::permute(std::span<const std::uint32_t> order) {
-  const bool all = order.size() == size();
-  permute_columns(*this, order);
-  ++rows_version_;
-  if (track_permutations_ && all) {
-    last_permutation_.assign(order.begin(), order.end());
-    permutation_version_ = rows_version_;
-  }
+  permute_rows(order);
 }
 
 void ParticleSet::append(const ParticleSet& other, std::size_t i) {

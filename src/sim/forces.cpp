@@ -25,7 +25,7 @@ void kdk_step(particles::ParticleSet& p, Forces& forces, const parallel::Communi
   integrate::kick_drift(p, 0.5 * dt, dt, collisions.drift_watch(p));
   if (collisions.sync_due(p, dt, comm)) {
     collisions.before_sync();  // no domain to sync here
-    collisions.after_sync(p, dt, comm);
+    collisions.after_sync(p, dt, comm, [&] { return forces.sort_particles(p); });
   }
   forces.compute(p, comm, with_potential, dt);
   integrate::kick(p, 0.5 * dt);

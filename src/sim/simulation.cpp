@@ -77,7 +77,7 @@ void Simulation::sync_domain(std::int64_t step, double dt) {
   if (!collisions.sync_due(particles_, dt, comm_)) return;
   collisions.before_sync();
   balancer_.sync(particles_, comm_, step);
-  collisions.after_sync(particles_, dt, comm_);
+  collisions.after_sync(particles_, dt, comm_, [&] { return forces_.sort_particles(particles_); });
 }
 
 bool Simulation::report_due(const Clock& c) const {

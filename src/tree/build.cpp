@@ -1,4 +1,4 @@
-// Tree::build — partition the particles into a k-d tree, then geometry and multipoles bottom-up.
+// Tree::build — partition the particles into a k-d tree, then the geometry bottom-up.
 #include <omp.h>
 
 #include <algorithm>
@@ -6,7 +6,6 @@
 #include <numeric>
 
 #include "gravel/core/timer.hpp"
-#include "gravel/tree/opening.hpp"
 #include "gravel/tree/tree.hpp"
 
 namespace gravel::tree {
@@ -106,17 +105,17 @@ void append_subtree(std::vector<Cell>& out, const std::vector<Cell>& sub) {
 
 }  // namespace
 
-void Tree::build(particles::ParticleSet& p, const TreeParams& params) {
+void Tree::build(particles::ParticleSet& p, int bucket_size) {
   Stopwatch clock;
-  params_ = params;
+  bucket_size_ = std::max(1, bucket_size);
   cells_.clear();
   leaves_.clear();
+  subtree_roots_.clear();
   depth_ = 0;
   const auto n = static_cast<std::uint32_t>(p.size());
   original_index_.resize(n);
   if (n == 0) {
-    multipoles_.clear();
-    build_seconds_ = moments_seconds_ = 0.0;
+    build_seconds_ = 0.0;
     return;
   }
   std::vector<Entry> entries(n);
@@ -126,7 +125,7 @@ void Tree::build(particles::ParticleSet& p, const TreeParams& params) {
                    static_cast<float>(p.position[i].z())},
                   i};
   }
-  const Partitioner partitioner{entries, p.position, std::max(1, params.bucket_size)};
+  const Partitioner partitioner{entries, p.position, bucket_size_};
 
   // The top of the tree serially, until there are enough independent subtrees for every thread; then the
   // subtrees in parallel, each into its own array; then everything stitched together in depth-first order.
@@ -173,14 +172,14 @@ void Tree::build(particles::ParticleSet& p, const TreeParams& params) {
   entries = {};
 
   // Depth-first emission: a top cell, then its left subtree, then its right subtree.
-  std::vector<std::pair<std::size_t, std::size_t>> subtree_span(pending.size());  // [begin, end) in cells_
+  subtree_roots_.resize(pending.size());  // where each subtree lands in cells_
   const auto emit = [&](auto&& self, std::int32_t t) -> std::int32_t {
     if (top[t].left == -2) {
       const auto s = static_cast<std::size_t>(std::find(placeholder.begin(), placeholder.end(), t) -
                                               placeholder.begin());
       const auto at = static_cast<std::int32_t>(cells_.size());
       append_subtree(cells_, subtrees[s]);
-      subtree_span[s] = {static_cast<std::size_t>(at), cells_.size()};
+      subtree_roots_[s] = static_cast<std::uint32_t>(at);
       subtrees[s] = {};  // freed as soon as copied: the peak holds the cells about once
       return at;
     }
@@ -204,19 +203,12 @@ void Tree::build(particles::ParticleSet& p, const TreeParams& params) {
   // Particles into tree order.
   p.permute(std::span<const std::uint32_t>(original_index_));
 
-  build_seconds_ = clock.seconds();
-  clock.reset();
-
-  // Geometry and multipoles bottom-up: the subtrees in parallel, then the top cells.
-  multipoles_.assign(cells_.size() * terms::n_gradient_coefficients, 0.0f);
-  std::vector<Summarised> done(pending.size());
+  // Geometry bottom-up: the subtrees in parallel, then the top cells.
+  const auto n_subtrees = static_cast<std::ptrdiff_t>(subtree_roots_.size());
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t s = 0; s < pending.size(); ++s) {
-    const auto root = static_cast<std::int32_t>(subtree_span[s].first);
-    done[s] = {root, summarise(p, root, {})};
-  }
-  summarise(p, 0, done);
-  moments_seconds_ = clock.seconds();
+  for (std::ptrdiff_t s = 0; s < n_subtrees; ++s) summarise(p, subtree_roots_[s], {});
+  summarise(p, 0, subtree_roots_);
+  build_seconds_ = clock.seconds();
 }
 
 }  // namespace gravel::tree

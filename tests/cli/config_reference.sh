@@ -9,7 +9,7 @@ source "$(dirname "$0")/lib.sh"
 if diff -u "$root/docs/config.md" reference.md > reference.diff; then
   echo "ok   docs/config.md is what gravel check --reference prints"
 else
-  fail "docs/config.md is stale: run  build/gravel check --reference > docs/config.md  (it differs from the key tables, include/gravel/config/keys.hpp):"
+  fail "docs/config.md is stale: run  build/gravel check --reference > docs/config.md  (it differs from the key tables, src/config/include/gravel/config/keys.hpp):"
   head -40 reference.diff >&2
 fi
 

@@ -45,6 +45,9 @@ struct Settled {
   double wall_seconds = 0.0;
   double dt = 0.0;
   double k_n = 0.0;
+  std::uint64_t rebuilds = 0;             // of the pair list
+  std::uint64_t most_reorders = 0;        // of the particles in one step (one per tree build)
+  std::uint64_t reorders_at_rebuild = 0;  // the same, in the steps with a rebuild
 };
 
 double kinetic_energy(const particles::ParticleSet& p) {
@@ -107,8 +110,13 @@ Settled settle(std::int64_t n, std::int64_t max_steps, double fraction) {
   double dissipated = 0.0;
   for (std::int64_t step = 1; step <= max_steps; ++step) {
     const bool sample = step % kSampleEvery == 0;
+    const std::uint64_t rows_before = s.p.rows_version(), rebuilds_before = s.stats().rebuilds;
     sim::kdk_step(s.p, *s.forces, s.self, s.dt, sample);
     s.t += s.dt;
+    const std::uint64_t reorders = s.p.rows_version() - rows_before;
+    out.most_reorders = std::max(out.most_reorders, reorders);
+    if (s.stats().rebuilds > rebuilds_before)
+      out.reorders_at_rebuild = std::max(out.reorders_at_rebuild, reorders);
     s.contacts->check_guards(step, s.t);  // as the Simulation does: throws on a runaway overlap
     dissipated += s.stats().dissipated;
     out.largest_overlap = std::max(out.largest_overlap, s.stats().overlap.value);
@@ -124,6 +132,7 @@ Settled settle(std::int64_t n, std::int64_t max_steps, double fraction) {
   }
   out.dissipated = dissipated;
   out.contacts = s.stats().touching;
+  out.rebuilds = s.stats().rebuilds;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
       "rubble pile of %lld spheres: k_n = %.4g N/m, dt = %.4g s; peak kinetic energy %.4e J at step %lld "
@@ -147,6 +156,10 @@ void expect_settled(const Settled& r, std::int64_t max_steps) {
   EXPECT_LT(r.budget_drift, 1e-3);
   // The collapse really happened: at rest, all the kinetic energy the fall gained has been dissipated.
   EXPECT_GT(r.dissipated, 0.9 * r.peak_kinetic);
+  // One tree build per step, the pair list's rebuilds included: the contacts search tree gravity's tree.
+  EXPECT_GT(r.rebuilds, 10u);
+  EXPECT_EQ(r.most_reorders, 1u);
+  EXPECT_EQ(r.reorders_at_rebuild, 1u);
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ class Scene {
     forces = std::make_unique<sim::Forces>(std::move(solver), gravity);
     contacts = &forces->set_collisions(std::make_unique<contact::Ssdem>(c, scales));
     forces->require_fields(p);
-    contacts->after_sync(p, dt, self);  // the pair list, before the forces at step 0
+    contacts->after_sync(p, dt, self, {});  // the pair list, before the forces at step 0
     forces->compute(p, self, false, 0.0);
   }
 

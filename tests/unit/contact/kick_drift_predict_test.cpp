@@ -24,18 +24,27 @@ void drift(particles::ParticleSet& p, double dt) {
   for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += dt * p.velocity[i];
 }
 
+/// Two copies of one pressed cluster springing apart at up to 1 m/s (contacts end and begin, the list is
+/// rebuilt), each with its own contacts: the two runs a test compares.
+struct Twins {
+  particles::ParticleSet p = test::pressed_cluster(2000, 1000, 11, 0.985);
+  particles::ParticleSet q = p;
+  parallel::Communicator self{MPI_COMM_SELF};
+  config::Ssdem law = test::all_slots_law();
+  Ssdem a{law, spring_scales(law, p, self)}, b{law, spring_scales(law, q, self)};
+  double dt = a.scales().max_dt, h = 0.5 * dt;
+};
+
 bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
 }
 
 TEST(KickDriftPredict, GivesTheBitsOfTheSeparatePasses) {
-  // A pressed cluster springing apart at up to 1 m/s: contacts end and begin, and the list is rebuilt.
-  particles::ParticleSet p = test::pressed_cluster(2000, 1000, 11, 0.985);
-  particles::ParticleSet q = p;
-  parallel::Communicator self(MPI_COMM_SELF);
-  const config::Ssdem law = test::all_slots_law();
-  Ssdem separate(law, spring_scales(law, p, self)), fused(law, spring_scales(law, q, self));
-  const double dt = separate.scales().max_dt, h = 0.5 * dt;
+  Twins t;
+  auto &p = t.p, &q = t.q;
+  Ssdem &separate = t.a, &fused = t.b;
+  const parallel::Communicator& self = t.self;
+  const double dt = t.dt, h = t.h;
   // The forces before the first step, as a run evaluates them.
   for (auto [s, x] : {std::pair{&separate, &p}, std::pair{&fused, &q}}) {
     s->rebuild(*x, dt, {}, self);
@@ -86,15 +95,14 @@ std::vector<Vec3> by_id(const std::vector<Vec3>& column, const particles::Partic
 }
 
 TEST(KickDriftPredict, FollowsAReorderingOfTheParticles) {
-  particles::ParticleSet p = test::pressed_cluster(2000, 1000, 11, 0.985);
-  particles::ParticleSet q = p;
-  parallel::Communicator self(MPI_COMM_SELF);
-  const config::Ssdem law = test::all_slots_law();
-  Ssdem still(law, spring_scales(law, p, self)), shuffled(law, spring_scales(law, q, self));
+  Twins t;
+  auto &p = t.p, &q = t.q;
+  Ssdem &still = t.a, &shuffled = t.b;
+  const parallel::Communicator& self = t.self;
   // Sums by partner id: the forces do not depend on the rows' order, so after a rebuild too the two runs
   // may be compared bit for bit.
   still.set_reproducible(true), shuffled.set_reproducible(true);
-  const double dt = still.scales().max_dt, h = 0.5 * dt;
+  const double dt = t.dt, h = t.h;
   Rng rng(5);
   for (int step = 0; step < 80; ++step) {
     for (auto [s, x] : {std::pair{&still, &p}, std::pair{&shuffled, &q}}) {

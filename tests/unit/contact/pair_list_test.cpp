@@ -42,7 +42,7 @@ Scene make_scene(std::size_t n_local, std::size_t n_ghost, unsigned seed) {
   };
   Scene s;
   particles::ParticleSet local = fill(0, n_local);
-  s.local_tree.build(local, tree::TreeParams{16, 1, 0.7});  // body order = the local tree's
+  s.local_tree.build(local, 16);  // body order = the local tree's
   particles::ParticleSet ghosts = fill(n_local, n_ghost);
   s.bodies.n_local = n_local;
   for (const particles::ParticleSet* p : {&local, &ghosts}) {
@@ -58,7 +58,7 @@ Scene make_scene(std::size_t n_local, std::size_t n_ghost, unsigned seed) {
     }
   }
   particles::ParticleSet ghost_copy = ghosts;  // its tree reorders it; original_index maps back
-  s.ghost_tree.build(ghost_copy, tree::TreeParams{16, 1, 0.7});
+  s.ghost_tree.build(ghost_copy, 16);
   return s;
 }
 

@@ -1,6 +1,6 @@
 // gravity: the SIMD kernels of the tree walk (AVX-512, AVX2, SSE2), each given the same hand-built
 // interaction lists, against a double-precision evaluation of the same lists (spline-softened pairs from
-// softening.hpp, cell expansions from tree::evaluate_reference) and against each other. Kernel sets this
+// softening.hpp, cell expansions from gravity::evaluate_reference) and against each other. Kernel sets this
 // CPU cannot run are skipped.
 #include <gtest/gtest.h>
 
@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "gravel/core/rng.hpp"
+#include "gravel/gravity/cell_moments.hpp"
 #include "gravel/gravity/interaction_list.hpp"
+#include "gravel/gravity/multipoles.hpp"
 #include "gravel/gravity/softening.hpp"
 #include "gravel/tree/tree.hpp"
 #include "test_scenes.hpp"
@@ -91,12 +93,14 @@ struct Scene {
 struct Cells {
   particles::ParticleSet p;
   tree::Tree tree;
+  gravity::CellMoments moments;
   std::vector<CellRef> refs;
 
   Cells(int order, int n_cells, std::uint64_t seed)
       : p(testing_support::random_ball(4000, 1.0, 1.0, 0.0, seed)) {
     for (std::size_t i = 0; i < p.size(); ++i) p.mass[i] *= 1.0 + 0.5 * std::sin(37.0 * i);
-    tree.build(p, tree::TreeParams{8, order, 0.7});
+    tree.build(p, 8);
+    moments.compute(tree, p, order, 0.7);
     Rng rng(seed + 1);
     for (std::size_t c = 0; c < tree.cells().size() && static_cast<int>(refs.size()) < n_cells; c += 7) {
       const tree::Cell& cell = tree.cells()[c];
@@ -106,7 +110,7 @@ struct Cells {
       Vec3 u(rng.normal(), rng.normal(), rng.normal());
       u = (2.0 + size * rng.uniform(2.5, 10.0)) * u.normalized();
       refs.push_back({static_cast<float>(u.x()), static_cast<float>(u.y()), static_cast<float>(u.z()),
-                      static_cast<float>(cell.mass), static_cast<float>(size), tree.multipoles(c)});
+                      static_cast<float>(cell.mass), static_cast<float>(size), moments.multipoles(c)});
     }
   }
 };
@@ -150,7 +154,7 @@ Result reference(const Scene& s, const std::vector<CellRef>& cells, int order) {
     for (const CellRef& c : cells) {
       const double x[3] = {tx - double(c.x), ty - double(c.y), tz - double(c.z)};
       double ac[3], pc;
-      tree::evaluate_reference(c.g, c.mass, c.size, order, x, ac, pc);
+      gravity::evaluate_reference(c.g, c.mass, c.size, order, x, ac, pc);
       for (int k = 0; k < 3; ++k) a[k] += ac[k];
       phi += pc;
     }

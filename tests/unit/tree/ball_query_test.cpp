@@ -56,7 +56,7 @@ particles::ParticleSet clumpy(std::int64_t n, std::uint64_t seed) {
 TEST(BallQuery, MatchesBruteForceOnClumpyCloud) {
   auto p = clumpy(20000, 31);
   tree::Tree t;
-  t.build(p, tree::TreeParams{8, 2, 0.7});
+  t.build(p, 8);
   Rng rng(5);
   const double radii[] = {0.0, 1e-6, 0.3, 2.0, 10.0, 60.0, 400.0, 3000.0, 1e30};
   int failures = 0, queries = 0;
@@ -91,7 +91,7 @@ TEST(BallQuery, ZeroRadiusFindsCoincidentParticles) {
   auto p = testing_support::random_ball(3000, 1.0, 1.0, 0.0, 8);
   for (int k = 0; k < 25; ++k) p.position[100 + k] = Vec3(0.1, 0.2, 0.3);
   tree::Tree t;
-  t.build(p, tree::TreeParams{4, 4, 0.7});
+  t.build(p, 4);
   auto found = query(t, p.position, Vec3(0.1, 0.2, 0.3), 0.0);
   EXPECT_EQ(found.size(), 25u);
   for (auto j : found) EXPECT_EQ(p.position[j], Vec3(0.1, 0.2, 0.3));
@@ -106,7 +106,7 @@ TEST(BallQuery, ZeroRadiusFindsCoincidentParticles) {
 TEST(BallQuery, HugeRadiusVisitsEveryParticleOnce) {
   auto p = clumpy(5000, 2);
   tree::Tree t;
-  t.build(p, tree::TreeParams{16, 4, 0.7});
+  t.build(p, 16);
   auto found = query(t, p.position, Vec3(1e5, 0, 0), 1e10);
   std::sort(found.begin(), found.end());
   ASSERT_EQ(found.size(), p.size());

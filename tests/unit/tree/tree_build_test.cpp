@@ -1,6 +1,6 @@
-// tree: the structure after build() — partition, depth-first order, geometry (box, centre of mass, b_max,
-// r_open) and the permutation of every particle column — checked by brute force over the particles, on
-// uniform, Plummer and clumpy sets and on degenerate inputs (issue 3: no hang, bounded depth).
+// tree: the structure after build() — partition, depth-first order, geometry (box, centre of mass, b_max),
+// the parallel subtrees and the permutation of every particle column — checked by brute force over the
+// particles, on uniform, Plummer and clumpy sets and on degenerate inputs (issue 3: no hang, bounded depth).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,10 +90,6 @@ int max_depth(const std::vector<tree::Cell>& cells, std::int32_t c) {
   return 1 + std::max(max_depth(cells, cells[c].left), max_depth(cells, cells[c].right));
 }
 
-double expected_r_open(double b_max, double theta) {
-  return std::max(b_max, 2.0 * b_max / (std::sqrt(3.0) * theta));
-}
-
 struct CheckOptions {
   bool spatial_splits = true;  // every split at the midpoint of the parent's longest side
 };
@@ -101,8 +97,7 @@ struct CheckOptions {
 /// Every structural and geometric invariant of a built tree, against brute-force sums over the particles.
 /// `input` is the set before build(), `p` after.
 void check_invariants(const tree::Tree& t, const particles::ParticleSet& input,
-                      const particles::ParticleSet& p, const tree::TreeParams& params,
-                      CheckOptions options = {}) {
+                      const particles::ParticleSet& p, int bucket_size, CheckOptions options = {}) {
   const std::size_t n = p.size();
   ASSERT_EQ(n, input.size());
   const auto& cells = t.cells();
@@ -129,7 +124,7 @@ void check_invariants(const tree::Tree& t, const particles::ParticleSet& input,
     report(cell.first + cell.count <= n, c, "range beyond the particles");
     if (cell.is_leaf()) {
       leaves.push_back(static_cast<std::uint32_t>(c));
-      report(cell.count <= static_cast<std::uint32_t>(params.bucket_size), c, "leaf larger than bucket_size");
+      report(cell.count <= static_cast<std::uint32_t>(bucket_size), c, "leaf larger than bucket_size");
       for (std::uint32_t j = cell.first; j < cell.first + cell.count && j < n; ++j) ++covered[j];
     } else {
       // Depth-first order: the left child right after its parent, the right child after the left subtree.
@@ -185,8 +180,6 @@ void check_invariants(const tree::Tree& t, const particles::ParticleSet& input,
     report(cell.b_max <= cell.box.max_distance(cell.com) + slack, c, "b_max beyond the farthest box corner");
     if (cell.is_leaf())
       report(std::abs(cell.b_max - b) <= slack, c, "leaf b_max is not the largest distance");
-    report(std::abs(cell.r_open - expected_r_open(cell.b_max, params.theta)) <= 1e-14 * cell.r_open, c,
-           "r_open != max(b_max, 2 b_max / (sqrt(3) theta))");
   }
   if (bad_cells > 10) ADD_FAILURE() << bad_cells << " bad cells in all";
   for (std::size_t j = 0; j < n; ++j)
@@ -195,6 +188,14 @@ void check_invariants(const tree::Tree& t, const particles::ParticleSet& input,
       break;
     }
   // leaves(): every leaf, in the order of their particles, their ranges consecutive.
+  // subtree_roots(): disjoint subtrees that hold every leaf (each particle under exactly one root).
+  std::vector<int> under_root(n, 0);
+  for (const std::uint32_t r : t.subtree_roots()) {
+    ASSERT_LT(r, cells.size());
+    for (std::uint32_t j = cells[r].first; j < cells[r].first + cells[r].count; ++j) ++under_root[j];
+  }
+  EXPECT_EQ(std::count(under_root.begin(), under_root.end(), 1), static_cast<std::ptrdiff_t>(n))
+      << "the parallel subtrees do not partition the particles";
   std::sort(leaves.begin(), leaves.end(), [&](auto a, auto b) { return cells[a].first < cells[b].first; });
   EXPECT_EQ(t.leaves(), leaves);
   std::uint32_t next = 0;
@@ -235,12 +236,11 @@ void check_invariants(const tree::Tree& t, const particles::ParticleSet& input,
 }
 
 /// Builds and checks; returns the tree.
-tree::Tree build_and_check(particles::ParticleSet& p, const tree::TreeParams& params,
-                           CheckOptions options = {}) {
+tree::Tree build_and_check(particles::ParticleSet& p, int bucket_size, CheckOptions options = {}) {
   const particles::ParticleSet input = p;
   tree::Tree t;
-  t.build(p, params);
-  check_invariants(t, input, p, params, options);
+  t.build(p, bucket_size);
+  check_invariants(t, input, p, bucket_size, options);
   return t;
 }
 
@@ -253,8 +253,8 @@ double log2_of(std::size_t n) {
 TEST(TreeBuild, InvariantsOnUniformSphere) {
   for (int bucket : {1, 8, 16}) {
     auto p = uniform_set(20000);
-    const tree::TreeParams params{bucket, 4, 0.7};
-    const auto t = build_and_check(p, params);
+    const int bucket_size = bucket;
+    const auto t = build_and_check(p, bucket_size);
     std::printf("uniform N = 20000, bucket %d: %zu cells, %zu leaves, depth %d\n", bucket, t.cells().size(),
                 t.leaves().size(), t.depth());
   }
@@ -262,43 +262,54 @@ TEST(TreeBuild, InvariantsOnUniformSphere) {
 
 TEST(TreeBuild, InvariantsOnPlummerSphere) {
   auto p = plummer_set(20000);
-  const tree::TreeParams params{16, 4, 0.5};
-  const auto t = build_and_check(p, params);
+  const int bucket_size = 16;
+  const auto t = build_and_check(p, bucket_size);
   std::printf("Plummer N = 20000: %zu cells, depth %d\n", t.cells().size(), t.depth());
 }
 
 TEST(TreeBuild, InvariantsOnClumpyCloud) {
   auto p = clumpy_set(30000);
-  const tree::TreeParams params{12, 4, 0.9};
-  const auto t = build_and_check(p, params);
+  const int bucket_size = 12;
+  const auto t = build_and_check(p, bucket_size);
   std::printf("clumpy N = 30000: %zu cells, depth %d\n", t.cells().size(), t.depth());
 }
 
 // Large enough that the top of the tree is built serially and many subtrees in parallel, then stitched.
 TEST(TreeBuild, InvariantsOnLargeSetBuiltInParallel) {
   auto p = uniform_set(150000, 21);
-  const tree::TreeParams params{16, 2, 0.7};
-  build_and_check(p, params);
+  const int bucket_size = 16;
+  build_and_check(p, bucket_size);
 }
 
-// Theta 1.2 > 2/sqrt(3): r_open is b_max itself.
-TEST(TreeBuild, OpeningRadiusNeverBelowBMax) {
-  auto p = uniform_set(3000);
-  const tree::TreeParams params{8, 4, 1.2};
-  const auto t = build_and_check(p, params);
-  for (const auto& c : t.cells()) EXPECT_EQ(c.r_open, c.b_max);
+// The particle order has one owner: a rebuild of particles already in tree order, unmoved, keeps them in
+// place and gives the same cells, so a second module may build on the first one's order without moving it.
+TEST(TreeBuild, RebuildInTreeOrderIsTheIdentity) {
+  auto p = clumpy_set(40000, 13);
+  tree::Tree first, second;
+  first.build(p, 16);
+  const particles::ParticleSet ordered = p;
+  second.build(p, 16);
+  for (std::uint32_t i = 0; i < p.size(); ++i) ASSERT_EQ(second.original_index()[i], i) << "row " << i;
+  ASSERT_EQ(second.cells().size(), first.cells().size());
+  for (std::size_t c = 0; c < first.cells().size(); ++c) {
+    const tree::Cell &a = first.cells()[c], &b = second.cells()[c];
+    ASSERT_TRUE(a.first == b.first && a.count == b.count && a.left == b.left && a.com == b.com &&
+                a.b_max == b.b_max)
+        << "cell " << c;
+  }
+  EXPECT_EQ(p.position, ordered.position);
 }
 
 // Rebuilding an already ordered set gives valid trees again (positions changed in between: a time step).
 TEST(TreeBuild, RebuildAfterMovingParticles) {
   auto p = plummer_set(5000);
   tree::Tree t;
-  const tree::TreeParams params{16, 4, 0.7};
-  t.build(p, params);
+  const int bucket_size = 16;
+  t.build(p, bucket_size);
   for (std::size_t i = 0; i < p.size(); ++i) p.position[i] += 0.3 * p.velocity[i];
   const particles::ParticleSet input = p;
-  t.build(p, params);
-  check_invariants(t, input, p, params);
+  t.build(p, bucket_size);
+  check_invariants(t, input, p, bucket_size);
 }
 
 // Particles without mass (tracers): centres of mass of massless cells are their box centres.
@@ -306,8 +317,8 @@ TEST(TreeBuild, MasslessParticles) {
   auto p = uniform_set(4000);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.position[i].x() > 0.0) p.mass[i] = 0.0;
-  const tree::TreeParams params{8, 4, 0.7};
-  build_and_check(p, params);
+  const int bucket_size = 8;
+  build_and_check(p, bucket_size);
 }
 
 // ---- degenerate inputs (issue 3 acceptance: no hang, bounded depth) -------------------------------------
@@ -335,9 +346,9 @@ void expect_bounded(const tree::Tree& t, std::size_t n, const char* what) {
 
 TEST(TreeDegenerate, EmptySet) {
   particles::ParticleSet p;
-  const tree::TreeParams params{16, 4, 0.7};
+  const int bucket_size = 16;
   tree::Tree t;
-  t.build(p, params);
+  t.build(p, bucket_size);
   EXPECT_TRUE(t.empty());
   EXPECT_TRUE(t.leaves().empty());
   EXPECT_TRUE(t.original_index().empty());
@@ -347,10 +358,10 @@ TEST(TreeDegenerate, EmptySet) {
 }
 
 TEST(TreeDegenerate, OneAndTwoParticles) {
-  const tree::TreeParams params{1, 4, 0.7};
+  const int bucket_size = 1;
   {
     auto p = points({Vec3(1, 2, 3)}, 5.0);
-    const auto t = build_and_check(p, params);
+    const auto t = build_and_check(p, bucket_size);
     ASSERT_EQ(t.cells().size(), 1u);
     EXPECT_EQ(t.root().b_max, 0.0);
     EXPECT_EQ(t.root().com, Vec3(1, 2, 3));
@@ -359,7 +370,7 @@ TEST(TreeDegenerate, OneAndTwoParticles) {
   {
     auto p = points({Vec3(0, 0, 0), Vec3(0, 4, 0)});
     p.mass[1] = 3.0;
-    const auto t = build_and_check(p, params);
+    const auto t = build_and_check(p, bucket_size);
     ASSERT_EQ(t.cells().size(), 3u);
     EXPECT_NEAR(t.root().com.y(), 3.0, 1e-15);
     EXPECT_NEAR(t.root().b_max, 3.0, 1e-15);  // the lighter particle, 3 from the centre of mass
@@ -368,8 +379,8 @@ TEST(TreeDegenerate, OneAndTwoParticles) {
 
 TEST(TreeDegenerate, TwoCoincidentParticles) {
   auto p = points({Vec3(1, 1, 1), Vec3(1, 1, 1)});
-  const tree::TreeParams params{1, 4, 0.7};
-  const auto t = build_and_check(p, params, {.spatial_splits = false});
+  const int bucket_size = 1;
+  const auto t = build_and_check(p, bucket_size, {.spatial_splits = false});
   EXPECT_EQ(t.cells().size(), 3u);
   EXPECT_EQ(t.root().b_max, 0.0);
 }
@@ -377,8 +388,8 @@ TEST(TreeDegenerate, TwoCoincidentParticles) {
 TEST(TreeDegenerate, AllParticlesAtOnePoint) {
   for (int bucket : {1, 16}) {
     auto p = points(std::vector<Vec3>(5000, Vec3(0.25, -1.0, 7.0)));
-    const tree::TreeParams params{bucket, 4, 0.7};
-    const auto t = build_and_check(p, params, {.spatial_splits = false});
+    const int bucket_size = bucket;
+    const auto t = build_and_check(p, bucket_size, {.spatial_splits = false});
     expect_bounded(t, p.size(), "all at one point");
     EXPECT_EQ(t.root().b_max, 0.0);
     for (const auto& c : t.cells()) EXPECT_EQ(c.b_max, 0.0);
@@ -391,8 +402,8 @@ TEST(TreeDegenerate, CoincidentPairs) {
   for (const auto& v : base.position) x.insert(x.end(), {v, v});  // every point twice
   x.insert(x.end(), 40, Vec3(0.1, 0.1, 0.1));                     // and one point 40 times
   auto p = points(x);
-  const tree::TreeParams params{2, 4, 0.7};
-  const auto t = build_and_check(p, params, {.spatial_splits = false});
+  const int bucket_size = 2;
+  const auto t = build_and_check(p, bucket_size, {.spatial_splits = false});
   expect_bounded(t, p.size(), "coincident pairs");
 }
 
@@ -404,16 +415,16 @@ TEST(TreeDegenerate, AllOnALine) {
     v = Vec3(3.0 * s + 1.0, -2.0 * s, 0.5 * s);  // a tilted line: no axis is special
   }
   auto p = points(x);
-  const tree::TreeParams params{16, 4, 0.7};
-  const auto t = build_and_check(p, params);
+  const int bucket_size = 16;
+  const auto t = build_and_check(p, bucket_size);
   expect_bounded(t, p.size(), "a line");
 }
 
 TEST(TreeDegenerate, HugeMassRatio) {
   auto p = testing_support::random_ball(5000, 1.0, 1.0, 0.0, 5);
   p.mass[17] = 1.0e12;
-  const tree::TreeParams params{16, 4, 0.7};
-  const auto t = build_and_check(p, params);
+  const int bucket_size = 16;
+  const auto t = build_and_check(p, bucket_size);
   expect_bounded(t, p.size(), "mass ratio 1e12");
   // The centre of mass sits essentially on the heavy particle.
   EXPECT_LT((t.root().com - p.position[std::find(p.id.begin(), p.id.end(), 17u) - p.id.begin()]).norm(),
@@ -423,8 +434,8 @@ TEST(TreeDegenerate, HugeMassRatio) {
 TEST(TreeDegenerate, OneParticleFarOut) {
   auto p = testing_support::random_ball(5000, 1.0, 1.0, 0.0, 6);
   p.position[0] = Vec3(1.0e6, -3.0e5, 2.0e5);
-  const tree::TreeParams params{16, 4, 0.7};
-  const auto t = build_and_check(p, params);
+  const int bucket_size = 16;
+  const auto t = build_and_check(p, bucket_size);
   expect_bounded(t, p.size(), "one particle 1e6 further out");
 }
 
@@ -433,8 +444,8 @@ TEST(TreeDegenerate, OneParticleFarOut) {
 TEST(TreeDegenerate, ClusterBelowFloatResolution) {
   auto p = testing_support::random_ball(3000, 1.0e-3, 1.0, 0.0, 7);
   for (auto& x : p.position) x += Vec3(1.0e6, 1.0e6, -1.0e6);  // float ulp there: 0.06
-  const tree::TreeParams params{16, 4, 0.7};
-  const auto t = build_and_check(p, params, {.spatial_splits = false});
+  const int bucket_size = 16;
+  const auto t = build_and_check(p, bucket_size, {.spatial_splits = false});
   expect_bounded(t, p.size(), "cluster below float resolution");
 }
 
@@ -444,10 +455,10 @@ TEST(TreeBuild, ClusterFarFromTheOriginGivesTheSameTree) {
   auto p = testing_support::random_ball(20000, 1.0e3, 1.0, 1.0, 10);
   auto far = p;
   for (auto& x : far.position) x += Vec3(1.5e11, 4.5e10, 0.0);
-  const tree::TreeParams params{16, 4, 0.7};
+  const int bucket_size = 16;
   const auto mean_leaf_b_max = [&](particles::ParticleSet& q) {
     tree::Tree t;
-    t.build(q, params);
+    t.build(q, bucket_size);
     double sum = 0.0;
     for (auto l : t.leaves()) sum += t.cells()[l].b_max;
     return sum / static_cast<double>(t.leaves().size());
@@ -469,8 +480,8 @@ TEST(TreeDegenerate, GeometricSequenceDepthStaysBounded) {
       x.push_back(v);
     }
   auto p = points(x);
-  const tree::TreeParams params{4, 4, 0.7};
-  const auto t = build_and_check(p, params, {.spatial_splits = false});
+  const int bucket_size = 4;
+  const auto t = build_and_check(p, bucket_size, {.spatial_splits = false});
   std::printf("geometric sequences: N = %zu, depth %d\n", p.size(), t.depth());
   EXPECT_LE(t.depth(), 96 + std::ceil(log2_of(p.size())) + 1);
   // The ball query's fixed-size stack copes with this depth.

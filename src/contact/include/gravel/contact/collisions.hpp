@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "gravel/io/named_array.hpp"
 #include "gravel/parallel/communicator.hpp"
 #include "gravel/particles/particle_set.hpp"
+#include "gravel/tree/tree.hpp"
 
 namespace gravel::contact {
 
@@ -30,6 +32,11 @@ struct CollisionTally {
   double stored = 0.0;      // J, in the springs after this step
   Worst overlap;            // largest overlap / smaller radius this step
 };
+
+/// Sorts the local particles into the tree order of this step's force pass and returns that tree (tree
+/// gravity's, over the particles as they are now), or null when no force module keeps one. The force pass
+/// then builds no tree of its own: one tree build per step serves gravity and the contact search.
+using SortParticles = std::function<const tree::Tree*()>;
 
 class Collisions {
  public:
@@ -53,9 +60,11 @@ class Collisions {
   [[nodiscard]] virtual bool sync_due(const particles::ParticleSet& p, double dt,
                                       const parallel::Communicator& comm) = 0;
   /// Around a domain sync, which may move particles between ranks: before it, keeps what is keyed by
-  /// particle ids (contact histories); after it, rebuilds from them. Collective.
+  /// particle ids (contact histories); after it, rebuilds from them. Collective. A model that searches
+  /// space calls `sort` (if set) once, and searches the tree it returns when there is one.
   virtual void before_sync() = 0;
-  virtual void after_sync(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) = 0;
+  virtual void after_sync(particles::ParticleSet& p, double dt, const parallel::Communicator& comm,
+                          const SortParticles& sort) = 0;
   /// Collective: sets the accelerations (and spin rates) to the collision forces, overwriting them (zero
   /// without collisions); the other forces add theirs afterwards. dt: the step being taken, or 0 for the
   /// evaluation before the first step.
@@ -85,7 +94,8 @@ class NoCollisions final : public Collisions {
     return true;
   }
   void before_sync() override {}
-  void after_sync(particles::ParticleSet&, double, const parallel::Communicator&) override {}
+  void after_sync(particles::ParticleSet&, double, const parallel::Communicator&,
+                  const SortParticles&) override {}
   void set_forces(particles::ParticleSet& p, double, const parallel::Communicator&) override;
   void check(std::int64_t, double) const override {}
   [[nodiscard]] CollisionTally tally() const override { return {}; }

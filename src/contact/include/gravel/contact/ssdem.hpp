@@ -97,8 +97,9 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
     return rebuild_due(p, dt, comm);
   }
   void before_sync() override { carried_ = histories(); }
-  void after_sync(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override {
-    rebuild(p, dt, std::move(carried_), comm);
+  void after_sync(particles::ParticleSet& p, double dt, const parallel::Communicator& comm,
+                  const SortParticles& sort) override {
+    rebuild(p, dt, std::move(carried_), comm, sort ? sort() : nullptr);
   }
   void set_forces(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override {
     predict(p, dt);         // from a_n, before evaluate overwrites it
@@ -122,11 +123,13 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
 
   /// The contact histories, by ids, to carry through a migration (then passed to rebuild).
   [[nodiscard]] std::vector<Entry> histories() const;
-  /// Collective: rebuilds the list after the particles were migrated. Reorders the local particles into
-  /// the order of a spatial tree, imports ghosts, finds the candidate pairs, and routes `histories` (from
-  /// any rank) to the rank that now holds each pair's first particle. dt: the coming step.
+  /// Collective: rebuilds the list after the particles were migrated. Searches a spatial tree over the
+  /// local particles — `sorted` if given (built over p as it is now, which is then already in its
+  /// order), else its own, which reorders them — imports ghosts, finds the candidate pairs, and routes
+  /// `histories` (from any rank) to the rank that now holds each pair's first particle. dt: the coming
+  /// step.
   void rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> histories,
-               const parallel::Communicator& comm);
+               const parallel::Communicator& comm, const tree::Tree* sorted = nullptr);
 
   /// Takes the predicted velocities and spins v + dt/2 a, w + dt/2 dw/dt of the local particles (PHYSICS.md
   /// §1: the velocities are v_{n+1/2}, the accelerations still a_n). Call before evaluate() overwrites

@@ -22,6 +22,11 @@ using Solver = std::variant<NoGravity, DirectSum, TreeGravity>;
 /// Short name for logs and `gravel check`: "none", "direct (spline softening)", ...
 [[nodiscard]] std::string describe(const Solver& solver);
 
+/// Sorts the local particles into the tree order of the solver's next force evaluation and returns that
+/// tree, if the solver keeps one (tree gravity, not replicated); else null and the particles stay put.
+/// Call between the drift and the force pass, which then builds no tree of its own.
+[[nodiscard]] const tree::Tree* sort_particles(Solver& solver, particles::ParticleSet& p);
+
 /// Whether the solver computes potentials (then particles need Field::potential).
 [[nodiscard]] inline bool has_potential(const Solver& solver) {
   return !std::holds_alternative<NoGravity>(solver);

@@ -56,7 +56,7 @@ struct LeafRef {
 };
 
 /// An accepted cell: centre of mass relative to the group's centre, mass, size b (b_max), and its kernel
-/// coefficients (tree::Tree::multipoles).
+/// coefficients (CellMoments::multipoles).
 struct CellRef {
   float x, y, z, mass, size;
   const float* g;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gravel/config/config.hpp"
+#include "gravel/gravity/cell_moments.hpp"
 #include "gravel/parallel/communicator.hpp"
 #include "gravel/particles/particle_set.hpp"
 #include "gravel/tree/tree.hpp"
@@ -16,8 +17,8 @@ namespace gravel::gravity {
 
 /// What the last force evaluation did and cost (this rank).
 struct TreeStats {
-  double build_seconds = 0.0;               // partition and reorder into tree order
-  double moments_seconds = 0.0;             // geometry and multipoles bottom-up
+  double build_seconds = 0.0;               // the tree: partition, reorder into tree order, geometry
+  double moments_seconds = 0.0;             // opening radii and multipoles bottom-up
   double walk_seconds = 0.0;                // interaction lists and kernels
   double exchange_seconds = 0.0;            // essential trees to and from the other ranks
   std::uint64_t bytes_sent = 0;             // essential-tree bytes sent to other ranks
@@ -49,20 +50,26 @@ class TreeGravity {
   void set_replicated(bool on) { replicated_ = on; }
   /// Whether add_accelerations reorders the local particles (into the order of tree()).
   [[nodiscard]] bool reorders_particles() const { return !replicated_; }
+  /// Not replicated: builds the tree of the next add_accelerations now, over `p` at its present
+  /// positions, reordering p into tree order; add_accelerations then uses it if p's rows have not
+  /// changed since (ParticleSet::rows_version), and the positions must not have either.
+  void prepare(particles::ParticleSet& p);
 
   [[nodiscard]] const config::GravityTree& params() const { return params_; }
   /// Groups of at most this many particles share one walk (default 64).
   void set_group_size(int n) { group_size_ = n; }
   [[nodiscard]] const TreeStats& stats() const { return stats_; }
   [[nodiscard]] const tree::Tree& tree() const { return tree_; }
+  [[nodiscard]] const CellMoments& moments() const { return moments_; }
 
  private:
   struct WalkTree;
+  [[nodiscard]] WalkTree local_walk_tree() const;
   /// Appends the kernels' float view of some sources (positions relative to their leaf's centre).
   void add_sources(std::span<const tree::Cell> cells, std::span<const Vec3> position,
                    std::span<const double> mass, std::span<const double> radius);
   void find_groups();
-  /// The tree over p (reordering p into its order), its sources and its groups.
+  /// The tree over p (reordering p into its order), its moments, sources and groups.
   void build_local_tree(particles::ParticleSet& p);
   /// Walk and kernels for every group of the local tree, over all the given trees.
   void evaluate(particles::ParticleSet& p, bool with_potential, std::span<const WalkTree> trees);
@@ -72,10 +79,13 @@ class TreeGravity {
   config::GravityTree params_;
   int group_size_ = 64;  // measured best of 16..128 for N = 1e5..1e6
   tree::Tree tree_;
+  CellMoments moments_;
   TreeStats stats_;
   std::vector<float> leaf_x_, leaf_y_, leaf_z_, mass_, radius_;
   std::vector<std::uint32_t> groups_;
   bool replicated_ = false;
+  bool prepared_ = false;  // tree_ was built by prepare() over the rows of version prepared_rows_
+  std::uint64_t prepared_rows_ = 0;
   particles::ParticleSet everyone_;  // replicated: every rank's particles, in tree order
 };
 

@@ -119,6 +119,10 @@ class ParticleSet {
   [[nodiscard]] static bool field_of(std::string_view name, Field& field);
 
  private:
+  /// Both permute overloads: the columns, then the row bookkeeping.
+  template <class Index>
+  void permute_rows(std::span<const Index> order);
+
   std::array<bool, static_cast<std::size_t>(Field::count_)> enabled_{};
   std::uint64_t rows_version_ = 0;
   std::uint64_t permutation_version_ = 0;

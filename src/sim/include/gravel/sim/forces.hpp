@@ -30,6 +30,12 @@ class Forces {
   /// Fields the force modules need on every particle.
   void require_fields(particles::ParticleSet& p) const;
 
+  /// Sorts the particles into the tree order of the next compute() and returns that tree, when gravity
+  /// keeps one (gravity::sort_particles); the collision model's after_sync may search it. Null otherwise.
+  [[nodiscard]] const tree::Tree* sort_particles(particles::ParticleSet& p) {
+    return gravity::sort_particles(gravity_, p);
+  }
+
   /// Collective: sets the accelerations (and spin rates) at the current positions. With `with_potential`,
   /// also the specific potential (for energy diagnostics and snapshots). dt: the step being taken (the
   /// contacts predict velocities from it), or 0 for the evaluation before the first step. After it the

@@ -1,4 +1,4 @@
-// tree: one node of the spatial tree (geometry and mass; the multipoles are stored beside it).
+// tree: one node of the spatial tree: its particles, bounds and mass (gravity keeps its multipoles).
 #pragma once
 
 #include <cstdint>
@@ -13,7 +13,6 @@ struct Cell {
   Vec3 com = Vec3::Zero();  // centre of mass [m]
   double mass = 0.0;        // [kg]
   double b_max = 0.0;       // largest distance of a particle from com (an upper bound for inner cells) [m]
-  double r_open = 0.0;      // opening radius for the tree's theta [m]
   double max_radius = 0.0;  // largest particle radius in the cell [m]
   std::uint32_t first = 0;  // particles [first, first + count) in tree order
   std::uint32_t count = 0;

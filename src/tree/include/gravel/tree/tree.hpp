@@ -1,5 +1,5 @@
-// tree: the spatial tree over one rank's particles — build, geometry, multipole moments, ball queries.
-// Knows positions, masses and radii; never forces, never MPI.
+// tree: the spatial tree over one rank's particles — build, geometry, ball queries. Knows positions,
+// masses and radii; never forces (gravity adds its opening radii and multipoles), never MPI.
 #pragma once
 
 #include <cstdint>
@@ -8,46 +8,37 @@
 
 #include "gravel/particles/particle_set.hpp"
 #include "gravel/tree/cell.hpp"
-#include "gravel/tree/multipoles.hpp"
 
 namespace gravel::tree {
-
-/// Set by the caller: tree gravity passes config::GravityTree's, whose defaults are the [gravity] keys'
-/// (config/keys.hpp); the tree has none of its own.
-struct TreeParams {
-  int bucket_size = 0;  // most particles in a leaf
-  int order = 0;        // multipole order 1..4 (1: monopole only)
-  double theta = 0.0;   // opening angle, for Cell::r_open
-};
 
 /// A binary spatial tree (pkdgrav-style k-d tree): each cell's tight bounding box is split at the midpoint
 /// of its longest side, down to leaves (buckets) of at most `bucket_size` particles. Particles are permuted
 /// into tree order, so every cell holds a contiguous range of them.
 class Tree {
  public:
-  /// Builds the tree over `p` and reorders `p` into tree order (all columns). Uses OpenMP threads.
-  /// After: cells()[0] is the root (if p is not empty); every cell's children follow it (depth first).
-  void build(particles::ParticleSet& p, const TreeParams& params);
+  /// Builds the tree over `p` with leaves of at most `bucket_size` particles (the caller's choice: tree
+  /// gravity's [gravity] bucket_size, the contacts' own) and reorders `p` into tree order (all columns,
+  /// recorded by ParticleSet::permute). Uses OpenMP threads. After: cells()[0] is the root (if p is not
+  /// empty); every cell's children follow it (depth first); every cell's geometry is filled in.
+  void build(particles::ParticleSet& p, int bucket_size);
 
   [[nodiscard]] const std::vector<Cell>& cells() const { return cells_; }
   [[nodiscard]] const Cell& root() const { return cells_.front(); }
   [[nodiscard]] bool empty() const { return cells_.empty(); }
   /// Indices of the leaf cells, in tree order of their particles.
   [[nodiscard]] const std::vector<std::uint32_t>& leaves() const { return leaves_; }
-  /// The kernel coefficients of cell c's multipoles (terms::n_gradient_coefficients floats, see
-  /// multipoles.hpp; to be used with the cell's mass and b_max).
-  [[nodiscard]] const float* multipoles(std::size_t c) const {
-    return &multipoles_[c * terms::n_gradient_coefficients];
-  }
-  [[nodiscard]] const TreeParams& params() const { return params_; }
+  /// Roots of the subtrees that were built in parallel, in depth-first order: disjoint, together they hold
+  /// every leaf, and every cell above them is an ancestor of one. A bottom-up pass can do them in
+  /// parallel, then the few cells above.
+  [[nodiscard]] const std::vector<std::uint32_t>& subtree_roots() const { return subtree_roots_; }
+  [[nodiscard]] int bucket_size() const { return bucket_size_; }
   [[nodiscard]] int depth() const { return depth_; }
   /// For the tree order: the particle now at index i was at index original_index()[i] before build().
   [[nodiscard]] const std::vector<std::uint32_t>& original_index() const { return original_index_; }
-  /// Bytes held by the tree (cells, multipoles, index), for memory reports.
+  /// Bytes held by the tree (cells, index), for memory reports.
   [[nodiscard]] std::size_t bytes() const;
-  /// Wall time of the last build(): partition + reorder, and geometry + multipoles.
+  /// Wall time of the last build(): partition, reorder and geometry.
   [[nodiscard]] double build_seconds() const { return build_seconds_; }
-  [[nodiscard]] double moments_seconds() const { return moments_seconds_; }
 
   /// Calls visit(j) for every particle j with |x_j - centre| <= radius (positions as at build time, in
   /// tree order). Visits whole cells whose box lies inside the ball without testing each particle.
@@ -56,22 +47,16 @@ class Tree {
                        Visit&& visit) const;
 
  private:
-  struct Summarised {
-    std::int32_t cell = -1;
-    RawMoments moments{};
-  };
-  /// Fills geometry, r_open and multipoles of cell c and its subtree (post-order), except for subtrees
-  /// already in `done`; returns c's raw moments about its centre of mass.
-  RawMoments summarise(const particles::ParticleSet& p, std::int32_t c, std::span<const Summarised> done);
+  /// Fills the geometry of cell c and its subtree (post-order), stopping at the cells in `done`.
+  void summarise(const particles::ParticleSet& p, std::uint32_t c, std::span<const std::uint32_t> done);
 
-  TreeParams params_;
+  int bucket_size_ = 0;
   std::vector<Cell> cells_;
   std::vector<std::uint32_t> leaves_;
-  std::vector<float> multipoles_;
+  std::vector<std::uint32_t> subtree_roots_;
   std::vector<std::uint32_t> original_index_;
   int depth_ = 0;
   double build_seconds_ = 0.0;
-  double moments_seconds_ = 0.0;
 };
 
 template <class Visit>

@@ -1,4 +1,4 @@
-// tree: Cartesian multipole moments of a cell and the field they produce (orders 1..4, PHYSICS.md §4).
+// gravity: Cartesian multipole moments of a cell and the field they produce (orders 1..4, PHYSICS.md §4).
 //
 // About the cell's centre of mass (so the dipole vanishes), the potential at x (field point minus centre of
 // mass, r = |x|) is
@@ -18,9 +18,9 @@
 
 #include <array>
 
-#include "gravel/tree/multipole_terms.hpp"
+#include "gravel/gravity/multipole_terms.hpp"
 
-namespace gravel::tree {
+namespace gravel::gravity {
 
 /// Raw moments sum m s^a s^b s^c of degrees 2..4 (monomial order of terms::monomials_n), in double.
 using RawMoments = std::array<double, terms::n_coefficients>;
@@ -40,4 +40,4 @@ void kernel_coefficients(const RawMoments& moments, int order, double mass, doub
 void evaluate_reference(const float* coefficients, double mass, double b, int order, const double x[3],
                         double a[3], double& phi);
 
-}  // namespace gravel::tree
+}  // namespace gravel::gravity

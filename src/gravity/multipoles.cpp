@@ -1,9 +1,9 @@
-#include "gravel/tree/multipoles.hpp"
+#include "gravel/gravity/multipoles.hpp"
 
 #include <cmath>
 #include <vector>
 
-namespace gravel::tree {
+namespace gravel::gravity {
 namespace {
 
 double factorial(int n) {
@@ -172,4 +172,4 @@ void evaluate_reference(const float* coefficients, double mass, double b, int or
   phi = -mass / r * p;
 }
 
-}  // namespace gravel::tree
+}  // namespace gravel::gravity

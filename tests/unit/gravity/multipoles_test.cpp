@@ -1,4 +1,4 @@
-// tree: a cell's multipole expansion (orders 1..4) against the exact direct sum of its particles.
+// gravity: a cell's multipole expansion (orders 1..4) against the exact direct sum of its particles.
 //  - The truncation error falls with the order and with distance like (b/r)^(order+1).
 //  - It stays within the analytic bound for positive masses within b of the centre of mass: with
 //    rho = b/r, |a - a_p| <= (M/r^2) sum_{n>p} (n+1) rho^n and |phi - phi_p| <= (M/r) sum_{n>p} rho^n
@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "gravel/core/rng.hpp"
+#include "gravel/gravity/cell_moments.hpp"
+#include "gravel/gravity/multipoles.hpp"
 #include "gravel/ic/clumpy.hpp"
 #include "gravel/tree/tree.hpp"
 #include "test_scenes.hpp"
@@ -58,12 +60,36 @@ FieldAt exact_field(const particles::ParticleSet& p, std::uint32_t first, std::u
   return {Vec3(double(a[0]), double(a[1]), double(a[2])), double(phi)};
 }
 
+/// A clumpy cloud of unit mass in a ball of 100 m.
+particles::ParticleSet clumpy(std::int64_t n, std::int64_t n_clumps, std::uint64_t seed) {
+  ic::ClumpyCloud c;
+  c.n = n;
+  c.total_mass = 1.0;
+  c.radius = 100.0;
+  c.n_clumps = n_clumps;
+  return ic::clumpy_cloud(c, seed, ic::whole(static_cast<std::uint64_t>(n)));
+}
+
+/// A tree with the multipoles tree gravity gives its cells.
+struct MomentTree {
+  tree::Tree tree;
+  gravity::CellMoments moments;
+  int order = 0;
+  void build(particles::ParticleSet& p, int bucket_size, int multipole_order) {
+    order = multipole_order;
+    tree.build(p, bucket_size);
+    moments.compute(tree, p, order, 0.7);
+  }
+  [[nodiscard]] const std::vector<tree::Cell>& cells() const { return tree.cells(); }
+  [[nodiscard]] const tree::Cell& root() const { return tree.root(); }
+};
+
 /// The expansion of cell c at x.
-FieldAt expansion(const tree::Tree& t, std::size_t c, const Vec3& x) {
+FieldAt expansion(const MomentTree& t, std::size_t c, const Vec3& x) {
   const tree::Cell& cell = t.cells()[c];
   const Vec3 s = x - cell.com;
   double a[3], phi;
-  tree::evaluate_reference(t.multipoles(c), cell.mass, cell.b_max, t.params().order, s.data(), a, phi);
+  gravity::evaluate_reference(t.moments.multipoles(c), cell.mass, cell.b_max, t.order, s.data(), a, phi);
   return {Vec3(a[0], a[1], a[2]), phi};
 }
 
@@ -103,8 +129,8 @@ TEST(Multipoles, ErrorFallsWithOrderLikeRhoToTheOrderPlusOne) {
   std::vector<double> previous_error;
   for (int order = 1; order <= 4; ++order) {
     auto p = lopsided_cluster(400, 3);
-    tree::Tree t;
-    t.build(p, tree::TreeParams{16, order, 0.7});  // an inner root: its moments come from shifted children
+    MomentTree t;
+    t.build(p, 16, order);  // an inner root: its moments come from shifted children
     const tree::Cell& root = t.root();
     Rng rng(77);
     std::vector<Vec3> directions(200);
@@ -147,9 +173,9 @@ TEST(Multipoles, ErrorFallsWithOrderLikeRhoToTheOrderPlusOne) {
 TEST(Multipoles, ShiftedMomentsEqualDirectMoments) {
   for (int order = 2; order <= 4; ++order) {
     auto p1 = lopsided_cluster(300, 9), p2 = p1;
-    tree::Tree leaf, inner;
-    leaf.build(p1, tree::TreeParams{1000, order, 0.7});
-    inner.build(p2, tree::TreeParams{4, order, 0.7});
+    MomentTree leaf, inner;
+    leaf.build(p1, 1000, order);
+    inner.build(p2, 4, order);
     ASSERT_TRUE(leaf.root().is_leaf());
     ASSERT_FALSE(inner.root().is_leaf());
     // b_max of an inner cell is only an upper bound: compare fields, not coefficients.
@@ -169,17 +195,12 @@ TEST(Multipoles, ShiftedMomentsEqualDirectMoments) {
 
 // Every cell of a clumpy tree, at several distances down to 1.25 b_max, within the analytic bound.
 TEST(Multipoles, EveryCellWithinTheAnalyticBound) {
-  ic::ClumpyCloud c;
-  c.n = 6000;
-  c.total_mass = 1.0;
-  c.radius = 100.0;
-  c.n_clumps = 12;
-  auto p = ic::clumpy_cloud(c, 17, ic::whole(6000));
+  auto p = clumpy(6000, 12, 17);
   Rng mass_rng(3);
   for (auto& m : p.mass) m *= 0.1 + mass_rng.uniform();  // unequal masses
   for (int order = 1; order <= 4; ++order) {
-    tree::Tree t;
-    t.build(p, tree::TreeParams{8, order, 0.7});
+    MomentTree t;
+    t.build(p, 8, order);
     Rng rng(order);
     double worst_force = 0.0, worst_potential = 0.0;  // error / bound
     int checked = 0;
@@ -215,11 +236,33 @@ TEST(Multipoles, PointCellIsAPointMass) {
     p.mass[i] = 1.0 + i;
     p.position[i] = Vec3(1, 2, 3);
   }
-  tree::Tree t;
-  t.build(p, tree::TreeParams{8, 4, 0.7});
+  MomentTree t;
+  t.build(p, 8, 4);
   const Vec3 x(4, 6, 3);  // 5 away
   const FieldAt f = expansion(t, 0, x);
   const double M = 40 * 41 / 2.0;
   EXPECT_NEAR((f.a - Vec3(-3, -4, 0) * M / 125.0).norm(), 0.0, 1e-12 * M);
   EXPECT_NEAR(f.phi, -M / 5.0, 1e-12 * M);
+}
+
+// Every cell's opening radius is pkdgrav's max(b_max, 2 b_max / (sqrt(3) theta)), written out here; from
+// theta = 2/sqrt(3) on it is b_max itself. 20,000 particles: the tree's parallel subtrees and the cells
+// above them both get theirs.
+TEST(CellMoments, OpeningRadiusOfEveryCell) {
+  auto p = clumpy(20000, 20, 5);
+  tree::Tree t;
+  t.build(p, 8);
+  ASSERT_GT(t.subtree_roots().size(), 1u);
+  for (double theta : {0.5, 0.7, 1.2}) {
+    gravity::CellMoments m;
+    m.compute(t, p, 4, theta);
+    int wrong = 0;
+    for (std::size_t k = 0; k < t.cells().size(); ++k) {
+      const double b = t.cells()[k].b_max;
+      const double expected = std::max(b, 2.0 * b / (std::sqrt(3.0) * theta));
+      if (!(std::abs(m.r_open(k) - expected) <= 1e-14 * expected)) ++wrong;
+      if (theta > 2.0 / std::sqrt(3.0) && m.r_open(k) != b) ++wrong;
+    }
+    EXPECT_EQ(wrong, 0) << "theta " << theta << ": cells with a wrong opening radius";
+  }
 }
