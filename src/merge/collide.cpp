@@ -1,0 +1,208 @@
+// merge::drift_and_collide — an event queue over one drift. Every body moves as x(s) = x0 + v s for s in
+// [0, dt]; a collision at s = t changes the velocities of its bodies and moves their x0 back along the new
+// velocity (x0 = x(t) - t v, pkdgrav's "back-drift"), so that one rule still gives every body's path.
+#include "gravel/merge/collide.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gravel/core/error.hpp"
+#include "gravel/core/strings.hpp"
+#include "sphere_grid.hpp"
+
+namespace gravel::merge {
+namespace {
+
+using particles::Field;
+using particles::ParticleSet;
+
+struct Event {
+  double time;
+  std::uint64_t id_lo, id_hi;  // the order of simultaneous events: by ids, never by rows
+  std::uint32_t i, j;
+  std::uint32_t version_i, version_j;  // the bodies' versions when the event was predicted
+
+  bool operator>(const Event& o) const {
+    if (time != o.time) return time > o.time;
+    if (id_lo != o.id_lo) return id_lo > o.id_lo;
+    return id_hi > o.id_hi;
+  }
+};
+
+class Drift {
+ public:
+  Drift(ParticleSet& p, double dt, const CollideParams& params)
+      : p_(p),
+        dt_(dt),
+        params_(params),
+        version_(p.size(), 0),
+        bounces_(p.size(), 0),
+        last_partner_(p.size(), kNone),
+        alive_(p.size(), 1),
+        grid_(p.size(), base_cell(p, dt), lowest_corner(p)) {}
+
+  CollideReport run() {
+    const auto n = static_cast<std::uint32_t>(p_.size());
+    for (std::uint32_t i = 0; i < n; ++i) insert(i, 0.0);
+    for (std::uint32_t i = 0; i < n; ++i) predict(i, 0.0, /*initial=*/true);
+    while (!queue_.empty()) {
+      const Event e = queue_.top();
+      queue_.pop();
+      if (!alive_[e.i] || !alive_[e.j] || version_[e.i] != e.version_i || version_[e.j] != e.version_j)
+        continue;  // one of the bodies has collided since the event was predicted
+      resolve(e);
+    }
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (alive_[i]) p_.position[i] += dt_ * p_.velocity[i];
+    std::vector<std::size_t> keep;
+    keep.reserve(p_.size());
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (alive_[i]) keep.push_back(i);
+    if (keep.size() != p_.size()) p_.permute(std::span<const std::size_t>(keep));
+    return std::move(report_);
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+
+  /// Body i's swept ball over [from, dt]: every point of its path in that interval is inside.
+  void insert(std::uint32_t i, double from) {
+    const double half = 0.5 * (dt_ - from);
+    const Vec3 centre = p_.position[i] + (from + half) * p_.velocity[i];
+    grid_.insert(i, centre, p_.radius[i] + half * p_.velocity[i].norm());
+  }
+
+  /// Events of body i with every body whose path may meet i's after time `from`.
+  void predict(std::uint32_t i, double from, bool initial) {
+    const double half = 0.5 * (dt_ - from);
+    const Vec3 centre = p_.position[i] + (from + half) * p_.velocity[i];
+    const double reach = p_.radius[i] + half * p_.velocity[i].norm();
+    candidates_.clear();
+    grid_.for_each_candidate(centre, reach, [&](std::uint32_t j) {
+      if (j != i) candidates_.push_back(j);
+    });
+    std::sort(candidates_.begin(), candidates_.end());
+    candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+    for (const std::uint32_t j : candidates_) {
+      if (initial && j < i) continue;  // the first pass lists each pair once
+      if (last_partner_[i] == j && last_partner_[j] == i) continue;  // round-off "ghost" collisions
+      const Vec3 r = (p_.position[j] + from * p_.velocity[j]) - (p_.position[i] + from * p_.velocity[i]);
+      const Vec3 v = p_.velocity[j] - p_.velocity[i];
+      const double contact = p_.radius[i] + p_.radius[j];
+      // Spheres that overlap when the drift begins (or after a merge at its start) are merged at once
+      // under the merge policy; the error policy throws for those given at the start.
+      const bool overlapping = from == 0.0 && r.squaredNorm() < contact * contact;
+      if (overlapping && initial) overlap_at_start(i, j);
+      const bool merge_now = overlapping && params_.overlap == OverlapPolicy::merge;
+      const double t = merge_now ? 0.0 : from + time_of_impact(r, v, contact);
+      if (!(t <= dt_)) continue;
+      const bool i_low = p_.id[i] < p_.id[j];
+      queue_.push({t, i_low ? p_.id[i] : p_.id[j], i_low ? p_.id[j] : p_.id[i], i, j, version_[i], version_[j]});
+    }
+  }
+
+  void overlap_at_start(std::uint32_t i, std::uint32_t j) const {
+    if (params_.overlap == OverlapPolicy::merge) return;  // merged by an event at t = 0
+    const double d = (p_.position[j] - p_.position[i]).norm();
+    throw PhysicsError("hard spheres: particles " + std::to_string(p_.id[i]) + " and " +
+                       std::to_string(p_.id[j]) + " overlap at the start of a step (distance " +
+                       format_sig(d) + " m, radii " + format_sig(p_.radius[i]) + " and " +
+                       format_sig(p_.radius[j]) +
+                       " m); set contacts.hard_sphere.overlap = \"merge\" or start from spheres apart.");
+  }
+
+  void resolve(const Event& e) {
+    const std::uint32_t lo = p_.id[e.i] < p_.id[e.j] ? e.i : e.j, hi = lo == e.i ? e.j : e.i;
+    const double t = e.time;
+    Body a = body_at(lo, t), b = body_at(hi, t);
+    const double energy_before = kinetic_energy(a) + kinetic_energy(b);
+    const bool overlapped = (b.position - a.position).norm() < a.radius + b.radius && t == 0.0;
+    Decision d = decide(a, b, params_.outcomes, params_.G);
+    if (overlapped && params_.overlap == OverlapPolicy::merge) d.outcome = Outcome::merge;
+    CollisionEvent out{t, p_.id[lo], p_.id[hi], a.mass, b.mass, d.speed, d.escape_speed, d.outcome, 0.0};
+    grid_.remove(lo);
+    grid_.remove(hi);
+    if (d.outcome == Outcome::merge) {
+      const Body m = merge_pair(a, b, params_.outcomes.density);
+      out.dissipated = energy_before - kinetic_energy(m);
+      if (p_.has(Field::color) && b.mass > a.mass) p_.color[lo] = p_.color[hi];
+      set_from(lo, m, t);
+      alive_[hi] = 0;
+      ++report_.merges;
+    } else {
+      bounce(a, b, params_.restitution);
+      out.dissipated = energy_before - kinetic_energy(a) - kinetic_energy(b);
+      set_from(lo, a, t);
+      set_from(hi, b, t);
+      last_partner_[lo] = hi, last_partner_[hi] = lo;
+      for (const std::uint32_t k : {lo, hi})
+        if (++bounces_[k] > params_.max_bounces_per_step)
+          throw PhysicsError("hard spheres: particle " + std::to_string(p_.id[k]) + " bounced more than " +
+                             std::to_string(params_.max_bounces_per_step) +
+                             " times in one step (contacts.hard_sphere.max_bounces_per_step); a clump is "
+                             "collapsing on itself: take a smaller run.dt or allow merging.");
+      insert(hi, t);
+      ++report_.bounces;
+    }
+    insert(lo, t);
+    report_.dissipated += out.dissipated;
+    report_.events.push_back(out);
+    predict(lo, t, false);
+    if (alive_[hi]) predict(hi, t, false);
+  }
+
+  /// Body k as it is at time t of the drift.
+  [[nodiscard]] Body body_at(std::uint32_t k, double t) const {
+    Body b = body_of(p_, k);
+    b.position += t * b.velocity;
+    return b;
+  }
+
+  /// Body k becomes `b` (at time t), with its start moved back along its new velocity.
+  void set_from(std::uint32_t k, Body b, double t) {
+    b.position -= t * b.velocity;
+    set_body(p_, k, b);
+    ++version_[k];
+    last_partner_[k] = kNone;
+  }
+
+  static double base_cell(const ParticleSet& p, double dt) {
+    std::vector<double> reach(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) reach[i] = p.radius[i] + 0.5 * dt * p.velocity[i].norm();
+    if (reach.empty()) return 1.0;
+    const auto mid = reach.begin() + static_cast<std::ptrdiff_t>(reach.size() / 2);
+    std::nth_element(reach.begin(), mid, reach.end());
+    return *mid > 0.0 ? 2.0 * *mid : 1.0;
+  }
+  static Vec3 lowest_corner(const ParticleSet& p) {
+    Vec3 lo = p.empty() ? Vec3::Zero() : p.position[0];
+    for (const Vec3& x : p.position) lo = lo.cwiseMin(x);
+    return lo;
+  }
+
+  ParticleSet& p_;
+  double dt_;
+  const CollideParams& params_;
+  std::vector<std::uint32_t> version_;
+  std::vector<std::int64_t> bounces_;
+  std::vector<std::uint32_t> last_partner_;
+  std::vector<std::uint8_t> alive_;
+  detail::SphereGrid grid_;
+  std::vector<std::uint32_t> candidates_;
+  std::priority_queue<Event, std::vector<Event>, std::greater<>> queue_;
+  CollideReport report_;
+};
+
+}  // namespace
+
+CollideReport drift_and_collide(particles::ParticleSet& p, double dt, const CollideParams& params) {
+  p.require(Field::spin);
+  return Drift(p, dt, params).run();
+}
+
+}  // namespace gravel::merge

@@ -1,0 +1,54 @@
+// merge: one step's drift of hard spheres with its collisions (PHYSICS.md §3.1): every pair whose spheres
+// meet before the end of the drift is found, the collisions are resolved in time order, and after each one
+// the bodies it changed are searched again, so that chained and simultaneous collisions in one step are all
+// found. One rank's spheres; the order of events is by (time, ids), not by storage order.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gravel/merge/hard_sphere.hpp"
+#include "gravel/particles/particle_set.hpp"
+
+namespace gravel::merge {
+
+/// Spheres that already overlap when the drift begins (pkdgrav's iOverlapOption).
+enum class OverlapPolicy : std::uint8_t {
+  error,  // PhysicsError naming the pair
+  merge,  // merged at the start of the drift, whatever the outcome rule
+};
+
+struct CollideParams {
+  OutcomeRule outcomes;
+  Restitution restitution;
+  OverlapPolicy overlap = OverlapPolicy::error;
+  double G = 0.0;                      // for the escape speed and the spin check
+  std::int64_t max_bounces_per_step = 100;  // per body; more is an error (a clump collapsing on itself)
+};
+
+/// One collision, as merges.csv and the diagnostics report it.
+struct CollisionEvent {
+  double time = 0.0;  // into the drift [s]
+  std::uint64_t id_a = 0, id_b = 0;  // id_a < id_b; a merge keeps id_a
+  double mass_a = 0.0, mass_b = 0.0;
+  double speed = 0.0, escape_speed = 0.0;
+  Outcome outcome = Outcome::bounce;
+  double dissipated = 0.0;  // kinetic energy lost (translation and spin) [J]
+};
+
+struct CollideReport {
+  std::vector<CollisionEvent> events;  // in the order resolved (time, then ids)
+  std::size_t merges = 0, bounces = 0;
+  double dissipated = 0.0;  // J
+};
+
+/// Drifts `p` by dt (x += dt v) with its collisions: each pair that touches within the drift, approaching,
+/// is moved to contact, bounced or merged, and drifted on from there with its new velocities. A merged
+/// body keeps the lower id and that particle's other columns (a merge's product takes the heavier part's
+/// colour); the absorbed particle is erased. Spins must be allocated. Mass, momentum and angular momentum
+/// (orbit + spin about any point) are kept to round-off. Throws PhysicsError for an overlap at the start
+/// (policy error) or a body that bounces more than max_bounces_per_step times.
+CollideReport drift_and_collide(particles::ParticleSet& p, double dt, const CollideParams& params);
+
+}  // namespace gravel::merge
