@@ -51,7 +51,7 @@ endif()
 
 # ---- modules: one library per layer, each linked only to the layers below it ----------------------------
 # Order (docs/architecture.md, "Module graph"): core, parallel, particles, config, ic, io, domain, tree,
-# gravity, integrate, dem, contact, merge, handoff, analysis, sim, cli, bench, app. config holds the typed
+# gravity, merge, integrate, dem, contact, handoff, analysis, sim, cli, bench, app. config holds the typed
 # parameter structs of every module (plain data) so that it sits low; ic/ (generators) sits right above it.
 # gravel_module(name [INTERFACE] [DIR dir] [DEPENDS ...] [EXTRA ...]) creates gravel_<name> from
 # <dir>/*.cpp (dir: src/<name> unless given); INTERFACE makes a header-only module. The module's public
@@ -94,6 +94,9 @@ set_source_files_properties(src/io/handoff_plot_script.cpp PROPERTIES
 gravel_module(domain    DEPENDS gravel_particles gravel_parallel gravel_config gravel_core)
 gravel_module(tree      DEPENDS gravel_particles gravel_core OpenMP::OpenMP_CXX)
 gravel_module(gravity   DEPENDS gravel_tree gravel_particles gravel_parallel gravel_config gravel_core)
+# merge: hard-sphere collisions (bounce, merge-or-bounce, a drift with its collisions) and the removal
+# of overlaps by merging (the handoff's spray); M, P and L are kept.
+gravel_module(merge     DEPENDS gravel_particles gravel_core)
 # integrate: the kicks and drifts (the fused kick-drift with its per-block watch).
 gravel_module(integrate DEPENDS gravel_particles OpenMP::OpenMP_CXX)
 # errno from sqrt is never read; without this flag GCC will not vectorise loops that call sqrt.
@@ -110,9 +113,10 @@ set_source_files_properties(src/gravity/tree_kernels_avx512.cpp PROPERTIES
 set_source_files_properties(src/gravity/tree_kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 # dem: the SSDEM contact law, header-only (pure kernel functions that contact/'s loops inline).
 gravel_module(dem       INTERFACE DEPENDS gravel_core)
-# contact: the SSDEM broad phase, pair loop and histories (the law itself is header-only in dem/).
-gravel_module(contact   DEPENDS gravel_dem gravel_tree gravel_domain gravel_integrate gravel_io gravel_particles
-                                gravel_parallel gravel_config gravel_core OpenMP::OpenMP_CXX)
+# contact: the collision models of a run: SSDEM (broad phase, pair loop, histories; the law itself is
+# header-only in dem/) and hard spheres (merge/'s colliding drift).
+gravel_module(contact   DEPENDS gravel_dem gravel_merge gravel_tree gravel_domain gravel_integrate gravel_io
+                                gravel_particles gravel_parallel gravel_config gravel_core OpenMP::OpenMP_CXX)
 target_compile_options(gravel_contact PRIVATE -fno-math-errno)
 # The pair kernel once per instruction set, chosen at run time like the gravity kernels. Its branches are
 # selects: -fno-trapping-math lets the compiler evaluate both sides (we never trap on FP exceptions); it
@@ -123,9 +127,6 @@ set_source_files_properties(src/contact/pair_kernel_avx512.cpp PROPERTIES
   COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mavx2;-mfma;-mprefer-vector-width=512;-fno-trapping-math;-Wno-maybe-uninitialized;-Wno-uninitialized;-mtune-ctrl=use_gather,use_gather_4parts,use_gather_2parts")
 set_source_files_properties(src/contact/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-fno-trapping-math")
 set_source_files_properties(src/contact/pair_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
-# merge: hard-sphere merging with mass, momentum and angular momentum conserved (handoff ejecta, and the
-# perfect-merging collision mode).
-gravel_module(merge     DEPENDS gravel_particles gravel_core)
 # handoff: SPH end state -> initial conditions. The only module that includes CGAL. The settled aggregate
 # (settle.cpp) runs our own SSDEM and tree gravity; its k-d trees are nanoflann's (point_kdtree.hpp).
 gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate gravel_merge gravel_io

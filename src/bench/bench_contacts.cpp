@@ -14,7 +14,6 @@
 #include "gravel/core/timer.hpp"
 #include "gravel/domain/balancer.hpp"
 #include "gravel/ic/dense_cluster.hpp"
-#include "gravel/integrate/kick_drift.hpp"
 #include "gravel/integrate/leapfrog.hpp"
 #include "gravel/sim/forces.hpp"
 
@@ -90,7 +89,7 @@ DenseClusterResult run_dense_cluster(const DenseClusterRun& run, const parallel:
       clock.reset();
     }
     ++step;
-    integrate::kick_drift(p, 0.5 * dt, dt, collisions.drift_watch(p));
+    collisions.kick_drift(p, dt, comm);
     sync_domain();
     forces.compute(p, comm, false, dt);
     integrate::kick(p, 0.5 * dt);

@@ -28,18 +28,43 @@ void read_walls(Section& s, Ssdem& c) {
   }
 }
 
+HardSphere read_hard_sphere(Section& h) {
+  constexpr const Table& H = keys::hard_sphere;
+  HardSphere c;
+  const std::string outcomes = h.choice(H["outcomes"]);
+  c.merge = outcomes != "bounce";
+  c.bounce = outcomes != "merge";
+  c.merge_limit = h.number(H["merge_limit"]);
+  c.eps_n = h.number(H["eps_n"]);
+  c.eps_t = h.number(H["eps_t"]);
+  c.spin_check = h.boolean(H["spin_check"]);
+  c.merge_density = h.optional_quantity(H["merge_density"]);
+  c.max_bounces_per_step = h.integer(H["max_bounces_per_step"]);
+  c.merge_overlaps = h.choice(H["overlap"]) == "merge";
+  h.reject_unknown_keys();
+  return c;
+}
+
 }  // namespace
 
 void read_contacts(Section& s, const Run& run, Contacts& contacts) {
   const std::string model = s.choice(keys::contacts["model"]);
   Section ssdem = s.sub(keys::ssdem);
+  Section hard = s.sub(keys::hard_sphere);
+  if (model != "ssdem" && ssdem.present())
+    s.fail("ssdem", "is given but contacts.model = \"" + model + "\" (set model = \"ssdem\")");
+  if (model != "hard_sphere" && hard.present())
+    s.fail("hard_sphere", "is given but contacts.model = \"" + model + "\" (set model = \"hard_sphere\")");
+  if (model != "ssdem" && run.dt_auto)
+    s.fail("model", "= \"" + model +
+                        "\" cannot choose run.dt = \"auto\" (the step is chosen from the SSDEM contact "
+                        "duration); give run.dt a time");
   if (model == "none") {
-    if (ssdem.present()) s.fail("ssdem", "is given but contacts.model = \"none\" (set model = \"ssdem\")");
-    if (run.dt_auto)
-      s.fail("model",
-             "= \"none\" cannot choose run.dt = \"auto\" (the step is chosen from the contact duration); "
-             "give run.dt a time");
     contacts = ContactsNone{};
+    return;
+  }
+  if (model == "hard_sphere") {
+    contacts = read_hard_sphere(hard);
     return;
   }
   Ssdem c;

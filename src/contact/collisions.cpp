@@ -3,6 +3,7 @@
 
 #include <variant>
 
+#include "gravel/contact/hard_sphere.hpp"
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/strings.hpp"
 
@@ -16,6 +17,8 @@ void NoCollisions::set_forces(particles::ParticleSet& p, double, const parallel:
 
 std::unique_ptr<Collisions> make_collisions(const config::Config& config, const particles::ParticleSet& p,
                                             const parallel::Communicator& comm) {
+  if (const auto* h = std::get_if<config::HardSphere>(&config.contacts))
+    return std::make_unique<HardSphere>(*h, config::gravitational_constant(config), comm);
   const auto* c = std::get_if<config::Ssdem>(&config.contacts);
   if (c == nullptr) return std::make_unique<NoCollisions>();
   auto ssdem = std::make_unique<Ssdem>(*c, spring_scales(*c, p, comm));
@@ -23,7 +26,25 @@ std::unique_ptr<Collisions> make_collisions(const config::Config& config, const 
   return ssdem;
 }
 
+std::string describe(const config::HardSphere& h) {
+  std::string out = "collisions: hard spheres, found within each drift; ";
+  if (h.merge && h.bounce) {
+    out += "merge at <= " +
+           (h.merge_limit >= 0 ? format_double(h.merge_limit) + " x the escape speed"
+                               : format_double(-h.merge_limit) + " m/s") +
+           (h.spin_check ? " unless spinning beyond breakup" : "") + ", else bounce";
+  } else {
+    out += h.merge ? "every collision merges" : "every collision bounces";
+  }
+  if (h.bounce) out += " (eps_n = " + format_double(h.eps_n) + ", eps_t = " + format_double(h.eps_t) + ")";
+  if (h.merge)
+    out += h.merge_density ? "; merged bodies of " + format_double(*h.merge_density) + " kg/m^3"
+                           : "; merged bodies keep the volume";
+  return out;
+}
+
 std::string describe(const config::Contacts& contacts) {
+  if (const auto* h = std::get_if<config::HardSphere>(&contacts)) return describe(*h);
   const auto* s = std::get_if<config::Ssdem>(&contacts);
   if (s == nullptr) return "collisions: none (the particles pass through each other)";
   std::string law =
@@ -45,6 +66,7 @@ std::string describe(const config::Contacts& contacts) {
 std::vector<particles::Field> fields_of(const config::Contacts& contacts) {
   if (std::holds_alternative<config::Ssdem>(contacts))
     return {particles::Field::spin, particles::Field::spin_rate};
+  if (std::holds_alternative<config::HardSphere>(contacts)) return {particles::Field::spin};
   return {};
 }
 

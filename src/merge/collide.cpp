@@ -70,6 +70,12 @@ class Drift {
  private:
   static constexpr std::uint32_t kNone = 0xffffffffu;
 
+  /// Closer than contact by more than round-off: two spheres moved to contact by time_of_impact touch to
+  /// about 1e-16 of their distance, and must not count as overlapping.
+  static bool overlap(const Vec3& r, double contact) {
+    return r.squaredNorm() < contact * contact * (1.0 - 1e-10);
+  }
+
   /// Body i's swept ball over [from, dt]: every point of its path in that interval is inside.
   void insert(std::uint32_t i, double from) {
     const double half = 0.5 * (dt_ - from);
@@ -89,20 +95,20 @@ class Drift {
     std::sort(candidates_.begin(), candidates_.end());
     candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
     for (const std::uint32_t j : candidates_) {
-      if (initial && j < i) continue;  // the first pass lists each pair once
+      if (initial && j < i) continue;                                // the first pass lists each pair once
       if (last_partner_[i] == j && last_partner_[j] == i) continue;  // round-off "ghost" collisions
       const Vec3 r = (p_.position[j] + from * p_.velocity[j]) - (p_.position[i] + from * p_.velocity[i]);
       const Vec3 v = p_.velocity[j] - p_.velocity[i];
       const double contact = p_.radius[i] + p_.radius[j];
-      // Spheres that overlap when the drift begins (or after a merge at its start) are merged at once
-      // under the merge policy; the error policy throws for those given at the start.
-      const bool overlapping = from == 0.0 && r.squaredNorm() < contact * contact;
+      // Spheres that overlap: given so at the start (an error, or merged under the merge policy), or a
+      // merge's product that has grown into a neighbour, which it takes in at once.
+      const bool overlapping = overlap(r, contact);
       if (overlapping && initial) overlap_at_start(i, j);
-      const bool merge_now = overlapping && params_.overlap == OverlapPolicy::merge;
-      const double t = merge_now ? 0.0 : from + time_of_impact(r, v, contact);
+      const double t = overlapping ? from : from + time_of_impact(r, v, contact);
       if (!(t <= dt_)) continue;
       const bool i_low = p_.id[i] < p_.id[j];
-      queue_.push({t, i_low ? p_.id[i] : p_.id[j], i_low ? p_.id[j] : p_.id[i], i, j, version_[i], version_[j]});
+      queue_.push(
+          {t, i_low ? p_.id[i] : p_.id[j], i_low ? p_.id[j] : p_.id[i], i, j, version_[i], version_[j]});
     }
   }
 
@@ -121,15 +127,20 @@ class Drift {
     const double t = e.time;
     Body a = body_at(lo, t), b = body_at(hi, t);
     const double energy_before = kinetic_energy(a) + kinetic_energy(b);
-    const bool overlapped = (b.position - a.position).norm() < a.radius + b.radius && t == 0.0;
+    // Overlapping spheres merge whatever the rule: a bounce needs a contact point, and an overlap here
+    // was either given at the start (merge policy) or made by a merge's growth.
+    const bool overlapped = overlap(b.position - a.position, a.radius + b.radius);
     Decision d = decide(a, b, params_.outcomes, params_.G);
-    if (overlapped && params_.overlap == OverlapPolicy::merge) d.outcome = Outcome::merge;
-    CollisionEvent out{t, p_.id[lo], p_.id[hi], a.mass, b.mass, d.speed, d.escape_speed, d.outcome, 0.0};
+    if (overlapped) d.outcome = Outcome::merge;
+    CollisionEvent out{t, p_.id[lo], p_.id[hi], a.mass, b.mass, d.speed, d.escape_speed, d.outcome};
+    out.overlapped = overlapped && d.outcome == Outcome::merge;
     grid_.remove(lo);
     grid_.remove(hi);
     if (d.outcome == Outcome::merge) {
       const Body m = merge_pair(a, b, params_.outcomes.density);
       out.dissipated = energy_before - kinetic_energy(m);
+      out.potential_change = potential_change(lo, hi, a, b, m, t);
+      report_.potential_change += out.potential_change;
       if (p_.has(Field::color) && b.mass > a.mass) p_.color[lo] = p_.color[hi];
       set_from(lo, m, t);
       alive_[hi] = 0;
@@ -154,6 +165,22 @@ class Drift {
     report_.events.push_back(out);
     predict(lo, t, false);
     if (alive_[hi]) predict(hi, t, false);
+  }
+
+  /// W after - W before of merging a and b (at time t) into m: the pair's own term goes, and every other
+  /// body's interaction with them changes. Newtonian, which is exact: no two hard spheres overlap, and the
+  /// spline softening (2h = R_i + R_j) is Newtonian beyond contact. O(N) per merge.
+  [[nodiscard]] double potential_change(std::uint32_t lo, std::uint32_t hi, const Body& a, const Body& b,
+                                        const Body& m, double t) const {
+    double others = 0.0;
+    for (std::uint32_t k = 0; k < p_.size(); ++k) {
+      if (!alive_[k] || k == lo || k == hi) continue;
+      const Vec3 x = p_.position[k] + t * p_.velocity[k];
+      others += p_.mass[k] * (m.mass / (x - m.position).norm() - a.mass / (x - a.position).norm() -
+                              b.mass / (x - b.position).norm());
+    }
+    const double pair = a.mass * b.mass / (b.position - a.position).norm();
+    return params_.G * (pair - others);
   }
 
   /// Body k as it is at time t of the drift.

@@ -1,6 +1,5 @@
 #include "gravel/sim/forces.hpp"
 
-#include "gravel/integrate/kick_drift.hpp"
 #include "gravel/integrate/leapfrog.hpp"
 
 namespace gravel::sim {
@@ -22,7 +21,7 @@ void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& co
 void kdk_step(particles::ParticleSet& p, Forces& forces, const parallel::Communicator& comm, double dt,
               bool with_potential) {
   contact::Collisions& collisions = forces.collisions();
-  integrate::kick_drift(p, 0.5 * dt, dt, collisions.drift_watch(p));
+  collisions.kick_drift(p, dt, comm);
   if (collisions.sync_due(p, dt, comm)) {
     collisions.before_sync();  // no domain to sync here
     collisions.after_sync(p, dt, comm, [&] { return forces.sort_particles(p); });

@@ -26,7 +26,8 @@ std::vector<fs::path> earlier_output(const std::string& dir) {
   if (!fs::is_directory(dir)) return found;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    if (std::regex_match(name, kSnapshotName) || name == "snapshots.xmf" || name == "diagnostics.csv")
+    if (std::regex_match(name, kSnapshotName) || name == "snapshots.xmf" || name == "diagnostics.csv" ||
+        name == "merges.csv")
       found.push_back(entry.path());
   }
   const fs::path checkpoints = fs::path(dir) / "checkpoints";
@@ -34,11 +35,8 @@ std::vector<fs::path> earlier_output(const std::string& dir) {
   return found;
 }
 
-}  // namespace
-
-void Output::drop_diagnostics_after(std::int64_t step) const {
-  // Rows written after `step` by an abandoned continuation: gone before the restart writes them again.
-  const std::string path = (fs::path(dir_) / "diagnostics.csv").string();
+/// Drops the rows of a CSV file (first column: the step) after `step`.
+void drop_rows_after(const std::string& path, std::int64_t step) {
   std::FILE* in = std::fopen(path.c_str(), "r");
   if (!in) return;
   std::string kept;
@@ -49,6 +47,14 @@ void Output::drop_diagnostics_after(std::int64_t step) const {
   }
   std::fclose(in);
   io::write_text_atomically(path, kept);
+}
+
+}  // namespace
+
+void Output::drop_diagnostics_after(std::int64_t step) const {
+  // Rows written after `step` by an abandoned continuation: gone before the restart writes them again.
+  for (const char* file : {"diagnostics.csv", "merges.csv"})
+    drop_rows_after((fs::path(dir_) / file).string(), step);
 }
 
 Output::Output(const config::Config& config, const parallel::Communicator& comm)
@@ -158,15 +164,31 @@ void Output::append_diagnostics(const DiagnosticsRow& r) {
   const bool header = !fs::exists(path);
   std::FILE* f = std::fopen(path.c_str(), "a");
   if (!f) return;  // diagnostics are a convenience: a full disk shows up at the next snapshot
-  if (header) std::fprintf(f, "%s\n", kDiagnosticsHeader);
+  if (header) {
+    std::fprintf(f, "%s", kDiagnosticsHeader);
+    for (const auto& c : r.counters) std::fprintf(f, ",%s", c.name.c_str());
+    std::fprintf(f, "\n");
+  }
   const auto& b = r.budget;
   const Vec3 L = analysis::angular_momentum_about_com(b);
   std::fprintf(
-      f,
-      "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6e,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6e,%.6e\n",
+      f, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6e,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6e,%.6e",
       static_cast<long long>(r.step), r.time, r.dt, b.kinetic, b.spin_kinetic, b.potential,
       r.dissipated_energy, b.total() + r.dissipated_energy, r.energy_error, b.momentum.x(), b.momentum.y(),
       b.momentum.z(), L.x(), L.y(), L.z(), r.angular_momentum_error, r.seconds_per_step);
+  for (const auto& c : r.counters) std::fprintf(f, ",%llu", static_cast<unsigned long long>(c.value));
+  std::fprintf(f, "\n");
+  std::fclose(f);
+}
+
+void Output::append_events(const contact::EventLog& log) {
+  if (!comm_.is_root() || log.rows.empty()) return;
+  const std::string path = (fs::path(dir_) / log.file).string();
+  const bool header = !fs::exists(path);
+  std::FILE* f = std::fopen(path.c_str(), "a");
+  if (!f) throw IoError(path + ": cannot append to it (" + std::strerror(errno) + ").");
+  if (header) std::fprintf(f, "%s\n", log.header.c_str());
+  for (const std::string& row : log.rows) std::fprintf(f, "%s\n", row.c_str());
   std::fclose(f);
 }
 

@@ -38,6 +38,8 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
                   static_cast<unsigned long long>(d.particles_max), d.rebalanced ? "  (rebalanced)" : "");
     text += domains;
   }
+  const std::vector<contact::Counter> counters = forces_.collisions().counters();
+  for (const auto& c : counters) text += "  " + c.name + " " + std::to_string(c.value);
   progress_.clear();
   log_.info(text);
 
@@ -50,6 +52,7 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
   row.energy_error = energy_error;
   row.angular_momentum_error = angular_error;
   row.seconds_per_step = seconds_per_step_;
+  row.counters = counters;
   output_.append_diagnostics(row);
 }
 

@@ -37,12 +37,6 @@ std::string describe_initial(const config::Initial& initial) {
 
 }  // namespace
 
-double gravitational_constant(const config::Config& config) {
-  if (const auto* g = std::get_if<config::GravityDirect>(&config.gravity)) return g->G;
-  if (const auto* g = std::get_if<config::GravityTree>(&config.gravity)) return g->G;
-  return constants::G;
-}
-
 std::vector<std::string> describe_modules(const config::Config& c) {
   std::vector<std::string> out;
   out.push_back("initial conditions: " + describe_initial(c.initial));

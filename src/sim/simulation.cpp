@@ -8,7 +8,6 @@
 
 #include "gravel/analysis/finite_check.hpp"
 #include "gravel/core/units.hpp"
-#include "gravel/integrate/kick_drift.hpp"
 #include "gravel/integrate/leapfrog.hpp"
 #include "gravel/sim/stop_signal.hpp"
 
@@ -56,14 +55,16 @@ void Simulation::step() {
     auto t = timers_.scope(phase);
     work();
   };
-  // Kick and drift in one pass, the collision model watching (the contacts predict and test margins).
-  timed("integrate",
-        [&] { integrate::kick_drift(particles_, 0.5 * dt, dt, collisions.drift_watch(particles_)); });
+  // Half kick and drift, as the collision model moves the particles (the contacts watch the one pass and
+  // predict; hard spheres collide within the drift).
+  timed("integrate", [&] { collisions.kick_drift(particles_, dt, comm_); });
   timed("domain", [&] { sync_domain(next.step, dt); });
   timed("forces", [&] { forces_.compute(particles_, comm_, potential_wanted(next), dt); });
   timed("integrate", [&] { integrate::kick(particles_, 0.5 * dt); });
+  const double start_time = clock_.time;
   clock_ = next;
   diagnose();
+  output_.append_events(collisions.take_events(clock_.step, start_time));
 }
 
 void Simulation::diagnose() {

@@ -69,7 +69,7 @@ particles::ParticleSet initial_particles(const config::Config& c, const parallel
     time = ss.time;
     return std::move(ss.particles);
   }
-  return ic::generate(c.initial, gravitational_constant(c), c.run.seed, comm);
+  return ic::generate(c.initial, config::gravitational_constant(c), c.run.seed, comm);
 }
 
 // Names of the baselines in the checkpoint's extensible state.

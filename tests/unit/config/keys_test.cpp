@@ -64,6 +64,7 @@ std::vector<Case> cases() {
        {{"n_out", "n_out = 10"}}},
       {&keys::handoff_remap, kBase + kHandoff + "[handoff.remap]\n", {}},
       {&keys::handoff_spray, kBase + kHandoff + "[handoff.spray]\n", {}},
+      {&keys::hard_sphere, kBase + "[contacts]\nmodel = \"hard_sphere\"\n[contacts.hard_sphere]\n", {}},
   };
   // [handoff] twice would be a TOML error: its case puts its keys first.
   c[12].prefix = kBase + "[handoff.aggregate]\nn_out = 10\n[handoff]\n";

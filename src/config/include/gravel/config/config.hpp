@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "gravel/config/keys.hpp"
+#include "gravel/core/constants.hpp"
 
 namespace gravel::config {
 
@@ -181,8 +182,21 @@ struct Ssdem {
   std::vector<FixedSphere> fixed;
 };
 
+/// Hard spheres (PHYSICS.md §3): collisions found within each drift, merged or bounced.
+struct HardSphere {
+  bool merge = keys::hard_sphere["outcomes"].text != "bounce";   // outcomes allow merging
+  bool bounce = keys::hard_sphere["outcomes"].text != "merge";   // outcomes allow bouncing
+  double merge_limit = keys::hard_sphere["merge_limit"].number;  // x v_esc; < 0: an absolute speed [m/s]
+  double eps_n = keys::hard_sphere["eps_n"].number;
+  double eps_t = keys::hard_sphere["eps_t"].number;
+  bool spin_check = keys::hard_sphere["spin_check"].flag;
+  std::optional<double> merge_density;  // kg/m^3; absent: the volume is kept
+  std::int64_t max_bounces_per_step = keys::hard_sphere["max_bounces_per_step"].integer;
+  bool merge_overlaps = keys::hard_sphere["overlap"].text == "merge";  // else an overlap is an error
+};
+
 struct ContactsNone {};
-using Contacts = std::variant<ContactsNone, Ssdem>;
+using Contacts = std::variant<ContactsNone, Ssdem, HardSphere>;
 
 /// [domain]: how the particles are shared out over MPI ranks (orthogonal recursive bisection by work).
 struct Domain {
@@ -280,5 +294,13 @@ struct Config {
   std::optional<Handoff> handoff;  // [handoff], if the file has one
   std::vector<ResolvedKey> resolved;
 };
+
+/// The G of the configured gravity, or the physical one without gravity (collisions' escape speeds and
+/// generators' orbits still need one).
+[[nodiscard]] inline double gravitational_constant(const Config& config) {
+  if (const auto* g = std::get_if<GravityDirect>(&config.gravity)) return g->G;
+  if (const auto* g = std::get_if<GravityTree>(&config.gravity)) return g->G;
+  return constants::G;
+}
 
 }  // namespace gravel::config

@@ -124,8 +124,34 @@ inline constexpr KeySpec gravity[] = {
 
 // ---- [contacts] -----------------------------------------------------------------------------------------
 inline constexpr KeySpec contacts[] = {
-    {.name = "model", .type = T::choice, .text = "none", .options = "none ssdem",
-     .doc = "none builds no contact module at all; ssdem: pkdgrav's soft-sphere DEM ([contacts.ssdem])"},
+    {.name = "model", .type = T::choice, .text = "none", .options = "none ssdem hard_sphere",
+     .doc = "none builds no contact module at all; ssdem: pkdgrav's soft-sphere DEM ([contacts.ssdem]); "
+            "hard_sphere: collisions found within the drift, merged or bounced ([contacts.hard_sphere])"},
+};
+inline constexpr KeySpec hard_sphere[] = {
+    {.name = "outcomes", .type = T::choice, .text = "merge_or_bounce", .options = "merge bounce merge_or_bounce",
+     .doc = "merge: every collision merges; bounce: every one bounces; merge_or_bounce: merge when slow "
+            "enough (and, with spin_check, not spinning beyond breakup), else bounce (pkdgrav iOutcomes)"},
+    {.name = "merge_limit", .number = 1.0,
+     .doc = "merge at a relative speed <= merge_limit x the mutual escape speed; a negative value is an "
+            "absolute speed in m/s (pkdgrav dMergeLimit)"},
+    {.name = "eps_n", .number = 0.8, .range = closed(0, 1), .doc = "normal coefficient of restitution of a "
+     "bounce (pkdgrav dEpsN)", .hint = "normal restitution"},
+    {.name = "eps_t", .number = 1.0, .range = closed(-1, 1),
+     .doc = "tangential coefficient of restitution of a bounce: 1 smooth, -1 perfectly rough (pkdgrav "
+            "dEpsT)",
+     .hint = "tangential restitution"},
+    {.name = "spin_check", .type = T::boolean, .flag = true,
+     .doc = "with merge_or_bounce: a merge whose product would spin faster than breakup (w^2 > G M / R^3) "
+            "bounces instead"},
+    {.name = "merge_density", .type = T::quantity, .dimension = u::density, .need = N::optional,
+     .range = above(0),
+     .doc = "bulk density of a merged body (pkdgrav dDensity); absent: the volume is kept"},
+    {.name = "max_bounces_per_step", .type = T::integer, .integer = 100, .range = at_least(1),
+     .doc = "a body bouncing more often in one step stops the run (a clump collapsing on itself)"},
+    {.name = "overlap", .type = T::choice, .text = "error", .options = "error merge",
+     .doc = "spheres that overlap at the start of a step: error stops the run naming them; merge merges "
+            "them (pkdgrav iOverlapOption)"},
 };
 inline constexpr KeySpec ssdem[] = {
     {.name = "k_n", .type = T::quantity, .dimension = u::stiffness, .need = N::derived, .range = above(0),
@@ -367,6 +393,9 @@ inline constexpr Table gravity{"gravity", detail::gravity, "Self-gravity of the 
 inline constexpr Table contacts{"contacts", detail::contacts, "Collisions between the particles."};
 inline constexpr Table ssdem{"contacts.ssdem", detail::ssdem,
                              "pkdgrav's soft-sphere DEM (PHYSICS.md section 2), with model = \"ssdem\"."};
+inline constexpr Table hard_sphere{
+    "contacts.hard_sphere", detail::hard_sphere,
+    "Hard spheres with perfect merging and bouncing (PHYSICS.md section 3), with model = \"hard_sphere\"."};
 inline constexpr Table walls{"contacts.ssdem.walls", detail::walls,
                              "Infinite plane walls (validation scenes), one table each.", "", true};
 inline constexpr Table fixed{"contacts.ssdem.fixed", detail::fixed,
@@ -414,6 +443,7 @@ inline constexpr Table all[] = {run,
                                 ssdem,
                                 walls,
                                 fixed,
+                                hard_sphere,
                                 output,
                                 checkpoint,
                                 diagnostics,

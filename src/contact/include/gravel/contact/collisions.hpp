@@ -33,6 +33,19 @@ struct CollisionTally {
   Worst overlap;            // largest overlap / smaller radius this step
 };
 
+/// A run total the model counts (hard spheres: merges, bounces).
+struct Counter {
+  std::string name;
+  std::uint64_t value = 0;
+};
+
+/// Rows of a CSV file the model keeps in the output directory (hard spheres: merges.csv).
+struct EventLog {
+  std::string file;    // "merges.csv"
+  std::string header;  // its first line
+  std::vector<std::string> rows;
+};
+
 /// Sorts the local particles into the tree order of this step's force pass and returns that tree (tree
 /// gravity's, over the particles as they are now), or null when no force module keeps one. The force pass
 /// then builds no tree of its own: one tree build per step serves gravity and the contact search.
@@ -51,9 +64,10 @@ class Collisions {
   /// One line for the log about the model at step dt (empty: nothing to say).
   [[nodiscard]] virtual std::string describe_step(double dt) const = 0;
 
-  /// What must see every particle right after the opening kick and drift (integrate::kick_drift), or
-  /// null: nothing, or not in this step.
-  [[nodiscard]] virtual integrate::DriftWatch* drift_watch(const particles::ParticleSet& p) = 0;
+  /// The opening half kick (dt/2) and the drift (dt) of a step, as this model moves the particles: the
+  /// one pass of integrate::kick_drift (the contacts watch it), or, for hard spheres, a drift with its
+  /// collisions found and resolved. Collective.
+  virtual void kick_drift(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) = 0;
   /// Collective, after the drift: whether the domain sync runs before this step's forces. Without
   /// collisions, every step; with contacts, when the pair list is rebuilt (only then do particles
   /// change rank: between rebuilds the ghosts and the list stay valid). dt: the step being taken.
@@ -73,6 +87,12 @@ class Collisions {
   virtual void check(std::int64_t step, double time) const = 0;
   [[nodiscard]] virtual CollisionTally tally() const = 0;
 
+  /// Run totals for the log line and extra columns of diagnostics.csv (none for most models).
+  [[nodiscard]] virtual std::vector<Counter> counters() const { return {}; }
+  /// This step's rows of the model's event file, taken (the next call returns the next step's); `step`
+  /// and `time` are the step's number and the time its drift began.
+  [[nodiscard]] virtual EventLog take_events(std::int64_t /*step*/, double /*time*/) { return {}; }
+
   /// The state a restart needs beyond the particles, as arrays of rows (this rank's). A run that wrote
   /// them goes on as its continuation will (contacts rebuild their list at the next step).
   [[nodiscard]] virtual std::vector<io::NamedArray> checkpoint_arrays() = 0;
@@ -89,7 +109,9 @@ class NoCollisions final : public Collisions {
     return dt;
   }
   [[nodiscard]] std::string describe_step(double) const override { return {}; }
-  [[nodiscard]] integrate::DriftWatch* drift_watch(const particles::ParticleSet&) override { return nullptr; }
+  void kick_drift(particles::ParticleSet& p, double dt, const parallel::Communicator&) override {
+    integrate::kick_drift(p, 0.5 * dt, dt, nullptr);
+  }
   [[nodiscard]] bool sync_due(const particles::ParticleSet&, double, const parallel::Communicator&) override {
     return true;
   }

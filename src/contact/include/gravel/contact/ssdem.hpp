@@ -89,9 +89,13 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
   [[nodiscard]] double choose_step(double dt, bool automatic, std::optional<double> checkpoint_dt,
                                    const std::string& file) const override;
   [[nodiscard]] std::string describe_step(double dt) const override;
+  /// integrate::kick_drift watched by drift_watch(p).
+  void kick_drift(particles::ParticleSet& p, double dt, const parallel::Communicator&) override {
+    integrate::kick_drift(p, 0.5 * dt, dt, drift_watch(p));
+  }
   /// This module, when the pair list holds exactly the local particles: the drift then also does what
-  /// predict(p, dt) and rebuild_due's test of the margins would (the same bits; they use it).
-  [[nodiscard]] integrate::DriftWatch* drift_watch(const particles::ParticleSet& p) override;
+  /// predict(p, dt) and rebuild_due's test of the margins would (the same bits; they use it). Else null.
+  [[nodiscard]] integrate::DriftWatch* drift_watch(const particles::ParticleSet& p);
   [[nodiscard]] bool sync_due(const particles::ParticleSet& p, double dt,
                               const parallel::Communicator& comm) override {
     return rebuild_due(p, dt, comm);

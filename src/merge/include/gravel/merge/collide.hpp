@@ -23,28 +23,34 @@ struct CollideParams {
   OutcomeRule outcomes;
   Restitution restitution;
   OverlapPolicy overlap = OverlapPolicy::error;
-  double G = 0.0;                      // for the escape speed and the spin check
+  double G = 0.0;                           // for the escape speed and the spin check
   std::int64_t max_bounces_per_step = 100;  // per body; more is an error (a clump collapsing on itself)
 };
 
 /// One collision, as merges.csv and the diagnostics report it.
 struct CollisionEvent {
-  double time = 0.0;  // into the drift [s]
+  double time = 0.0;                 // into the drift [s]
   std::uint64_t id_a = 0, id_b = 0;  // id_a < id_b; a merge keeps id_a
   double mass_a = 0.0, mass_b = 0.0;
   double speed = 0.0, escape_speed = 0.0;
   Outcome outcome = Outcome::bounce;
+  bool overlapped = false;  // a merge of overlapping spheres (given so, or grown into by a merge)
   double dissipated = 0.0;  // kinetic energy lost (translation and spin) [J]
+  /// A merge: how the particles' potential energy changed [J] (W after - W before, at the merge): the
+  /// pair's own term, which becomes the merged body's internal energy, and the other bodies' terms.
+  double potential_change = 0.0;
 };
 
 struct CollideReport {
   std::vector<CollisionEvent> events;  // in the order resolved (time, then ids)
   std::size_t merges = 0, bounces = 0;
-  double dissipated = 0.0;  // J
+  double dissipated = 0.0;        // kinetic energy lost [J]
+  double potential_change = 0.0;  // of the particles' potential energy by the merges [J]
 };
 
 /// Drifts `p` by dt (x += dt v) with its collisions: each pair that touches within the drift, approaching,
 /// is moved to contact, bounced or merged, and drifted on from there with its new velocities. A merged
+/// body that has grown into a neighbour takes it in at once (a merge, whatever the outcome rule). A merged
 /// body keeps the lower id and that particle's other columns (a merge's product takes the heavier part's
 /// colour); the absorbed particle is erased. Spins must be allocated. Mass, momentum and angular momentum
 /// (orbit + spin about any point) are kept to round-off. Throws PhysicsError for an overlap at the start

@@ -6,6 +6,7 @@
 
 #include "gravel/analysis/energy_budget.hpp"
 #include "gravel/config/config.hpp"
+#include "gravel/contact/collisions.hpp"
 #include "gravel/io/checkpoint_series.hpp"
 #include "gravel/io/xdmf.hpp"
 #include "gravel/sim/clock.hpp"
@@ -18,9 +19,10 @@ struct DiagnosticsRow {
   double time = 0.0, dt = 0.0;
   analysis::EnergyBudget budget;
   double dissipated_energy = 0.0;
-  double energy_error = 0.0;            // (E + dissipated - E0) / |E0|
-  double angular_momentum_error = 0.0;  // |L - L0| / reference
-  double seconds_per_step = 0.0;        // wall clock
+  double energy_error = 0.0;               // (E + dissipated - E0) / |E0|
+  double angular_momentum_error = 0.0;     // |L - L0| / reference
+  double seconds_per_step = 0.0;           // wall clock
+  std::vector<contact::Counter> counters;  // the collision model's run totals, as extra columns
 };
 
 class Output {
@@ -44,6 +46,9 @@ class Output {
 
   /// Rank 0 appends a row to diagnostics.csv (created with a header by the first row of a fresh run).
   void append_diagnostics(const DiagnosticsRow& row);
+  /// Appends the rows of a collision model's event file (merges.csv) in the output directory, with its
+  /// header when the file is new. Root rank; nothing for an empty log.
+  void append_events(const contact::EventLog& log);
 
   /// Whether a checkpoint is due by step count.
   [[nodiscard]] bool checkpoint_due_by_step(const Clock& c) const;

@@ -12,7 +12,4 @@ namespace gravel::sim {
 /// is not built, allocates nothing and costs nothing per step.
 [[nodiscard]] std::vector<std::string> describe_modules(const config::Config& config);
 
-/// The gravitational constant of the run (config::GravityDirect::G, or the SI value without gravity).
-[[nodiscard]] double gravitational_constant(const config::Config& config);
-
 }  // namespace gravel::sim

@@ -1,0 +1,68 @@
+// contact: hard spheres as a collision model of the run (PHYSICS.md §3) — the drift of each step finds
+// and resolves its collisions (merge::drift_and_collide); between collisions the spheres feel no contact
+// force, and the model keeps no state from one step to the next.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gravel/contact/collisions.hpp"
+#include "gravel/merge/collide.hpp"
+
+namespace gravel::contact {
+
+/// What the last step's collisions did.
+struct HardSphereCounts {
+  std::uint64_t merges = 0, bounces = 0;  // this step
+  double dissipated = 0.0;                // J, kinetic energy lost this step
+  double potential_change = 0.0;          // J, of the particles' potential energy by this step's merges
+};
+
+class HardSphere final : public Collisions {
+ public:
+  /// G: for the escape speed and the spin check. Runs on one rank (throws ConfigError on more).
+  HardSphere(const config::HardSphere& config, double G, const parallel::Communicator& comm);
+
+  [[nodiscard]] std::vector<particles::Field> fields() const override { return {particles::Field::spin}; }
+  [[nodiscard]] double choose_step(double dt, bool, std::optional<double>, const std::string&) const override {
+    return dt;
+  }
+  [[nodiscard]] std::string describe_step(double) const override { return {}; }
+  /// Half kick, then the drift with its collisions.
+  void kick_drift(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override;
+  [[nodiscard]] bool sync_due(const particles::ParticleSet&, double, const parallel::Communicator&) override {
+    return true;
+  }
+  void before_sync() override {}
+  void after_sync(particles::ParticleSet&, double, const parallel::Communicator&,
+                  const SortParticles&) override {}
+  /// No force between collisions: zero accelerations.
+  void set_forces(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override;
+  void check(std::int64_t, double) const override {}
+  /// What the particles' kinetic and potential energy lost in the step's collisions (the merged bodies'
+  /// internal energy and heat): the kinetic energy lost, less the potential energy gained.
+  [[nodiscard]] CollisionTally tally() const override {
+    return {counts_.dissipated - counts_.potential_change, 0.0, {}};
+  }
+  /// merges and bounces since the run began (restarts included).
+  [[nodiscard]] std::vector<Counter> counters() const override {
+    return {{"merges", merges_total_}, {"bounces", bounces_total_}};
+  }
+  /// The step's merges for merges.csv.
+  [[nodiscard]] EventLog take_events(std::int64_t step, double time) override;
+  /// The run totals of merges and bounces.
+  [[nodiscard]] std::vector<io::NamedArray> checkpoint_arrays() override;
+  void restore(const std::vector<io::NamedArray>& extras, const std::string& path) override;
+
+  [[nodiscard]] const HardSphereCounts& counts() const { return counts_; }
+  /// The collisions of the last step, in the order resolved.
+  [[nodiscard]] const std::vector<merge::CollisionEvent>& events() const { return events_; }
+
+ private:
+  merge::CollideParams params_;
+  HardSphereCounts counts_;
+  std::uint64_t merges_total_ = 0, bounces_total_ = 0;
+  std::vector<merge::CollisionEvent> events_;
+};
+
+}  // namespace gravel::contact

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Hard spheres from the command line (PHYSICS.md §3): a cold cloud of 2000 spheres collapsing under tree
+# gravity with merge-or-bounce. gravel check names the model; the mass is kept through the merges;
+# merges.csv lists one row per merge, its absorbed ids gone from the last snapshot; a restart from a step
+# with merges behind and ahead continues bit-identically, merges.csv included; more than one rank and a
+# misplaced section are refused in one sentence.
+GRAVEL=$1
+source "$(dirname "$0")/lib.sh"
+
+cat > run.toml <<'TOML'
+[run]
+name = "hard"
+n_steps = 240
+dt = "20 s"
+[initial]
+kind = "sphere_cloud"
+n = 2000
+radius = "20 m"
+density = "2500 kg/m^3"
+packing_fraction = 0.05
+[gravity]
+solver = "tree"
+[contacts]
+model = "hard_sphere"
+[contacts.hard_sphere]
+outcomes = "merge_or_bounce"
+eps_n = 0.5
+[output]
+snapshot_every = 120
+[checkpoint]
+every = 120
+[diagnostics]
+every = 20
+progress = "off"
+TOML
+
+"$GRAVEL" check run.toml > check.txt
+grep -q "collisions: hard spheres, found within each drift; merge at <= 1.0 x the escape speed" check.txt ||
+  fail "gravel check does not name the hard-sphere model: $(grep collisions check.txt)"
+
+"$GRAVEL" run run.toml --set output.dir=\"full\" > full.log
+"$GRAVEL" run run.toml --set output.dir=\"split\" --set run.n_steps=120 > first.log
+"$GRAVEL" run run.toml --set output.dir=\"split\" --restart latest > second.log
+"$GRAVEL" compare full/snapshot_000000240.h5 split/snapshot_000000240.h5 --tolerance 0 > compare.txt ||
+  fail "the restart is not bit-identical: $(tail -1 compare.txt)"
+cmp -s full/merges.csv split/merges.csv || fail "merges.csv differs after the restart"
+echo "ok   restart at step 120: $(tail -1 compare.txt); merges.csv the same"
+
+if ! report=$("$PY" - full <<'PY'
+import csv, sys, h5py
+d = sys.argv[1]
+with h5py.File(d + "/snapshot_000000000.h5") as f0, h5py.File(d + "/snapshot_000000240.h5") as f1:
+    m0, m1 = f0["mass"][:].sum(), f1["mass"][:].sum()
+    n0, n1 = len(f0["id"]), len(f1["id"])
+    ids = set(int(i) for i in f1["id"][:])
+rows = list(csv.DictReader(open(d + "/merges.csv")))
+errors = []
+if abs(m1 - m0) > 1e-14 * m0: errors.append(f"mass {m0} -> {m1}")
+if n0 - n1 != len(rows): errors.append(f"{n0} -> {n1} particles but {len(rows)} merges listed")
+if len(rows) < 10: errors.append(f"only {len(rows)} merges: the scene does not test merging")
+gone = [r["absorbed_id"] for r in rows if int(r["absorbed_id"]) in ids]
+if gone: errors.append(f"absorbed ids still present: {gone[:5]}")
+if errors: print("; ".join(errors)); sys.exit(1)
+print(f"{n0} -> {n1} particles, {len(rows)} merges, mass kept to {abs(m1 - m0) / m0:.1e}")
+PY
+); then fail "$report"; else echo "ok   $report"; fi
+
+# Under mpirun, gravel's one sentence is followed by mpirun's own notice of the failed job.
+status=0
+"${MPIRUN[@]}" -np 2 "$GRAVEL" run run.toml --set output.dir=\"two\" > two.out 2> two.err || status=$?
+if [ "$status" -eq 0 ] || [ "$(grep -c '^error:' two.err)" -ne 1 ] || ! grep -q "runs on one MPI rank" two.err; then
+  fail "2 ranks: expected one error naming the one-rank limit, got status $status:"; cat two.err >&2
+elif [ -e two/snapshot_000000000.h5 ]; then
+  fail "2 ranks: a snapshot was written before the error"
+else
+  echo "ok   ranks: $(grep '^error:' two.err)"
+fi
+expect_error section "contacts.hard_sphere is given but contacts.model = \"ssdem\"" \
+  "$GRAVEL" check run.toml --set contacts.model=\"ssdem\"
+finish
