@@ -34,6 +34,8 @@ void HardSphere::kick_drift(particles::ParticleSet& p, double dt, const parallel
 
 void HardSphere::set_forces(particles::ParticleSet& p, double, const parallel::Communicator&) {
   for (auto& a : p.acceleration) a.setZero();
+  if (p.has(particles::Field::spin_rate))
+    for (auto& w : p.spin_rate) w.setZero();
 }
 
 EventLog HardSphere::take_events(std::int64_t step, double time) {
@@ -60,7 +62,7 @@ constexpr const char* kTotals = "hard_sphere_totals";  // merges, bounces
 }  // namespace
 
 std::vector<io::NamedArray> HardSphere::checkpoint_arrays() {
-  // One row, on the root rank only, so that the file holds the run's totals once.
+  // One row: hard spheres run on one rank.
   return {io::NamedArray{kTotals, "", 2, std::vector<std::uint64_t>{merges_total_, bounces_total_}}};
 }
 

@@ -1,6 +1,6 @@
 // contact: hard spheres as a collision model of the run (PHYSICS.md §3) — the drift of each step finds
 // and resolves its collisions (merge::drift_and_collide); between collisions the spheres feel no contact
-// force, and the model keeps no state from one step to the next.
+// force. Nothing but the run's counts of merges and bounces lasts from one step to the next.
 #pragma once
 
 #include <cstdint>
@@ -24,7 +24,8 @@ class HardSphere final : public Collisions {
   HardSphere(const config::HardSphere& config, double G, const parallel::Communicator& comm);
 
   [[nodiscard]] std::vector<particles::Field> fields() const override { return {particles::Field::spin}; }
-  [[nodiscard]] double choose_step(double dt, bool, std::optional<double>, const std::string&) const override {
+  [[nodiscard]] double choose_step(double dt, bool, std::optional<double>,
+                                   const std::string&) const override {
     return dt;
   }
   [[nodiscard]] std::string describe_step(double) const override { return {}; }
@@ -36,7 +37,7 @@ class HardSphere final : public Collisions {
   void before_sync() override {}
   void after_sync(particles::ParticleSet&, double, const parallel::Communicator&,
                   const SortParticles&) override {}
-  /// No force between collisions: zero accelerations.
+  /// No force between collisions: zero accelerations (and spin rates, if the particles carry them).
   void set_forces(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override;
   void check(std::int64_t, double) const override {}
   /// What the particles' kinetic and potential energy lost in the step's collisions (the merged bodies'
