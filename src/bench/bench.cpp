@@ -86,15 +86,17 @@ int bench_command(Arguments& args, const parallel::Communicator& comm) {
   if (what == "gravity") return bench_gravity(args, comm);
   if (what == "kernels") return bench_kernels(args, comm);
   if (what == "contacts") return bench_contacts(args, comm);
+  if (what == "collisions") return bench_collisions(args, comm);
   if (args.wants_help() || what.empty()) {
     if (comm.is_root())
       std::puts(
-          "usage: gravel bench gravity|kernels|contacts [options] [--json]   (gravel bench gravity --help "
+          "usage: gravel bench gravity|kernels|contacts|collisions [options] [--json]   (gravel bench "
+          "gravity --help "
           "for the options)");
     return what.empty() && !args.wants_help() ? 2 : 0;
   }
   throw UsageError("gravel bench: unknown benchmark \"" + what +
-                   "\" (available: gravity, kernels, contacts).");
+                   "\" (available: gravity, kernels, contacts, collisions).");
 }
 
 int bench_kernels(Arguments& args, const parallel::Communicator& comm) {

@@ -13,6 +13,7 @@
 
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
+#include "gravel/core/timer.hpp"
 #include "sphere_grid.hpp"
 
 namespace gravel::merge {
@@ -47,9 +48,12 @@ class Drift {
         grid_(p.size(), base_cell(p, dt), lowest_corner(p)) {}
 
   CollideReport run() {
+    Stopwatch clock;
     const auto n = static_cast<std::uint32_t>(p_.size());
     for (std::uint32_t i = 0; i < n; ++i) insert(i, 0.0);
     for (std::uint32_t i = 0; i < n; ++i) predict(i, 0.0, /*initial=*/true);
+    report_.search_seconds = clock.seconds();
+    clock.reset();
     while (!queue_.empty()) {
       const Event e = queue_.top();
       queue_.pop();
@@ -64,6 +68,7 @@ class Drift {
     for (std::uint32_t i = 0; i < n; ++i)
       if (alive_[i]) keep.push_back(i);
     if (keep.size() != p_.size()) p_.permute(std::span<const std::size_t>(keep));
+    report_.resolve_seconds = clock.seconds();
     return std::move(report_);
   }
 

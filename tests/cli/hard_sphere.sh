@@ -75,6 +75,18 @@ elif [ -e two/snapshot_000000000.h5 ]; then
 else
   echo "ok   ranks: $(grep '^error:' two.err)"
 fi
+# gravel bench collisions: its JSON keys, and collisions found.
+"$GRAVEL" bench collisions --n 3000 --steps 2 --warmup 1 --json > bench.json
+if ! bench=$("$PY" - bench.json <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+keys = ["n", "steps", "collisions_per_step", "search_s", "resolve_s", "s_per_step", "peak_rss_bytes"]
+missing = [k for k in keys if k not in d]
+if missing or d["collisions_per_step"] <= 0: print(f"missing {missing} or no collisions: {d}"); sys.exit(1)
+print(f"{d['collisions_per_step']} collisions per step at n = {d['n']}")
+PY
+); then fail "bench collisions: $bench"; else echo "ok   bench collisions: $bench"; fi
+
 expect_error section "contacts.hard_sphere is given but contacts.model = \"ssdem\"" \
   "$GRAVEL" check run.toml --set contacts.model=\"ssdem\"
 finish

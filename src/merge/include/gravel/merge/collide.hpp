@@ -46,6 +46,8 @@ struct CollideReport {
   std::size_t merges = 0, bounces = 0;
   double dissipated = 0.0;        // kinetic energy lost [J]
   double potential_change = 0.0;  // of the particles' potential energy by the merges [J]
+  double search_seconds = 0.0;    // the swept balls into the grid and the first predictions
+  double resolve_seconds = 0.0;   // the events, their re-predictions, and the final drift
 };
 
 /// Drifts `p` by dt (x += dt v) with its collisions: each pair that touches within the drift, approaching,
