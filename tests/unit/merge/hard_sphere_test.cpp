@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "gravel/core/error.hpp"
+#include "gravel/core/rng.hpp"
 #include "gravel/merge/collide.hpp"
 #include "gravel/merge/hard_sphere.hpp"
 
@@ -246,11 +247,8 @@ TEST(DriftAndCollide, OverlapAtTheStartIsAnErrorOrAMerge) {
 // overlaps at the end (checked over all pairs), and momentum and kinetic energy are what they were.
 TEST(DriftAndCollide, GasOfSpheresEndsWithoutOverlaps) {
   std::vector<Body> bodies;
-  std::uint64_t state = 12345;
-  const auto uniform = [&] {  // xorshift, in [0, 1)
-    state ^= state << 13, state ^= state >> 7, state ^= state << 17;
-    return static_cast<double>(state >> 11) * 0x1.0p-53;
-  };
+  Rng rng(12345);
+  const auto uniform = [&] { return rng.uniform(); };
   while (bodies.size() < 2000) {
     const double R = 0.5 + uniform();
     const Vec3 x(60 * uniform(), 60 * uniform(), 60 * uniform());
