@@ -154,13 +154,17 @@ set_tests_properties(layering_undeclared_include PROPERTIES
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
 foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot
-               config_reference hard_sphere)
+               config_reference hard_sphere hard_sphere_pile hard_sphere_cloud)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh)
     continue()
   endif()
   add_test(NAME cli_${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:gravel>)
   set_tests_properties(cli_${script} PROPERTIES LABELS "cli" TIMEOUT 600)
 endforeach()
+# 10^4 steps of a settled hard-sphere pile, tens of bounces per sphere and step (about 10 minutes).
+if(TEST cli_hard_sphere_pile)
+  set_tests_properties(cli_hard_sphere_pile PROPERTIES LABELS "cli;long" TIMEOUT 3600)
+endif()
 # Six settling runs (default and domain.reproducible, each on 1, 2 and 4 ranks) and four half restarts.
 set_tests_properties(cli_contacts_ranks PROPERTIES TIMEOUT 1200)
 # Seconds each of the slowest tests takes on a 2-core CI machine (handoff_unit with the coherent

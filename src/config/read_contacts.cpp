@@ -37,6 +37,7 @@ HardSphere read_hard_sphere(Section& h) {
   c.merge_limit = h.number(H["merge_limit"]);
   c.eps_n = h.number(H["eps_n"]);
   c.eps_t = h.number(H["eps_t"]);
+  c.elastic_below = h.number(H["elastic_below"]);
   c.spin_check = h.boolean(H["spin_check"]);
   c.merge_density = h.optional_quantity(H["merge_density"]);
   c.max_bounces_per_step = h.integer(H["max_bounces_per_step"]);

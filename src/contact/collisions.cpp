@@ -36,7 +36,12 @@ std::string describe(const config::HardSphere& h) {
   } else {
     out += h.merge ? "every collision merges" : "every collision bounces";
   }
-  if (h.bounce) out += " (eps_n = " + format_double(h.eps_n) + ", eps_t = " + format_double(h.eps_t) + ")";
+  if (h.bounce) {
+    out += " (eps_n = " + format_double(h.eps_n) + ", eps_t = " + format_double(h.eps_t);
+    if (h.elastic_below > 0.0 && h.eps_n < 1.0)
+      out += "; eps_n = 1 below " + format_double(h.elastic_below) + " x the escape speed";
+    out += ")";
+  }
   if (h.merge)
     out += h.merge_density ? "; merged bodies of " + format_double(*h.merge_density) + " kg/m^3"
                            : "; merged bodies keep the volume";

@@ -1,31 +1,31 @@
 #include "gravel/contact/hard_sphere.hpp"
 
 #include <cstdio>
+#include <span>
 
 #include "gravel/core/error.hpp"
 #include "gravel/integrate/leapfrog.hpp"
+#include "replicated_drift.hpp"
 
 namespace gravel::contact {
 
-HardSphere::HardSphere(const config::HardSphere& c, double G, const parallel::Communicator& comm) {
-  if (comm.size() > 1)
-    throw ConfigError(
-        "contacts.model = \"hard_sphere\" runs on one MPI rank so far (collisions across rank boundaries "
-        "are not done yet); run it with mpirun -np 1.");
+HardSphere::HardSphere(const config::HardSphere& c, double G, const parallel::Communicator& comm)
+    : comm_(&comm) {
   params_.outcomes.merge = c.merge;
   params_.outcomes.bounce = c.bounce;
   params_.outcomes.merge_limit = c.merge_limit;
   params_.outcomes.spin_check = c.spin_check;
   params_.outcomes.density = c.merge_density.value_or(0.0);
   params_.restitution = {c.eps_n, c.eps_t};
+  params_.elastic_below_escape = c.elastic_below;
   params_.overlap = c.merge_overlaps ? merge::OverlapPolicy::merge : merge::OverlapPolicy::error;
   params_.G = G;
   params_.max_bounces_per_step = c.max_bounces_per_step;
 }
 
-void HardSphere::kick_drift(particles::ParticleSet& p, double dt, const parallel::Communicator&) {
+void HardSphere::kick_drift(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {
   integrate::kick(p, 0.5 * dt);
-  merge::CollideReport report = merge::drift_and_collide(p, dt, params_);
+  merge::CollideReport report = drift_everywhere(p, dt, params_, comm);
   counts_ = {report.merges, report.bounces, report.dissipated, report.potential_change};
   merges_total_ += report.merges;
   bounces_total_ += report.bounces;
@@ -62,18 +62,27 @@ constexpr const char* kTotals = "hard_sphere_totals";  // merges, bounces
 }  // namespace
 
 std::vector<io::NamedArray> HardSphere::checkpoint_arrays() {
-  // One row: hard spheres run on one rank.
-  return {io::NamedArray{kTotals, "", 2, std::vector<std::uint64_t>{merges_total_, bounces_total_}}};
+  // The totals are the same on every rank: rank 0 writes them, as one row.
+  std::vector<std::uint64_t> row;
+  if (comm_->is_root()) row = {merges_total_, bounces_total_};
+  return {io::NamedArray{kTotals, "", 2, std::move(row)}};
 }
 
 void HardSphere::restore(const std::vector<io::NamedArray>& extras, const std::string& path) {
+  // The one row reaches one rank, whichever the rank count of the restart makes it: share it.
+  std::uint64_t totals[2] = {0, 0};
+  std::uint64_t rows = 0;
   for (const auto& e : extras) {
     if (e.name != kTotals) continue;
     const auto* v = std::get_if<std::vector<std::uint64_t>>(&e.values);
-    if (v == nullptr || v->size() != 2)
+    if (v == nullptr || v->size() % 2 != 0)
       throw IoError(path + ": " + kTotals + " must hold two counts (merges, bounces).");
-    merges_total_ = (*v)[0], bounces_total_ = (*v)[1];
+    rows += v->size() / 2;
+    if (!v->empty()) totals[0] = (*v)[0], totals[1] = (*v)[1];
   }
+  if (comm_->sum(rows) > 1) throw IoError(path + ": " + kTotals + " must be one row (merges, bounces).");
+  comm_->max_in_place(std::span<std::uint64_t>(totals));
+  merges_total_ = totals[0], bounces_total_ = totals[1];
 }
 
 }  // namespace gravel::contact

@@ -131,7 +131,7 @@ class Drift {
     const std::uint32_t lo = p_.id[e.i] < p_.id[e.j] ? e.i : e.j, hi = lo == e.i ? e.j : e.i;
     const double t = e.time;
     Body a = body_at(lo, t), b = body_at(hi, t);
-    const double energy_before = kinetic_energy(a) + kinetic_energy(b);
+    const double energy_before = kinetic_energy_at(a, t) + kinetic_energy_at(b, t);
     // Overlapping spheres merge whatever the rule: a bounce needs a contact point, and an overlap here
     // was either given at the start (merge policy) or made by a merge's growth.
     const bool overlapped = overlap(b.position - a.position, a.radius + b.radius);
@@ -143,7 +143,7 @@ class Drift {
     grid_.remove(hi);
     if (d.outcome == Outcome::merge) {
       const Body m = merge_pair(a, b, params_.outcomes.density);
-      out.dissipated = energy_before - kinetic_energy(m);
+      out.dissipated = energy_before - kinetic_energy_at(m, t);
       out.potential_change = potential_change(lo, hi, a, b, m, t);
       report_.potential_change += out.potential_change;
       if (p_.has(Field::color) && b.mass > a.mass) p_.color[lo] = p_.color[hi];
@@ -151,17 +151,20 @@ class Drift {
       alive_[hi] = 0;
       ++report_.merges;
     } else {
-      bounce(a, b, params_.restitution);
-      out.dissipated = energy_before - kinetic_energy(a) - kinetic_energy(b);
+      Restitution restitution = params_.restitution;
+      restitution.elastic_below = params_.elastic_below_escape * d.escape_speed;
+      bounce(a, b, restitution);
+      out.dissipated = energy_before - kinetic_energy_at(a, t) - kinetic_energy_at(b, t);
       set_from(lo, a, t);
       set_from(hi, b, t);
       last_partner_[lo] = hi, last_partner_[hi] = lo;
-      for (const std::uint32_t k : {lo, hi})
+      for (const std::uint32_t k : {lo, hi}) {
         if (++bounces_[k] > params_.max_bounces_per_step)
           throw PhysicsError("hard spheres: particle " + std::to_string(p_.id[k]) + " bounced more than " +
                              std::to_string(params_.max_bounces_per_step) +
                              " times in one step (contacts.hard_sphere.max_bounces_per_step); a clump is "
                              "collapsing on itself: take a smaller run.dt or allow merging.");
+      }
       insert(hi, t);
       ++report_.bounces;
     }
@@ -186,6 +189,16 @@ class Drift {
     }
     const double pair = a.mass * b.mass / (b.position - a.position).norm();
     return params_.G * (pair - others);
+  }
+
+  /// A body's kinetic energy at time t of the drift in the leapfrog's velocity for that time: the drift
+  /// velocity is the one of mid-step, and the step's accelerations (the opening kick's, held in the
+  /// particles) carry it to t. Only the energy ledger uses it: counted at mid-step velocities, the energy
+  /// a collision takes is off by about mu u.da (t - dt/2) — first order in dt, and for massive merging
+  /// bodies, which attract strongly at contact, 1e-4 of the whole energy in a collapse.
+  [[nodiscard]] double kinetic_energy_at(Body b, double t) const {
+    b.velocity += (t - 0.5 * dt_) * b.acceleration;
+    return kinetic_energy(b);
   }
 
   /// Body k as it is at time t of the drift.

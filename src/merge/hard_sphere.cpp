@@ -26,7 +26,8 @@ void bounce(Body& a, Body& b, const Restitution& e) {
   const Vec3 u_n = u.dot(n) * n;
   const Vec3 u_t = u - u_n;
   constexpr double beta = 2.0 / 7.0;  // 1 / (1 + mu R^2 / I_reduced) for uniform spheres
-  const Vec3 p = (1.0 + e.eps_n) * u_n + beta * (1.0 - e.eps_t) * u_t;
+  const double eps_n = std::abs(u.dot(n)) < e.elastic_below ? 1.0 : e.eps_n;
+  const Vec3 p = (1.0 + eps_n) * u_n + beta * (1.0 - e.eps_t) * u_t;
   const Vec3 q = mu * beta * (1.0 - e.eps_t) * n.cross(u);
   a.velocity += (b.mass / m) * p;
   b.velocity -= (a.mass / m) * p;

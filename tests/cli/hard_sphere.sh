@@ -65,16 +65,28 @@ print(f"{n0} -> {n1} particles, {len(rows)} merges, mass kept to {abs(m1 - m0) /
 PY
 ); then fail "$report"; else echo "ok   $report"; fi
 
-# Under mpirun, gravel's one sentence is followed by mpirun's own notice of the failed job.
-status=0
-"${MPIRUN[@]}" -np 2 "$GRAVEL" run run.toml --set output.dir=\"two\" > two.out 2> two.err || status=$?
-if [ "$status" -eq 0 ] || [ "$(grep -c '^error:' two.err)" -ne 1 ] || ! grep -q "runs on one MPI rank" two.err; then
-  fail "2 ranks: expected one error naming the one-rank limit, got status $status:"; cat two.err >&2
-elif [ -e two/snapshot_000000000.h5 ]; then
-  fail "2 ranks: a snapshot was written before the error"
-else
-  echo "ok   ranks: $(grep '^error:' two.err)"
-fi
+# Several ranks, domain.reproducible: every rank resolves all collisions in id order, so 1, 2 and 4 ranks
+# give the same bits (snapshots and merges.csv), and the 2-rank run's checkpoint at step 120 (merges
+# behind and ahead) continues on 3 ranks to the same bits again.
+REPRO=(--set domain.reproducible=true)
+"$GRAVEL" run run.toml "${REPRO[@]}" --set output.dir=\"np1\" > np1.log
+for n in 2 4; do
+  "${MPIRUN[@]}" -np $n "$GRAVEL" run run.toml "${REPRO[@]}" --set output.dir=\"np$n\" > np$n.log
+done
+"${MPIRUN[@]}" -np 3 "$GRAVEL" run run.toml "${REPRO[@]}" --set output.dir=\"np2to3\" \
+  --restart np2/checkpoints/checkpoint_000000120.h5 > np2to3.log
+awk -F, 'NR == 1 || $1 > 120' np1/merges.csv > np1_after_120.csv  # what the continuation writes
+for run in np2 np4 np2to3; do
+  expected=np1/merges.csv
+  [ $run = np2to3 ] && expected=np1_after_120.csv
+  if ! "$GRAVEL" compare np1/snapshot_000000240.h5 $run/snapshot_000000240.h5 --tolerance 0 > $run.cmp; then
+    fail "$run: not the bits of 1 rank: $(tail -1 $run.cmp)"
+  elif ! cmp -s $expected $run/merges.csv; then
+    fail "$run: merges.csv differs from 1 rank's"
+  else
+    echo "ok   $run: $(tail -1 $run.cmp); merges.csv the same"
+  fi
+done
 # gravel bench collisions: its JSON keys, and collisions found.
 "$GRAVEL" bench collisions --n 3000 --steps 2 --warmup 1 --json > bench.json
 if ! bench=$("$PY" - bench.json <<'PY'

@@ -308,3 +308,36 @@ TEST(DriftAndCollide, MergeEnergyIsKineticLossLessPotentialChange) {
               lost, reported, r.dissipated, r.potential_change);
   EXPECT_NEAR(reported, lost, 1e-12 * std::abs(lost));
 }
+
+// Resting contact: a bounce slower along the line of centres than elastic_below is elastic in the normal
+// direction, one faster takes eps_n; the switch is at that speed, the tangential rule unchanged.
+TEST(Bounce, ElasticBelowTheMinimumNormalSpeed) {
+  const double limit = 0.25;
+  for (const double speed : {0.1, 0.2499, 0.2501, 0.4}) {
+    Body a = sphere(2.0, 1.0, Vec3::Zero(), Vec3(speed, 0.05, 0));
+    Body b = sphere(1.0, 0.5, Vec3(1.5, 0, 0), Vec3::Zero());
+    merge::bounce(a, b, {0.5, 0.8, limit});
+    const double eps_n = (b.velocity.x() - a.velocity.x()) / speed;  // normal: -(u'.n) / (u.n)
+    EXPECT_NEAR(eps_n, speed < limit ? 1.0 : 0.5, 1e-12) << speed;
+  }
+}
+
+// The energy a collision takes is counted at the leapfrog's velocity for its time t within the drift,
+// v(t) = v + a (t - dt/2), not at the drift's mid-step velocity: a perfect merge at t takes
+// mu |u(t)|^2 / 2 of kinetic energy (u the relative velocity, mu the reduced mass; head-on, so that the
+// merged body does not spin).
+TEST(DriftAndCollide, MergeEnergyAtTheVelocitiesOfItsTime) {
+  const double m = 3e9, R = 5.0, dt = 200.0;  // they touch at t = 50 s, a quarter of the step
+  std::vector<Body> bodies = {sphere(m, R, Vec3(-6, 0, 0), Vec3(0.03, 0, 0)),
+                              sphere(2 * m, R, Vec3(6, 0, 0), Vec3(-0.01, 0, 0))};
+  bodies[0].acceleration = Vec3(2e-5, 0, 0);  // the step's accelerations (the opening kick's)
+  bodies[1].acceleration = Vec3(-1e-5, 0, 0);
+  particles::ParticleSet p = set_of(bodies);
+  const merge::CollideReport r = merge::drift_and_collide(p, dt, merge_only());
+  ASSERT_EQ(r.merges, 1u);
+  const double t = r.events[0].time;
+  const double mu = m * 2 * m / (3 * m);
+  const Vec3 u = (bodies[1].velocity - bodies[0].velocity) +
+                 (t - 0.5 * dt) * (bodies[1].acceleration - bodies[0].acceleration);
+  EXPECT_NEAR(r.events[0].dissipated, 0.5 * mu * u.squaredNorm(), 1e-12 * 0.5 * mu * u.squaredNorm());
+}

@@ -189,6 +189,7 @@ struct HardSphere {
   double merge_limit = keys::hard_sphere["merge_limit"].number;  // x v_esc; < 0: an absolute speed [m/s]
   double eps_n = keys::hard_sphere["eps_n"].number;
   double eps_t = keys::hard_sphere["eps_t"].number;
+  double elastic_below = keys::hard_sphere["elastic_below"].number;  // x v_esc; slower bounces: eps_n = 1
   bool spin_check = keys::hard_sphere["spin_check"].flag;
   std::optional<double> merge_density;  // kg/m^3; absent: the volume is kept
   std::int64_t max_bounces_per_step = keys::hard_sphere["max_bounces_per_step"].integer;

@@ -141,14 +141,21 @@ inline constexpr KeySpec hard_sphere[] = {
      .doc = "tangential coefficient of restitution of a bounce: 1 smooth, -1 perfectly rough (pkdgrav "
             "dEpsT)",
      .hint = "tangential restitution"},
+    {.name = "elastic_below", .number = 1.0, .range = at_least(0),
+     .doc = "a bounce slower along the line of centres than elastic_below x the mutual escape speed is "
+            "elastic (eps_n = 1): spheres coming to rest in a pile then hop instead of collapsing "
+            "inelastically, bouncing ever more often within one step (pkdgrav's minimum bounce speed)",
+     .hint = "resting contact"},
     {.name = "spin_check", .type = T::boolean, .flag = true,
      .doc = "with merge_or_bounce: a merge whose product would spin faster than breakup (w^2 > G M / R^3) "
             "bounces instead"},
     {.name = "merge_density", .type = T::quantity, .dimension = u::density, .need = N::optional,
      .range = above(0),
      .doc = "bulk density of a merged body (pkdgrav dDensity); absent: the volume is kept"},
-    {.name = "max_bounces_per_step", .type = T::integer, .integer = 100, .range = at_least(1),
-     .doc = "a body bouncing more often in one step stops the run (a clump collapsing on itself)"},
+    {.name = "max_bounces_per_step", .type = T::integer, .integer = 10000, .range = at_least(1),
+     .doc = "a body bouncing more often in one step stops the run (an inelastic collapse: with "
+            "elastic_below = 0, spheres at rest on each other bounce without end); a sphere rattling in "
+            "the cage of a settled pile bounces tens of times a step"},
     {.name = "overlap", .type = T::choice, .text = "error", .options = "error merge",
      .doc = "spheres that overlap at the start of a step: error stops the run naming them; merge merges "
             "them (pkdgrav iOverlapOption)"},

@@ -1,6 +1,7 @@
 // contact: hard spheres as a collision model of the run (PHYSICS.md §3) — the drift of each step finds
 // and resolves its collisions (merge::drift_and_collide); between collisions the spheres feel no contact
-// force. Nothing but the run's counts of merges and bounces lasts from one step to the next.
+// force. Nothing but the run's counts of merges and bounces lasts from one step to the next. On several
+// ranks each one resolves the collisions of all spheres, the same bits on any rank count.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +21,8 @@ struct HardSphereCounts {
 
 class HardSphere final : public Collisions {
  public:
-  /// G: for the escape speed and the spin check. Runs on one rank (throws ConfigError on more).
+  /// G: for the escape speed and the spin check. On several ranks every rank resolves all collisions
+  /// (replicated_drift.hpp); `comm` must outlive the model.
   HardSphere(const config::HardSphere& config, double G, const parallel::Communicator& comm);
 
   [[nodiscard]] std::vector<particles::Field> fields() const override { return {particles::Field::spin}; }
@@ -60,6 +62,7 @@ class HardSphere final : public Collisions {
   [[nodiscard]] const std::vector<merge::CollisionEvent>& events() const { return events_; }
 
  private:
+  const parallel::Communicator* comm_;
   merge::CollideParams params_;
   HardSphereCounts counts_;
   std::uint64_t merges_total_ = 0, bounces_total_ = 0;

@@ -21,10 +21,13 @@ enum class OverlapPolicy : std::uint8_t {
 
 struct CollideParams {
   OutcomeRule outcomes;
-  Restitution restitution;
+  Restitution restitution;  // its elastic_below is set per collision from elastic_below_escape
+  /// A bounce slower along the line of centres than this multiple of the pair's escape speed is elastic
+  /// (Restitution::elastic_below): resting contact in a self-gravitating pile.
+  double elastic_below_escape = 1.0;
   OverlapPolicy overlap = OverlapPolicy::error;
-  double G = 0.0;                           // for the escape speed and the spin check
-  std::int64_t max_bounces_per_step = 100;  // per body; more is an error (a clump collapsing on itself)
+  double G = 0.0;                             // for the escape speed and the spin check
+  std::int64_t max_bounces_per_step = 10000;  // per body; more is an error (an inelastic collapse)
 };
 
 /// One collision, as merges.csv and the diagnostics report it.

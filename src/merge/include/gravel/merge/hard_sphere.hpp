@@ -18,6 +18,10 @@ namespace gravel::merge {
 struct Restitution {
   double eps_n = 1.0;
   double eps_t = 1.0;
+  /// Below this normal approach speed [m/s] a bounce is elastic in the normal direction (eps_n = 1): the
+  /// spheres of a pile coming to rest then bounce on at that speed instead of ever more often at ever
+  /// smaller speeds, an inelastic collapse that never ends within a step (pkdgrav's minimum speed).
+  double elastic_below = 0.0;
 };
 
 /// pkdgrav's rough-sphere bounce (PHYSICS.md §3.2) of two touching spheres a, b that approach: the contact

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# Perfect merging at scale (PHYSICS.md §3.3): a cold cloud of 10^4 equal spheres (20 m, packing fraction
+# 0.05) collapses under its own gravity and merges, every collision, into one body within 1.6 h (the
+# free-fall time is 1.42 h); 3 h of 20 s steps.
+#  1. Tree gravity with domain.reproducible on 1, 2 and 4 ranks: the same bits in mid-collapse (step 240,
+#     about 2400 bodies left) and at the end, and the same merges.csv; the mass kept to 1e-14.
+#  2. Direct summation on 1 rank, whose forces are pairwise opposite: the momentum kept to 1e-12 of
+#     sqrt(2 M K_max) through 9999 merges, and the energy ledger (kinetic + potential + dissipated, the
+#     merges' share counted) closed to 1e-5 before the merges begin and to 5e-4 through them
+#     (measured: 1.1e-6 and 1.9e-4; the error through the merges falls with dt, 1.1e-4 at 10 s and
+#     3.3e-5 at 5 s, from the step's force discontinuity at each merge).
+GRAVEL=$1
+source "$(dirname "$0")/lib.sh"
+
+cat > cloud.toml <<'TOML'
+[run]
+name = "cloud"
+t_end = "3 h"
+dt = "20 s"
+[initial]
+kind = "sphere_cloud"
+n = 10000
+radius = "20 m"
+density = "2500 kg/m^3"
+packing_fraction = 0.05
+[gravity]
+solver = "tree"
+[domain]
+reproducible = true
+[contacts]
+model = "hard_sphere"
+[contacts.hard_sphere]
+outcomes = "merge"
+[output]
+snapshot_every = 240
+[checkpoint]
+at_end = false
+[diagnostics]
+every = 10
+progress = "off"
+TOML
+
+for n in 1 2 4; do
+  start=$SECONDS
+  "${MPIRUN[@]}" -np $n "$GRAVEL" run cloud.toml --set output.dir=\"np$n\" > np$n.log || fail "$n ranks: the run failed"
+  echo "$n rank(s): $((SECONDS - start)) s"
+done
+for n in 2 4; do
+  for step in 000000240 000000480; do
+    if ! "$GRAVEL" compare np1/snapshot_$step.h5 np$n/snapshot_$step.h5 --tolerance 0 > np$n.$step.cmp; then
+      fail "$n ranks, step $step: not the bits of 1 rank: $(tail -1 np$n.$step.cmp)"
+    fi
+  done
+  cmp -s np1/merges.csv np$n/merges.csv || fail "$n ranks: merges.csv differs from 1 rank's"
+done
+echo "ok   2 and 4 ranks at step 240: $(tail -1 np4.000000240.cmp); at 480 too; merges.csv the same"
+
+"$GRAVEL" run cloud.toml --set output.dir=\"direct\" --set gravity.solver=\"direct\" \
+  --set domain.reproducible=false > direct.log || fail "direct summation: the run failed"
+if ! report=$("$PY" - np1 direct <<'PY'
+import csv, sys
+import h5py, numpy as np
+tree, direct = sys.argv[1], sys.argv[2]
+errors = []
+with h5py.File(tree + "/snapshot_000000000.h5") as f0, h5py.File(tree + "/snapshot_000000240.h5") as f1:
+    m0, m1, left = f0["mass"][:].sum(), f1["mass"][:].sum(), len(f1["id"])
+mass = abs(m1 - m0) / m0
+if mass > 1e-14: errors.append(f"mass changed by {mass:.1e}")
+rows = list(csv.DictReader(open(direct + "/diagnostics.csv")))
+merges = [int(r["merges"]) for r in rows]
+scale = np.sqrt(2 * m0 * max(float(r["kinetic_J"]) for r in rows))
+momentum = max(np.linalg.norm([float(r[f"momentum_{a}"]) for a in "xyz"]) for r in rows) / scale
+e0 = float(rows[0]["total_J"])
+error = [abs(float(r["total_J"]) - e0) / abs(e0) for r in rows]
+before = max(e for e, m in zip(error, merges) if m == 0)
+if momentum > 1e-12: errors.append(f"momentum off by {momentum:.1e}")
+if before > 1e-5: errors.append(f"ledger off by {before:.1e} before the merges")
+if max(error) > 5e-4: errors.append(f"ledger off by {max(error):.1e} through the merges")
+if merges[-1] != 9999: errors.append(f"{merges[-1]} merges, not 9999 (one body)")
+print("; ".join(errors) or f"mass kept to {mass:.1e} ({left} bodies at step 240); direct summation: "
+      f"{merges[-1]} merges, momentum to {momentum:.1e}, ledger to {before:.1e} before the merges and "
+      f"{max(error):.1e} through them")
+sys.exit(1 if errors else 0)
+PY
+); then fail "$report"; else echo "ok   $report"; fi
+finish
