@@ -1,9 +1,37 @@
 #include "sphere_grid.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace gravel::merge::detail {
+
+std::vector<std::uint32_t>& SphereGrid::CellTable::operator[](std::uint64_t key) {
+  if (2 * (lists_.size() + 1) > keys_.size()) grow();  // load factor <= 1/2
+  std::size_t s = slot(key);
+  for (; lists_of_[s] != kEmpty; s = (s + 1) & mask_)
+    if (keys_[s] == key) return lists_[lists_of_[s]];
+  keys_[s] = key;
+  lists_of_[s] = static_cast<std::uint32_t>(lists_.size());
+  return lists_.emplace_back();
+}
+
+void SphereGrid::CellTable::grow() {
+  const std::size_t size = keys_.empty() ? 64 : 2 * keys_.size();
+  std::vector<std::uint64_t> old_keys(size, 0);
+  std::vector<std::uint32_t> old_lists(size, kEmpty);
+  old_keys.swap(keys_);
+  old_lists.swap(lists_of_);
+  mask_ = size - 1;
+  shift_ = 64 - std::countr_zero(size);
+  for (std::size_t o = 0; o < old_keys.size(); ++o) {
+    if (old_lists[o] == kEmpty) continue;
+    std::size_t s = slot(old_keys[o]);
+    while (lists_of_[s] != kEmpty) s = (s + 1) & mask_;
+    keys_[s] = old_keys[o];
+    lists_of_[s] = old_lists[o];
+  }
+}
 
 SphereGrid::SphereGrid(std::size_t n, double base_cell, const Vec3& origin)
     : base_cell_(base_cell),
@@ -49,11 +77,9 @@ void SphereGrid::insert(std::uint32_t i, const Vec3& centre, double radius) {
 void SphereGrid::remove(std::uint32_t i) {
   const int l = level_of_[i];
   Level& level = levels_[static_cast<std::size_t>(l)];
-  auto cell = level.cells.find(key_of_[i]);
-  auto& in_cell = cell->second;
+  auto& in_cell = level.cells[key_of_[i]];
   *std::find(in_cell.begin(), in_cell.end(), i) = in_cell.back();
   in_cell.pop_back();
-  if (in_cell.empty()) level.cells.erase(cell);
   const std::uint32_t slot = slot_of_[i];
   const std::uint32_t last = level.members.back();
   level.members[slot] = last;

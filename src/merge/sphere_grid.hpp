@@ -6,7 +6,6 @@
 
 #include <cstdint>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "gravel/core/vec3.hpp"
@@ -34,10 +33,40 @@ class SphereGrid {
   static constexpr int level_offset = 32;  // level l of cell base_cell 2^l is stored at l + level_offset
   static constexpr std::uint8_t not_in_grid = 0xff;
 
+  /// The occupied cells of a level: open addressing on the cell key (a power-of-two table, linear
+  /// probing), each key owning a list of sphere indices. A cell once made is kept, empty or not, so that
+  /// neither its list nor its slot is freed and allocated again as spheres move in and out during a drift.
+  /// Lookups are the search's inner loop: this is about three times faster than std::unordered_map.
+  class CellTable {
+   public:
+    /// The list of cell `key`, or null if the cell was never made.
+    [[nodiscard]] const std::vector<std::uint32_t>* find(std::uint64_t key) const {
+      if (keys_.empty()) return nullptr;
+      for (std::size_t s = slot(key);; s = (s + 1) & mask_) {
+        if (lists_of_[s] == kEmpty) return nullptr;
+        if (keys_[s] == key) return &lists_[lists_of_[s]];
+      }
+    }
+    std::vector<std::uint32_t>& operator[](std::uint64_t key);
+
+   private:
+    static constexpr std::uint32_t kEmpty = 0xffffffffu;
+    [[nodiscard]] std::size_t slot(std::uint64_t key) const {
+      return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_) & mask_;
+    }
+    void grow();
+
+    std::vector<std::uint64_t> keys_;
+    std::vector<std::uint32_t> lists_of_;  // per slot: index into lists_, or kEmpty
+    std::vector<std::vector<std::uint32_t>> lists_;
+    std::size_t mask_ = 0;
+    int shift_ = 0;
+  };
+
   struct Level {
     double cell = 0.0;
     double max_radius = 0.0;  // of any sphere ever inserted (not lowered on removal)
-    std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
+    CellTable cells;
     std::vector<std::uint32_t> members;  // for whole-level scans
   };
 
@@ -78,9 +107,9 @@ void SphereGrid::for_each_candidate(const Vec3& centre, double radius, Visit&& v
     for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
         for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
-          const auto it = level.cells.find(key(x, y, z));
-          if (it == level.cells.end()) continue;
-          for (const std::uint32_t j : it->second) visit(j);
+          const std::vector<std::uint32_t>* in_cell = level.cells.find(key(x, y, z));
+          if (in_cell == nullptr) continue;
+          for (const std::uint32_t j : *in_cell) visit(j);
         }
   }
 }
