@@ -36,7 +36,7 @@ class SphereGrid {
   /// The occupied cells of a level: open addressing on the cell key (a power-of-two table, linear
   /// probing), each key owning a list of sphere indices. A cell once made is kept, empty or not, so that
   /// neither its list nor its slot is freed and allocated again as spheres move in and out during a drift.
-  /// Lookups are the search's inner loop: this is about three times faster than std::unordered_map.
+  /// Lookups are the search's inner loop (std::unordered_map pays a modulo and a node chase for each).
   class CellTable {
    public:
     /// The list of cell `key`, or null if the cell was never made.
