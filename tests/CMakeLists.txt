@@ -170,7 +170,8 @@ set_tests_properties(cli_contacts_ranks PROPERTIES TIMEOUT 1200)
 # Seconds each of the slowest tests takes on a 2-core CI machine (handoff_unit with the coherent
 # 4e5-particle end states): ctest starts the costliest first, so that none of them is left running alone
 # at the end of a clean clone's first run (later runs use the times ctest records itself).
-foreach(test_cost handoff_unit:100 cli_contacts_ranks:53 validation_SsdemRubblePile:43 validation_TreeEnergy:40
+foreach(test_cost handoff_unit:100 cli_hard_sphere_cloud:93 cli_hard_sphere:70 cli_contacts_ranks:53
+                  validation_SsdemRubblePile:43 validation_TreeEnergy:40
                   ic_unit:28 cli_restart:26 validation_ColdCollapse:21 cli_accuracy_handoff:20
                   cli_handoff_plot:16)
   string(REPLACE ":" ";" test_cost ${test_cost})
