@@ -6,30 +6,58 @@
 
 namespace gravel::merge::detail {
 
-std::vector<std::uint32_t>& SphereGrid::CellTable::operator[](std::uint64_t key) {
-  if (2 * (lists_.size() + 1) > keys_.size()) grow();  // load factor <= 1/2
+SphereGrid::CellTable::Slot& SphereGrid::CellTable::cell(std::uint64_t key) {
+  if (2 * (cells_ + 1) > slots_.size()) grow();  // load factor <= 1/2
   std::size_t s = slot(key);
-  for (; lists_of_[s] != kEmpty; s = (s + 1) & mask_)
-    if (keys_[s] == key) return lists_[lists_of_[s]];
-  keys_[s] = key;
-  lists_of_[s] = static_cast<std::uint32_t>(lists_.size());
-  return lists_.emplace_back();
+  for (; slots_[s].count != kVacant; s = (s + 1) & mask_)
+    if (slots_[s].key == key) return slots_[s];
+  ++cells_;
+  slots_[s].key = key;
+  slots_[s].count = 0;
+  return slots_[s];
+}
+
+void SphereGrid::CellTable::add(std::uint64_t key, std::uint32_t i) {
+  Slot& c = cell(key);
+  if (c.count < kHeld) {
+    c.items[c.count] = i;
+  } else {
+    if (c.overflow == kVacant) {
+      c.overflow = static_cast<std::uint32_t>(overflow_.size());
+      overflow_.emplace_back();
+    }
+    overflow_[c.overflow].push_back(i);
+  }
+  ++c.count;
+}
+
+void SphereGrid::CellTable::remove(std::uint64_t key, std::uint32_t i) {
+  Slot& c = cell(key);
+  std::vector<std::uint32_t>* more = c.count > kHeld ? &overflow_[c.overflow] : nullptr;
+  const std::uint32_t held = std::min(c.count, kHeld);
+  std::uint32_t* at = std::find(c.items, c.items + held, i);
+  if (at == c.items + held) at = &*std::find(more->begin(), more->end(), i);  // i is in the overflow
+  // The cell's last index takes i's place.
+  if (more != nullptr) {
+    *at = more->back();
+    more->pop_back();
+  } else {
+    *at = c.items[held - 1];
+  }
+  --c.count;
 }
 
 void SphereGrid::CellTable::grow() {
-  const std::size_t size = keys_.empty() ? 64 : 2 * keys_.size();
-  std::vector<std::uint64_t> old_keys(size, 0);
-  std::vector<std::uint32_t> old_lists(size, kEmpty);
-  old_keys.swap(keys_);
-  old_lists.swap(lists_of_);
+  const std::size_t size = slots_.empty() ? 64 : 2 * slots_.size();
+  std::vector<Slot> old(size);
+  old.swap(slots_);
   mask_ = size - 1;
   shift_ = 64 - std::countr_zero(size);
-  for (std::size_t o = 0; o < old_keys.size(); ++o) {
-    if (old_lists[o] == kEmpty) continue;
-    std::size_t s = slot(old_keys[o]);
-    while (lists_of_[s] != kEmpty) s = (s + 1) & mask_;
-    keys_[s] = old_keys[o];
-    lists_of_[s] = old_lists[o];
+  for (const Slot& c : old) {
+    if (c.count == kVacant) continue;
+    std::size_t s = slot(c.key);
+    while (slots_[s].count != kVacant) s = (s + 1) & mask_;
+    slots_[s] = c;
   }
 }
 
@@ -65,7 +93,7 @@ void SphereGrid::insert(std::uint32_t i, const Vec3& centre, double radius) {
   const Vec3 rel = centre - origin_;
   const std::uint64_t k = key(cell_coordinate(rel.x(), level.cell), cell_coordinate(rel.y(), level.cell),
                               cell_coordinate(rel.z(), level.cell));
-  level.cells[k].push_back(i);
+  level.cells.add(k, i);
   if (level.members.empty()) active_.push_back(l);
   slot_of_[i] = static_cast<std::uint32_t>(level.members.size());
   level.members.push_back(i);
@@ -77,9 +105,7 @@ void SphereGrid::insert(std::uint32_t i, const Vec3& centre, double radius) {
 void SphereGrid::remove(std::uint32_t i) {
   const int l = level_of_[i];
   Level& level = levels_[static_cast<std::size_t>(l)];
-  auto& in_cell = level.cells[key_of_[i]];
-  *std::find(in_cell.begin(), in_cell.end(), i) = in_cell.back();
-  in_cell.pop_back();
+  level.cells.remove(key_of_[i], i);
   const std::uint32_t slot = slot_of_[i];
   const std::uint32_t last = level.members.back();
   level.members[slot] = last;

@@ -34,31 +34,49 @@ class SphereGrid {
   static constexpr std::uint8_t not_in_grid = 0xff;
 
   /// The occupied cells of a level: open addressing on the cell key (a power-of-two table, linear
-  /// probing), each key owning a list of sphere indices. A cell once made is kept, empty or not, so that
-  /// neither its list nor its slot is freed and allocated again as spheres move in and out during a drift.
-  /// Lookups are the search's inner loop (std::unordered_map pays a modulo and a node chase for each).
+  /// probing). A slot holds its cell's first few sphere indices itself, so that a lookup — the search's
+  /// inner loop, and mostly of cells with one sphere or none — touches one cache line; a fuller cell
+  /// continues in an overflow list. A cell once made is kept, empty or not, as spheres move in and out.
   class CellTable {
    public:
-    /// The list of cell `key`, or null if the cell was never made.
-    [[nodiscard]] const std::vector<std::uint32_t>* find(std::uint64_t key) const {
-      if (keys_.empty()) return nullptr;
+    /// Calls visit(j) for every sphere j in cell `key`.
+    template <class Visit>
+    void for_each_in(std::uint64_t key, Visit&& visit) const {
+      if (slots_.empty()) return;
       for (std::size_t s = slot(key);; s = (s + 1) & mask_) {
-        if (lists_of_[s] == kEmpty) return nullptr;
-        if (keys_[s] == key) return &lists_[lists_of_[s]];
+        const Slot& cell = slots_[s];
+        if (cell.count == kVacant) return;
+        if (cell.key != key) continue;
+        const std::uint32_t held = cell.count < kHeld ? cell.count : kHeld;
+        for (std::uint32_t q = 0; q < held; ++q) visit(cell.items[q]);
+        if (cell.count > kHeld)
+          for (const std::uint32_t j : overflow_[cell.overflow]) visit(j);
+        return;
       }
     }
-    std::vector<std::uint32_t>& operator[](std::uint64_t key);
+    void add(std::uint64_t key, std::uint32_t i);
+    /// Removes i from cell `key` (where it must be).
+    void remove(std::uint64_t key, std::uint32_t i);
 
    private:
-    static constexpr std::uint32_t kEmpty = 0xffffffffu;
+    static constexpr std::uint32_t kHeld = 4;  // indices a slot holds itself (a slot is 32 bytes)
+    static constexpr std::uint32_t kVacant = 0xffffffffu;
+    struct Slot {
+      std::uint64_t key = 0;
+      std::uint32_t count = kVacant;     // spheres in the cell; kVacant: no cell in this slot
+      std::uint32_t overflow = kVacant;  // index into overflow_ once the cell has held more than kHeld
+      std::uint32_t items[kHeld] = {};
+    };
     [[nodiscard]] std::size_t slot(std::uint64_t key) const {
       return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> shift_) & mask_;
     }
+    /// The slot of cell `key`, made (empty) if there is none.
+    Slot& cell(std::uint64_t key);
     void grow();
 
-    std::vector<std::uint64_t> keys_;
-    std::vector<std::uint32_t> lists_of_;  // per slot: index into lists_, or kEmpty
-    std::vector<std::vector<std::uint32_t>> lists_;
+    std::vector<Slot> slots_;
+    std::vector<std::vector<std::uint32_t>> overflow_;
+    std::size_t cells_ = 0;
     std::size_t mask_ = 0;
     int shift_ = 0;
   };
@@ -107,9 +125,7 @@ void SphereGrid::for_each_candidate(const Vec3& centre, double radius, Visit&& v
     for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
       for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
         for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
-          const std::vector<std::uint32_t>* in_cell = level.cells.find(key(x, y, z));
-          if (in_cell == nullptr) continue;
-          for (const std::uint32_t j : *in_cell) visit(j);
+          level.cells.for_each_in(key(x, y, z), visit);
         }
   }
 }
