@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Hard spheres from the command line (PHYSICS.md §3): a cold cloud of 2000 spheres collapsing under tree
 # gravity with merge-or-bounce. gravel check names the model; the mass is kept through the merges;
-# merges.csv lists one row per merge, its absorbed ids gone from the last snapshot; a restart from a step
-# with merges behind and ahead continues bit-identically, merges.csv included; more than one rank and a
-# misplaced section are refused in one sentence.
+# merges.csv lists one row per merge, its absorbed ids gone from the last snapshot (on 1 rank, and on 2 in
+# the default, not reproducible, mode); a restart from a step with merges behind and ahead continues
+# bit-identically, merges.csv included; with domain.reproducible 1, 2 and 4 ranks give the same bits, and
+# so does a 2-rank checkpoint continued on 3; a misplaced section is refused in one sentence.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
 
@@ -46,7 +47,11 @@ grep -q "collisions: hard spheres, found within each drift; merge at <= 1.0 x th
 cmp -s full/merges.csv split/merges.csv || fail "merges.csv differs after the restart"
 echo "ok   restart at step 120: $(tail -1 compare.txt); merges.csv the same"
 
-if ! report=$("$PY" - full <<'PY'
+# The ledger of a run's particles against its merges.csv: the mass kept, one row per merge, the absorbed
+# ids gone. On 1 rank, and on 2 without domain.reproducible (the default mode: each rank's gravity differs
+# in round-off, the collisions are still resolved by every rank alike).
+"${MPIRUN[@]}" -np 2 "$GRAVEL" run run.toml --set output.dir=\"two\" > two.log || fail "2 ranks: the run failed"
+cat > merges_check.py <<'PY'
 import csv, sys, h5py
 d = sys.argv[1]
 with h5py.File(d + "/snapshot_000000000.h5") as f0, h5py.File(d + "/snapshot_000000240.h5") as f1:
@@ -63,7 +68,9 @@ if gone: errors.append(f"absorbed ids still present: {gone[:5]}")
 if errors: print("; ".join(errors)); sys.exit(1)
 print(f"{n0} -> {n1} particles, {len(rows)} merges, mass kept to {abs(m1 - m0) / m0:.1e}")
 PY
-); then fail "$report"; else echo "ok   $report"; fi
+for run in full two; do
+  if ! report=$("$PY" merges_check.py $run); then fail "$run: $report"; else echo "ok   $run: $report"; fi
+done
 
 # Several ranks, domain.reproducible: every rank resolves all collisions in id order, so 1, 2 and 4 ranks
 # give the same bits (snapshots and merges.csv), and the 2-rank run's checkpoint at step 120 (merges
