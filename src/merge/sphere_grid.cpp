@@ -32,7 +32,7 @@ void SphereGrid::CellTable::add(std::uint64_t key, std::uint32_t i) {
 }
 
 void SphereGrid::CellTable::remove(std::uint64_t key, std::uint32_t i) {
-  Slot& c = cell(key);
+  Slot& c = existing(key);  // a lookup only: no new cell, no growth
   std::vector<std::uint32_t>* more = c.count > kHeld ? &overflow_[c.overflow] : nullptr;
   const std::uint32_t held = std::min(c.count, kHeld);
   std::uint32_t* at = std::find(c.items, c.items + held, i);

@@ -72,6 +72,12 @@ class SphereGrid {
     }
     /// The slot of cell `key`, made (empty) if there is none.
     Slot& cell(std::uint64_t key);
+    /// The slot of cell `key`, which must exist.
+    Slot& existing(std::uint64_t key) {
+      std::size_t s = slot(key);
+      while (slots_[s].key != key || slots_[s].count == kVacant) s = (s + 1) & mask_;
+      return slots_[s];
+    }
     void grow();
 
     std::vector<Slot> slots_;
