@@ -97,6 +97,9 @@ gravel_module(gravity   DEPENDS gravel_tree gravel_particles gravel_parallel gra
 # merge: hard-sphere collisions (bounce, merge-or-bounce, a drift with its collisions) and the removal
 # of overlaps by merging (the handoff's spray); M, P and L are kept.
 gravel_module(merge     DEPENDS gravel_particles gravel_core)
+# The merge ledger's O(N) loop: selects and an OpenMP simd reduction (compile-time only, no runtime).
+set_source_files_properties(src/merge/merge_ledger_kernel.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-fopenmp-simd")
 # integrate: the kicks and drifts (the fused kick-drift with its per-block watch).
 gravel_module(integrate DEPENDS gravel_particles OpenMP::OpenMP_CXX)
 # errno from sqrt is never read; without this flag GCC will not vectorise loops that call sqrt.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <span>
 #include <string>
@@ -14,6 +15,7 @@
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
+#include "merge_ledger.hpp"
 #include "sphere_grid.hpp"
 
 namespace gravel::merge {
@@ -45,7 +47,9 @@ class Drift {
         bounces_(p.size(), 0),
         last_partner_(p.size(), kNone),
         alive_(p.size(), 1),
-        grid_(p.size(), base_cell(p, dt), lowest_corner(p)) {}
+        grid_(p.size(), base_cell(p, dt), lowest_corner(p)) {
+    if (params.outcomes.merge || params.overlap == OverlapPolicy::merge) ledger_.emplace(p, dt, params.G);
+  }
 
   CollideReport run() {
     Stopwatch clock;
@@ -63,6 +67,7 @@ class Drift {
     }
     for (std::uint32_t i = 0; i < n; ++i)
       if (alive_[i]) p_.position[i] += dt_ * p_.velocity[i];
+    report_.energy_taken = report_.bounce_dissipated + (ledger_ ? ledger_->energy_taken(p_, alive_) : 0.0);
     std::vector<std::size_t> keep;
     keep.reserve(p_.size());
     for (std::uint32_t i = 0; i < n; ++i)
@@ -144,8 +149,7 @@ class Drift {
     if (d.outcome == Outcome::merge) {
       const Body m = merge_pair(a, b, params_.outcomes.density);
       out.dissipated = energy_before - kinetic_energy_at(m, t);
-      out.potential_change = potential_change(lo, hi, a, b, m, t);
-      report_.potential_change += out.potential_change;
+      ledger_->merge(p_, lo, hi, m);
       if (p_.has(Field::color) && b.mass > a.mass) p_.color[lo] = p_.color[hi];
       set_from(lo, m, t);
       alive_[hi] = 0;
@@ -167,6 +171,7 @@ class Drift {
       }
       insert(hi, t);
       ++report_.bounces;
+      report_.bounce_dissipated += out.dissipated;
     }
     insert(lo, t);
     report_.dissipated += out.dissipated;
@@ -175,27 +180,10 @@ class Drift {
     if (alive_[hi]) predict(hi, t, false);
   }
 
-  /// W after - W before of merging a and b (at time t) into m: the pair's own term goes, and every other
-  /// body's interaction with them changes. Newtonian, which is exact: no two hard spheres overlap, and the
-  /// spline softening (2h = R_i + R_j) is Newtonian beyond contact. O(N) per merge.
-  [[nodiscard]] double potential_change(std::uint32_t lo, std::uint32_t hi, const Body& a, const Body& b,
-                                        const Body& m, double t) const {
-    double others = 0.0;
-    for (std::uint32_t k = 0; k < p_.size(); ++k) {
-      if (!alive_[k] || k == lo || k == hi) continue;
-      const Vec3 x = p_.position[k] + t * p_.velocity[k];
-      others += p_.mass[k] * (m.mass / (x - m.position).norm() - a.mass / (x - a.position).norm() -
-                              b.mass / (x - b.position).norm());
-    }
-    const double pair = a.mass * b.mass / (b.position - a.position).norm();
-    return params_.G * (pair - others);
-  }
-
   /// A body's kinetic energy at time t of the drift in the leapfrog's velocity for that time: the drift
   /// velocity is the one of mid-step, and the step's accelerations (the opening kick's, held in the
-  /// particles) carry it to t. Only the energy ledger uses it: counted at mid-step velocities, the energy
-  /// a collision takes is off by about mu u.da (t - dt/2) — first order in dt, and for massive merging
-  /// bodies, which attract strongly at contact, 1e-4 of the whole energy in a collapse.
+  /// particles) carry it to t. The kinetic energy an event reports lost; the energy ledger counts merges
+  /// at the step's start instead (merge_ledger.hpp).
   [[nodiscard]] double kinetic_energy_at(Body b, double t) const {
     b.velocity += (t - 0.5 * dt_) * b.acceleration;
     return kinetic_energy(b);
@@ -238,6 +226,7 @@ class Drift {
   std::vector<std::uint32_t> last_partner_;
   std::vector<std::uint8_t> alive_;
   detail::SphereGrid grid_;
+  std::optional<detail::MergeLedger> ledger_;  // when merges may happen
   std::vector<std::uint32_t> candidates_;
   std::priority_queue<Event, std::vector<Event>, std::greater<>> queue_;
   CollideReport report_;

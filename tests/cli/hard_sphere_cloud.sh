@@ -6,9 +6,10 @@
 #     about 2400 bodies left) and at the end, and the same merges.csv; the mass kept to 1e-14.
 #  2. Direct summation on 1 rank, whose forces are pairwise opposite: the momentum kept to 1e-12 of
 #     sqrt(2 M K_max) through 9999 merges, and the energy ledger (kinetic + potential + dissipated, the
-#     merges' share counted) closed to 1e-5 before the merges begin and to 5e-4 through them
-#     (measured: 1.1e-6 and 1.9e-4; the error through the merges falls with dt, 1.1e-4 at 10 s and
-#     3.3e-5 at 5 s, from the step's force discontinuity at each merge).
+#     merges' share counted as merge_ledger.hpp says) closed to 1e-6 once one body is left. Before the
+#     merges begin it is within 1e-5 and while they go on within 1e-4: the leapfrog's own error in the
+#     crowding, ~dt^2, which goes with the pairs (measured: 5.3e-7 after, 1.1e-6 before, 4.0e-5 during;
+#     at 10 s 1.4e-7, 2.8e-7, 1.0e-5; at 5 s 3.6e-8, 6.9e-8, 2.8e-6).
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
 
@@ -75,11 +76,15 @@ error = [abs(float(r["total_J"]) - e0) / abs(e0) for r in rows]
 before = max(e for e, m in zip(error, merges) if m == 0)
 if momentum > 1e-12: errors.append(f"momentum off by {momentum:.1e}")
 if before > 1e-5: errors.append(f"ledger off by {before:.1e} before the merges")
-if max(error) > 5e-4: errors.append(f"ledger off by {max(error):.1e} through the merges")
+# Once one body is left the leapfrog's energy is its conserved modified energy again: the ledger's
+# closure. While the spheres crowd in, the leapfrog's own error (~dt^2) shows: worst, not closure.
+after = error[-1]
+if after > 1e-6: errors.append(f"ledger off by {after:.1e} after the merges")
+if max(error) > 1e-4: errors.append(f"ledger off by {max(error):.1e} during the merges")
 if merges[-1] != 9999: errors.append(f"{merges[-1]} merges, not 9999 (one body)")
 print("; ".join(errors) or f"mass kept to {mass:.1e} ({left} bodies at step 240); direct summation: "
-      f"{merges[-1]} merges, momentum to {momentum:.1e}, ledger to {before:.1e} before the merges and "
-      f"{max(error):.1e} through them")
+      f"{merges[-1]} merges, momentum to {momentum:.1e}, ledger to {before:.1e} before the merges, "
+      f"{after:.1e} after them ({max(error):.1e} at worst during them)")
 sys.exit(1 if errors else 0)
 PY
 ); then fail "$report"; else echo "ok   $report"; fi

@@ -275,40 +275,6 @@ TEST(DriftAndCollide, GasOfSpheresEndsWithoutOverlaps) {
   EXPECT_LE((totals(p).momentum - before.momentum).norm(), 1e-12 * before.mass);
 }
 
-// The energy a merge takes from the particles: two spheres meeting head-on (their centre of mass at rest),
-// three more at rest nearby. Kinetic plus Newtonian potential energy, summed over every pair just before
-// the merge and after it, differ by the report's kinetic loss less its potential change.
-TEST(DriftAndCollide, MergeEnergyIsKineticLossLessPotentialChange) {
-  const double m = 1e9, R = 5.0, v = 0.01, G = kG;
-  const std::vector<Body> bodies = {
-      sphere(m, R, Vec3(-6, 0, 0), Vec3(v, 0, 0)), sphere(m, R, Vec3(6, 0, 0), Vec3(-v, 0, 0)),
-      sphere(2 * m, 4.0, Vec3(3, 14, 0), Vec3::Zero()), sphere(0.5 * m, 3.0, Vec3(-2, -9, 5), Vec3::Zero()),
-      sphere(m, R, Vec3(20, 1, -3), Vec3::Zero())};
-  const auto energy = [&](const particles::ParticleSet& p) {
-    double e = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      e += merge::kinetic_energy(merge::body_of(p, i));
-      for (std::size_t j = i + 1; j < p.size(); ++j)
-        e -= G * p.mass[i] * p.mass[j] / (p.position[i] - p.position[j]).norm();
-    }
-    return e;
-  };
-  // Just before: the two at contact (x = -5 and 5), which they reach after 100 s.
-  particles::ParticleSet at_contact = set_of(bodies);
-  at_contact.position[0].x() = -R, at_contact.position[1].x() = R;
-  particles::ParticleSet p = set_of(bodies);
-  merge::CollideParams params = merge_only();
-  params.G = G;
-  const merge::CollideReport r = merge::drift_and_collide(p, 150.0, params);
-  ASSERT_EQ(r.merges, 1u);
-  EXPECT_NEAR(r.events[0].time, 100.0, 1e-9);
-  const double lost = energy(at_contact) - energy(p);
-  const double reported = r.dissipated - r.potential_change;
-  std::printf("energy taken by the merge %.9e J, reported %.9e J (kinetic %.3e, potential change %.3e)\n",
-              lost, reported, r.dissipated, r.potential_change);
-  EXPECT_NEAR(reported, lost, 1e-12 * std::abs(lost));
-}
-
 // Resting contact: a bounce slower along the line of centres than elastic_below is elastic in the normal
 // direction, one faster takes eps_n; the switch is at that speed, the tangential rule unchanged.
 TEST(Bounce, ElasticBelowTheMinimumNormalSpeed) {

@@ -15,8 +15,8 @@ namespace gravel::contact {
 /// What the last step's collisions did.
 struct HardSphereCounts {
   std::uint64_t merges = 0, bounces = 0;  // this step
-  double dissipated = 0.0;                // J, kinetic energy lost this step
-  double potential_change = 0.0;          // J, of the particles' potential energy by this step's merges
+  double dissipated = 0.0;                // J, kinetic energy lost this step, at the collisions' times
+  double energy_taken = 0.0;              // J, from kinetic + potential energy, as the leapfrog counts it
 };
 
 class HardSphere final : public Collisions {
@@ -43,10 +43,8 @@ class HardSphere final : public Collisions {
   void set_forces(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override;
   void check(std::int64_t, double) const override {}
   /// What the particles' kinetic and potential energy lost in the step's collisions (the merged bodies'
-  /// internal energy and heat): the kinetic energy lost, less the potential energy gained.
-  [[nodiscard]] CollisionTally tally() const override {
-    return {counts_.dissipated - counts_.potential_change, 0.0, {}};
-  }
+  /// internal energy and heat), as the leapfrog counts it (merge/merge_ledger.hpp).
+  [[nodiscard]] CollisionTally tally() const override { return {counts_.energy_taken, 0.0, {}}; }
   /// merges and bounces since the run began (restarts included).
   [[nodiscard]] std::vector<Counter> counters() const override {
     return {{"merges", merges_total_}, {"bounces", bounces_total_}};

@@ -38,19 +38,20 @@ struct CollisionEvent {
   double speed = 0.0, escape_speed = 0.0;
   Outcome outcome = Outcome::bounce;
   bool overlapped = false;  // a merge of overlapping spheres (given so, or grown into by a merge)
-  double dissipated = 0.0;  // kinetic energy lost (translation and spin) [J]
-  /// A merge: how the particles' potential energy changed [J] (W after - W before, at the merge): the
-  /// pair's own term, which becomes the merged body's internal energy, and the other bodies' terms.
-  double potential_change = 0.0;
+  double dissipated = 0.0;  // kinetic energy lost (translation and spin) at the collision's time [J]
 };
 
 struct CollideReport {
   std::vector<CollisionEvent> events;  // in the order resolved (time, then ids)
   std::size_t merges = 0, bounces = 0;
-  double dissipated = 0.0;        // kinetic energy lost [J]
-  double potential_change = 0.0;  // of the particles' potential energy by the merges [J]
-  double search_seconds = 0.0;    // the swept balls into the grid and the first predictions
-  double resolve_seconds = 0.0;   // the events, their re-predictions, and the final drift
+  double dissipated = 0.0;         // kinetic energy lost [J], the events' sum
+  double bounce_dissipated = 0.0;  // of it in the bounces [J]
+  /// What the step's collisions took from the particles' kinetic plus potential energy as the leapfrog
+  /// counts it [J]: the bounces' kinetic loss, and the merges' counted at the step's start
+  /// (merge_ledger.hpp); the energy ledger's figure.
+  double energy_taken = 0.0;
+  double search_seconds = 0.0;   // the swept balls into the grid and the first predictions
+  double resolve_seconds = 0.0;  // the events, their re-predictions, and the final drift
 };
 
 /// Drifts `p` by dt (x += dt v) with its collisions: each pair that touches within the drift, approaching,
