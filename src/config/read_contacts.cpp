@@ -41,7 +41,10 @@ HardSphere read_hard_sphere(Section& h) {
   c.spin_check = h.boolean(H["spin_check"]);
   c.merge_density = h.optional_quantity(H["merge_density"]);
   c.max_bounces_per_step = h.integer(H["max_bounces_per_step"]);
-  c.merge_overlaps = h.choice(H["overlap"]) == "merge";
+  const std::string overlap = h.choice(H["overlap"]);
+  c.overlap = overlap == "merge"        ? HardSphere::Overlap::merge
+              : overlap == "push_apart" ? HardSphere::Overlap::push_apart
+                                        : HardSphere::Overlap::error;
   h.reject_unknown_keys();
   return c;
 }

@@ -45,6 +45,10 @@ std::string describe(const config::HardSphere& h) {
   if (h.merge)
     out += h.merge_density ? "; merged bodies of " + format_double(*h.merge_density) + " kg/m^3"
                            : "; merged bodies keep the volume";
+  using Overlap = config::HardSphere::Overlap;
+  out += h.overlap == Overlap::merge        ? "; spheres overlapping at a step's start merge"
+         : h.overlap == Overlap::push_apart ? "; spheres overlapping at a step's start are pushed apart"
+                                            : "";
   return out;
 }
 

@@ -18,7 +18,9 @@ HardSphere::HardSphere(const config::HardSphere& c, double G, const parallel::Co
   params_.outcomes.density = c.merge_density.value_or(0.0);
   params_.restitution = {c.eps_n, c.eps_t};
   params_.elastic_below_escape = c.elastic_below;
-  params_.overlap = c.merge_overlaps ? merge::OverlapPolicy::merge : merge::OverlapPolicy::error;
+  params_.overlap = c.overlap == config::HardSphere::Overlap::merge        ? merge::OverlapPolicy::merge
+                    : c.overlap == config::HardSphere::Overlap::push_apart ? merge::OverlapPolicy::push_apart
+                                                                           : merge::OverlapPolicy::error;
   params_.G = G;
   params_.max_bounces_per_step = c.max_bounces_per_step;
 }
@@ -26,10 +28,18 @@ HardSphere::HardSphere(const config::HardSphere& c, double G, const parallel::Co
 void HardSphere::kick_drift(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {
   integrate::kick(p, 0.5 * dt);
   merge::CollideReport report = drift_everywhere(p, dt, params_, comm);
-  counts_ = {report.merges, report.bounces, report.dissipated, report.energy_taken};
+  counts_ = {report.merges, report.bounces, report.dissipated, report.energy_taken, report.pushed_apart};
   merges_total_ += report.merges;
   bounces_total_ += report.bounces;
   events_ = std::move(report.events);
+}
+
+void HardSphere::check(std::int64_t step, double time) const {
+  if (counts_.pushed_apart == 0 || !comm_->is_root()) return;
+  std::fprintf(stderr,
+               "step %lld, t = %.6g s: %llu overlapping pairs of hard spheres pushed apart to touching "
+               "(contacts.hard_sphere.overlap = \"push_apart\").\n",
+               static_cast<long long>(step), time, static_cast<unsigned long long>(counts_.pushed_apart));
 }
 
 void HardSphere::set_forces(particles::ParticleSet& p, double, const parallel::Communicator&) {

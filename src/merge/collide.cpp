@@ -16,6 +16,7 @@
 #include "gravel/core/strings.hpp"
 #include "gravel/core/timer.hpp"
 #include "merge_ledger.hpp"
+#include "push_apart.hpp"
 #include "sphere_grid.hpp"
 
 namespace gravel::merge {
@@ -129,7 +130,8 @@ class Drift {
                        std::to_string(p_.id[j]) + " overlap at the start of a step (distance " +
                        format_sig(d) + " m, radii " + format_sig(p_.radius[i]) + " and " +
                        format_sig(p_.radius[j]) +
-                       " m); set contacts.hard_sphere.overlap = \"merge\" or start from spheres apart.");
+                       " m); set contacts.hard_sphere.overlap = \"merge\" or \"push_apart\", or start from "
+                       "spheres apart.");
   }
 
   void resolve(const Event& e) {
@@ -236,7 +238,10 @@ class Drift {
 
 CollideReport drift_and_collide(particles::ParticleSet& p, double dt, const CollideParams& params) {
   p.require(Field::spin);
-  return Drift(p, dt, params).run();
+  const std::size_t pushed = params.overlap == OverlapPolicy::push_apart ? detail::push_apart(p) : 0;
+  CollideReport report = Drift(p, dt, params).run();
+  report.pushed_apart = pushed;
+  return report;
 }
 
 }  // namespace gravel::merge

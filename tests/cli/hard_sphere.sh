@@ -108,4 +108,43 @@ PY
 
 expect_error section "contacts.hard_sphere is given but contacts.model = \"ssdem\"" \
   "$GRAVEL" check run.toml --set contacts.model=\"ssdem\"
+
+# Spheres that overlap at the start (the cloud's radii grown by 80 %): an error naming a pair by default;
+# pushed apart with overlap = "push_apart" (the centre of mass kept: merge_unit), after which no pair
+# overlaps at step 1, the mass is what it was, and stderr says how many pairs were pushed.
+"$PY" - full/snapshot_000000000.h5 fat.h5 <<'PY'
+import shutil, sys, h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+with h5py.File(sys.argv[2], "r+") as f:
+    f["radius"][...] = 1.8 * f["radius"][:]
+PY
+sed -e '/^\[initial\]/,/^\[gravity\]/c\[initial]\nkind = "snapshot"\nfile = "fat.h5"\n[gravity]' \
+  -e 's/^n_steps = .*/n_steps = 2/' -e 's/^outcomes = .*/outcomes = "bounce"/' run.toml > fat.toml
+
+expect_error overlap "overlap at the start of a step" \
+  "$GRAVEL" run fat.toml --set output.dir=\"fat_error\"
+"$GRAVEL" run fat.toml --set contacts.hard_sphere.overlap=\"push_apart\" \
+  --set output.dir=\"fat\" --set output.snapshot_every=1 > fat.log 2> fat.err || fail "push_apart: the run failed"
+if ! pushed=$("$PY" - fat.h5 fat/snapshot_000000001.h5 fat.err <<'PY'
+import sys, h5py, numpy as np
+from scipy.spatial import cKDTree
+with h5py.File(sys.argv[1]) as f0, h5py.File(sys.argv[2]) as f1:
+    m0, x0, r = f0["mass"][:], f0["position"][:], f0["radius"][:]
+    m1, x1 = f1["mass"][:], f1["position"][:]
+pairs = cKDTree(x0).query_pairs(2.5 * r.max())
+overlapping0 = sum(np.linalg.norm(x0[i] - x0[j]) < r[i] + r[j] for i, j in pairs)
+# At step 1 the spheres have drifted one step from touching: none may overlap.
+pairs = cKDTree(x1).query_pairs(2.5 * r.max())
+deepest = max(0.0, max((r[i] + r[j] - np.linalg.norm(x1[i] - x1[j])) / (r[i] + r[j]) for i, j in pairs))
+said = open(sys.argv[3]).read().strip().splitlines()
+errors = []
+if overlapping0 < 100: errors.append(f"only {overlapping0} pairs overlapped at the start")
+if deepest > 1e-9: errors.append(f"a pair overlaps by {deepest:.1e} of contact at step 1")
+if m1.sum() != m0.sum(): errors.append("the mass changed")
+if not said or "pushed apart" not in said[0]: errors.append(f"stderr does not say so: {said[:1]}")
+print("; ".join(errors) or f"{overlapping0} pairs overlapped at the start, none at step 1 (deepest "
+      f"{deepest:.1e}); {said[0]}")
+sys.exit(1 if errors else 0)
+PY
+); then fail "push_apart: $pushed"; else echo "ok   push_apart: $pushed"; fi
 finish

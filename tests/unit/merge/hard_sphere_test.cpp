@@ -243,6 +243,56 @@ TEST(DriftAndCollide, OverlapAtTheStartIsAnErrorOrAMerge) {
   EXPECT_EQ(r.merges, 1u);
 }
 
+// push_apart (pkdgrav's "adjust position"): an overlapping pair moves apart along its line of centres to
+// touching, each sphere in inverse proportion to its mass, before the drift; a cluster of overlapping
+// spheres ends with no pair closer than contact by more than round-off (1e-10, the drift's own test) and
+// its centre of mass where it was; spheres piled on one point
+// cannot be parted within the passes allowed, which is an error naming a pair.
+TEST(DriftAndCollide, OverlapPushedApartKeepsTheCentreOfMass) {
+  merge::CollideParams params = bounce_only(0.5, 1.0);
+  params.overlap = merge::OverlapPolicy::push_apart;
+  {
+    particles::ParticleSet p = set_of({sphere(1.0, 1.0, Vec3::Zero(), Vec3(-0.1, 0, 0)),
+                                       sphere(3.0, 1.0, Vec3(1.5, 0, 0), Vec3(0.1, 0, 0))});
+    const merge::CollideReport r = merge::drift_and_collide(p, 2.0, params);
+    EXPECT_EQ(r.pushed_apart, 1u);
+    EXPECT_EQ(r.bounces, 0u);
+    const double shift = 2.0 * (1.0 + 1e-9) - 1.5;  // to contact, with the pass's margin
+    EXPECT_NEAR(p.position[0].x(), -0.75 * shift - 0.2, 1e-12);
+    EXPECT_NEAR(p.position[1].x(), 1.5 + 0.25 * shift + 0.2, 1e-12);
+  }
+  std::vector<Body> bodies;
+  Rng rng(7);
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 x(rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0), rng.uniform(-4.0, 4.0));
+    bodies.push_back(sphere(rng.uniform(0.5, 2.0), rng.uniform(0.4, 0.8), x, Vec3::Zero()));
+  }
+  particles::ParticleSet p = set_of(bodies);
+  const Totals before = totals(p);
+  Vec3 com_before = Vec3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) com_before += p.mass[i] * p.position[i];
+  const merge::CollideReport r = merge::drift_and_collide(p, 1.0, params);
+  int overlaps = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      overlaps += (p.position[i] - p.position[j]).norm() < (p.radius[i] + p.radius[j]) * (1.0 - 1e-10);
+  Vec3 com_after = Vec3::Zero();
+  for (std::size_t i = 0; i < p.size(); ++i) com_after += p.mass[i] * p.position[i];
+  std::printf("%zu pushes for 200 spheres in a cube of 8 radii\n", r.pushed_apart);
+  EXPECT_GT(r.pushed_apart, 50u);
+  EXPECT_EQ(overlaps, 0);
+  EXPECT_LE((com_after - com_before).norm(), 1e-12 * before.mass * 4.0);
+  EXPECT_EQ(p.size(), bodies.size());
+
+  particles::ParticleSet piled = set_of(std::vector<Body>(64, sphere(1.0, 1.0, Vec3::Zero(), Vec3::Zero())));
+  try {
+    (void)merge::drift_and_collide(piled, 1.0, params);
+    ADD_FAILURE() << "64 spheres on one point were parted";
+  } catch (const PhysicsError& e) {
+    EXPECT_NE(std::string(e.what()).find("still overlap after 100 passes"), std::string::npos) << e.what();
+  }
+}
+
 // A gas of 2000 unequal spheres, elastic and smooth, over a drift with hundreds of collisions: no pair
 // overlaps at the end (checked over all pairs), and momentum and kinetic energy are what they were.
 TEST(DriftAndCollide, GasOfSpheresEndsWithoutOverlaps) {

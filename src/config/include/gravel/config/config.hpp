@@ -193,7 +193,9 @@ struct HardSphere {
   bool spin_check = keys::hard_sphere["spin_check"].flag;
   std::optional<double> merge_density;  // kg/m^3; absent: the volume is kept
   std::int64_t max_bounces_per_step = keys::hard_sphere["max_bounces_per_step"].integer;
-  bool merge_overlaps = keys::hard_sphere["overlap"].text == "merge";  // else an overlap is an error
+  /// Spheres that overlap at the start of a step (keys.hpp).
+  enum class Overlap : std::uint8_t { error, merge, push_apart };
+  Overlap overlap = Overlap::error;
 };
 
 struct ContactsNone {};

@@ -156,9 +156,10 @@ inline constexpr KeySpec hard_sphere[] = {
      .doc = "a body bouncing more often in one step stops the run (an inelastic collapse: with "
             "elastic_below = 0, spheres at rest on each other bounce without end); a sphere rattling in "
             "the cage of a settled pile bounces tens of times a step"},
-    {.name = "overlap", .type = T::choice, .text = "error", .options = "error merge",
+    {.name = "overlap", .type = T::choice, .text = "error", .options = "error merge push_apart",
      .doc = "spheres that overlap at the start of a step: error stops the run naming them; merge merges "
-            "them (pkdgrav iOverlapOption)"},
+            "them; push_apart moves each pair apart to touching along its line of centres, the centre of "
+            "mass kept (pkdgrav iOverlapOption)"},
 };
 inline constexpr KeySpec ssdem[] = {
     {.name = "k_n", .type = T::quantity, .dimension = u::stiffness, .need = N::derived, .range = above(0),

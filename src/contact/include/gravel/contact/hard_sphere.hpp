@@ -17,6 +17,7 @@ struct HardSphereCounts {
   std::uint64_t merges = 0, bounces = 0;  // this step
   double dissipated = 0.0;                // J, kinetic energy lost this step, at the collisions' times
   double energy_taken = 0.0;              // J, from kinetic + potential energy, as the leapfrog counts it
+  std::uint64_t pushed_apart = 0;         // overlapping pairs moved apart before the drift
 };
 
 class HardSphere final : public Collisions {
@@ -41,7 +42,8 @@ class HardSphere final : public Collisions {
                   const SortParticles&) override {}
   /// No force between collisions: zero accelerations (and spin rates, if the particles carry them).
   void set_forces(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override;
-  void check(std::int64_t, double) const override {}
+  /// Says on stderr (rank 0) how many overlapping pairs the step pushed apart, if any.
+  void check(std::int64_t step, double time) const override;
   /// What the particles' kinetic and potential energy lost in the step's collisions (the merged bodies'
   /// internal energy and heat), as the leapfrog counts it (merge/merge_ledger.hpp).
   [[nodiscard]] CollisionTally tally() const override { return {counts_.energy_taken, 0.0, {}}; }

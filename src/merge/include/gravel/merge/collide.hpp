@@ -15,8 +15,9 @@ namespace gravel::merge {
 
 /// Spheres that already overlap when the drift begins (pkdgrav's iOverlapOption).
 enum class OverlapPolicy : std::uint8_t {
-  error,  // PhysicsError naming the pair
-  merge,  // merged at the start of the drift, whatever the outcome rule
+  error,       // PhysicsError naming the pair
+  merge,       // merged at the start of the drift, whatever the outcome rule
+  push_apart,  // moved apart to touching along the line of centres, the centre of mass kept
 };
 
 struct CollideParams {
@@ -44,6 +45,7 @@ struct CollisionEvent {
 struct CollideReport {
   std::vector<CollisionEvent> events;  // in the order resolved (time, then ids)
   std::size_t merges = 0, bounces = 0;
+  std::size_t pushed_apart = 0;    // overlapping pairs moved apart before the drift (OverlapPolicy)
   double dissipated = 0.0;         // kinetic energy lost [J], the events' sum
   double bounce_dissipated = 0.0;  // of it in the bounces [J]
   /// What the step's collisions took from the particles' kinetic plus potential energy as the leapfrog
