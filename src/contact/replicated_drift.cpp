@@ -1,10 +1,10 @@
 #include "replicated_drift.hpp"
 
 #include <algorithm>
-#include <numeric>
 #include <vector>
 
 #include "gravel/core/error.hpp"
+#include "gravel/parallel/gather_by_id.hpp"
 
 namespace gravel::contact {
 namespace {
@@ -16,10 +16,12 @@ constexpr std::size_t kValues = 14;  // position, velocity, spin, acceleration (
 
 /// Every rank's spheres, sorted by id: the order that makes the drift independent of the rank count.
 ParticleSet gather_in_id_order(const ParticleSet& p, const parallel::Communicator& comm) {
+  const bool coloured = p.has(Field::color);
+  const std::size_t width = kValues + (coloured ? 1 : 0);  // a colour travels as a double (exact)
   const std::size_t n = p.size();
-  std::vector<double> mine(kValues * n);
+  std::vector<double> mine(width * n);
   for (std::size_t i = 0; i < n; ++i) {
-    double* row = &mine[kValues * i];
+    double* row = &mine[width * i];
     for (int k = 0; k < 3; ++k) {
       row[k] = p.position[i][k];
       row[3 + k] = p.velocity[i][k];
@@ -28,34 +30,26 @@ ParticleSet gather_in_id_order(const ParticleSet& p, const parallel::Communicato
     }
     row[12] = p.mass[i];
     row[13] = p.radius[i];
+    if (coloured) row[14] = p.color[i];
   }
-  const std::vector<std::uint64_t> ids = comm.all_gather_v<std::uint64_t>(p.id);
-  const std::vector<double> values = comm.all_gather_v<double>(mine);
-  const bool coloured = p.has(Field::color);
-  const std::vector<std::int32_t> colors =
-      coloured ? comm.all_gather_v<std::int32_t>(p.color) : std::vector<std::int32_t>{};
-
-  std::vector<std::size_t> by_id(ids.size());
-  std::iota(by_id.begin(), by_id.end(), std::size_t{0});
-  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return ids[a] < ids[b]; });
+  const parallel::RowsById rows = parallel::all_gather_by_id(p.id, mine, width, comm);
   ParticleSet all;
   all.require(Field::spin);
   if (coloured) all.require(Field::color);
-  all.resize(ids.size());
-  for (std::size_t k = 0; k < by_id.size(); ++k) {
-    const std::size_t s = by_id[k];
-    if (k > 0 && ids[s] == all.id[k - 1])
-      throw PhysicsError("hard spheres: particle id " + std::to_string(ids[s]) +
+  all.resize(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    if (k > 0 && rows.ids[k] == rows.ids[k - 1])
+      throw PhysicsError("hard spheres: particle id " + std::to_string(rows.ids[k]) +
                          " is on more than one rank.");
-    const double* row = &values[kValues * s];
-    all.id[k] = ids[s];
+    const double* row = rows.row(k);
+    all.id[k] = rows.ids[k];
     all.position[k] = Vec3(row[0], row[1], row[2]);
     all.velocity[k] = Vec3(row[3], row[4], row[5]);
     all.spin[k] = Vec3(row[6], row[7], row[8]);
     all.acceleration[k] = Vec3(row[9], row[10], row[11]);
     all.mass[k] = row[12];
     all.radius[k] = row[13];
-    if (coloured) all.color[k] = colors[s];
+    if (coloured) all.color[k] = static_cast<std::int32_t>(row[14]);
   }
   return all;
 }

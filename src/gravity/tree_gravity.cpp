@@ -9,6 +9,7 @@
 #include "gravel/core/timer.hpp"
 #include "gravel/gravity/interaction_list.hpp"
 #include "gravel/gravity/opening.hpp"
+#include "gravel/parallel/gather_by_id.hpp"
 
 namespace gravel::gravity {
 
@@ -273,23 +274,19 @@ void TreeGravity::add_replicated(particles::ParticleSet& p, const parallel::Comm
     const double row[5] = {p.position[i].x(), p.position[i].y(), p.position[i].z(), p.mass[i], p.radius[i]};
     std::copy(row, row + 5, mine.begin() + static_cast<std::ptrdiff_t>(5 * i));
   }
-  const std::vector<std::uint64_t> ids = comm.all_gather_v<std::uint64_t>(p.id);
-  const std::vector<double> values = comm.all_gather_v<double>(mine);
+  // In id order, which no rank count changes: the tree, its moments and every walk are then the same.
+  const parallel::RowsById rows = parallel::all_gather_by_id(p.id, mine, 5, comm);
   stats_.exchange_seconds = exchange.seconds();
   stats_.bytes_sent = comm.size() > 1 ? n * (5 * sizeof(double) + sizeof(std::uint64_t)) : 0;
 
-  // In id order, which no rank count changes: the tree, its moments and every walk are then the same.
-  std::vector<std::uint32_t> by_id(ids.size());
-  for (std::uint32_t k = 0; k < by_id.size(); ++k) by_id[k] = k;
-  std::sort(by_id.begin(), by_id.end(), [&](std::uint32_t x, std::uint32_t y) { return ids[x] < ids[y]; });
   particles::ParticleSet& all = everyone_;
   all.resize(0);
   if (with_potential) all.require(particles::Field::potential);
   if (p.has(particles::Field::work)) all.require(particles::Field::work);
-  all.resize(ids.size());
-  for (std::size_t k = 0; k < by_id.size(); ++k) {
-    const double* v = &values[5 * std::size_t(by_id[k])];
-    all.id[k] = ids[by_id[k]];
+  all.resize(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const double* v = rows.row(k);
+    all.id[k] = rows.ids[k];
     all.position[k] = Vec3(v[0], v[1], v[2]);
     all.mass[k] = v[3];
     all.radius[k] = v[4];
