@@ -24,8 +24,8 @@ settle), on one rank and one thread, without gravity (the escape speed uses the 
 merge_or_bounce bounces nearly always). Defaults: N = 100000, S = 5, W = 5, F = 0.1, dt = 0.3 s (about
 10^4 collisions per step at 10^5), outcomes bounce (eps_n 0.8). With --json, prints one JSON object:
 n, steps, warmup, dt_s, outcomes, collisions_per_step, merges_per_step, search_s (the candidate search
-and first predictions, median per step), resolve_s (the events, median per step), s_per_step (median),
-peak_rss_bytes.
+and first predictions, median per step), resolve_s (the events, median per step), ledger_s (the merges'
+energy ledger, exact and O(N) per merge, median per step), s_per_step (median), peak_rss_bytes.
 )";
 
 }  // namespace
@@ -66,7 +66,7 @@ int bench_collisions(Arguments& args, const parallel::Communicator& comm) {
   params.G = constants::G;
 
   for (std::int64_t s = 0; s < warmup; ++s) (void)merge::drift_and_collide(p, dt, params);
-  std::vector<double> search, resolve, total;
+  std::vector<double> search, resolve, ledger, total;
   double collisions = 0.0, merges = 0.0;
   for (std::int64_t s = 0; s < steps; ++s) {
     Stopwatch clock;
@@ -74,6 +74,7 @@ int bench_collisions(Arguments& args, const parallel::Communicator& comm) {
     total.push_back(clock.seconds());
     search.push_back(r.search_seconds);
     resolve.push_back(r.resolve_seconds);
+    ledger.push_back(r.ledger_seconds);
     collisions += static_cast<double>(r.events.size());
     merges += static_cast<double>(r.merges);
   }
@@ -81,7 +82,8 @@ int bench_collisions(Arguments& args, const parallel::Communicator& comm) {
   report.add("n", n).add("steps", steps).add("warmup", warmup).add("dt_s", dt).add("outcomes", outcomes);
   report.add("collisions_per_step", collisions / static_cast<double>(steps));
   report.add("merges_per_step", merges / static_cast<double>(steps));
-  report.add("search_s", median(search)).add("resolve_s", median(resolve)).add("s_per_step", median(total));
+  report.add("search_s", median(search)).add("resolve_s", median(resolve)).add("ledger_s", median(ledger));
+  report.add("s_per_step", median(total));
   report.add("peak_rss_bytes", peak_rss_bytes());
   if (comm.is_root()) report.print(json);
   return 0;

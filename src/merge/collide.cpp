@@ -68,13 +68,17 @@ class Drift {
     }
     for (std::uint32_t i = 0; i < n; ++i)
       if (alive_[i]) p_.position[i] += dt_ * p_.velocity[i];
+    report_.resolve_seconds = clock.seconds();
+    clock.reset();
     report_.energy_taken = report_.bounce_dissipated + (ledger_ ? ledger_->energy_taken(p_, alive_) : 0.0);
+    report_.ledger_seconds = clock.seconds();
+    clock.reset();
     std::vector<std::size_t> keep;
     keep.reserve(p_.size());
     for (std::uint32_t i = 0; i < n; ++i)
       if (alive_[i]) keep.push_back(i);
     if (keep.size() != p_.size()) p_.permute(std::span<const std::size_t>(keep));
-    report_.resolve_seconds = clock.seconds();
+    report_.resolve_seconds += clock.seconds();
     return std::move(report_);
   }
 

@@ -33,12 +33,12 @@ class MergeLedger {
   MergeLedger(const particles::ParticleSet& p, double dt, double G);
 
   /// Rows lo and hi (both in the step, not yet merged in `p`) merge into `merged`, which takes row lo.
+  /// Recorded: the sums over the other bodies are done at the end, several merges in one pass.
   void merge(const particles::ParticleSet& p, std::uint32_t lo, std::uint32_t hi, const Body& merged);
 
-  /// The energy taken [J] (K + W before less after) by the merges so far; `p` holds the survivors' drift
-  /// velocities and opening-kick accelerations (a merged body's mass-weighted).
-  [[nodiscard]] double energy_taken(const particles::ParticleSet& p,
-                                    std::span<const std::uint8_t> alive) const;
+  /// Once, at the drift's end: the energy taken [J] (K + W before less after) by the merges; `p` holds
+  /// the survivors' drift velocities and opening-kick accelerations (a merged body's mass-weighted).
+  [[nodiscard]] double energy_taken(const particles::ParticleSet& p, std::span<const std::uint8_t> alive);
 
  private:
   double h_, G_;
@@ -48,7 +48,12 @@ class MergeLedger {
   std::vector<double> x_, y_, z_, vx_, vy_, vz_, dax_, day_, daz_, mass_;
   double force_before_ = 0.0;     // sum m |a|^2 at the start
   double modified_change_ = 0.0;  // of K + W + h^2 v.U''.v / 12, merged less unmerged, at the start
-  bool any_ = false;
+  struct Merge {
+    std::uint32_t lo, hi;
+  };
+  std::vector<Merge> merges_;  // in the order done
+
+  void replay(std::size_t first, std::size_t last);
 };
 
 }  // namespace gravel::merge::detail

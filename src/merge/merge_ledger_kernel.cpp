@@ -7,7 +7,7 @@ namespace gravel::merge::detail {
 // Selects, not branches, for the rows that add nothing (CMakeLists.txt: -fno-trapping-math), and an
 // OpenMP simd reduction, which reorders only these sums; the result does not feed back into any path.
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) PairSums merge_sums(
-    const LedgerColumns& c, const MergingPair& pair, double G) {
+    const LedgerColumns& c, const MergingPair& pair, double G, std::size_t begin, std::size_t end) {
   const double ma = pair.ma, mb = pair.mb, M = ma + mb, fa = ma / M, fb = mb / M;
   const double xa = pair.xa[0], ya = pair.xa[1], za = pair.xa[2];
   const double xb = pair.xb[0], yb = pair.xb[1], zb = pair.xb[2];
@@ -28,7 +28,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) Pa
   const std::size_t lo = pair.lo, hi = pair.hi;
   double potential = 0.0, hessian = 0.0, px = 0.0, py = 0.0, pz = 0.0;
 #pragma omp simd reduction(+ : potential, hessian, px, py, pz)
-  for (std::size_t k = 0; k < c.n; ++k) {
+  for (std::size_t k = begin; k < end; ++k) {
     const bool other = (k != lo) & (k != hi) & (mass[k] > 0.0);
     const double mk = other ? mass[k] : 0.0;
     const double rax = x[k] - xa, ray = y[k] - ya, raz = z[k] - za;

@@ -33,6 +33,8 @@ struct PairSums {
   double potential = 0.0, hessian = 0.0;
   double pull[3] = {0.0, 0.0, 0.0};
 };
-PairSums merge_sums(const LedgerColumns& c, const MergingPair& pair, double G);
+/// Over the rows [begin, end).
+PairSums merge_sums(const LedgerColumns& c, const MergingPair& pair, double G, std::size_t begin,
+                    std::size_t end);
 
 }  // namespace gravel::merge::detail

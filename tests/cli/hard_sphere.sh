@@ -99,7 +99,8 @@ done
 if ! bench=$("$PY" - bench.json <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
-keys = ["n", "steps", "collisions_per_step", "search_s", "resolve_s", "s_per_step", "peak_rss_bytes"]
+keys = ["n", "steps", "collisions_per_step", "search_s", "resolve_s", "ledger_s", "s_per_step",
+        "peak_rss_bytes"]
 missing = [k for k in keys if k not in d]
 if missing or d["collisions_per_step"] <= 0: print(f"missing {missing} or no collisions: {d}"); sys.exit(1)
 print(f"{d['collisions_per_step']} collisions per step at n = {d['n']}")

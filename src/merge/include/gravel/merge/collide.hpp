@@ -53,6 +53,7 @@ struct CollideReport {
   /// (merge_ledger.hpp); the energy ledger's figure.
   double energy_taken = 0.0;
   double search_seconds = 0.0;   // the swept balls into the grid and the first predictions
+  double ledger_seconds = 0.0;   // the merges' energy ledger (merge_ledger.hpp): O(N) per merge
   double resolve_seconds = 0.0;  // the events, their re-predictions, and the final drift
 };
 
