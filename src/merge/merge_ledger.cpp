@@ -43,98 +43,109 @@ void MergeLedger::merge(const particles::ParticleSet& p, std::uint32_t lo, std::
 
 namespace {
 
-/// A body's state in the replay of a batch of merges.
-struct RowState {
-  std::uint32_t row;
-  Vec3 x, v, da;
-  double mass;
+/// Columns of a few rows (the ones a batch of merges touches), in the layout of LedgerColumns.
+struct SmallColumns {
+  std::vector<double> x, y, z, vx, vy, vz, dax, day, daz, mass;
+
+  [[nodiscard]] LedgerColumns view() {
+    return {x.data(),   y.data(),   z.data(),   vx.data(),   vy.data(),  vz.data(),
+            dax.data(), day.data(), daz.data(), mass.data(), mass.size()};
+  }
+  [[nodiscard]] Vec3 position(std::size_t k) const { return {x[k], y[k], z[k]}; }
+  [[nodiscard]] Vec3 velocity(std::size_t k) const { return {vx[k], vy[k], vz[k]}; }
+  [[nodiscard]] Vec3 da(std::size_t k) const { return {dax[k], day[k], daz[k]}; }
 };
+
+/// The pair (rows lo and hi of `c`) as it is now, and `c` after the merge (all but the acceleration change,
+/// which needs the sums).
+MergingPair merge_in(SmallColumns& c, std::size_t lo, std::size_t hi) {
+  const double ma = c.mass[lo], mb = c.mass[hi], M = ma + mb, fa = ma / M, fb = mb / M;
+  MergingPair pair{lo, hi, ma, mb, {}, {}, {}, {}, {}, {}};
+  const Vec3 xa = c.position(lo), xb = c.position(hi), va = c.velocity(lo), vb = c.velocity(hi);
+  const Vec3 X = fa * xa + fb * xb, V = fa * va + fb * vb;
+  for (int d = 0; d < 3; ++d) {
+    pair.xa[d] = xa[d], pair.xb[d] = xb[d], pair.X[d] = X[d];
+    pair.va[d] = va[d], pair.vb[d] = vb[d], pair.V[d] = V[d];
+  }
+  c.x[lo] = X.x(), c.y[lo] = X.y(), c.z[lo] = X.z();
+  c.vx[lo] = V.x(), c.vy[lo] = V.y(), c.vz[lo] = V.z();
+  c.mass[lo] = M, c.mass[hi] = 0.0;
+  return pair;
+}
 
 }  // namespace
 
-// Merges first..last-1, in order. The sums over the bodies no merge of the batch touches are done in one
-// pass over the columns, a tile at a time for every merge of the batch (the bodies' states do not change
-// within the batch: only the merging rows' do); the merging rows' own terms are then added in order.
+// Merges first..last-1, in order. The sums over the bodies that no merge of the batch touches are done in
+// one pass over the columns, a tile at a time for every merge of the batch (those bodies do not change
+// within the batch); the touched rows' terms are then added merge by merge, as those rows are at each.
 void MergeLedger::replay(std::size_t first, std::size_t last) {
-  std::vector<RowState> rows;  // the rows the batch's merges touch, as they are before it
-  const auto find = [&](std::vector<RowState>& in, std::uint32_t r) -> RowState& {
-    for (RowState& s : in)
-      if (s.row == r) return s;
-    return in.front();  // not reached: every row looked up was added first
+  std::vector<std::uint32_t> rows;  // the touched rows; local index = position here
+  const auto local = [&](std::uint32_t r) {
+    const auto it = std::find(rows.begin(), rows.end(), r);
+    if (it != rows.end()) return static_cast<std::size_t>(it - rows.begin());
+    rows.push_back(r);
+    return rows.size() - 1;
   };
-  for (std::size_t e = first; e < last; ++e)
-    for (const std::uint32_t r : {merges_[e].lo, merges_[e].hi}) {
-      bool seen = false;
-      for (const RowState& s : rows) seen = seen || s.row == r;
-      if (!seen)
-        rows.push_back({r, Vec3(x_[r], y_[r], z_[r]), Vec3(vx_[r], vy_[r], vz_[r]),
-                        Vec3(dax_[r], day_[r], daz_[r]), mass_[r]});
-    }
-  // The pairs as they are at each merge (a row may merge more than once in the batch).
+  std::vector<std::pair<std::size_t, std::size_t>> locals;
+  for (std::size_t e = first; e < last; ++e) locals.emplace_back(local(merges_[e].lo), local(merges_[e].hi));
+  SmallColumns touched;
+  for (auto* c : {&touched.x, &touched.y, &touched.z, &touched.vx, &touched.vy, &touched.vz, &touched.dax,
+                  &touched.day, &touched.daz, &touched.mass})
+    c->resize(rows.size());
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::uint32_t r = rows[k];
+    touched.x[k] = x_[r], touched.y[k] = y_[r], touched.z[k] = z_[r];
+    touched.vx[k] = vx_[r], touched.vy[k] = vy_[r], touched.vz[k] = vz_[r];
+    touched.dax[k] = dax_[r], touched.day[k] = day_[r], touched.daz[k] = daz_[r];
+    touched.mass[k] = mass_[r];
+  }
+  // The pairs as they are at each merge (a row may merge more than once in the batch), in global rows.
   std::vector<MergingPair> pairs;
   {
-    std::vector<RowState> now = rows;
-    for (std::size_t e = first; e < last; ++e) {
-      RowState &a = find(now, merges_[e].lo), &b = find(now, merges_[e].hi);
-      MergingPair pair{a.row, b.row, a.mass, b.mass, {}, {}, {}, {}, {}, {}};
-      const double M = a.mass + b.mass, fa = a.mass / M, fb = b.mass / M;
-      const Vec3 X = fa * a.x + fb * b.x, V = fa * a.v + fb * b.v;
-      for (int d = 0; d < 3; ++d) {
-        pair.xa[d] = a.x[d], pair.xb[d] = b.x[d], pair.X[d] = X[d];
-        pair.va[d] = a.v[d], pair.vb[d] = b.v[d], pair.V[d] = V[d];
-      }
+    SmallColumns now = touched;
+    for (const auto& [lo, hi] : locals) {
+      MergingPair pair = merge_in(now, lo, hi);
+      pair.lo = rows[lo], pair.hi = rows[hi];
       pairs.push_back(pair);
-      a.x = X, a.v = V, a.mass = M, b.mass = 0.0;
     }
   }
-  // The other bodies: the merging rows weigh nothing in this pass.
-  for (const RowState& s : rows) mass_[s.row] = 0.0;
+  // The untouched bodies; the touched rows weigh nothing in this pass.
+  for (const std::uint32_t r : rows) mass_[r] = 0.0;
   std::vector<PairSums> sums(pairs.size());
+  const auto add = [](PairSums& sum, const PairSums& part) {
+    sum.potential += part.potential, sum.hessian += part.hessian;
+    for (int d = 0; d < 3; ++d) sum.pull[d] += part.pull[d];
+  };
   const LedgerColumns columns{x_.data(),   y_.data(),   z_.data(),   vx_.data(),   vy_.data(),  vz_.data(),
                               dax_.data(), day_.data(), daz_.data(), mass_.data(), mass_.size()};
   constexpr std::size_t kTile = 256;  // 13 columns of it stay in the first-level cache
   for (std::size_t begin = 0; begin < mass_.size(); begin += kTile) {
     const std::size_t end = std::min(begin + kTile, mass_.size());
-    for (std::size_t e = 0; e < pairs.size(); ++e) {
-      const PairSums part = merge_sums(columns, pairs[e], G_, begin, end);
-      sums[e].potential += part.potential, sums[e].hessian += part.hessian;
-      for (int d = 0; d < 3; ++d) sums[e].pull[d] += part.pull[d];
-    }
+    for (std::size_t e = 0; e < pairs.size(); ++e)
+      add(sums[e], merge_sums(columns, pairs[e], G_, begin, end));
   }
-  // In order: each merge with the merging rows as they are then, and its own terms.
+  // Merge by merge: the touched rows' terms (the kernel skips the pair's own rows), then the pair's own.
   for (std::size_t e = 0; e < pairs.size(); ++e) {
-    const MergingPair& pair = pairs[e];
+    const auto [lo, hi] = locals[e];
+    const Vec3 da_lo = touched.da(lo), da_hi = touched.da(hi);
+    MergingPair pair = merge_in(touched, lo, hi);
+    add(sums[e], merge_sums(touched.view(), pair, G_, 0, rows.size()));
     const double ma = pair.ma, mb = pair.mb, M = ma + mb, fa = ma / M, fb = mb / M;
-    const Vec3 xa(pair.xa[0], pair.xa[1], pair.xa[2]), xb(pair.xb[0], pair.xb[1], pair.xb[2]);
-    const Vec3 va(pair.va[0], pair.va[1], pair.va[2]), vb(pair.vb[0], pair.vb[1], pair.vb[2]);
-    const Vec3 X(pair.X[0], pair.X[1], pair.X[2]), V(pair.V[0], pair.V[1], pair.V[2]);
-    double potential = sums[e].potential, hessian = sums[e].hessian;
-    Vec3 pull(sums[e].pull[0], sums[e].pull[1], sums[e].pull[2]);
-    for (RowState& k : rows) {
-      if (k.row == pair.lo || k.row == pair.hi || !(k.mass > 0.0)) continue;
-      const Vec3 ra = k.x - xa, rb = k.x - xb, rm = k.x - X;
-      const double ia = 1.0 / ra.norm(), ib = 1.0 / rb.norm(), im = 1.0 / rm.norm();
-      potential += k.mass * (ma * ia + mb * ib - M * im);
-      hessian += k.mass * (M * hessian_form(k.v - V, rm, im) - ma * hessian_form(k.v - va, ra, ia) -
-                           mb * hessian_form(k.v - vb, rb, ib));
-      const Vec3 ga = (ia * ia * ia) * ra, gb = (ib * ib * ib) * rb, gm = (im * im * im) * rm;
-      k.da += G_ * (ma * ga + mb * gb - M * gm);
-      pull += k.mass * (gm - fa * ga - fb * gb);
-    }
-    const Vec3 r = xb - xa, u = vb - va;
+    const Vec3 r(pair.xb[0] - pair.xa[0], pair.xb[1] - pair.xa[1], pair.xb[2] - pair.xa[2]);
+    const Vec3 u(pair.vb[0] - pair.va[0], pair.vb[1] - pair.va[1], pair.vb[2] - pair.va[2]);
     const double ir = 1.0 / r.norm(), mu = ma * fb;
     const double own = ma * mb * ir;  // the pair's term of -W, which the merge removes
-    modified_change_ += -0.5 * mu * u.squaredNorm() + G_ * (own + potential) +
-                        h_ * h_ / 12.0 * G_ * (ma * mb * hessian_form(u, r, ir) - hessian);
-    RowState &a = find(rows, pair.lo), &b = find(rows, pair.hi);
-    a.da = fa * a.da + fb * b.da + G_ * pull;
-    a.x = X, a.v = V, a.mass = M, b.mass = 0.0;
+    modified_change_ += -0.5 * mu * u.squaredNorm() + G_ * (own + sums[e].potential) +
+                        h_ * h_ / 12.0 * G_ * (ma * mb * hessian_form(u, r, ir) - sums[e].hessian);
+    const Vec3 da = fa * da_lo + fb * da_hi + G_ * Vec3(sums[e].pull[0], sums[e].pull[1], sums[e].pull[2]);
+    touched.dax[lo] = da.x(), touched.day[lo] = da.y(), touched.daz[lo] = da.z();
   }
-  for (const RowState& s : rows) {
-    x_[s.row] = s.x.x(), y_[s.row] = s.x.y(), z_[s.row] = s.x.z();
-    vx_[s.row] = s.v.x(), vy_[s.row] = s.v.y(), vz_[s.row] = s.v.z();
-    dax_[s.row] = s.da.x(), day_[s.row] = s.da.y(), daz_[s.row] = s.da.z();
-    mass_[s.row] = s.mass;
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::uint32_t r = rows[k];
+    x_[r] = touched.x[k], y_[r] = touched.y[k], z_[r] = touched.z[k];
+    vx_[r] = touched.vx[k], vy_[r] = touched.vy[k], vz_[r] = touched.vz[k];
+    dax_[r] = touched.dax[k], day_[r] = touched.day[k], daz_[r] = touched.daz[k];
+    mass_[r] = touched.mass[k];
   }
 }
 
