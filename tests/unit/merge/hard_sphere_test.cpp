@@ -10,30 +10,16 @@
 #include "gravel/core/rng.hpp"
 #include "gravel/merge/collide.hpp"
 #include "gravel/merge/hard_sphere.hpp"
+#include "sphere_bodies.hpp"
 
 using namespace gravel;
 using merge::Body;
+using testing_support::set_of;
+using testing_support::sphere;
 
 namespace {
 
 constexpr double kG = 6.674e-11;
-
-Body sphere(double m, double R, Vec3 x, Vec3 v, Vec3 w = Vec3::Zero()) {
-  Body b;
-  b.mass = m, b.radius = R, b.position = x, b.velocity = v, b.spin = w;
-  return b;
-}
-
-particles::ParticleSet set_of(const std::vector<Body>& bodies) {
-  particles::ParticleSet p;
-  p.require(particles::Field::spin);
-  p.resize(bodies.size());
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    p.id[i] = 10 + i;
-    merge::set_body(p, i, bodies[i]);
-  }
-  return p;
-}
 
 struct Totals {
   double mass = 0.0;

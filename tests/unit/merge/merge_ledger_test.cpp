@@ -9,30 +9,16 @@
 
 #include "gravel/merge/collide.hpp"
 #include "gravel/merge/merge.hpp"
+#include "sphere_bodies.hpp"
 
 using namespace gravel;
 using merge::Body;
+using testing_support::set_of;
+using testing_support::sphere;
 
 namespace {
 
 constexpr double kG = 6.674e-11;
-
-Body sphere(double m, double R, Vec3 x, Vec3 v) {
-  Body b;
-  b.mass = m, b.radius = R, b.position = x, b.velocity = v;
-  return b;
-}
-
-particles::ParticleSet set_of(const std::vector<Body>& bodies) {
-  particles::ParticleSet p;
-  p.require(particles::Field::spin);
-  p.resize(bodies.size());
-  for (std::size_t i = 0; i < bodies.size(); ++i) {
-    p.id[i] = 1 + i;
-    merge::set_body(p, i, bodies[i]);
-  }
-  return p;
-}
 
 /// Newtonian accelerations by direct summation (hard spheres never overlap at the end of a step).
 void set_accelerations(particles::ParticleSet& p) {
