@@ -165,6 +165,7 @@ class Drift {
       restitution.elastic_below = params_.elastic_below_escape * d.escape_speed;
       bounce(a, b, restitution);
       out.dissipated = energy_before - kinetic_energy_at(a, t) - kinetic_energy_at(b, t);
+      if (ledger_) ledger_->bounce(p_, lo, hi, a, b, t, out.dissipated);
       set_from(lo, a, t);
       set_from(hi, b, t);
       last_partner_[lo] = hi, last_partner_[hi] = lo;
@@ -177,7 +178,7 @@ class Drift {
       }
       insert(hi, t);
       ++report_.bounces;
-      report_.bounce_dissipated += out.dissipated;
+      if (!ledger_) report_.bounce_dissipated += out.dissipated;
     }
     insert(lo, t);
     report_.dissipated += out.dissipated;

@@ -35,10 +35,52 @@ MergeLedger::MergeLedger(const particles::ParticleSet& p, double dt, double G) :
 void MergeLedger::merge(const particles::ParticleSet& p, std::uint32_t lo, std::uint32_t hi,
                         const Body& merged) {
   // The merged body's spin is the one it ends the step with (the orbital part at the mid-step velocities).
-  modified_change_ += spin_energy(merged.mass, merged.radius, merged.spin) -
+  Event merge{lo, hi, hi};
+  merge.spin_change = spin_energy(merged.mass, merged.radius, merged.spin) -
                       spin_energy(p.mass[lo], p.radius[lo], p.spin[lo]) -
                       spin_energy(p.mass[hi], p.radius[hi], p.spin[hi]);
-  merges_.push_back({lo, hi});
+  events_.push_back(merge);
+}
+
+void MergeLedger::bounce(const particles::ParticleSet& p, std::uint32_t lo, std::uint32_t hi, const Body& a,
+                         const Body& b, double t, double dissipated) {
+  for (const auto& [row, body] : {std::pair{lo, &a}, std::pair{hi, &b}}) {
+    Event move{row, row, row == lo ? hi : lo};
+    // The start the body's new path comes from, and its velocity there (the opening kick taken off).
+    move.x = body->position - t * body->velocity;
+    move.v = body->velocity - 0.5 * h_ * p.acceleration[row];
+    move.spin_change = spin_energy(body->mass, body->radius, body->spin) -
+                       spin_energy(p.mass[row], p.radius[row], p.spin[row]);
+    move.dissipated = row == lo ? dissipated : 0.0;
+    events_.push_back(move);
+  }
+}
+
+// Bounces count as moves only among bodies that merge in the step: rows linked by the step's collisions
+// into one group, and the groups with a merge in them. Elsewhere a bounce is its kinetic loss at its time.
+double MergeLedger::keep_the_merging_groups(std::size_t n) {
+  std::vector<std::uint32_t> parent(n);
+  for (std::uint32_t i = 0; i < n; ++i) parent[i] = i;
+  const auto root = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (const Event& e : events_) parent[root(e.lo)] = root(e.partner);
+  std::vector<std::uint8_t> merging(n, 0);
+  for (const Event& e : events_)
+    if (e.lo != e.hi) merging[root(e.lo)] = 1;
+  double bounce_loss = 0.0;
+  std::vector<Event> kept;
+  for (const Event& e : events_) {
+    if (merging[root(e.lo)]) {
+      modified_change_ += e.spin_change;
+      kept.push_back(e);
+    } else {
+      bounce_loss += e.dissipated;
+    }
+  }
+  events_ = std::move(kept);
+  return bounce_loss;
 }
 
 namespace {
@@ -57,19 +99,21 @@ struct SmallColumns {
 };
 
 /// The pair (rows lo and hi of `c`) as it is now, and `c` after the merge (all but the acceleration change,
-/// which needs the sums).
-MergingPair merge_in(SmallColumns& c, std::size_t lo, std::size_t hi) {
-  const double ma = c.mass[lo], mb = c.mass[hi], M = ma + mb, fa = ma / M, fb = mb / M;
+/// which needs the sums). A move (lo == hi) is a pair of the body where it was (a) and nothing (b, of no
+/// mass) becoming the body at x, v.
+MergingPair merge_in(SmallColumns& c, std::size_t lo, std::size_t hi, const Vec3& x, const Vec3& v) {
+  const bool move = lo == hi;
+  const double ma = c.mass[lo], mb = move ? 0.0 : c.mass[hi], M = ma + mb, fa = ma / M, fb = mb / M;
   MergingPair pair{lo, hi, ma, mb, {}, {}, {}, {}, {}, {}};
   const Vec3 xa = c.position(lo), xb = c.position(hi), va = c.velocity(lo), vb = c.velocity(hi);
-  const Vec3 X = fa * xa + fb * xb, V = fa * va + fb * vb;
+  const Vec3 X = move ? x : Vec3(fa * xa + fb * xb), V = move ? v : Vec3(fa * va + fb * vb);
   for (int d = 0; d < 3; ++d) {
     pair.xa[d] = xa[d], pair.xb[d] = xb[d], pair.X[d] = X[d];
     pair.va[d] = va[d], pair.vb[d] = vb[d], pair.V[d] = V[d];
   }
   c.x[lo] = X.x(), c.y[lo] = X.y(), c.z[lo] = X.z();
   c.vx[lo] = V.x(), c.vy[lo] = V.y(), c.vz[lo] = V.z();
-  c.mass[lo] = M, c.mass[hi] = 0.0;
+  if (!move) c.mass[lo] = M, c.mass[hi] = 0.0;
   return pair;
 }
 
@@ -87,7 +131,7 @@ void MergeLedger::replay(std::size_t first, std::size_t last) {
     return rows.size() - 1;
   };
   std::vector<std::pair<std::size_t, std::size_t>> locals;
-  for (std::size_t e = first; e < last; ++e) locals.emplace_back(local(merges_[e].lo), local(merges_[e].hi));
+  for (std::size_t e = first; e < last; ++e) locals.emplace_back(local(events_[e].lo), local(events_[e].hi));
   SmallColumns touched;
   for (auto* c : {&touched.x, &touched.y, &touched.z, &touched.vx, &touched.vy, &touched.vz, &touched.dax,
                   &touched.day, &touched.daz, &touched.mass})
@@ -103,8 +147,9 @@ void MergeLedger::replay(std::size_t first, std::size_t last) {
   std::vector<MergingPair> pairs;
   {
     SmallColumns now = touched;
-    for (const auto& [lo, hi] : locals) {
-      MergingPair pair = merge_in(now, lo, hi);
+    for (std::size_t e = first; e < last; ++e) {
+      const auto [lo, hi] = locals[e - first];
+      MergingPair pair = merge_in(now, lo, hi, events_[e].x, events_[e].v);
       pair.lo = rows[lo], pair.hi = rows[hi];
       pairs.push_back(pair);
     }
@@ -126,18 +171,26 @@ void MergeLedger::replay(std::size_t first, std::size_t last) {
   }
   // Merge by merge: the touched rows' terms (the kernel skips the pair's own rows), then the pair's own.
   for (std::size_t e = 0; e < pairs.size(); ++e) {
+    const Event& event = events_[first + e];
     const auto [lo, hi] = locals[e];
     const Vec3 da_lo = touched.da(lo), da_hi = touched.da(hi);
-    MergingPair pair = merge_in(touched, lo, hi);
+    MergingPair pair = merge_in(touched, lo, hi, event.x, event.v);
     add(sums[e], merge_sums(touched.view(), pair, G_, 0, rows.size()));
     const double ma = pair.ma, mb = pair.mb, M = ma + mb, fa = ma / M, fb = mb / M;
-    const Vec3 r(pair.xb[0] - pair.xa[0], pair.xb[1] - pair.xa[1], pair.xb[2] - pair.xa[2]);
-    const Vec3 u(pair.vb[0] - pair.va[0], pair.vb[1] - pair.va[1], pair.vb[2] - pair.va[2]);
-    const double ir = 1.0 / r.norm(), mu = ma * fb;
-    const double own = ma * mb * ir;  // the pair's term of -W, which the merge removes
-    modified_change_ += -0.5 * mu * u.squaredNorm() + G_ * (own + sums[e].potential) +
-                        h_ * h_ / 12.0 * G_ * (ma * mb * hessian_form(u, r, ir) - sums[e].hessian);
-    const Vec3 da = fa * da_lo + fb * da_hi + G_ * Vec3(sums[e].pull[0], sums[e].pull[1], sums[e].pull[2]);
+    const double others = G_ * sums[e].potential - h_ * h_ / 12.0 * G_ * sums[e].hessian;
+    if (lo == hi) {  // a move: the body's own kinetic energy changes
+      const Vec3 va(pair.va[0], pair.va[1], pair.va[2]), V(pair.V[0], pair.V[1], pair.V[2]);
+      modified_change_ += 0.5 * ma * (V.squaredNorm() - va.squaredNorm()) + others;
+    } else {
+      const Vec3 r(pair.xb[0] - pair.xa[0], pair.xb[1] - pair.xa[1], pair.xb[2] - pair.xa[2]);
+      const Vec3 u(pair.vb[0] - pair.va[0], pair.vb[1] - pair.va[1], pair.vb[2] - pair.va[2]);
+      const double ir = 1.0 / r.norm(), mu = ma * fb;
+      const double own = ma * mb * ir;  // the pair's term of -W, which the merge removes
+      modified_change_ += -0.5 * mu * u.squaredNorm() + G_ * own +
+                          h_ * h_ / 12.0 * G_ * ma * mb * hessian_form(u, r, ir) + others;
+    }
+    const Vec3 pull(sums[e].pull[0], sums[e].pull[1], sums[e].pull[2]);
+    const Vec3 da = lo == hi ? Vec3(da_lo + G_ * pull) : Vec3(fa * da_lo + fb * da_hi + G_ * pull);
     touched.dax[lo] = da.x(), touched.day[lo] = da.y(), touched.daz[lo] = da.z();
   }
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -150,10 +203,11 @@ void MergeLedger::replay(std::size_t first, std::size_t last) {
 }
 
 double MergeLedger::energy_taken(const particles::ParticleSet& p, std::span<const std::uint8_t> alive) {
-  if (merges_.empty()) return 0.0;
-  constexpr std::size_t kBatch = 32;  // merges per pass over the bodies
-  for (std::size_t first = 0; first < merges_.size(); first += kBatch)
-    replay(first, std::min(first + kBatch, merges_.size()));
+  if (events_.empty()) return 0.0;
+  const double bounce_loss = keep_the_merging_groups(mass_.size());
+  constexpr std::size_t kBatch = 32;  // events per pass over the bodies
+  for (std::size_t first = 0; first < events_.size(); first += kBatch)
+    replay(first, std::min(first + kBatch, events_.size()));
   // The modified energy's force term, and the energy the opening kick put in by missing da (the state at
   // the end of the step, to second order in h, less the one of the merged configuration's step).
   double force_after = 0.0, kick = 0.0;
@@ -166,7 +220,7 @@ double MergeLedger::energy_taken(const particles::ParticleSet& p, std::span<cons
                          0.125 * h_ * h_ * da.squaredNorm());
   }
   const double modified_change = modified_change_ - h_ * h_ / 24.0 * (force_after - force_before_);
-  return -modified_change - kick;
+  return -modified_change - kick + bounce_loss;
 }
 
 }  // namespace gravel::merge::detail

@@ -63,15 +63,20 @@ double modified_energy(const particles::ParticleSet& p, double h) {
 struct Ledger {
   double error = 0.0;           // |E + taken - E0| / |E0| at the end
   double modified_error = 0.0;  // the same for the modified energy
-  std::size_t merges = 0, left = 0;
+  std::size_t merges = 0, bounces = 0, left = 0;
 };
 
-/// Integrates `bodies` for `steps` steps of h with perfect merging.
-Ledger integrate(const std::vector<Body>& bodies, double h, int steps) {
-  particles::ParticleSet p = set_of(bodies);
+merge::CollideParams merge_only() {
   merge::CollideParams params;
   params.outcomes.merge = true, params.outcomes.bounce = false;
   params.G = kG;
+  return params;
+}
+
+/// Integrates `bodies` for `steps` steps of h (perfect merging unless told).
+Ledger integrate(const std::vector<Body>& bodies, double h, int steps,
+                 const merge::CollideParams& params = merge_only()) {
+  particles::ParticleSet p = set_of(bodies);
   set_accelerations(p);
   const double e0 = energy(p), modified0 = modified_energy(p, h);
   double taken = 0.0;
@@ -81,6 +86,7 @@ Ledger integrate(const std::vector<Body>& bodies, double h, int steps) {
     const merge::CollideReport r = merge::drift_and_collide(p, h, params);
     taken += r.energy_taken;
     out.merges += r.merges;
+    out.bounces += r.bounces;
     set_accelerations(p);
     for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] += 0.5 * h * p.acceleration[i];
   }
@@ -132,6 +138,29 @@ TEST(MergeLedger, ClosesThroughACascade) {
               l.error, l.modified_error);
   EXPECT_EQ(l.left, 1u);
   EXPECT_LE(l.modified_error, 1e-8);
+}
+
+// A bounce, then a merge of one of its bodies, in one step (merge or bounce by speed): A hits B at 3 m/s
+// and bounces (slowed to 0.75 m/s), then C catches A at 1.4 m/s and they merge. Counted at the step's start,
+// the bounce must move A's start to the one of its new path, or A's kinetic energy would be counted twice
+// (once lost in the bounce, once in the merge from its old velocity): 4.9e-2 of the total here, against
+// 8e-8 (h = T/22; the bounce moves the start of A by 3.7 m, and the kick terms are to h^2 only).
+TEST(MergeLedger, ClosesThroughABounceThenAMergeInOneStep) {
+  const double R = kRadius, m = kMass;
+  const std::vector<Body> bodies = {sphere(m, R, Vec3(-15, 0, 0), Vec3(3, 0, 0)),
+                                    sphere(m, R, Vec3::Zero(), Vec3::Zero()),
+                                    sphere(m, R, Vec3(-25.5, 0.5, 0), Vec3(2.17, 0, 0))};
+  merge::CollideParams params;
+  params.outcomes.merge = true, params.outcomes.bounce = true;
+  params.outcomes.merge_limit = 12.0;  // x v_esc = 0.16 m/s: merge below 2 m/s, bounce above
+  params.restitution = {0.5, 1.0};
+  params.G = kG;
+  const Ledger l = integrate(bodies, 4.0, 5, params);
+  std::printf("%zu bounce, %zu merge, %zu bodies left; modified energy closed to %.2e\n", l.bounces, l.merges,
+              l.left, l.modified_error);
+  EXPECT_EQ(l.bounces, 1u);
+  EXPECT_EQ(l.merges, 1u);
+  EXPECT_LE(l.modified_error, 1e-6);
 }
 
 }  // namespace

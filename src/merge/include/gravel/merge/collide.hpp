@@ -47,10 +47,10 @@ struct CollideReport {
   std::size_t merges = 0, bounces = 0;
   std::size_t pushed_apart = 0;    // overlapping pairs moved apart before the drift (OverlapPolicy)
   double dissipated = 0.0;         // kinetic energy lost [J], the events' sum
-  double bounce_dissipated = 0.0;  // of it in the bounces [J]
+  double bounce_dissipated = 0.0;  // of it in the bounces, where no merge may happen [J]
   /// What the step's collisions took from the particles' kinetic plus potential energy as the leapfrog
-  /// counts it [J]: the bounces' kinetic loss, and the merges' counted at the step's start
-  /// (merge_ledger.hpp); the energy ledger's figure.
+  /// counts it [J], the energy ledger's figure: where merges may happen, every collision counted at the
+  /// step's start (merge_ledger.hpp); in bounces alone, their kinetic loss at their time.
   double energy_taken = 0.0;
   double search_seconds = 0.0;   // the swept balls into the grid and the first predictions
   double ledger_seconds = 0.0;   // the merges' energy ledger (merge_ledger.hpp): O(N) per merge
