@@ -9,7 +9,9 @@
 #     merges' share counted as merge_ledger.hpp says) closed to 1e-6 once one body is left. Before the
 #     merges begin it is within 1e-5 and while they go on within 1e-4: the leapfrog's own error in the
 #     crowding, ~dt^2, which goes with the pairs (measured: 5.3e-7 after, 1.1e-6 before, 4.0e-5 during;
-#     at 10 s 1.4e-7, 2.8e-7, 1.0e-5; at 5 s 3.6e-8, 6.9e-8, 2.8e-6).
+#     at 10 s 1.4e-7, 2.8e-7, 1.0e-5; at 5 s 3.6e-8, 6.9e-8, 2.8e-6). At step 240, in mid-merging, the
+#     ledger less the leapfrog's h^2 H2 term (from the snapshots) is the ledger of the modified energy the
+#     leapfrog conserves: within 1e-6 (measured 1e-8).
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
 
@@ -57,7 +59,8 @@ done
 echo "ok   2 and 4 ranks at step 240: $(tail -1 np4.000000240.cmp); at 480 too; merges.csv the same"
 
 "$GRAVEL" run cloud.toml --set output.dir=\"direct\" --set gravity.solver=\"direct\" \
-  --set domain.reproducible=false > direct.log || fail "direct summation: the run failed"
+  --set domain.reproducible=false --set "output.snapshot_interval=\"4800 s\"" > direct.log ||
+  fail "direct summation: the run failed"
 if ! report=$("$PY" - np1 direct <<'PY'
 import csv, sys
 import h5py, numpy as np
@@ -82,9 +85,33 @@ after = error[-1]
 if after > 1e-6: errors.append(f"ledger off by {after:.1e} after the merges")
 if max(error) > 1e-4: errors.append(f"ledger off by {max(error):.1e} during the merges")
 if merges[-1] != 9999: errors.append(f"{merges[-1]} merges, not 9999 (one body)")
+# In mid-merging (step 240) that worst is the leapfrog's energy less the modified energy it conserves,
+# -h^2 (H2(t) - H2(0)) with H2 = sum_pairs u.U''.u / 12 - sum m |a|^2 / 24 (direct sums over the snapshots):
+# the ledger of the modified energy, the merges' share included, must close.
+G, h = 6.674e-11, 20.0
+def h2(path):
+    with h5py.File(path) as f:
+        x, v, m = f["position"][:], f["velocity"][:], f["mass"][:]
+    hessian, force = 0.0, 0.0
+    for i0 in range(0, len(m), 500):
+        r = x[None, :, :] - x[i0:i0 + 500, None, :]
+        u = v[None, :, :] - v[i0:i0 + 500, None, :]
+        d = np.linalg.norm(r, axis=2)
+        d[np.arange(len(r)), np.arange(i0, i0 + len(r))] = np.inf
+        a = G * np.einsum("j,ijk->ik", m, r / d[:, :, None] ** 3)
+        force += np.sum(m[i0:i0 + 500] * np.sum(a * a, axis=1))
+        q = (3 * (np.einsum("ijk,ijk->ij", u, r) / d) ** 2 - np.einsum("ijk,ijk->ij", u, u)) / d ** 3
+        hessian -= 0.5 * G * np.einsum("i,j,ij->", m[i0:i0 + 500], m, q)
+    return hessian / 12 - force / 24
+mid = next(r for r in rows if r["step"] == "240")
+offset = -h * h * (h2(direct + "/snapshot_000000240.h5") - h2(direct + "/snapshot_000000000.h5")) / abs(e0)
+ledger_mid = (float(mid["total_J"]) - e0) / abs(e0)
+modified = abs(ledger_mid - offset)
+if modified > 1e-6: errors.append(f"modified-energy ledger off by {modified:.1e} at step 240")
 print("; ".join(errors) or f"mass kept to {mass:.1e} ({left} bodies at step 240); direct summation: "
       f"{merges[-1]} merges, momentum to {momentum:.1e}, ledger to {before:.1e} before the merges, "
-      f"{after:.1e} after them ({max(error):.1e} at worst during them)")
+      f"{after:.1e} after them ({max(error):.1e} at worst during them; at step 240 {ledger_mid:.3e}, "
+      f"the leapfrog's own h^2 H2 {offset:.3e}: the modified energy's ledger to {modified:.1e})")
 sys.exit(1 if errors else 0)
 PY
 ); then fail "$report"; else echo "ok   $report"; fi
