@@ -155,7 +155,7 @@ class Drift {
     if (d.outcome == Outcome::merge) {
       const Body m = merge_pair(a, b, params_.outcomes.density);
       out.dissipated = energy_before - kinetic_energy_at(m, t);
-      ledger_->merge(p_, lo, hi, m);
+      if (ledger_) ledger_->merge(p_, lo, hi, m);
       if (p_.has(Field::color) && b.mass > a.mass) p_.color[lo] = p_.color[hi];
       set_from(lo, m, t);
       alive_[hi] = 0;
