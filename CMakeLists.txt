@@ -155,7 +155,7 @@ set_source_files_properties(src/bench/p2p_double.cpp PROPERTIES
 target_compile_definitions(gravel_bench PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                 GRAVEL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 # app: the `gravel` command; thin, it dispatches to the commands (its own, and bench's).
-gravel_module(app       DEPENDS gravel_bench gravel_cli gravel_sim gravel_handoff gravel_io gravel_ic
+gravel_module(app       DEPENDS gravel_bench gravel_cli gravel_sim gravel_handoff gravel_analysis gravel_io gravel_ic
                                 gravel_parallel gravel_config gravel_core)
 
 # libgravel: everything but main()

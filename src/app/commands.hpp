@@ -16,5 +16,6 @@ int check_command(Arguments& args, const parallel::Communicator& comm);
 int ic_command(Arguments& args, const parallel::Communicator& comm);
 int handoff_command(Arguments& args, const parallel::Communicator& comm);
 int compare_command(Arguments& args, const parallel::Communicator& comm);
+int analyse_command(Arguments& args, const parallel::Communicator& comm);
 
 }  // namespace gravel::app

@@ -28,6 +28,7 @@ commands:
   handoff CONFIG  turn an SPH end state into N-body initial conditions (-o IC.h5; the [handoff] section)
   ic KIND ...     generate initial conditions (uniform_sphere, plummer, kepler, sphere_cloud, sph-impact)
   compare A B     compare two snapshots particle by particle (e.g. a restart against a full run)
+  analyse SNAP    the aggregates of a snapshot: largest remnant, its spin and axes, the size distribution
   bench gravity   time tree gravity and measure its force error against direct summation (JSON)
   bench contacts  time SSDEM steps of a dense cluster: particle-steps/s, ns per contact (JSON)
   bench kernels   the tree kernels alone, per instruction set (JSON)
@@ -55,6 +56,7 @@ int dispatch(const std::vector<std::string>& words, const parallel::Communicator
   if (words[0] == "ic") return ic_command(args, comm);
   if (words[0] == "handoff") return handoff_command(args, comm);
   if (words[0] == "compare") return compare_command(args, comm);
+  if (words[0] == "analyse") return analyse_command(args, comm);
   if (words[0] == "bench") return bench::bench_command(args, comm);
   if (words[0] == "accuracy") return bench::accuracy_command(args, comm);
   throw UsageError("unknown command \"" + words[0] + "\" (gravel help lists the commands).");
