@@ -48,7 +48,7 @@ class Drift {
         bounces_(p.size(), 0),
         last_partner_(p.size(), kNone),
         alive_(p.size(), 1),
-        grid_(p.size(), base_cell(p, dt), lowest_corner(p)) {
+        grid_(p.size(), base_cell(p, dt), detail::lowest_corner(p.position)) {
     if (params.outcomes.merge || params.overlap == OverlapPolicy::merge) ledger_.emplace(p, dt, params.G);
   }
 
@@ -214,15 +214,7 @@ class Drift {
   static double base_cell(const ParticleSet& p, double dt) {
     std::vector<double> reach(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) reach[i] = p.radius[i] + 0.5 * dt * p.velocity[i].norm();
-    if (reach.empty()) return 1.0;
-    const auto mid = reach.begin() + static_cast<std::ptrdiff_t>(reach.size() / 2);
-    std::nth_element(reach.begin(), mid, reach.end());
-    return *mid > 0.0 ? 2.0 * *mid : 1.0;
-  }
-  static Vec3 lowest_corner(const ParticleSet& p) {
-    Vec3 lo = p.empty() ? Vec3::Zero() : p.position[0];
-    for (const Vec3& x : p.position) lo = lo.cwiseMin(x);
-    return lo;
+    return detail::median_cell(std::move(reach));
   }
 
   ParticleSet& p_;

@@ -23,15 +23,7 @@ bool overlapping(const Vec3& r, double contact) {
 std::size_t push_apart(particles::ParticleSet& p, int max_passes) {
   const auto n = static_cast<std::uint32_t>(p.size());
   if (n < 2) return 0;
-  double r_median = 0.0;
-  {
-    std::vector<double> radii(p.radius.begin(), p.radius.end());
-    std::nth_element(radii.begin(), radii.begin() + n / 2, radii.end());
-    r_median = radii[n / 2];
-  }
-  Vec3 lowest = p.position[0];
-  for (const Vec3& x : p.position) lowest = lowest.cwiseMin(x);
-  SphereGrid grid(n, r_median > 0.0 ? 4.0 * r_median : 1.0, lowest);
+  SphereGrid grid(n, median_cell(p.radius), lowest_corner(p.position));
   for (std::uint32_t i = 0; i < n; ++i) grid.insert(i, p.position[i], p.radius[i]);
 
   std::size_t pushes = 0;

@@ -64,7 +64,7 @@ class Resolver {
       : set_(set),
         params_(params),
         alive_(set.size(), 1),
-        grid_(set.size(), base_cell(set), lowest_corner(set)) {}
+        grid_(set.size(), detail::median_cell(set.radius), detail::lowest_corner(set.position)) {}
 
   /// Adds sphere i to the placed spheres, merging until it overlaps none of them.
   void place(std::uint32_t i) {
@@ -136,22 +136,6 @@ class Resolver {
     const double reach = set_.radius[i] + set_.radius[j];
     return (set_.position[i] - set_.position[j]).squaredNorm() < reach * reach;
   }
-  static double base_cell(const ParticleSet& set) {
-    std::vector<double> r = set.radius;
-    if (r.empty()) return 1.0;
-    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
-    const double median = r[r.size() / 2];
-    if (median > 0.0) return 2.0 * median;
-    const double largest = *std::max_element(r.begin(), r.end());
-    return largest > 0.0 ? 2.0 * largest : 1.0;
-  }
-  static Vec3 lowest_corner(const ParticleSet& set) {
-    Vec3 lo = Vec3::Zero();
-    if (!set.empty()) lo = set.position[0];
-    for (const Vec3& p : set.position) lo = lo.cwiseMin(p);
-    return lo;
-  }
-
   ParticleSet& set_;
   const MergeParams& params_;
   std::vector<std::uint8_t> alive_;

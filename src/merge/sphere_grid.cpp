@@ -61,6 +61,21 @@ void SphereGrid::CellTable::grow() {
   }
 }
 
+double median_cell(std::vector<double> reaches) {
+  if (reaches.empty()) return 1.0;
+  const auto mid = reaches.begin() + static_cast<std::ptrdiff_t>(reaches.size() / 2);
+  std::nth_element(reaches.begin(), mid, reaches.end());
+  if (*mid > 0.0) return 2.0 * *mid;
+  const double largest = *std::max_element(reaches.begin(), reaches.end());
+  return largest > 0.0 ? 2.0 * largest : 1.0;
+}
+
+Vec3 lowest_corner(std::span<const Vec3> points) {
+  Vec3 lo = points.empty() ? Vec3::Zero() : points.front();
+  for (const Vec3& x : points) lo = lo.cwiseMin(x);
+  return lo;
+}
+
 SphereGrid::SphereGrid(std::size_t n, double base_cell, const Vec3& origin)
     : base_cell_(base_cell),
       origin_(origin),

@@ -12,6 +12,12 @@
 
 namespace gravel::merge::detail {
 
+/// A level-0 cell for spheres of these reaches (radius, or swept radius): twice the median, or twice the
+/// largest if the median is 0, or 1 m if all are 0.
+[[nodiscard]] double median_cell(std::vector<double> reaches);
+/// The lowest corner of the points' bounding box (the origin of a grid over them; 0 for none).
+[[nodiscard]] Vec3 lowest_corner(std::span<const Vec3> points);
+
 class SphereGrid {
  public:
   /// `n` = number of sphere indices that may be inserted ([0, n)); `base_cell` [m] > 0 = cell size of level
