@@ -28,7 +28,7 @@ HardSphere::HardSphere(const config::HardSphere& c, double G, const parallel::Co
 void HardSphere::kick_drift(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {
   integrate::kick(p, 0.5 * dt);
   merge::CollideReport report = drift_everywhere(p, dt, params_, comm);
-  counts_ = {report.merges, report.bounces, report.dissipated, report.energy_taken, report.pushed_apart};
+  counts_ = {report.merges, report.bounces, report.energy_taken, report.pushed_apart};
   merges_total_ += report.merges;
   bounces_total_ += report.bounces;
   events_ = std::move(report.events);

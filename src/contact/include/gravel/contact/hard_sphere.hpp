@@ -15,7 +15,6 @@ namespace gravel::contact {
 /// What the last step's collisions did.
 struct HardSphereCounts {
   std::uint64_t merges = 0, bounces = 0;  // this step
-  double dissipated = 0.0;                // J, kinetic energy lost this step, at the collisions' times
   double energy_taken = 0.0;              // J, from kinetic + potential energy, as the leapfrog counts it
   std::uint64_t pushed_apart = 0;         // overlapping pairs moved apart before the drift
 };
