@@ -41,6 +41,9 @@ std::uint64_t particle_count(const config::Initial& initial) {
           not_generated("snapshot", p.path);
         else if constexpr (std::is_same_v<Kind, config::SsFile>)
           not_generated("ss", p.path);
+        else if constexpr (std::is_same_v<Kind, config::Impact>)
+          throw ConfigError(
+              "Initial conditions of kind 'impact' are assembled by the run (sim), not generated.");
         else
           throw ConfigError(
               "Initial conditions of kind 'handoff' come from the handoff stage, not generated.");
@@ -64,6 +67,9 @@ particles::ParticleSet generate(const config::Initial& initial, double G, std::u
           not_generated("snapshot", p.path);
         else if constexpr (std::is_same_v<Kind, config::SsFile>)
           not_generated("ss", p.path);
+        else if constexpr (std::is_same_v<Kind, config::Impact>)
+          throw ConfigError(
+              "Initial conditions of kind 'impact' are assembled by the run (sim), not generated.");
         else
           throw ConfigError(
               "Initial conditions of kind 'handoff' come from the handoff stage, not generated.");

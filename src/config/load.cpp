@@ -155,6 +155,11 @@ Config parse(const std::string& text, const std::string& file_name,
     domain.fail("reproducible",
                 "= true works with gravity.solver = \"tree\" or \"none\", not \"direct\" "
                 "(its ring of ranks sums in an order that depends on the rank count)");
+  Section analysis = top.sub(keys::analysis);
+  read_analysis(analysis, c.analysis);
+  analysis.reject_unknown_keys();
+  if (c.run.stop_when_steady && c.analysis.every == 0)
+    run.fail("stop_when", "= \"largest_remnant_steady\" needs [analysis] every > 0 (the samples it watches)");
   Section handoff = top.sub(keys::handoff);
   if (handoff.present()) {
     c.handoff.emplace();

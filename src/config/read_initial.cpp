@@ -1,4 +1,5 @@
 #include <cmath>
+#include <numbers>
 #include <string_view>
 #include <vector>
 
@@ -76,6 +77,56 @@ void read(Section& s, SphereCloud& p) {
   p.spin_period = s.optional_quantity(K["spin_period"]);
 }
 
+// The keys of a body by its kind: rubble piles are generated, files read.
+void read(Section& s, ImpactBody& b) {
+  constexpr const Table& K = keys::impact_target;  // the same keys as keys::impact_impactor
+  if (!s.present())
+    s.fail("kind", "is required: initial.kind = \"impact\" needs an [" + s.path() +
+                       "] table with kind = \"hcp\", \"random\", \"settled\", \"snapshot\" or \"ss\"");
+  const std::string kind = s.choice(K["kind"]);
+  const bool pile = kind == "hcp" || kind == "random" || kind == "settled";
+  for (const char* key : {"n", "radius", "bulk_density", "spin_period", "spin_axis"})
+    forbid_unless(s, key, pile, "a " + kind + " body is read from its file (rubble piles only)");
+  forbid_unless(s, "file", !pile, "a rubble pile is generated (file is for snapshot and ss bodies)");
+  forbid_unless(s, "packing_fraction", kind == "random", "only a random packing has a packing_fraction");
+  if (!pile) {
+    b.kind = kind == "snapshot" ? ImpactBody::Kind::snapshot : ImpactBody::Kind::ss;
+    b.file = s.text(K["file"]);
+    return;
+  }
+  b.kind = kind == "hcp"      ? ImpactBody::Kind::hcp
+           : kind == "random" ? ImpactBody::Kind::random
+                              : ImpactBody::Kind::settled;
+  b.n = s.integer(K["n"]);
+  b.radius = s.quantity(K["radius"]);
+  b.bulk_density = s.quantity(K["bulk_density"]);
+  if (kind == "random") b.packing_fraction = s.number(K["packing_fraction"]);
+  b.spin_period = s.optional_quantity(K["spin_period"]);
+  const auto axis = s.vector3(K["spin_axis"]);
+  const double norm = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  if (!(norm > 0.0) || !std::isfinite(norm)) s.fail("spin_axis", "must be a non-zero direction");
+  for (int k = 0; k < 3; ++k) b.spin_axis[k] = axis[k] / norm;
+}
+
+void read(Section& s, Impact& p) {
+  constexpr const Table& K = keys::impact;
+  p.speed = s.quantity(K["speed"]);
+  const auto angle = s.optional_number(K["angle"]);
+  const auto b = s.optional_number(K["impact_parameter"]);
+  if (angle && b) s.fail("impact_parameter", "contradicts initial.angle: give one of them, not both");
+  if (!angle && !b)
+    s.fail("angle", "is required (or initial.impact_parameter): the impact angle at first contact");
+  p.angle = angle ? *angle * std::numbers::pi / 180.0 : std::asin(*b);
+  p.separation = s.number(K["separation"]);
+  p.target_frame = s.choice(K["frame"]) == "target";
+  Section target = s.sub(keys::impact_target);
+  read(target, p.target);
+  target.reject_unknown_keys();
+  Section impactor = s.sub(keys::impact_impactor);
+  read(impactor, p.impactor);
+  impactor.reject_unknown_keys();
+}
+
 template <class Kind>
 Kind read_kind(Section& s) {
   Kind kind;
@@ -105,6 +156,8 @@ void read_initial(Section& s, Initial& initial) {
     initial = SnapshotFile{s.text(keys::snapshot["file"])};
   } else if (kind == "handoff") {
     initial = FromHandoff{};  // load.cpp checks that [handoff] is there
+  } else if (kind == "impact") {
+    initial = read_kind<Impact>(s);
   } else {
     initial = SsFile{s.text(keys::ss["file"])};
   }

@@ -35,6 +35,23 @@ void read_run(Section& s, Run& run) {
   }
 
   run.seed = static_cast<std::uint64_t>(s.integer(K["seed"]));
+  run.stop_when_steady = s.choice(K["stop_when"]) == "largest_remnant_steady";
+  forbid_unless(s, "steady_tolerance", run.stop_when_steady,
+                "run.stop_when is not \"largest_remnant_steady\"");
+  forbid_unless(s, "steady_window", run.stop_when_steady, "run.stop_when is not \"largest_remnant_steady\"");
+  if (run.stop_when_steady) {
+    run.steady_tolerance = s.number(K["steady_tolerance"]);
+    const auto window = s.optional_quantity(K["steady_window"]);
+    if (!window) s.fail("steady_window", "is required with stop_when = \"largest_remnant_steady\"");
+    run.steady_window = *window;
+  }
+}
+
+void read_analysis(Section& s, Analysis& a) {
+  constexpr const Table& K = keys::analysis;
+  a.every = s.integer(K["every"]);
+  a.gap = s.number(K["gap"]);
+  a.join_bound = s.choice(K["join"]) == "bound";
 }
 
 void read_diagnostics(Section& s, Diagnostics& d) {

@@ -13,6 +13,7 @@ void read_output(Section& section, const Run& run, Output& output);
 void read_checkpoint(Section& section, Checkpoint& checkpoint);
 void read_diagnostics(Section& section, Diagnostics& diagnostics);
 void read_domain(Section& section, Domain& domain);
+void read_analysis(Section& section, Analysis& analysis);
 void read_contacts(Section& section, const Run& run, Contacts& contacts);
 void read_handoff(Section& section, Handoff& handoff);
 

@@ -330,6 +330,17 @@ double Section::number(const KeySpec& key) {
   return v;
 }
 
+std::optional<double> Section::optional_number(const KeySpec& key) {
+  expect(key, Type::number, {Need::optional});
+  if (!has(key.name)) {
+    allow(key.name);
+    return std::nullopt;
+  }
+  const double v = read_number(key.name, std::nullopt);
+  check_range(key, v, format_double(v));
+  return v;
+}
+
 double Section::quantity(const KeySpec& key) {
   expect(key, Type::quantity, {Need::value, Need::required});
   const double v = read_quantity(key.name, key.dimension,

@@ -38,6 +38,7 @@ class Section {
   /// Need::derived keys: the value, or `derived` (the default the reader computed). Need::optional (and
   /// derived keys whose default a module computes later): the value, or nothing. Range-checked.
   double number(const KeySpec& key);
+  std::optional<double> optional_number(const KeySpec& key);
   double quantity(const KeySpec& key);
   double quantity(const KeySpec& key, double derived);
   std::optional<double> optional_quantity(const KeySpec& key);

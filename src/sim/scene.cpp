@@ -1,5 +1,6 @@
 #include "gravel/sim/scene.hpp"
 
+#include <numbers>
 #include <variant>
 
 #include "gravel/contact/collisions.hpp"
@@ -11,6 +12,15 @@
 
 namespace gravel::sim {
 namespace {
+
+std::string describe_body(const config::ImpactBody& b) {
+  using Kind = config::ImpactBody::Kind;
+  if (b.kind == Kind::snapshot) return "the snapshot " + b.file;
+  if (b.kind == Kind::ss) return "the .ss file " + b.file;
+  const char* kind = b.kind == Kind::hcp ? "hcp" : b.kind == Kind::random ? "random" : "settled";
+  return std::string("a ") + kind + " rubble pile of " + std::to_string(b.n) + " spheres, radius " +
+         format_double(b.radius) + " m";
+}
 
 std::string describe_initial(const config::Initial& initial) {
   return std::visit(
@@ -29,6 +39,10 @@ std::string describe_initial(const config::Initial& initial) {
           return "gravel snapshot " + c.path;
         else if constexpr (std::is_same_v<C, config::SsFile>)
           return "pkdgrav .ss file " + c.path;
+        else if constexpr (std::is_same_v<C, config::Impact>)
+          return "impact of " + describe_body(c.impactor) + " on " + describe_body(c.target) + " at " +
+                 format_double(c.speed) + " m/s, " + format_double(c.angle * 180.0 / std::numbers::pi) +
+                 " degrees, starting " + format_double(c.separation) + " sums of the radii apart";
         else
           return "the handoff stage (SPH end state -> initial conditions, before step 0)";
       },
@@ -75,6 +89,8 @@ std::vector<std::string> describe_modules(const config::Config& c) {
   // The handoff's particles carry their material and the SPH group they came from.
   if (std::holds_alternative<config::FromHandoff>(c.initial))
     probe.require({particles::Field::spin, particles::Field::color, particles::Field::origin});
+  // The impact's particles carry the body they belong to (0 target, 1 impactor).
+  if (std::holds_alternative<config::Impact>(c.initial)) probe.require(particles::Field::color);
   std::vector<std::string> fields;
   probe.for_each_column(
       [&](const particles::ColumnInfo& info, const auto&) { fields.emplace_back(info.name); });

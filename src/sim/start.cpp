@@ -7,12 +7,14 @@
 #include "gravel/handoff/pipeline.hpp"
 #include "gravel/handoff/plot_data.hpp"
 #include "gravel/ic/generate.hpp"
+#include "gravel/io/atomic_file.hpp"
 #include "gravel/io/checkpoint.hpp"
 #include "gravel/io/handoff_plot_data.hpp"
 #include "gravel/io/snapshot.hpp"
 #include "gravel/io/sph_input.hpp"
 #include "gravel/io/ss.hpp"
 #include "gravel/parallel/agree.hpp"
+#include "gravel/sim/impact_scene.hpp"
 #include "gravel/sim/scene.hpp"
 #include "gravel/sim/simulation.hpp"
 
@@ -54,11 +56,27 @@ void carry_the_same_fields(particles::ParticleSet& p, const parallel::Communicat
       if (m & (1u << f)) p.require(static_cast<particles::Field>(f));
 }
 
-/// Initial particles from [initial], each rank its share (the handoff's all on rank 0).
+/// The impact scene, built on rank 0 (the first domain sync shares it out); `json` is impact.json's text.
+particles::ParticleSet from_impact(const config::Impact& impact, const config::Config& c,
+                                   const parallel::Communicator& comm, std::string& summary,
+                                   std::string& json) {
+  ImpactScene scene;
+  parallel::agree(comm, [&] {
+    if (comm.is_root()) scene = build_impact_scene(impact, config::gravitational_constant(c), c.run.seed);
+  });
+  summary = scene.summary;
+  comm.broadcast(summary);
+  json = scene.json;
+  return std::move(scene.particles);
+}
+
+/// Initial particles from [initial], each rank its share (the handoff's and the impact's all on rank 0).
 particles::ParticleSet initial_particles(const config::Config& c, const parallel::Communicator& comm,
-                                         double& time, std::string& summary) {
+                                         double& time, std::string& summary, std::string& impact_json) {
   time = 0.0;
   if (std::holds_alternative<config::FromHandoff>(c.initial)) return from_handoff(*c.handoff, comm, summary);
+  if (const auto* impact = std::get_if<config::Impact>(&c.initial))
+    return from_impact(*impact, c, comm, summary, impact_json);
   if (const auto* f = std::get_if<config::SnapshotFile>(&c.initial)) {
     auto snapshot = io::read_snapshot(f->path, comm);
     time = snapshot.meta.time;
@@ -90,14 +108,16 @@ void Simulation::start(const StartOptions& options) {
 
 void Simulation::start_fresh(bool overwrite) {
   output_.check_fresh(overwrite);
-  std::string handoff_summary;
-  particles_ = initial_particles(config_, comm_, clock_.time, handoff_summary);
+  std::string handoff_summary, impact_json;
+  particles_ = initial_particles(config_, comm_, clock_.time, handoff_summary, impact_json);
   carry_the_same_fields(particles_, comm_);
   clock_.step = 0;
   clock_.dt = config_.run.dt;
   setup_collisions(std::nullopt);    // may refuse the step: before anything is written
   output_.prepare_fresh(overwrite);  // only now: a bad input leaves no output folder behind
   log_.tee_to(output_.dir() + "/log.txt");
+  if (comm_.is_root() && !impact_json.empty())
+    io::write_text_atomically(output_.dir() + "/impact.json", impact_json);
   require_fields();
   const std::uint64_t n_total = comm_.sum<std::uint64_t>(particles_.size());
 

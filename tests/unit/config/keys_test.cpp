@@ -25,6 +25,10 @@ struct Case {
   std::map<std::string, std::string> required;
 };
 
+// An impact's bodies as inline tables (the keys under test follow the [initial] header).
+const std::string kPile = "{kind = \"hcp\", n = 10, radius = 1, bulk_density = 1}";
+const std::string kImpactBodies = "target = " + kPile + "\nimpactor = " + kPile + "\n";
+const std::string kImpact = "[initial]\nkind = \"impact\"\nspeed = 1\nangle = 10\n";
 const std::string kHandoff = "[handoff]\ninput = \"x.h5\"\n[handoff.aggregate]\nn_out = 10\n";
 
 std::vector<Case> cases() {
@@ -45,6 +49,15 @@ std::vector<Case> cases() {
       {&keys::sphere_cloud,
        kRun + "[initial]\nkind = \"sphere_cloud\"\n",
        {{"n", "n = 10"}, {"radius", "radius = 1"}, {"density", "density = 1"}}},
+      {&keys::impact,
+       kRun + "[initial]\nkind = \"impact\"\n" + kImpactBodies,
+       {{"speed", "speed = 1"}, {"angle", "angle = 10"}}},
+      {&keys::impact_target,
+       kRun + kImpact + "impactor = " + kPile + "\n[initial.target]\nkind = \"random\"\n",
+       {{"n", "n = 10"}, {"radius", "radius = 1"}, {"bulk_density", "bulk_density = 1"}}},
+      {&keys::impact_impactor,
+       kRun + kImpact + "target = " + kPile + "\n[initial.impactor]\nkind = \"random\"\n",
+       {{"n", "n = 10"}, {"radius", "radius = 1"}, {"bulk_density", "bulk_density = 1"}}},
       {&keys::gravity, kBase + "[gravity]\n", {}},
       {&keys::ssdem, ssdem, {{"k_n", "k_n = 1e5"}}},
       {&keys::fixed,
@@ -54,6 +67,7 @@ std::vector<Case> cases() {
       {&keys::checkpoint, kBase + "[checkpoint]\n", {}},
       {&keys::diagnostics, kBase + "[diagnostics]\n", {}},
       {&keys::domain, kBase + "[domain]\n", {}},
+      {&keys::analysis, kBase + "[analysis]\n", {}},
       {&keys::handoff, kBase + kHandoff + "[handoff]\n", {{"input", "input = \"x.h5\""}}},
       {&keys::handoff_units, kBase + kHandoff + "[handoff.units]\n", {}},
       {&keys::handoff_columns, kBase + kHandoff + "[handoff.columns]\n", {}},
@@ -67,7 +81,8 @@ std::vector<Case> cases() {
       {&keys::hard_sphere, kBase + "[contacts]\nmodel = \"hard_sphere\"\n[contacts.hard_sphere]\n", {}},
   };
   // [handoff] twice would be a TOML error: its case puts its keys first.
-  c[12].prefix = kBase + "[handoff.aggregate]\nn_out = 10\n[handoff]\n";
+  for (Case& k : c)
+    if (k.table == &keys::handoff) k.prefix = kBase + "[handoff.aggregate]\nn_out = 10\n[handoff]\n";
   return c;
 }
 
@@ -75,6 +90,8 @@ std::vector<Case> cases() {
 const std::map<std::string, std::string>& extra() {
   static const std::map<std::string, std::string> lines = {
       {"gravity.plummer_length", "solver = \"direct\"\nsoftening = \"plummer\"\n"},
+      {"run.steady_tolerance", "stop_when = \"largest_remnant_steady\"\nsteady_window = 10\n"},
+      {"run.steady_window", "stop_when = \"largest_remnant_steady\"\n"},
       {"handoff.aggregate.packing_fraction", "kind = \"random\"\n"},
       {"handoff.aggregate.mu_s", "kind = \"settled\"\n"},
       {"handoff.aggregate.mu_r", "kind = \"settled\"\n"},

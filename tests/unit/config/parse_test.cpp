@@ -97,7 +97,11 @@ TEST(ConfigParse, EveryKeyIsResolvedOnceAndDefaultsAreMarked) {
                                                "diagnostics.progress",
                                                "domain.rebalance_threshold",
                                                "domain.rebalance_every",
-                                               "domain.reproducible"};
+                                               "domain.reproducible",
+                                               "run.stop_when",
+                                               "analysis.every",
+                                               "analysis.gap",
+                                               "analysis.join"};
   EXPECT_EQ(keys, expected);
 
   const std::set<std::string> in_file = {"run.dt",    "run.t_end",          "initial.kind",

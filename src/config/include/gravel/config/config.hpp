@@ -26,6 +26,11 @@ struct Run {
   bool dt_auto = false;  // dt = "auto": the contact duration / contacts.ssdem.steps_per_contact
   std::uint64_t seed =
       keys::run["seed"].integer;  // for every random choice of the run (initial conditions too)
+  // stop_when = "largest_remnant_steady": also stop once M_lr / M_tot has changed by less than
+  // steady_tolerance (relative) over steady_window of simulated time ([analysis] every gives the samples).
+  bool stop_when_steady = false;
+  double steady_tolerance = keys::run["steady_tolerance"].number;
+  double steady_window = 0.0;  // s
 };
 
 // ---- [initial]: where the particles come from --------------------------------------------------------
@@ -80,11 +85,35 @@ struct SsFile {
   std::string path;
 };
 
+/// One body of an impact scene: a rubble pile of equal spheres from our generators, or particles from a file.
+struct ImpactBody {
+  enum class Kind : std::uint8_t { hcp, random, settled, snapshot, ss };
+  Kind kind = Kind::hcp;
+  std::int64_t n = 0;         // rubble piles: spheres (hcp: about)
+  double radius = 0.0;        // m, rubble piles
+  double bulk_density = 0.0;  // kg/m^3, rubble piles: mass / (4/3 pi radius^3)
+  double packing_fraction = keys::impact_target["packing_fraction"].number;   // random only
+  std::optional<double> spin_period;                                          // s, rubble piles
+  std::array<double, 3> spin_axis = keys::impact_target["spin_axis"].vector;  // unit after reading
+  std::string file;                                                           // snapshot, ss
+};
+
+/// A target and an impactor on the two-body orbit on which they meet at `speed` and `angle` (first contact
+/// of their spheres, measured between the relative velocity and the line of centres).
+struct Impact {
+  ImpactBody target, impactor;
+  double speed = 0.0;                                          // m/s
+  double angle = 0.0;                                          // rad
+  double separation = keys::impact["separation"].number;       // start distance / (R_target + R_impactor)
+  bool target_frame = keys::impact["frame"].text == "target";  // else barycentric
+};
+
 /// The particles come from the handoff stage: the [handoff] section's SPH end state, turned into initial
 /// conditions before step 0 (gravel handoff alone writes them to a file instead).
 struct FromHandoff {};
 
-using Initial = std::variant<UniformSphere, Plummer, Kepler, SphereCloud, SnapshotFile, SsFile, FromHandoff>;
+using Initial =
+    std::variant<UniformSphere, Plummer, Kepler, SphereCloud, SnapshotFile, SsFile, FromHandoff, Impact>;
 
 // ---- [gravity] -------------------------------------------------------------------------------------------
 
@@ -213,6 +242,13 @@ struct Domain {
   bool reproducible = keys::domain["reproducible"].flag;
 };
 
+/// [analysis]: the outcome's time series during the run (gravel analyse's aggregates, every few steps).
+struct Analysis {
+  std::int64_t every = keys::analysis["every"].integer;  // steps between rows of analysis.csv (0: off)
+  double gap = keys::analysis["gap"].number;             // linking gap, in units of the smaller radius
+  bool join_bound = keys::analysis["join"].text == "bound";
+};
+
 // ---- [handoff]: SPH end state -> initial conditions (PHYSICS.md §5.3; docs/handoff.md) ---------------
 // Plain choices only (strings for the module's enums): src/handoff maps them onto its parameter structs.
 
@@ -294,6 +330,7 @@ struct Config {
   Checkpoint checkpoint;
   Diagnostics diagnostics;
   Domain domain;
+  Analysis analysis;
   std::optional<Handoff> handoff;  // [handoff], if the file has one
   std::vector<ResolvedKey> resolved;
 };

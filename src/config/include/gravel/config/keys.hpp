@@ -32,12 +32,20 @@ inline constexpr KeySpec run[] = {
      .doc = "fixed step; \"auto\": the contact duration / contacts.ssdem.steps_per_contact", .word = "auto"},
     {.name = "seed", .type = T::integer, .integer = 1, .range = at_least(0),
      .doc = "seed of every random choice of the run (initial conditions too)"},
+    {.name = "stop_when", .type = T::choice, .text = "end", .options = "end largest_remnant_steady",
+     .doc = "end: at t_end / n_steps; largest_remnant_steady: also once the largest remnant's mass has "
+            "changed by less than steady_tolerance over steady_window (needs [analysis] every)"},
+    {.name = "steady_tolerance", .number = 1e-3, .range = above(0),
+     .doc = "largest_remnant_steady: the relative change of M_lr / M_tot allowed over the window"},
+    {.name = "steady_window", .type = T::quantity, .dimension = u::time, .need = N::optional,
+     .range = above(0), .doc = "largest_remnant_steady: the simulated time over which it must hold "
+     "(then required)"},
 };
 
 // ---- [initial] ------------------------------------------------------------------------------------------
 inline constexpr KeySpec initial[] = {
     {.name = "kind", .type = T::choice, .need = N::required,
-     .options = "uniform_sphere plummer kepler sphere_cloud snapshot ss handoff",
+     .options = "uniform_sphere plummer kepler sphere_cloud snapshot ss handoff impact",
      .doc = "where the particles come from; the keys of each kind follow"},
 };
 inline constexpr KeySpec uniform_sphere[] = {
@@ -99,6 +107,41 @@ inline constexpr KeySpec snapshot[] = {
 inline constexpr KeySpec ss[] = {
     {.name = "file", .type = T::text, .need = N::required,
      .doc = "a pkdgrav .ss file (converted from AU, solar masses, G = 1)"},
+};
+
+inline constexpr KeySpec impact[] = {
+    {.name = "speed", .type = T::quantity, .dimension = u::speed, .need = N::required, .range = above(0),
+     .doc = "relative speed of the bodies' centres of mass at first contact"},
+    {.name = "angle", .need = N::optional, .range = closed_open(0, 90),
+     .doc = "impact angle at first contact, degrees between the relative velocity and the line of "
+            "centres (0: head-on); or impact_parameter", .hint = "degrees; 0 is head-on"},
+    {.name = "impact_parameter", .need = N::optional, .range = closed_open(0, 1),
+     .doc = "or: sin(angle), the impact parameter in units of the sum of the bodies' radii"},
+    {.name = "separation", .number = 2.0, .range = above(1),
+     .doc = "distance of the centres at the start, in units of the sum of the bodies' radii",
+     .hint = "in sums of the radii; > 1 starts them apart"},
+    {.name = "frame", .type = T::choice, .text = "barycentric", .options = "barycentric target",
+     .doc = "barycentric: centre of mass at rest at the origin; target: the target at rest at the origin "
+            "at the start"},
+};
+inline constexpr KeySpec impact_body[] = {
+    {.name = "kind", .type = T::choice, .need = N::required, .options = "hcp random settled snapshot ss",
+     .doc = "a rubble pile of equal spheres (hcp lattice, random packing or settled under its own "
+            "gravity), or a gravel snapshot (a handoff output too) or pkdgrav .ss file"},
+    {.name = "n", .type = T::integer, .need = N::required, .range = at_least(1),
+     .doc = "rubble piles: the number of spheres (hcp: about, within a few per cent)"},
+    {.name = "radius", .type = T::quantity, .dimension = u::length, .need = N::required, .range = above(0),
+     .doc = "rubble piles: the body's radius"},
+    {.name = "bulk_density", .type = T::quantity, .dimension = u::density, .need = N::required,
+     .range = above(0), .doc = "rubble piles: the body's mass / (4/3 pi radius^3)"},
+    {.name = "packing_fraction", .number = 0.55, .range = open_closed(0, 0.6),
+     .doc = "random: the packing fraction of the random packing", .hint = "a random packing jams near 0.64"},
+    {.name = "spin_period", .type = T::quantity, .dimension = u::time, .need = N::optional, .range = above(0),
+     .doc = "rubble piles: rigid rotation with this period about spin_axis (absent: no rotation)"},
+    {.name = "spin_axis", .type = T::vector3, .vector = {0, 0, 1},
+     .doc = "rubble piles: the direction of the spin (normalised)"},
+    {.name = "file", .type = T::text, .need = N::required,
+     .doc = "snapshot, ss: the file; its particles keep their velocities about their centre of mass"},
 };
 
 // ---- [gravity] ------------------------------------------------------------------------------------------
@@ -246,6 +289,16 @@ inline constexpr KeySpec domain[] = {
      .doc = "the same bits on any rank count (O(N) memory and traffic per rank: validation, N up to ~1e5)"},
 };
 
+inline constexpr KeySpec analysis[] = {
+    {.name = "every", .type = T::integer, .range = at_least(0),
+     .doc = "steps between rows of analysis.csv: the largest remnant's mass, spin and the number of "
+            "aggregates (0: off)", .hint = "steps; 0: off"},
+    {.name = "gap", .number = 0.1, .range = at_least(0),
+     .doc = "spheres closer than R_i + R_j + gap min(R_i, R_j) belong to one aggregate"},
+    {.name = "join", .type = T::choice, .text = "bound", .options = "bound none",
+     .doc = "bound: aggregates bound to each other on colliding orbits count as one (gravel analyse)"},
+};
+
 // ---- [handoff] ------------------------------------------------------------------------------------------
 inline constexpr KeySpec handoff[] = {
     {.name = "input", .type = T::text, .need = N::required, .doc = "the SPH end state"},
@@ -388,14 +441,23 @@ inline constexpr Table snapshot{"initial", detail::snapshot, "A gravel snapshot 
                                 "kind = \"snapshot\""};
 inline constexpr Table ss{"initial", detail::ss, "A pkdgrav .ss file as initial conditions.",
                           "kind = \"ss\""};
+inline constexpr Table impact{"initial", detail::impact,
+                              "Two bodies, a target and an impactor, set on the two-body orbit that makes "
+                              "them meet at the given speed and angle; [initial.target] and "
+                              "[initial.impactor] describe them.",
+                              "kind = \"impact\""};
+inline constexpr Table impact_target{"initial.target", detail::impact_body,
+                                     "The target of kind = \"impact\" (keys by its own kind)."};
+inline constexpr Table impact_impactor{"initial.impactor", detail::impact_body,
+                                       "The impactor of kind = \"impact\" (keys as for the target)."};
 inline constexpr Table from_handoff{"initial",
                                     {},
                                     "The particles come from the [handoff] section's SPH end state, turned "
                                     "into initial conditions before step 0. No keys of its own.",
                                     "kind = \"handoff\""};
 /// The kinds of [initial], in the order of its `kind` options.
-inline constexpr Table initial_kinds[] = {uniform_sphere, plummer, kepler,      sphere_cloud,
-                                          snapshot,       ss,      from_handoff};
+inline constexpr Table initial_kinds[] = {uniform_sphere, plummer, kepler,       sphere_cloud,
+                                          snapshot,       ss,      from_handoff, impact};
 
 inline constexpr Table gravity{"gravity", detail::gravity, "Self-gravity of the particles."};
 inline constexpr Table contacts{"contacts", detail::contacts, "Collisions between the particles."};
@@ -417,6 +479,8 @@ inline constexpr Table diagnostics{"diagnostics", detail::diagnostics,
 inline constexpr Table domain{
     "domain", detail::domain,
     "How the particles are shared out over MPI ranks (orthogonal recursive bisection)."};
+inline constexpr Table analysis{"analysis", detail::analysis,
+                                "The outcome's time series during the run (analysis.csv)."};
 inline constexpr Table handoff{"handoff", detail::handoff,
                                "SPH end state -> initial conditions (docs/handoff.md); with initial.kind = "
                                "\"handoff\" or for gravel handoff."};
@@ -446,6 +510,9 @@ inline constexpr Table all[] = {run,
                                 snapshot,
                                 ss,
                                 from_handoff,
+                                impact,
+                                impact_target,
+                                impact_impactor,
                                 gravity,
                                 contacts,
                                 ssdem,
@@ -456,6 +523,7 @@ inline constexpr Table all[] = {run,
                                 checkpoint,
                                 diagnostics,
                                 domain,
+                                analysis,
                                 handoff,
                                 handoff_units,
                                 handoff_columns,

@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# An impact scene run end to end: an HCP target and a spinning random-packing impactor, set on their two-body
+# orbit 1.3 sums of the radii apart, held together by hard-sphere bounces under direct gravity. The first
+# contact of two of their spheres is found from the snapshots (the drift of each step, as the code drifts:
+# x + (v + a dt/2) t) and the relative speed and angle of the centres of mass there must be the ones asked
+# for: within 0.5 % and 0.5 degrees (straight-line kinematics from the start would be 3 % off in speed).
+# The start's masses follow the bulk densities; bad [initial] tables are one sentence each.
+GRAVEL=$1
+source "$(dirname "$0")/lib.sh"
+
+cat > impact.toml <<'TOML'
+[run]
+name = "impact"
+t_end = "380 s"
+dt = "1 s"
+
+[initial]
+kind = "impact"
+speed = "0.2 m/s"
+angle = 40
+separation = 1.3
+
+[initial.target]
+kind = "hcp"
+n = 1000
+radius = "100 m"
+bulk_density = "2 g/cm^3"
+
+[initial.impactor]
+kind = "random"
+n = 150
+radius = "45 m"
+bulk_density = "2 g/cm^3"
+spin_period = "3 h"
+
+[gravity]
+solver = "direct"
+
+[contacts]
+model = "hard_sphere"
+
+[contacts.hard_sphere]
+outcomes = "bounce"
+
+[output]
+dir = "out"
+snapshot_every = 1
+TOML
+"$GRAVEL" run impact.toml --quiet > run.log 2>&1 || { cat run.log >&2; fail "the impact run failed"; finish; }
+
+if ! report=$("$PY" - out 1.0 <<'PY'
+import glob, json, math, sys
+import h5py, numpy as np
+out, dt = sys.argv[1], float(sys.argv[2])
+imp = json.load(open(f"{out}/impact.json"))
+errors = []
+first = True
+for f in sorted(glob.glob(f"{out}/snapshot_*.h5")):
+    with h5py.File(f) as h:
+        s = {k: h[k][...] for k in ("position", "velocity", "acceleration", "mass", "radius", "color")}
+        time = float(h.attrs["time"])
+    t, i = s["color"] == 0, s["color"] == 1
+    if first:  # the bodies as built: their masses from the bulk densities, the centre of mass at rest
+        first = False
+        for sel, radius, name in ((t, 100.0, "target"), (i, 45.0, "impactor")):
+            want = 2000.0 * 4 / 3 * math.pi * radius ** 3
+            if abs(s["mass"][sel].sum() / want - 1) > 1e-12: errors.append(f"{name} mass {s['mass'][sel].sum()}")
+        p = (s["mass"][:, None] * s["velocity"]).sum(0)
+        if np.linalg.norm(p) > 1e-12 * (s["mass"] * np.linalg.norm(s["velocity"], axis=1)).sum():
+            errors.append(f"momentum {p}")
+    vh = s["velocity"] + 0.5 * dt * s["acceleration"]
+    dx = s["position"][t][:, None, :] - s["position"][i][None, :, :]
+    dv = vh[t][:, None, :] - vh[i][None, :, :]
+    R = s["radius"][t][:, None] + s["radius"][i][None, :]
+    a, b, c = (dv ** 2).sum(-1), 2 * (dx * dv).sum(-1), (dx ** 2).sum(-1) - R ** 2
+    disc = b * b - 4 * a * c
+    tau = np.where(disc >= 0, (-b - np.sqrt(np.maximum(disc, 0))) / (2 * a), np.inf)
+    tau = np.where(tau >= -1e-9 * dt, tau, np.inf).min()
+    if tau <= dt: break
+else:
+    print("the bodies never touched"); sys.exit(1)
+m = s["mass"]
+com = lambda sel, x: (m[sel][:, None] * x[sel]).sum(0) / m[sel].sum()
+v = com(i, vh) - com(t, vh)
+p = com(i, s["position"]) - com(t, s["position"]) + tau * v
+speed = np.linalg.norm(v)
+angle = math.degrees(math.acos(-p.dot(v) / (np.linalg.norm(p) * speed)))
+if abs(speed / 0.2 - 1) > 5e-3: errors.append(f"speed {speed} m/s at first contact, asked 0.2")
+if abs(angle - 40) > 0.5: errors.append(f"angle {angle} degrees at first contact, asked 40")
+if abs(time + tau - imp["time_to_contact_s"]) > 0.05 * imp["time_to_contact_s"]: errors.append("contact time")
+print("; ".join(errors) or f"first contact at t = {time + tau:.1f} s (aimed {imp['time_to_contact_s']:.1f} s): "
+      f"speed {speed:.6f} m/s ({speed / 0.2 - 1:+.1e}), angle {angle:.3f} degrees ({angle - 40:+.3f})")
+sys.exit(1 if errors else 0)
+PY
+); then fail "$report"; else echo "ok   $report"; fi
+
+bad() {  # bad NAME EXPECTED SED-EXPRESSION: the impact config edited by sed must fail with that one line
+  sed "$3" impact.toml > "$1.toml"
+  expect_error "$1" "$2" "$GRAVEL" check "$1.toml"
+}
+bad both_angles "contradicts initial.angle" 's/^angle = 40/angle = 40\nimpact_parameter = 0.5/'
+bad no_angle "initial.angle is required" '/^angle = 40/d'
+bad no_target "initial.target.kind is required" 's/^\[initial.target\]/[initial.other]/'
+bad file_for_a_pile "rubble pile is generated" 's/^kind = "hcp"/kind = "hcp"\nfile = "x.h5"/'
+bad grazing "initial.angle" 's/^angle = 40/angle = 90/'
+sed 's/^separation = 1.3/separation = 5/; s/^speed = .*/speed = "0.05 m\/s"/' impact.toml > bound.toml
+sed -i "s/^dir = .*/dir = \"bound_out\"/" bound.toml
+expect_error bound "initial.separation = 5" "$GRAVEL" run bound.toml --quiet
+[ -e bound_out ] && fail "bound: the refused run left bound_out behind"
+finish
