@@ -25,7 +25,7 @@ find_package(toml11 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
-find_package(CGAL REQUIRED)          # used only by src/handoff (CGAL is slow to compile)
+find_package(CGAL REQUIRED)          # src/handoff/alpha_shape.cpp and src/analysis/convex_hull.cpp only (slow to compile)
 find_package(ZLIB REQUIRED)          # gzip-compressed SPH tables (src/io/sph_text.cpp); comes with libhdf5-dev
 find_package(nanoflann QUIET)        # header-only k-d trees of src/handoff; Debian ships its CMake config
 if(NOT nanoflann_FOUND)
@@ -87,9 +87,9 @@ gravel_module(particles DEPENDS gravel_core)
 gravel_module(config    DEPENDS gravel_core toml11::toml11)
 gravel_module(ic        DEPENDS gravel_particles gravel_parallel gravel_config gravel_core DIR ic)
 gravel_module(io        DEPENDS gravel_particles gravel_parallel gravel_core EXTRA gravel_hdf5 ZLIB::ZLIB)
-# `gravel handoff --plot` and handoff.plot_dir run scripts/plot_handoff.py from here (GRAVEL_SCRIPTS_DIR in
-# the environment overrides it at run time).
-set_source_files_properties(src/io/handoff_plot_script.cpp PROPERTIES
+# `gravel handoff --plot`, handoff.plot_dir and `gravel analyse --plot` run their scripts/plot_*.py from
+# here (GRAVEL_SCRIPTS_DIR in the environment overrides it at run time).
+set_source_files_properties(src/io/plot_script.cpp PROPERTIES
   COMPILE_DEFINITIONS "GRAVEL_SCRIPTS_DIR=\"${PROJECT_SOURCE_DIR}/scripts\"")
 gravel_module(domain    DEPENDS gravel_particles gravel_parallel gravel_config gravel_core)
 gravel_module(tree      DEPENDS gravel_particles gravel_core OpenMP::OpenMP_CXX)
@@ -130,12 +130,14 @@ set_source_files_properties(src/contact/pair_kernel_avx512.cpp PROPERTIES
   COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mavx2;-mfma;-mprefer-vector-width=512;-fno-trapping-math;-Wno-maybe-uninitialized;-Wno-uninitialized;-mtune-ctrl=use_gather,use_gather_4parts,use_gather_2parts")
 set_source_files_properties(src/contact/pair_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-fno-trapping-math")
 set_source_files_properties(src/contact/pair_kernel_sse2.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
-# handoff: SPH end state -> initial conditions. The only module that includes CGAL. The settled aggregate
+# handoff: SPH end state -> initial conditions, its CGAL in alpha_shape.cpp. The settled aggregate
 # (settle.cpp) runs our own SSDEM and tree gravity; its k-d trees are nanoflann's (point_kdtree.hpp).
 gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate gravel_merge gravel_io
                                 gravel_ic gravel_particles gravel_parallel gravel_config gravel_core
                         EXTRA CGAL::CGAL nanoflann::nanoflann)
-gravel_module(analysis  DEPENDS gravel_particles gravel_parallel gravel_core)
+# analysis: energy budget, the NaN guard, and the outcome of a run (aggregates, orbits, the largest
+# remnant's convex hull: CGAL in analysis/convex_hull.cpp alone).
+gravel_module(analysis  DEPENDS gravel_particles gravel_parallel gravel_core EXTRA CGAL::CGAL)
 gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis
                                 gravel_io gravel_ic gravel_handoff gravel_particles gravel_parallel
                                 gravel_config gravel_core)

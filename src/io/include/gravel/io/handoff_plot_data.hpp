@@ -44,10 +44,6 @@ struct HandoffPlotData {
 /// `path` if a sample's arrays differ in length or the file cannot be written.
 void write_handoff_plot_data(const std::string& path, const HandoffPlotData& data);
 
-/// Where plot_handoff.py is: $GRAVEL_SCRIPTS_DIR if set and not empty, else the source tree's scripts/
-/// (compiled in).
-[[nodiscard]] std::string scripts_dir();
-
 /// Serial: creates `dir`, writes the data file there, then runs /usr/bin/python3 plot_handoff.py DIR
 /// (its output goes to DIR/plot_handoff.log). Returns the PNGs' paths as the script lists them. Throws
 /// IoError, one sentence naming the script or the log, if the script is missing or python, h5py or
