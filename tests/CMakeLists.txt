@@ -88,7 +88,7 @@ if(TARGET gravel_handoff)
   set_tests_properties(handoff_unit PROPERTIES TIMEOUT 900)
 endif()
 gravel_suite(integrate LIBS gravel_integrate gravel_gravity gravel_analysis gravel_ic)
-gravel_suite(analysis  LIBS gravel_analysis gravel_ic)
+gravel_suite(analysis  LIBS gravel_analysis gravel_ic NP 1 3)
 # The rank-count test runs its scene on 1, 2, ... and all the job's ranks itself: 4 covers 1 to 4.
 gravel_suite(sim       LIBS libgravel NP 4)
 

@@ -77,7 +77,9 @@ void link_touching(const particles::ParticleSet& p, double gap, Groups& groups) 
       if (j != i && linked(p, i, j, gap)) groups.join(i, j);
 }
 
-Aggregate describe(const particles::ParticleSet& p, std::vector<std::size_t> members) {
+}  // namespace
+
+Aggregate describe_aggregate(const particles::ParticleSet& p, std::vector<std::size_t> members) {
   Aggregate a;
   a.members = std::move(members);
   const bool spins = p.has(particles::Field::spin);
@@ -108,10 +110,17 @@ Aggregate describe(const particles::ParticleSet& p, std::vector<std::size_t> mem
                      std::sqrt(std::max(0.0, f * (moments[0] + moments[2] - moments[1]))),
                      std::sqrt(std::max(0.0, f * (moments[0] + moments[1] - moments[2]))));
   a.equivalent_diameter = 2.0 * std::cbrt(volume);
+  for (const std::size_t i : a.members)
+    a.bounding_radius = std::max(a.bounding_radius, (p.position[i] - a.centre).norm() + p.radius[i]);
   return a;
 }
 
-}  // namespace
+void sort_heaviest_first(std::vector<Aggregate>& aggregates) {
+  std::sort(aggregates.begin(), aggregates.end(), [](const Aggregate& x, const Aggregate& y) {
+    if (x.mass != y.mass) return x.mass > y.mass;
+    return x.members.front() < y.members.front();
+  });
+}
 
 std::vector<Aggregate> find_aggregates(const particles::ParticleSet& p, double gap) {
   const std::size_t n = p.size();
@@ -122,9 +131,8 @@ std::vector<Aggregate> find_aggregates(const particles::ParticleSet& p, double g
   for (std::size_t i = 0; i < n; ++i) members[groups.root(i)].push_back(i);  // ascending rows
   std::vector<Aggregate> out;
   for (auto& m : members)
-    if (!m.empty()) out.push_back(describe(p, std::move(m)));
-  std::stable_sort(out.begin(), out.end(),
-                   [](const Aggregate& x, const Aggregate& y) { return x.mass > y.mass; });
+    if (!m.empty()) out.push_back(describe_aggregate(p, std::move(m)));
+  sort_heaviest_first(out);  // the roots ascend, so this is the order a stable sort by mass gave
   return out;
 }
 

@@ -7,55 +7,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis_piles.hpp"
 #include "gravel/analysis/aggregates.hpp"
 #include "gravel/core/constants.hpp"
 #include "gravel/core/rng.hpp"
 
 using namespace gravel;
 
-namespace {
-
-/// Spheres of radius r (mass m each) on a hexagonal close-packed lattice (spacing 2r (1 + 1e-9), so that
-/// neighbours touch), kept where (x/a)^2 + (y/b)^2 + (z/c)^2 <= 1, shifted by `offset`.
-particles::ParticleSet hcp_ellipsoid(double r, double m, double a, double b, double c,
-                                     const Vec3& offset = Vec3::Zero()) {
-  const double d = 2.0 * r * (1.0 + 1e-9);
-  const double lz = d * std::sqrt(2.0 / 3.0), ly = d * std::sqrt(3.0) / 2.0;
-  std::vector<Vec3> points;
-  const int ni = static_cast<int>(a / d) + 2, nj = static_cast<int>(b / ly) + 2;
-  const int nk = static_cast<int>(c / lz) + 2;
-  for (int k = -nk; k <= nk; ++k)
-    for (int j = -nj; j <= nj; ++j)
-      for (int i = -ni; i <= ni; ++i) {
-        const bool odd_layer = (k & 1) != 0;
-        const Vec3 x(d * (i + 0.5 * (j & 1)) + (odd_layer ? 0.5 * d : 0.0),
-                     ly * j + (odd_layer ? d / (2.0 * std::sqrt(3.0)) : 0.0), lz * k);
-        const double q = x.x() * x.x() / (a * a) + x.y() * x.y() / (b * b) + x.z() * x.z() / (c * c);
-        if (q <= 1.0) points.push_back(x + offset);
-      }
-  particles::ParticleSet p;
-  p.require(particles::Field::spin);
-  p.resize(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    p.id[i] = i;
-    p.position[i] = points[i];
-    p.mass[i] = m;
-    p.radius[i] = r;
-  }
-  return p;
-}
-
-void append(particles::ParticleSet& to, const particles::ParticleSet& from) {
-  const std::size_t n = to.size();
-  to.resize(n + from.size());
-  for (std::size_t i = 0; i < from.size(); ++i) {
-    to.id[n + i] = n + i;
-    to.position[n + i] = from.position[i], to.velocity[n + i] = from.velocity[i];
-    to.mass[n + i] = from.mass[i], to.radius[n + i] = from.radius[i], to.spin[n + i] = from.spin[i];
-  }
-}
-
-}  // namespace
+using test::append;
+using test::hcp_ellipsoid;
 
 // A ball of HCP spheres turning rigidly (v = w x r about its centre, every sphere spinning at w too) with a
 // period of 6 h about a tilted axis, the whole moving at 3 m/s: one aggregate, its spin period and axis.

@@ -25,11 +25,19 @@ struct Aggregate {
   /// The uniform ellipsoid of this mass and principal moments: a >= b >= c [m]. A single sphere: R, R, R.
   Vec3 semi_axes = Vec3::Zero();
   double equivalent_diameter = 0.0;  // of a sphere of the members' summed volume [m]
+  double bounding_radius = 0.0;      // max over members of |x - centre| + R [m]
 };
 
 /// The aggregates, the heaviest first (ties: by the lowest member row). `gap` >= 0 in units of the smaller
 /// radius of a pair: 0 links spheres that touch or overlap.
 [[nodiscard]] std::vector<Aggregate> find_aggregates(const particles::ParticleSet& p, double gap);
+
+/// One aggregate of the given rows of `p` (ascending), with every property above.
+[[nodiscard]] Aggregate describe_aggregate(const particles::ParticleSet& p, std::vector<std::size_t> members);
+
+/// Heaviest first; ties by the lowest member row (rows ascending in each aggregate), so that the order
+/// depends on the rows alone.
+void sort_heaviest_first(std::vector<Aggregate>& aggregates);
 
 /// The cumulative size-frequency distribution: equivalent diameters, largest first; the k-th entry has
 /// k + 1 aggregates at least as large.

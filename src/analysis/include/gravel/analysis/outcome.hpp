@@ -1,0 +1,101 @@
+// analysis: the outcome of a reaccumulation, as a rubble-pile study reports it (pkdgrav's companion
+// analysis): the aggregates of touching spheres (aggregates.hpp), those that will collide joined
+// (two_body.hpp), and of the largest remnant its share of the mass, spin, obliquity, shape, bulk density
+// and porosity; its satellites, the binaries among the other bodies, and the escaping mass.
+//
+// Collective but not decomposed: every rank's particles are gathered on every rank in id order
+// (parallel::all_gather_by_id, 11 doubles a particle) and every rank computes the same outcome from them,
+// so the result does not depend on the rank count or the rows' order, and every field (lists included) is
+// the same on every rank. The memory is that of all particles on each rank.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "gravel/analysis/aggregates.hpp"
+#include "gravel/core/constants.hpp"
+#include "gravel/parallel/communicator.hpp"
+#include "gravel/particles/particle_set.hpp"
+
+namespace gravel::analysis {
+
+struct OutcomeOptions {
+  double gap = 0.1;         // friends-of-friends linking gap in units of the smaller radius (aggregates.hpp)
+  bool join_bound = true;   // join the aggregates that will collide (two_body.hpp's join_colliding)
+  double G = constants::G;  // m^3 kg^-1 s^-2
+};
+
+/// The largest remnant (the heaviest aggregate after joining).
+struct LargestRemnant {
+  std::size_t n_members = 0;
+  double mass_fraction = 0.0;  // of all particles' mass
+  double spin_period = 0.0;    // s; infinite without spin
+  /// Angle between its spin vector (I^-1 L about its own centre) and the total angular momentum of all
+  /// particles about their centre of mass (orbits and spins) [rad]; NaN if either is zero.
+  double obliquity = 0.0;
+  Vec3 semi_axes = Vec3::Zero();   // of the uniform ellipsoid of its principal moments, a >= b >= c [m]
+  double ellipsoid_density = 0.0;  // mass over that ellipsoid's volume [kg/m^3]
+  /// The convex hull of its spheres: the hull of their centres inflated by the mean radius of the spheres
+  /// on it (Steiner's formula; exact for spheres of one radius) [m^3].
+  double hull_volume = 0.0;
+  double hull_density = 0.0;         // mass / hull_volume [kg/m^3]
+  double porosity = 0.0;             // 1 - (sum of the spheres' volumes) / hull_volume
+  double equivalent_diameter = 0.0;  // m
+};
+
+/// An aggregate bound to the largest remnant (two-body energy with it < 0) and not joined to it.
+struct Satellite {
+  std::size_t aggregate = 0;  // index into Outcome::aggregates
+  double mass_fraction = 0.0;
+  double semi_major_axis = 0.0;  // of the orbit relative to the largest remnant [m]
+  double eccentricity = 0.0;
+  double pericentre = 0.0;  // m
+};
+
+/// Two aggregates, neither the largest remnant nor its satellite, each the other's most bound partner
+/// (lowest two-body energy) among those.
+struct Binary {
+  std::array<std::size_t, 2> aggregates{};  // the heavier first
+  std::array<double, 2> mass_fractions{};
+  double semi_major_axis = 0.0;  // m
+  double eccentricity = 0.0;
+};
+
+/// An aggregate unbound from the largest remnant (two-body energy with it >= 0).
+struct Escaper {
+  std::size_t aggregate = 0;
+  double mass = 0.0;               // kg
+  double speed_at_infinity = 0.0;  // relative to the largest remnant, sqrt(2 E / mu) [m/s]
+};
+
+struct Outcome {
+  OutcomeOptions options;
+  std::size_t n_particles = 0;           // 0: no particles, and nothing else is filled
+  double total_mass = 0.0;               // kg
+  Vec3 angular_momentum = Vec3::Zero();  // of all particles about their centre of mass [kg m^2/s]
+  /// Heaviest first; members are rows of all ranks' particles sorted by id.
+  std::vector<Aggregate> aggregates;
+  std::size_t n_joined = 0;  // joins made by the boundness rule
+  LargestRemnant largest;
+  double second_fraction = 0.0;       // the second heaviest aggregate's share of the mass (0 if none)
+  std::vector<Satellite> satellites;  // heaviest first
+  std::vector<Binary> binaries;       // in the order of their heavier member
+  double escaping_fraction = 0.0;     // the escapers' share of the mass
+  std::vector<Escaper> escapers;      // heaviest first
+};
+
+/// Collective over comm: every rank passes its own particles (ids unique over all ranks). Every rank gets
+/// the same Outcome (see the top of this file): the aggregates within `options.gap`; if
+/// `options.join_bound`, those gravitationally bound as a two-body pair whose pericentre lies inside the
+/// sum of their bounding radii joined (they will collide: a reaccumulating clump), while bound pairs with
+/// the pericentre outside stay apart (satellites, binaries); then the largest remnant, its satellites, the
+/// binaries among the rest, and the escapers.
+[[nodiscard]] Outcome analyse_outcome(const particles::ParticleSet& local, const parallel::Communicator& comm,
+                                      const OutcomeOptions& options);
+
+/// The same on particles already whole on the calling rank (serial; `all` in any row order, but the
+/// aggregates' member rows refer to it).
+[[nodiscard]] Outcome analyse_outcome(const particles::ParticleSet& all, const OutcomeOptions& options);
+
+}  // namespace gravel::analysis
