@@ -27,7 +27,7 @@ std::vector<fs::path> earlier_output(const std::string& dir) {
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     if (std::regex_match(name, kSnapshotName) || name == "snapshots.xmf" || name == "diagnostics.csv" ||
-        name == "merges.csv")
+        name == "merges.csv" || name == "analysis.csv" || name == "impact.json")
       found.push_back(entry.path());
   }
   const fs::path checkpoints = fs::path(dir) / "checkpoints";
@@ -53,7 +53,7 @@ void drop_rows_after(const std::string& path, std::int64_t step) {
 
 void Output::drop_diagnostics_after(std::int64_t step) const {
   // Rows written after `step` by an abandoned continuation: gone before the restart writes them again.
-  for (const char* file : {"diagnostics.csv", "merges.csv"})
+  for (const char* file : {"diagnostics.csv", "merges.csv", "analysis.csv"})
     drop_rows_after((fs::path(dir_) / file).string(), step);
 }
 

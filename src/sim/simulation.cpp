@@ -43,6 +43,7 @@ Simulation::Simulation(config::Config config, const parallel::Communicator& comm
       forces_(solver_of(config_),
               Vec3(config_.uniform_gravity[0], config_.uniform_gravity[1], config_.uniform_gravity[2])),
       output_(config_, comm_),
+      outcomes_(config_, config_.output.dir + "/analysis.csv"),
       rng_(config_.run.seed),
       progress_(progress_enabled(config_.diagnostics, comm.is_root())) {}
 
@@ -73,6 +74,13 @@ void Simulation::diagnose() {
   analysis::require_finite(particles_, comm_, clock_.step, clock_.time);
 }
 
+void Simulation::sample_outcome() {
+  auto t = timers_.scope("analysis");
+  steady_ = outcomes_.sample(particles_, comm_, clock_.step, clock_.time);
+  progress_.clear();
+  log_.info(outcomes_.last_line());
+}
+
 void Simulation::sync_domain(std::int64_t step, double dt) {
   contact::Collisions& collisions = forces_.collisions();
   if (!collisions.sync_due(particles_, dt, comm_)) return;
@@ -94,11 +102,12 @@ Outcome Simulation::run() {
   since_report_.reset();
   since_checkpoint_.reset();
   const Clock first = clock_;
-  while (!run_complete(clock_, config_.run)) {
+  while (!run_complete(clock_, config_.run) && !steady_) {
     step();
     ++steps_since_report_;
+    if (outcomes_.due(clock_.step)) sample_outcome();
 
-    const bool final = run_complete(clock_, config_.run);
+    const bool final = run_complete(clock_, config_.run) || steady_;
     const bool snapshot = output_.snapshot_due(clock_, final);
     if (report_due(clock_) || snapshot || final) {
       const auto budget = measure_budget();

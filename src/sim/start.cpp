@@ -135,6 +135,7 @@ void Simulation::start_fresh(bool overwrite) {
   initial_energy_ = budget.total();
   initial_angular_momentum_ = analysis::angular_momentum_about_com(budget);
   report(budget);
+  if (outcomes_.due(0)) sample_outcome();
   if (output_.snapshot_due(clock_, run_complete(clock_, config_.run)))
     output_.write_snapshot(particles_, clock_, budget);
 }
@@ -184,6 +185,7 @@ void Simulation::start_from_checkpoint(const std::string& which) {
       if (name == kAngularMomentum[k]) initial_angular_momentum_[k] = value;
 
   output_.prepare_restart(clock_.step);
+  outcomes_.resume(comm_, clock_.step);
   log_.tee_to(output_.dir() + "/log.txt");
   log_.info("gravel run " + config_.file + ": restarted from " + path + " at step " + std::to_string(s.step) +
             ", t = " + units::format_time(s.time) + ", " + std::to_string(checkpoint.n_total) +

@@ -4,7 +4,10 @@
 # contact of two of their spheres is found from the snapshots (the drift of each step, as the code drifts:
 # x + (v + a dt/2) t) and the relative speed and angle of the centres of mass there must be the ones asked
 # for: within 0.5 % and 0.5 degrees (straight-line kinematics from the start would be 3 % off in speed).
-# The start's masses follow the bulk densities; bad [initial] tables are one sentence each.
+# The start's masses follow the bulk densities; analysis.csv has a row every 50 steps, two aggregates (the
+# bodies, unbound at 2.3 v_esc) and the target's share of the mass until they touch; with
+# run.stop_when = "largest_remnant_steady" over 100 s the run stops at step 100. Bad [initial] tables are
+# one sentence each.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
 
@@ -41,6 +44,9 @@ model = "hard_sphere"
 
 [contacts.hard_sphere]
 outcomes = "bounce"
+
+[analysis]
+every = 50
 
 [output]
 dir = "out"
@@ -93,6 +99,32 @@ print("; ".join(errors) or f"first contact at t = {time + tau:.1f} s (aimed {imp
 sys.exit(1 if errors else 0)
 PY
 ); then fail "$report"; else echo "ok   $report"; fi
+
+if ! report=$("$PY" - out/analysis.csv out/impact.json <<'PY'
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+imp = json.load(open(sys.argv[2]))
+share = imp["target_mass_kg"] / (imp["target_mass_kg"] + imp["impactor_mass_kg"])
+errors = []
+if [int(r["step"]) for r in rows] != list(range(0, 351, 50)): errors.append(f"steps {[r['step'] for r in rows]}")
+for r in rows:
+    if int(r["n_aggregates"]) != 2: errors.append(f"step {r['step']}: {r['n_aggregates']} aggregates")
+    if abs(float(r["largest_fraction"]) / share - 1) > 1e-12: errors.append(f"step {r['step']}: {r['largest_fraction']}")
+    if abs(float(r["escaping_fraction"]) - (1 - share)) > 1e-12: errors.append(f"step {r['step']}: escaping")
+print("; ".join(errors) or f"analysis.csv: {len(rows)} rows, 2 aggregates, the target's share {share:.6f}")
+sys.exit(1 if errors else 0)
+PY
+); then fail "$report"; else echo "ok   $report"; fi
+
+sed 's/^dir = "out"/dir = "steady"/; s/^snapshot_every = 1/snapshot_every = 0/; s/^dt = "1 s"/dt = "1 s"\nstop_when = "largest_remnant_steady"\nsteady_window = "100 s"/' \
+  impact.toml > steady.toml
+"$GRAVEL" run steady.toml > steady.log 2>&1 || { cat steady.log >&2; fail "the steady run failed"; }
+if grep -q "steady: M_lr / M_tot changed by less than 0.001 over the last 1.667 min" steady/log.txt &&
+  [ -e steady/snapshot_000000100.h5 ] && [ ! -e steady/snapshot_000000101.h5 ]; then
+  echo "ok   stop_when = \"largest_remnant_steady\": stopped at step 100 (the window of 100 s covered)"
+else
+  fail "stop_when: $(tail -3 steady/log.txt)"; ls steady >&2
+fi
 
 bad() {  # bad NAME EXPECTED SED-EXPRESSION: the impact config edited by sed must fail with that one line
   sed "$3" impact.toml > "$1.toml"

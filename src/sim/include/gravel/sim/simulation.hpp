@@ -14,6 +14,7 @@
 #include "gravel/particles/particle_set.hpp"
 #include "gravel/sim/clock.hpp"
 #include "gravel/sim/forces.hpp"
+#include "gravel/sim/outcome_series.hpp"
 #include "gravel/sim/output.hpp"
 #include "gravel/sim/progress.hpp"
 
@@ -59,6 +60,8 @@ class Simulation {
   /// Collective, after a step: the collision model's guards, the dissipated energy, and the NaN check (which
   /// stops the run naming the step, the time and the particle).
   void diagnose();
+  /// Collective: a row of analysis.csv ([analysis] every) and the stopping rule of run.stop_when.
+  void sample_outcome();
   /// Collective, after the drift: the domain sync, when the collision model asks for it (with contacts,
   /// only when the pair list is rebuilt), with the model's state carried through it.
   void sync_domain(std::int64_t step, double dt);
@@ -76,6 +79,8 @@ class Simulation {
   domain::Balancer balancer_;
   Forces forces_;
   Output output_;
+  OutcomeSeries outcomes_;
+  bool steady_ = false;  // the stopping rule of run.stop_when found the largest remnant steady
   Clock clock_;
   Rng rng_;
   PhaseTimers timers_;
