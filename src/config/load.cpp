@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "gravel/config/toml_text.hpp"
 #include "gravel/core/error.hpp"
 #include "readers.hpp"
 
@@ -43,12 +44,7 @@ void allow_sections(Section& top) {
 }
 
 toml::value parse_toml(const std::string& text, const std::string& name) {
-  std::istringstream in(text);
-  try {
-    return toml::parse(in, name);
-  } catch (const toml::exception& e) {
-    throw syntax_error(e, name);
-  }
+  return parse_toml_text(text, name);
 }
 
 std::string trimmed(std::string_view text) {
@@ -60,9 +56,10 @@ std::string trimmed(std::string_view text) {
 
 /// Applies "a.b.c=value" to the document. The value is TOML if it parses ("0.5", "true", "[1,2]", "\"x\""),
 /// otherwise the raw text as a string (so --set run.dt="5 s" works without nested quotes). Everything it
-/// adds carries the location "--set <assignment>", so errors about it name the override.
-void apply_override(toml::value& root, const std::string& assignment) {
-  const std::string origin = "--set " + assignment;
+/// adds carries the location `o.origin`, so errors about it name the override.
+void apply_override(toml::value& root, const Override& o) {
+  const std::string& assignment = o.assignment;
+  const std::string& origin = o.origin;
   const auto fail = [&](const std::string& why) { throw ConfigError(one_line(origin + ": " + why + ".")); };
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || trimmed(assignment.substr(0, eq)).empty())
@@ -75,14 +72,8 @@ void apply_override(toml::value& root, const std::string& assignment) {
   } catch (const ConfigError&) {
     parsed = parse_toml("v = " + toml_string(raw), origin).as_table().at("v");
   }
-  std::vector<std::string> keys;
-  std::stringstream ss(path);
-  for (std::string k; std::getline(ss, k, '.');) {
-    k = trimmed(k);
-    if (k.empty()) fail("empty key in \"" + path + "\"");
-    keys.push_back(k);
-  }
-  if (path.back() == '.') fail("empty key in \"" + path + "\"");
+  const std::vector<std::string> keys = split_key(path);
+  if (keys.empty()) fail("empty key in \"" + path + "\"");
   toml::value* node = &root;
   std::string dotted;
   for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
@@ -96,7 +87,45 @@ void apply_override(toml::value& root, const std::string& assignment) {
   node->as_table()[keys.back()] = parsed;
 }
 
+void apply_overrides(toml::value& root, const std::vector<Override>& overrides) {
+  for (const auto& o : overrides) apply_override(root, o);
+}
+
 }  // namespace
+
+toml::value parse_toml_text(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  try {
+    return toml::parse(in, name);
+  } catch (const toml::exception& e) {
+    throw syntax_error(e, name);
+  }
+}
+
+std::vector<std::string> split_key(const std::string& path) {
+  std::vector<std::string> keys;
+  std::stringstream ss(path);
+  for (std::string k; std::getline(ss, k, '.');) {
+    k = trimmed(k);
+    if (k.empty()) return {};
+    keys.push_back(k);
+  }
+  if (path.empty() || path.back() == '.') return {};
+  return keys;
+}
+
+std::vector<Override> command_line_overrides(const std::vector<std::string>& assignments) {
+  std::vector<Override> out;
+  for (const auto& a : assignments) out.push_back({a, "--set " + a});
+  return out;
+}
+
+std::string with_overrides(const std::string& text, const std::string& file_name,
+                           const std::vector<Override>& overrides) {
+  toml::value root = parse_toml(text, file_name);
+  apply_overrides(root, overrides);
+  return write_toml(root, file_name);
+}
 
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -112,13 +141,17 @@ Config load_file(const std::string& path, const std::vector<std::string>& overri
 
 Config parse(const std::string& text, const std::string& file_name,
              const std::vector<std::string>& overrides) {
+  return parse(text, file_name, command_line_overrides(overrides));
+}
+
+Config parse(const std::string& text, const std::string& file_name, const std::vector<Override>& overrides) {
   toml::value root = parse_toml(text, file_name);
-  for (const auto& o : overrides) apply_override(root, o);
+  apply_overrides(root, overrides);
 
   Config c;
   c.file = file_name;
   c.text = text;
-  c.overrides = overrides;
+  for (const auto& o : overrides) c.overrides.push_back(o.assignment);
   Section top(&root, "", file_name, &c.resolved);
   // A misspelt section first: [initail] must be reported as a typo, not as "initial.kind is required".
   allow_sections(top);
@@ -170,7 +203,7 @@ Config parse(const std::string& text, const std::string& file_name,
 Handoff parse_handoff(const std::string& text, const std::string& file_name,
                       const std::vector<std::string>& overrides, std::vector<ResolvedKey>* resolved) {
   toml::value root = parse_toml(text, file_name);
-  for (const auto& o : overrides) apply_override(root, o);
+  apply_overrides(root, command_line_overrides(overrides));
   Section top(&root, "", file_name, resolved);
   allow_sections(top);
   top.reject_unknown_keys();

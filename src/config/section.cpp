@@ -210,8 +210,8 @@ std::string Section::where(std::string_view key) const {
   if (!v) return file_;
   const auto loc = v->location();
   const std::string& name = loc.file_name();
-  if (name.rfind("--set", 0) == 0) return name;  // a command-line override: its text is the best location
   if (name.empty() || name == "unknown file") return file_;
+  if (name != file_) return name;  // an override (--set, a suite's axis): its origin is the best location
   return name + ":" + std::to_string(loc.line());
 }
 

@@ -12,6 +12,7 @@
 
 #include "gravel/config/config.hpp"
 #include "gravel/config/key_spec.hpp"
+#include "gravel/config/toml_text.hpp"
 #include "gravel/core/units.hpp"
 
 namespace gravel::config {
@@ -104,11 +105,5 @@ class Section {
 
 /// "3600.0 s" style rendering of a value for messages.
 [[nodiscard]] std::string with_unit(double value, units::Dimension dimension);
-
-/// TOML literal of a string (quoted, escaped; control characters as escapes, so it is always valid TOML).
-[[nodiscard]] std::string toml_string(std::string_view text);
-
-/// `text` with line breaks and other control characters escaped: an error message stays one line.
-[[nodiscard]] std::string one_line(std::string_view text);
 
 }  // namespace gravel::config

@@ -132,5 +132,39 @@ TEST(ConfigOverride, UnknownTopLevelKey) {
   EXPECT_TRUE(contains(e, "is not a known")) << e;
 }
 
+// gravel suite's overrides name their own origin, which the errors about their values give as the location.
+TEST(ConfigOverride, NamedOriginInErrors) {
+  const std::vector<Override> angle{{"initial.n=-3", "suite.toml:7: axis initial.n=-3"}};
+  try {
+    (void)parse(kBase, "test.toml", angle);
+    FAIL() << "a negative n was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("suite.toml:7: axis initial.n=-3: initial.n ", 0), 0u) << e.what();
+  }
+  try {
+    (void)parse(kBase, "test.toml",
+                std::vector<Override>{{"initial.nn=3", "suite.toml:9: axis initial.nn=3"}});
+    FAIL() << "an unknown key was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("suite.toml:9: axis initial.nn=3: initial.nn ", 0), 0u) << e.what();
+  }
+}
+
+// with_overrides writes a config that reads as the base with the overrides does.
+TEST(ConfigOverride, WithOverridesWritesTheSameConfig) {
+  const std::vector<std::string> sets{"run.dt=2.5 s", "initial.n=123", "output.dir=\"out/x y\"",
+                                      "run.seed=4"};
+  const Config direct = parse_text(kBase, sets);
+  const Config written =
+      parse(with_overrides(kBase, "test.toml", command_line_overrides(sets)), "written.toml");
+  EXPECT_EQ(written.run.dt, 2.5);
+  EXPECT_EQ(written.run.seed, 4u);
+  EXPECT_EQ(written.output.dir, "out/x y");
+  EXPECT_EQ(std::get<Plummer>(written.initial).n, 123);
+  // The resolved configurations agree but for their heading comments (the file's name, the --set lines).
+  const auto body = [](const std::string& text) { return text.substr(text.find("\n[")); };
+  EXPECT_EQ(body(to_toml(written)), body(to_toml(direct)));
+}
+
 }  // namespace
 }  // namespace gravel::config
