@@ -141,6 +141,9 @@ gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain grav
                                 gravel_config gravel_core)
 # cli: what the subcommands of app and bench share — the option reader, configs read collectively.
 gravel_module(cli       DEPENDS gravel_config gravel_parallel gravel_core)
+# `gravel bench contacts --ranks R` and `gravel suite` start this binary again under this mpirun.
+set_source_files_properties(src/cli/mpirun.cpp PROPERTIES
+  COMPILE_DEFINITIONS "GRAVEL_MPIEXEC=\"${MPIEXEC_EXECUTABLE}\"")
 # bench: the benchmark and accuracy commands and their scenes (kernel timings, the head-on collision),
 # kept out of the physics libraries. The kernels' timings drive gravity's kernels through the public
 # kernel interface gravel/gravity/interaction_list.hpp.
@@ -151,9 +154,7 @@ gravel_module(bench     DEPENDS gravel_cli gravel_sim gravel_handoff gravel_grav
 set_source_files_properties(src/bench/p2p_double.cpp PROPERTIES
   COMPILE_OPTIONS "-mavx512f;-mfma;-fopenmp-simd")
 # `gravel accuracy --plot` runs scripts/plot_accuracy.py from the source tree.
-# `gravel bench contacts --ranks R` started on one rank runs itself under this mpirun.
-target_compile_definitions(gravel_bench PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                GRAVEL_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+target_compile_definitions(gravel_bench PRIVATE GRAVEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # app: the `gravel` command; thin, it dispatches to the commands (its own, and bench's).
 gravel_module(app       DEPENDS gravel_bench gravel_cli gravel_sim gravel_handoff gravel_analysis gravel_io gravel_ic
                                 gravel_parallel gravel_config gravel_core)

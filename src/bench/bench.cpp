@@ -1,14 +1,13 @@
 #include "bench.hpp"
 
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include <climits>
 #include <string>
 #include <vector>
 
+#include "gravel/cli/mpirun.hpp"
 #include "gravel/core/error.hpp"
 #include "kernel_bench.hpp"
 
@@ -56,22 +55,10 @@ void BenchOptions::finish() {
 }
 
 std::string relaunch_under_mpirun(std::int64_t ranks) {
-  char self[PATH_MAX];
-  const ssize_t length = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (length <= 0)
-    throw IoError("gravel: cannot find its own executable (/proc/self/exe) to start it under mpirun.");
-  self[length] = '\0';
-  // This process is an MPI singleton: the variables its runtime set would confuse the new mpirun.
-  std::vector<std::string> inherited;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string entry(*e);
-    for (const char* prefix : {"OMPI_", "PMIX_", "OPAL_", "PRTE_", "ORTE_"})
-      if (entry.rfind(prefix, 0) == 0) inherited.push_back(entry.substr(0, entry.find('=')));
-  }
-  for (const std::string& name : inherited) unsetenv(name.c_str());
-  std::string command = std::string(GRAVEL_MPIEXEC) + " -np " + std::to_string(ranks) + " --oversubscribe";
-  if (geteuid() == 0) command += " --allow-run-as-root";
-  return command + " \"" + self + "\"";
+  std::string command;
+  for (const std::string& word : cli::mpirun_words(ranks))
+    command += (command.empty() ? "\"" : " \"") + word + "\"";
+  return command;
 }
 
 double median(std::vector<double> values) {

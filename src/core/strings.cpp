@@ -121,4 +121,10 @@ std::string format_sig(double value, int digits) {
   return sign + mantissa.substr(0, n_int) + "." + mantissa.substr(n_int);
 }
 
+std::string shell_quoted(std::string_view word) {
+  std::string out = "'";
+  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 }  // namespace gravel

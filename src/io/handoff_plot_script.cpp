@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "gravel/core/error.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/io/atomic_file.hpp"
 #include "gravel/io/handoff_plot_data.hpp"
 
@@ -15,13 +16,6 @@ namespace gravel::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// One word for /bin/sh, whatever the path holds.
-std::string shell_quoted(const std::string& word) {
-  std::string out = "'";
-  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 }  // namespace
 

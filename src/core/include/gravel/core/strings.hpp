@@ -28,4 +28,7 @@ namespace gravel {
 /// about the measurement; three digits are what a log line needs. JSON keeps full precision instead.
 [[nodiscard]] std::string format_sig(double value, int digits = 3);
 
+/// One word for /bin/sh or bash, whatever it holds: 'it'\''s' (single quotes, each ' written '\'').
+[[nodiscard]] std::string shell_quoted(std::string_view word);
+
 }  // namespace gravel
