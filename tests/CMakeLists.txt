@@ -154,7 +154,7 @@ set_tests_properties(layering_undeclared_include PROPERTIES
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
 foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot
-               config_reference hard_sphere hard_sphere_pile hard_sphere_cloud analyse)
+               config_reference hard_sphere hard_sphere_pile hard_sphere_cloud analyse suite suite_errors suite_resume)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh)
     continue()
   endif()
@@ -182,7 +182,7 @@ foreach(test_cost handoff_unit:100 cli_hard_sphere_cloud:93 cli_hard_sphere:70 c
   endif()
 endforeach()
 # The scripts that run gravel under mpirun on several ranks fill the machine (see gravel_test).
-foreach(script restart output contacts_ranks handoff handoff_plot)
+foreach(script restart output contacts_ranks handoff handoff_plot suite suite_resume)
   if(TEST cli_${script})
     set_tests_properties(cli_${script} PROPERTIES PROCESSORS 4)
   endif()

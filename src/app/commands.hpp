@@ -17,5 +17,6 @@ int ic_command(Arguments& args, const parallel::Communicator& comm);
 int handoff_command(Arguments& args, const parallel::Communicator& comm);
 int compare_command(Arguments& args, const parallel::Communicator& comm);
 int analyse_command(Arguments& args, const parallel::Communicator& comm);
+int suite_command(Arguments& args, const parallel::Communicator& comm);
 
 }  // namespace gravel::app

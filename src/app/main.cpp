@@ -29,6 +29,8 @@ commands:
   ic KIND ...     generate initial conditions (uniform_sphere, plummer, kepler, sphere_cloud, sph-impact)
   compare A B     compare two snapshots particle by particle (e.g. a restart against a full run)
   analyse SNAP    the aggregates of a snapshot: largest remnant, its spin and axes, the size distribution
+  suite SUITE     a base config and axes of values: run folders, run them (resumable), --status,
+                  --slurm (a job array), --summary (summary.csv, M_lr/M_tot against Q_R, SFDs)
   bench gravity   time tree gravity and measure its force error against direct summation (JSON)
   bench contacts  time SSDEM steps of a dense cluster: particle-steps/s, ns per contact (JSON)
   bench kernels   the tree kernels alone, per instruction set (JSON)
@@ -57,6 +59,7 @@ int dispatch(const std::vector<std::string>& words, const parallel::Communicator
   if (words[0] == "handoff") return handoff_command(args, comm);
   if (words[0] == "compare") return compare_command(args, comm);
   if (words[0] == "analyse") return analyse_command(args, comm);
+  if (words[0] == "suite") return suite_command(args, comm);
   if (words[0] == "bench") return bench::bench_command(args, comm);
   if (words[0] == "accuracy") return bench::accuracy_command(args, comm);
   throw UsageError("unknown command \"" + words[0] + "\" (gravel help lists the commands).");

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# An interrupted suite resumes: started, its whole process group killed (SIGKILL: no checkpoint at the
+# signal, the runs die between their step checkpoints), then run again. The runs finish from their latest
+# checkpoints, and their last snapshots and analysis.json are the same bits as those of the same suite run
+# without interruption in another folder (same rank count: restarts continue bit for bit). --status says
+# interrupted in between.
+GRAVEL=$1
+source "$(dirname "$0")/lib.sh"
+
+cat > base.toml <<'TOML'
+[run]
+name = "cloud"
+n_steps = 1000
+dt = "20 s"
+[initial]
+kind = "sphere_cloud"
+n = 400
+radius = "20 m"
+density = "2500 kg/m^3"
+packing_fraction = 0.05
+[gravity]
+solver = "direct"
+[output]
+snapshot_every = 500
+[checkpoint]
+every = 50
+[diagnostics]
+every = 50
+progress = "off"
+TOML
+for d in killed whole; do
+  printf '[suite]\nbase = "base.toml"\ndir = "out/%s"\nranks = 2\n[grid]\n"run.seed" = [1, 2]\n' $d > $d.toml
+done
+names="seed-1 seed-2"
+
+"$GRAVEL" suite whole.toml --jobs 1 > whole.txt || fail "the uninterrupted suite failed: $(cat whole.txt)"
+
+setsid "$GRAVEL" suite killed.toml --jobs 1 > killed1.txt 2>&1 &
+suite_pid=$!
+# Kill once the first run has written two checkpoints (step 100), a tenth of the way through its 1000 steps.
+for _ in $(seq 600); do
+  [ "$(ls out/killed/seed-1/checkpoints 2> /dev/null | grep -c '^checkpoint_.*\.h5$')" -ge 2 ] && break
+  sleep 0.05
+done
+kill -KILL -- -"$suite_pid" 2> /dev/null || true
+wait "$suite_pid" 2> /dev/null || true
+[ ! -e out/killed/seed-1/done ] || fail "seed-1 finished before the kill (make the runs longer)"
+last=$(ls out/killed/seed-1/checkpoints | tail -1)
+"$GRAVEL" suite killed.toml --status > status_killed.txt
+grep -q '^seed-1 *interrupted' status_killed.txt || fail "--status after the kill: $(cat status_killed.txt)"
+grep -q '^seed-2 *pending' status_killed.txt || fail "--status: seed-2 not pending: $(cat status_killed.txt)"
+echo "ok   killed with $last written: $(grep '^seed-1' status_killed.txt)"
+
+"$GRAVEL" suite killed.toml --jobs 1 > killed2.txt || fail "the resumed suite failed: $(cat killed2.txt)"
+grep -q "start seed-1: continued from its latest checkpoint" killed2.txt || fail "seed-1 did not continue: $(cat killed2.txt)"
+grep -q "start seed-2: fresh" killed2.txt || fail "seed-2 did not start fresh: $(cat killed2.txt)"
+grep -q "restarted from" out/killed/seed-1/run.out || fail "seed-1's run.out shows no restart"
+for n in $names; do
+  "$GRAVEL" compare out/whole/$n/snapshot_000001000.h5 out/killed/$n/snapshot_000001000.h5 --tolerance 0 \
+    > compare_$n.txt || fail "$n: the resumed run differs: $(tail -1 compare_$n.txt)"
+  cmp -s out/whole/$n/analysis.json out/killed/$n/analysis.json || fail "$n: analysis.json differs"
+done
+echo "ok   resumed runs bit-identical to the uninterrupted ones: $(tail -1 compare_seed-1.txt)"
+finish
