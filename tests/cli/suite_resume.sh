@@ -3,7 +3,7 @@
 # signal, the runs die between their step checkpoints), then run again. The runs finish from their latest
 # checkpoints, and their last snapshots and analysis.json are the same bits as those of the same suite run
 # without interruption in another folder (same rank count: restarts continue bit for bit). --status says
-# interrupted in between.
+# interrupted in between. Then once more, stopped by SIGTERM to the suite alone (exit 75), and resumed.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
 
@@ -44,6 +44,10 @@ for _ in $(seq 600); do
 done
 kill -KILL -- -"$suite_pid" 2> /dev/null || true
 wait "$suite_pid" 2> /dev/null || true
+# mpirun puts its ranks in process groups of their own: they outlive the kill until they notice that their
+# mpirun is gone (a fraction of a second). Wait for them (pgrep only looks).
+for _ in $(seq 200); do pgrep -f "gravel run out/killed/" > /dev/null || break; sleep 0.05; done
+pgrep -f "gravel run out/killed/" > /dev/null && fail "ranks of the killed suite still run after 10 s"
 [ ! -e out/killed/seed-1/done ] || fail "seed-1 finished before the kill (make the runs longer)"
 last=$(ls out/killed/seed-1/checkpoints | tail -1)
 "$GRAVEL" suite killed.toml --status > status_killed.txt
@@ -51,9 +55,22 @@ grep -q '^seed-1 *interrupted' status_killed.txt || fail "--status after the kil
 grep -q '^seed-2 *pending' status_killed.txt || fail "--status: seed-2 not pending: $(cat status_killed.txt)"
 echo "ok   killed with $last written: $(grep '^seed-1' status_killed.txt)"
 
-"$GRAVEL" suite killed.toml --jobs 1 > killed2.txt || fail "the resumed suite failed: $(cat killed2.txt)"
+# Again, and stopped by SIGTERM to the suite alone: it passes the signal on, the run writes a checkpoint at
+# the signal, the suite exits 75.
+"$GRAVEL" suite killed.toml --jobs 1 > killed2.txt 2> killed2.err &
+suite_pid=$!
+for _ in $(seq 600); do grep -q "^start" killed2.txt && break; sleep 0.05; done
+sleep 0.3
+kill -TERM "$suite_pid"
+status=0
+wait "$suite_pid" || status=$?
+[ "$status" -eq 75 ] || fail "the suite stopped by SIGTERM exited with $status: $(cat killed2.err)"
 grep -q "start seed-1: continued from its latest checkpoint" killed2.txt || fail "seed-1 did not continue: $(cat killed2.txt)"
-grep -q "start seed-2: fresh" killed2.txt || fail "seed-2 did not start fresh: $(cat killed2.txt)"
+grep -q "(stop signal)" out/killed/seed-*/run.out || fail "no checkpoint written at the stop signal"
+echo "ok   SIGTERM to the suite: exit 75, $(grep -h '(stop signal)' out/killed/seed-*/run.out)"
+
+"$GRAVEL" suite killed.toml --jobs 1 > killed3.txt || fail "the resumed suite failed: $(cat killed3.txt)"
+grep -q "all 2 runs done" killed3.txt || fail "the resumed suite did not finish: $(cat killed3.txt)"
 grep -q "restarted from" out/killed/seed-1/run.out || fail "seed-1's run.out shows no restart"
 for n in $names; do
   "$GRAVEL" compare out/whole/$n/snapshot_000001000.h5 out/killed/$n/snapshot_000001000.h5 --tolerance 0 \
