@@ -141,4 +141,27 @@ status=0
 grep -q '^file-missing.h5 *failed' fails_status.txt && grep -q '^file-start.h5 *done *20/20' fails_status.txt ||
   fail "--status of the failed suite: $(cat fails_status.txt)"
 echo "ok   a failed run: $(head -1 fails.err)"
+
+# A glob axis crossed with [[list]] rows; two axes ending in "every" are named by two parts of their keys.
+mkdir -p starts && cp start.h5 starts/b.h5 && cp start.h5 starts/a.h5
+cat > cross.toml <<'TOML'
+[suite]
+base = "from_snapshot.toml"
+[grid]
+"initial.file" = { glob = "starts/*.h5" }
+[[list]]
+"checkpoint.every" = 5
+diagnostics.every = 2
+[[list]]
+"checkpoint.every" = 10
+diagnostics.every = 4
+TOML
+"$GRAVEL" suite cross.toml --dry-run > cross.txt || fail "the crossed suite: $(cat cross.txt)"
+want="file-a_checkpoint.every-5_diagnostics.every-2 file-a_checkpoint.every-10_diagnostics.every-4
+file-b_checkpoint.every-5_diagnostics.every-2 file-b_checkpoint.every-10_diagnostics.every-4"
+got=$(sed -n 's|^pending  out/suites/cross/\([^/]*\)/config.toml .*|\1|p' cross.txt | tr '\n' ' ')
+[ "$got" = "$(echo $want) " ] || fail "the crossed suite's runs: $got"
+grep -q '^file = "starts/b.h5"$' out/suites/cross/file-b_checkpoint.every-10_diagnostics.every-4/config.toml ||
+  fail "the glob's value is not in config.toml"
+echo "ok   glob x [[list]]: $got"
 finish
