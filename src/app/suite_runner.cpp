@@ -75,7 +75,8 @@ class Runner {
       if (pid < 0) {
         if (errno != EINTR) break;
         if (stop_requested && !forwarded) {
-          for (const Job& j : active_) ::kill(j.pid, SIGTERM);
+          for (const Job& j : active_)  // an analysis takes seconds: it finishes, its run is then done
+            if (!j.analysing) ::kill(j.pid, SIGTERM);
           forwarded = true;
         }
         continue;
@@ -141,6 +142,13 @@ class Runner {
     }
     if (job.analysing) {
       const std::string temp = io::temporary_path((dir / "analysis.json").string());
+      if (status != 0 && stop_requested) {  // a Ctrl-C reached it too: the next suite analyses again
+        fs::remove(temp);
+        fs::remove(dir / "suite.pid");
+        std::printf("stop  %s: finished, its analysis interrupted; the next gravel suite analyses it\n",
+                    r.name.c_str());
+        return;
+      }
       if (status != 0) {
         fs::remove(temp);
         return fail(r, "gravel analyse " + newest_snapshot(r.folder) + " failed (exit status " +

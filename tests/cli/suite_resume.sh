@@ -59,18 +59,19 @@ echo "ok   killed with $last written: $(grep '^seed-1' status_killed.txt)"
 # the signal, the suite exits 75.
 "$GRAVEL" suite killed.toml --jobs 1 > killed2.txt 2> killed2.err &
 suite_pid=$!
-for _ in $(seq 600); do grep -q "^start" killed2.txt && break; sleep 0.05; done
-sleep 0.3
+# (Once seed-2, the fresh one, has a checkpoint: where seed-1 resumes depends on how far the ranks got.)
+for _ in $(seq 600); do compgen -G "out/killed/seed-2/checkpoints/checkpoint_*.h5" > /dev/null && break; sleep 0.05; done
 kill -TERM "$suite_pid"
 status=0
 wait "$suite_pid" || status=$?
 [ "$status" -eq 75 ] || fail "the suite stopped by SIGTERM exited with $status: $(cat killed2.err)"
 grep -q "start seed-1: continued from its latest checkpoint" killed2.txt || fail "seed-1 did not continue: $(cat killed2.txt)"
-grep -q "(stop signal)" out/killed/seed-*/run.out || fail "no checkpoint written at the stop signal"
-echo "ok   SIGTERM to the suite: exit 75, $(grep -h '(stop signal)' out/killed/seed-*/run.out)"
+grep -q "(stop signal)" out/killed/seed-2/run.out || fail "seed-2 wrote no checkpoint at the stop signal"
+echo "ok   SIGTERM to the suite: exit 75, $(grep -h '(stop signal)' out/killed/seed-2/run.out)"
 
 "$GRAVEL" suite killed.toml --jobs 1 > killed3.txt || fail "the resumed suite failed: $(cat killed3.txt)"
 grep -q "all 2 runs done" killed3.txt || fail "the resumed suite did not finish: $(cat killed3.txt)"
+grep -q "start seed-2: continued from its latest checkpoint" killed3.txt || fail "seed-2 did not continue: $(cat killed3.txt)"
 grep -q "restarted from" out/killed/seed-1/run.out || fail "seed-1's run.out shows no restart"
 for n in $names; do
   "$GRAVEL" compare out/whole/$n/snapshot_000001000.h5 out/killed/$n/snapshot_000001000.h5 --tolerance 0 \
