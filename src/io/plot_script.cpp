@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "gravel/core/error.hpp"
+#include "gravel/core/strings.hpp"
 
 #ifndef GRAVEL_SCRIPTS_DIR
 #error "GRAVEL_SCRIPTS_DIR (the source tree's scripts/) is set by CMakeLists.txt"
@@ -15,13 +16,6 @@ namespace gravel::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// One word for /bin/sh, whatever the path holds.
-std::string shell_quoted(const std::string& word) {
-  std::string out = "'";
-  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 }  // namespace
 
