@@ -155,7 +155,7 @@ set_tests_properties(layering_undeclared_include PROPERTIES
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
 foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot
                config_reference hard_sphere hard_sphere_pile hard_sphere_cloud analyse impact suite suite_errors
-               suite_resume)
+               suite_resume suite_rubble_piles)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh)
     continue()
   endif()
@@ -165,6 +165,10 @@ endforeach()
 # 10^4 steps of a settled hard-sphere pile, tens of bounces per sphere and step (about 10 minutes).
 if(TEST cli_hard_sphere_pile)
   set_tests_properties(cli_hard_sphere_pile PROPERTIES LABELS "cli;long" TIMEOUT 3600)
+endif()
+# configs/suites/rubble_piles.toml whole: six impacts, about 3 minutes.
+if(TEST cli_suite_rubble_piles)
+  set_tests_properties(cli_suite_rubble_piles PROPERTIES LABELS "cli;long" TIMEOUT 1800)
 endif()
 # Six settling runs (default and domain.reproducible, each on 1, 2 and 4 ranks) and four half restarts.
 set_tests_properties(cli_contacts_ranks PROPERTIES TIMEOUT 1200)
