@@ -126,6 +126,44 @@ else
   fail "stop_when: $(tail -3 steady/log.txt)"; ls steady >&2
 fi
 
+# Bodies from files: a snapshot target and a pkdgrav .ss impactor (gravel ic writes both), their masses kept.
+"$GRAVEL" ic sphere_cloud n=300 radius="8 m" density="2.5 g/cm^3" packing_fraction=0.5 -o target.h5 > ic.log
+"$GRAVEL" ic sphere_cloud n=40 radius="6 m" density="2.5 g/cm^3" packing_fraction=0.5 -o impactor.ss >> ic.log
+cat > files.toml <<'TOML'
+[run]
+n_steps = 1
+dt = "1 s"
+[initial]
+kind = "impact"
+speed = "0.3 m/s"
+impact_parameter = 0.5
+frame = "target"
+[initial.target]
+kind = "snapshot"
+file = "target.h5"
+[initial.impactor]
+kind = "ss"
+file = "impactor.ss"
+[gravity]
+solver = "direct"
+[output]
+dir = "files"
+TOML
+if "$GRAVEL" run files.toml --quiet > files.log 2>&1 &&
+  "$PY" - <<'PY'
+import json, sys, h5py, numpy as np
+imp = json.load(open("files/impact.json"))
+with h5py.File("target.h5") as f: m_t = f["mass"][...].sum()
+with h5py.File("files/snapshot_000000000.h5") as f:
+    c, m, v = f["color"][...], f["mass"][...], f["velocity"][...]
+ok = (c == 0).sum() == 300 and (c == 1).sum() == 40 and abs(m[c == 0].sum() / m_t - 1) < 1e-12
+ok &= abs(imp["target_mass_kg"] / m_t - 1) < 1e-12 and abs(imp["impact_parameter"] - 0.5) < 1e-12
+ok &= np.abs((m[c == 0, None] * v[c == 0]).sum(0)).max() < 1e-9 * m_t  # the target at rest (frame "target")
+sys.exit(0 if ok else 1)
+PY
+then echo "ok   bodies from a snapshot and a .ss file: 300 + 40 particles, their masses, the target at rest"
+else fail "bodies from files: $(tail -2 files.log)"; fi
+
 bad() {  # bad NAME EXPECTED SED-EXPRESSION: the impact config edited by sed must fail with that one line
   sed "$3" impact.toml > "$1.toml"
   expect_error "$1" "$2" "$GRAVEL" check "$1.toml"
