@@ -28,18 +28,25 @@ using Body = config::ImpactBody;
 
 constexpr double kHcpPacking = std::numbers::pi / (3.0 * std::numbers::sqrt2);
 
-// HCP spheres whose centre is inside the ball, sized so that about n fall inside (one correction of the
-// sphere radius by the carved count, as the handoff's aggregate does).
+// HCP spheres whose centre is inside the ball, sized so that about n fall inside: the sphere radius is
+// corrected by the carved count up to four times (the lattice's shells make the count jump), keeping the
+// closest carve.
 particles::ParticleSet hcp_pile(const Body& b) {
   ic::HcpLattice lattice;
   lattice.radius = b.radius * std::cbrt(kHcpPacking / static_cast<double>(b.n));
   lattice.density = 1.0;
-  particles::ParticleSet p = ic::hcp_ball(lattice, b.radius, ic::Containment::centre);
-  if (!p.empty()) {
+  particles::ParticleSet best;
+  const auto miss = [&](const particles::ParticleSet& p) {
+    return std::abs(static_cast<double>(p.size()) - static_cast<double>(b.n));
+  };
+  for (int k = 0; k < 5; ++k) {
+    particles::ParticleSet p = ic::hcp_ball(lattice, b.radius, ic::Containment::centre);
+    if (p.empty()) break;
     lattice.radius *= std::cbrt(static_cast<double>(p.size()) / static_cast<double>(b.n));
-    p = ic::hcp_ball(lattice, b.radius, ic::Containment::centre);
+    if (best.empty() || miss(p) < miss(best)) best = std::move(p);
+    if (miss(best) == 0.0) break;
   }
-  return p;
+  return best;
 }
 
 particles::ParticleSet random_pile(const Body& b, std::uint64_t seed) {

@@ -5,7 +5,7 @@
 # x + (v + a dt/2) t) and the relative speed and angle of the centres of mass there must be the ones asked
 # for: within 0.5 % and 0.5 degrees (straight-line kinematics from the start would be 3 % off in speed).
 # The start's masses follow the bulk densities; analysis.csv has a row every 50 steps, two aggregates (the
-# bodies, unbound at 2.3 v_esc) and the target's share of the mass until they touch; with
+# bodies, unbound at 2.3 v_esc) and the target's share of the mass until they come within the linking gap; with
 # run.stop_when = "largest_remnant_steady" over 100 s the run stops at step 100. Bad [initial] tables are
 # one sentence each.
 GRAVEL=$1
@@ -107,11 +107,11 @@ imp = json.load(open(sys.argv[2]))
 share = imp["target_mass_kg"] / (imp["target_mass_kg"] + imp["impactor_mass_kg"])
 errors = []
 if [int(r["step"]) for r in rows] != list(range(0, 351, 50)): errors.append(f"steps {[r['step'] for r in rows]}")
-for r in rows:
+for r in rows[:-1]:  # the last, at 350 s, is within the linking gap of the contact (at ~355 s)
     if int(r["n_aggregates"]) != 2: errors.append(f"step {r['step']}: {r['n_aggregates']} aggregates")
     if abs(float(r["largest_fraction"]) / share - 1) > 1e-12: errors.append(f"step {r['step']}: {r['largest_fraction']}")
     if abs(float(r["escaping_fraction"]) - (1 - share)) > 1e-12: errors.append(f"step {r['step']}: escaping")
-print("; ".join(errors) or f"analysis.csv: {len(rows)} rows, 2 aggregates, the target's share {share:.6f}")
+print("; ".join(errors) or f"analysis.csv: {len(rows)} rows, 2 aggregates to 300 s, the target's share {share:.6f}")
 sys.exit(1 if errors else 0)
 PY
 ); then fail "$report"; else echo "ok   $report"; fi
@@ -174,6 +174,7 @@ bad no_target "initial.target.kind is required" 's/^\[initial.target\]/[initial.
 bad file_for_a_pile "rubble pile is generated" 's/^kind = "hcp"/kind = "hcp"\nfile = "x.h5"/'
 bad grazing "initial.angle" 's/^angle = 40/angle = 90/'
 sed 's/^separation = 1.3/separation = 5/; s/^speed = .*/speed = "0.05 m\/s"/' impact.toml > bound.toml
+expect_error bound_check "initial.separation = 5" "$GRAVEL" check bound.toml
 sed -i "s/^dir = .*/dir = \"bound_out\"/" bound.toml
 expect_error bound "initial.separation = 5" "$GRAVEL" run bound.toml --quiet
 [ -e bound_out ] && fail "bound: the refused run left bound_out behind"
