@@ -178,7 +178,7 @@ set_tests_properties(cli_contacts_ranks PROPERTIES TIMEOUT 1200)
 foreach(test_cost handoff_unit:100 cli_hard_sphere_cloud:93 cli_hard_sphere:70 cli_contacts_ranks:53
                   validation_SsdemRubblePile:43 validation_TreeEnergy:40
                   ic_unit:28 cli_restart:26 validation_ColdCollapse:21 cli_accuracy_handoff:20
-                  cli_handoff_plot:16)
+                  cli_handoff_plot:16 cli_suite_resume:25 cli_impact:20)
   string(REPLACE ":" ";" test_cost ${test_cost})
   list(GET test_cost 0 test)
   list(GET test_cost 1 cost)
