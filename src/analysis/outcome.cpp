@@ -1,8 +1,10 @@
 #include "gravel/analysis/outcome.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <span>
+#include <tuple>
 
 #include "gravel/analysis/convex_hull.hpp"
 #include "gravel/analysis/two_body.hpp"
@@ -54,11 +56,21 @@ Vec3 total_angular_momentum(const particles::ParticleSet& p, double mass) {
   return L;
 }
 
-LargestRemnant describe_largest(const particles::ParticleSet& p, const Aggregate& a, double total_mass,
-                                const Vec3& L) {
+/// The heaviest of the touching aggregates `fof` (heaviest first) inside `joined`: a join unites whole
+/// aggregates, so one member tells.
+const Aggregate& body_of(const Aggregate& joined, const std::vector<Aggregate>& fof) {
+  for (const Aggregate& a : fof)
+    if (std::binary_search(joined.members.begin(), joined.members.end(), a.members.front())) return a;
+  return joined;
+}
+
+LargestRemnant describe_largest(const particles::ParticleSet& p, const Aggregate& joined, const Aggregate& a,
+                                double total_mass, const Vec3& L) {
   LargestRemnant lr;
-  lr.n_members = a.members.size();
-  lr.mass_fraction = a.mass / total_mass;
+  lr.n_members = joined.members.size();
+  lr.mass_fraction = joined.mass / total_mass;
+  lr.body_members = a.members.size();
+  lr.body_fraction = a.mass / total_mass;
   lr.spin_period = a.spin_period;
   const double norms = a.spin.norm() * L.norm();
   lr.obliquity = norms > 0.0 ? std::atan2(a.spin.cross(L).norm(), a.spin.dot(L))
@@ -66,15 +78,22 @@ LargestRemnant describe_largest(const particles::ParticleSet& p, const Aggregate
   lr.semi_axes = a.semi_axes;
   lr.ellipsoid_density =
       a.mass / (4.0 / 3.0 * constants::pi * a.semi_axes[0] * a.semi_axes[1] * a.semi_axes[2]);
+  // The hull of the centres in a fixed order (by position), so that its rounding does not depend on the
+  // rows' order, which the rank count and the input file decide.
+  std::vector<std::size_t> order(a.members.begin(), a.members.end());
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    const Vec3 &x = p.position[i], &y = p.position[j];
+    return std::tie(x[0], x[1], x[2], i) < std::tie(y[0], y[1], y[2], j);
+  });
   std::vector<Vec3> centres;
   double spheres = 0.0;
-  for (const std::size_t i : a.members) {
+  for (const std::size_t i : order) {
     centres.push_back(p.position[i]);
     spheres += 4.0 / 3.0 * constants::pi * p.radius[i] * p.radius[i] * p.radius[i];
   }
   const ConvexHull hull = convex_hull(centres);
   double r = 0.0;
-  for (const std::size_t k : hull.vertices) r += p.radius[a.members[k]];
+  for (const std::size_t k : hull.vertices) r += p.radius[order[k]];
   r /= static_cast<double>(hull.vertices.size());
   lr.hull_volume = hull.inflated_volume(r);
   lr.hull_density = a.mass / lr.hull_volume;
@@ -120,11 +139,15 @@ Outcome analyse_outcome(const particles::ParticleSet& all, const OutcomeOptions&
   for (const double m : all.mass) out.total_mass += m;
   out.angular_momentum = total_angular_momentum(all, out.total_mass);
   out.aggregates = find_aggregates(all, options.gap);
-  if (options.join_bound)
+  std::vector<Aggregate> touching;
+  if (options.join_bound) {
+    touching = out.aggregates;
     out.aggregates = join_colliding(all, std::move(out.aggregates), options.G, &out.n_joined);
+  }
   const std::vector<Aggregate>& aggregates = out.aggregates;
   const Aggregate& lr = aggregates.front();
-  out.largest = describe_largest(all, lr, out.total_mass, out.angular_momentum);
+  const Aggregate& body = options.join_bound ? body_of(lr, touching) : lr;
+  out.largest = describe_largest(all, lr, body, out.total_mass, out.angular_momentum);
   out.second_fraction = aggregates.size() > 1 ? aggregates[1].mass / out.total_mass : 0.0;
   std::vector<std::size_t> rest;  // neither the largest remnant nor its satellite
   for (std::size_t k = 1; k < aggregates.size(); ++k) {

@@ -32,7 +32,8 @@ bounding radii (max over members of |x - centre| + R) will collide and are joine
 first, until nothing joins; bound pairs whose pericentre is outside stay apart (satellites, binaries).
 --join none keeps the touching aggregates as they are.
 
-Prints their count; for the largest remnant its share of the mass, spin period, obliquity (the angle
+Prints their count; for the largest remnant its share of the mass (what joined it included), and of its
+body (the heaviest aggregate of touching spheres in it) the share, spin period, obliquity (the angle
 between its spin vector and the total angular momentum of all particles about their centre of mass), the
 semi-axes of the uniform ellipsoid of its principal moments (a >= b >= c) and their ratios, its bulk
 density and porosity over its convex hull (the hull of its spheres' centres inflated by the mean radius
@@ -45,7 +46,8 @@ cumulative size-frequency distribution (equivalent diameters, largest first). G 
 are converted with that G too).
 
 --json: one JSON object with the keys n_particles, n_aggregates, gap, join, G, largest_fraction,
-second_fraction, spin_period_s (null without spin), obliquity_deg, semi_axes_m, b_over_a, c_over_a,
+body_fraction (the share of the remnant's body of touching spheres, which the spin, axes, density and
+porosity describe), second_fraction, spin_period_s (null without spin), obliquity_deg, semi_axes_m, b_over_a, c_over_a,
 bulk_density_kg_m3 (over the hull), bulk_density_method ("convex_hull"), ellipsoid_density_kg_m3,
 porosity, equivalent_diameter_m, n_joined, n_satellites, satellites (mass_fraction, semi_major_axis_m,
 eccentricity, pericentre_m), n_binaries, binaries (mass_fractions, semi_major_axis_m, eccentricity),
@@ -139,6 +141,7 @@ std::string to_json(const analysis::Outcome& o, const std::string& join) {
   key("join", "\"" + join + "\"");
   key("G", number(o.options.G));
   key("largest_fraction", number(lr.mass_fraction));
+  key("body_fraction", number(lr.body_fraction));
   key("second_fraction", number(o.second_fraction));
   key("spin_period_s", number(lr.spin_period));
   key("obliquity_deg", number(lr.obliquity * 180.0 / constants::pi));
@@ -181,12 +184,13 @@ void print_text(const std::string& file, const analysis::Outcome& o, const std::
       file.c_str(), o.n_particles, o.aggregates.size(), o.options.gap, join.c_str(), o.n_joined, o.options.G,
       G_source.c_str());
   std::printf(
-      "largest remnant: %.6g of the mass (%zu spheres), spin period %.6g h, obliquity %.4g deg, semi-axes "
+      "largest remnant: %.6g of the mass (%zu spheres); its body of touching spheres %.6g (%zu spheres): "
+      "spin period %.6g h, obliquity %.4g deg, semi-axes "
       "%.4g %.4g %.4g m (b/a %.4f, c/a %.4f), bulk density %.5g kg/m^3 and porosity %.4f over its convex "
       "hull (%.5g kg/m^3 over the ellipsoid), equivalent diameter %.5g m\n",
-      lr.mass_fraction, lr.n_members, lr.spin_period / 3600.0, lr.obliquity * 180.0 / constants::pi, s[0],
-      s[1], s[2], s[1] / s[0], s[2] / s[0], lr.hull_density, lr.porosity, lr.ellipsoid_density,
-      lr.equivalent_diameter);
+      lr.mass_fraction, lr.n_members, lr.body_fraction, lr.body_members, lr.spin_period / 3600.0,
+      lr.obliquity * 180.0 / constants::pi, s[0], s[1], s[2], s[1] / s[0], s[2] / s[0], lr.hull_density,
+      lr.porosity, lr.ellipsoid_density, lr.equivalent_diameter);
   std::printf("second largest: %.6g of the mass\n", o.second_fraction);
   std::printf("satellites: %zu\n", o.satellites.size());
   for (const auto& x : o.satellites)

@@ -96,6 +96,15 @@ TEST(Outcome, BoundPairOnACollidingOrbitIsJoined) {
   ASSERT_EQ(apart.aggregates.size(), 2u);
   ASSERT_EQ(apart.satellites.size(), 1u);
   EXPECT_NEAR(apart.satellites[0].eccentricity / 0.95, 1.0, 0.01);
+  // The joined remnant's shape, spin, density and porosity are its body's, the heavier ball alone (the
+  // lighter is still in flight): the same as without joining, not those of a hull spanning both.
+  const analysis::LargestRemnant &lr = joined.largest, &ball = apart.largest;
+  EXPECT_NEAR(lr.body_fraction, m1 / (m1 + m2), 1e-12);
+  EXPECT_EQ(lr.body_members, ball.n_members);
+  EXPECT_EQ(lr.porosity, ball.porosity);
+  EXPECT_EQ(lr.hull_density, ball.hull_density);
+  EXPECT_EQ(lr.semi_axes, ball.semi_axes);
+  EXPECT_EQ(lr.spin_period, ball.spin_period);
 }
 
 // A hyperbolic pair (v_inf = sqrt(G M / 12) / 2, e = 1.5: pericentre 24; nu = 0.5, at 25.9): the lighter

@@ -26,11 +26,17 @@ struct OutcomeOptions {
   double G = constants::G;  // m^3 kg^-1 s^-2
 };
 
-/// The largest remnant (the heaviest aggregate after joining).
+/// The largest remnant: the heaviest aggregate after joining. Its share of the mass counts what the join
+/// adds (bound clumps on colliding orbits, still in flight); its spin, obliquity, shape, hull, density and
+/// porosity are those of its body, the heaviest aggregate of touching spheres in it (without joining, the
+/// same). On a real handoff output the joined remnant held 1,106 aggregates spread over 10^7 m: its hull
+/// would have given a bulk density of 56 kg/m^3.
 struct LargestRemnant {
   std::size_t n_members = 0;
-  double mass_fraction = 0.0;  // of all particles' mass
-  double spin_period = 0.0;    // s; infinite without spin
+  double mass_fraction = 0.0;    // of all particles' mass
+  std::size_t body_members = 0;  // spheres of its body (touching)
+  double body_fraction = 0.0;    // the body's share of all particles' mass
+  double spin_period = 0.0;      // s; infinite without spin
   /// Angle between its spin vector (I^-1 L about its own centre) and the total angular momentum of all
   /// particles about their centre of mass (orbits and spins) [rad]; NaN if either is zero.
   double obliquity = 0.0;
