@@ -61,7 +61,7 @@ particles::ParticleSet random_pile(const Body& b, std::uint64_t seed) {
 // The settled ball (radius-1 spheres), scaled so that its outermost sphere reaches the body's radius.
 particles::ParticleSet settled_pile(const Body& b, std::uint64_t seed) {
   handoff::SettleParams params;
-  params.n = std::max<std::int64_t>(b.n, 100);
+  params.n = b.n;
   particles::ParticleSet p = handoff::settle_ball(params, seed).particles;
   double extent = 0.0;
   for (std::size_t k = 0; k < p.size(); ++k) extent = std::max(extent, p.position[k].norm() + p.radius[k]);
@@ -96,6 +96,9 @@ particles::ParticleSet make_body(const Body& b, std::uint64_t seed, const char* 
       p = random_pile(b, seed);
       break;
     case Body::Kind::settled:
+      if (b.n < 100)  // the settling run needs a pile: its surface skin alone is ~3 radii deep
+        throw ConfigError(std::string("initial.") + which + ".n = " + std::to_string(b.n) +
+                          " is too few spheres to settle; a settled pile needs at least 100 (or use hcp).");
       p = settled_pile(b, seed);
       break;
     case Body::Kind::snapshot:

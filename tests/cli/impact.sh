@@ -173,6 +173,8 @@ bad no_angle "initial.angle is required" '/^angle = 40/d'
 bad no_target "initial.target.kind is required" 's/^\[initial.target\]/[initial.other]/'
 bad file_for_a_pile "rubble pile is generated" 's/^kind = "hcp"/kind = "hcp"\nfile = "x.h5"/'
 bad grazing "initial.angle" 's/^angle = 40/angle = 90/'
+sed 's/^kind = "random"/kind = "settled"/; s/^n = 150/n = 50/; s/^dir = .*/dir = "few_out"/' impact.toml > few.toml
+expect_error settled_few "initial.impactor.n = 50 is too few spheres to settle" "$GRAVEL" run few.toml --quiet
 sed 's/^separation = 1.3/separation = 5/; s/^speed = .*/speed = "0.05 m\/s"/' impact.toml > bound.toml
 expect_error bound_check "initial.separation = 5" "$GRAVEL" check bound.toml
 sed -i "s/^dir = .*/dir = \"bound_out\"/" bound.toml
