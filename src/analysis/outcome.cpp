@@ -64,23 +64,23 @@ const Aggregate& body_of(const Aggregate& joined, const std::vector<Aggregate>& 
   return joined;
 }
 
-LargestRemnant describe_largest(const particles::ParticleSet& p, const Aggregate& joined, const Aggregate& a,
-                                double total_mass, const Vec3& L) {
+LargestRemnant describe_largest(const particles::ParticleSet& p, const Aggregate& joined,
+                                const Aggregate& body, double total_mass, const Vec3& L) {
   LargestRemnant lr;
   lr.n_members = joined.members.size();
   lr.mass_fraction = joined.mass / total_mass;
-  lr.body_members = a.members.size();
-  lr.body_fraction = a.mass / total_mass;
-  lr.spin_period = a.spin_period;
-  const double norms = a.spin.norm() * L.norm();
-  lr.obliquity = norms > 0.0 ? std::atan2(a.spin.cross(L).norm(), a.spin.dot(L))
+  lr.body_members = body.members.size();
+  lr.body_fraction = body.mass / total_mass;
+  lr.spin_period = body.spin_period;
+  const double norms = body.spin.norm() * L.norm();
+  lr.obliquity = norms > 0.0 ? std::atan2(body.spin.cross(L).norm(), body.spin.dot(L))
                              : std::numeric_limits<double>::quiet_NaN();
-  lr.semi_axes = a.semi_axes;
+  lr.semi_axes = body.semi_axes;
   lr.ellipsoid_density =
-      a.mass / (4.0 / 3.0 * constants::pi * a.semi_axes[0] * a.semi_axes[1] * a.semi_axes[2]);
+      body.mass / (4.0 / 3.0 * constants::pi * body.semi_axes[0] * body.semi_axes[1] * body.semi_axes[2]);
   // The hull of the centres in a fixed order (by position), so that its rounding does not depend on the
   // rows' order, which the rank count and the input file decide.
-  std::vector<std::size_t> order(a.members.begin(), a.members.end());
+  std::vector<std::size_t> order(body.members.begin(), body.members.end());
   std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
     const Vec3 &x = p.position[i], &y = p.position[j];
     return std::tie(x[0], x[1], x[2], i) < std::tie(y[0], y[1], y[2], j);
@@ -96,9 +96,9 @@ LargestRemnant describe_largest(const particles::ParticleSet& p, const Aggregate
   for (const std::size_t k : hull.vertices) r += p.radius[order[k]];
   r /= static_cast<double>(hull.vertices.size());
   lr.hull_volume = hull.inflated_volume(r);
-  lr.hull_density = a.mass / lr.hull_volume;
+  lr.hull_density = body.mass / lr.hull_volume;
   lr.porosity = 1.0 - spheres / lr.hull_volume;
-  lr.equivalent_diameter = a.equivalent_diameter;
+  lr.equivalent_diameter = body.equivalent_diameter;
   return lr;
 }
 

@@ -11,6 +11,7 @@
 #include "gravel/config/load.hpp"
 #include "gravel/core/constants.hpp"
 #include "gravel/core/error.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/io/atomic_file.hpp"
 #include "gravel/io/plot_script.hpp"
 #include "gravel/io/snapshot.hpp"
@@ -62,10 +63,7 @@ are gathered on every rank in id order for the analysis (not decomposed).
 
 /// A JSON number; NaN and infinities (no spin, no obliquity) as null.
 std::string number(double x) {
-  if (!std::isfinite(x)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
+  return std::isfinite(x) ? format_double(x) : "null";
 }
 
 template <class T, class F>

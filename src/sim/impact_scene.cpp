@@ -151,12 +151,6 @@ double bounding_radius(const particles::ParticleSet& p) {
   return r;
 }
 
-std::string number(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
 }  // namespace
 
 ImpactScene build_impact_scene(const config::Impact& impact, double G, std::uint64_t seed) {
@@ -215,19 +209,20 @@ ImpactScene build_impact_scene(const config::Impact& impact, double G, std::uint
                   " v_esc), " + format_sig(start.contact_angle * 180.0 / std::numbers::pi) + " degrees, " +
                   units::format_time(start.time_to_contact) + " after the start; Q_R " + format_sig(q_r) +
                   " J/kg";
-  scene.json = "{\"target_mass_kg\": " + number(m_t) + ", \"impactor_mass_kg\": " + number(m_i) +
-               ", \"target_radius_m\": " + number(rigid_t.bounding_radius) +
-               ", \"impactor_radius_m\": " + number(rigid_i.bounding_radius) +
-               ", \"target_spheres\": " + std::to_string(target.size()) +
-               ", \"impactor_spheres\": " + std::to_string(impactor.size()) +
-               ", \"speed_m_s\": " + number(impact.speed) + ", \"angle_deg\": " + number(degrees) +
-               ", \"impact_parameter\": " + number(std::sin(impact.angle)) +
-               ", \"reduced_mass_kg\": " + number(mu) + ", \"specific_energy_J_kg\": " + number(q_r) +
-               ", \"mutual_escape_speed_m_s\": " + number(v_esc) +
-               ", \"start_distance_m\": " + number(start.position.norm()) +
-               ", \"time_to_contact_s\": " + number(start.time_to_contact) +
-               ", \"contact_distance_m\": " + number(start.contact_distance) + ", \"frame\": \"" +
-               (impact.target_frame ? "target" : "barycentric") + "\"}\n";
+  scene.json =
+      "{\"target_mass_kg\": " + format_double(m_t) + ", \"impactor_mass_kg\": " + format_double(m_i) +
+      ", \"target_radius_m\": " + format_double(rigid_t.bounding_radius) +
+      ", \"impactor_radius_m\": " + format_double(rigid_i.bounding_radius) +
+      ", \"target_spheres\": " + std::to_string(target.size()) +
+      ", \"impactor_spheres\": " + std::to_string(impactor.size()) +
+      ", \"speed_m_s\": " + format_double(impact.speed) + ", \"angle_deg\": " + format_double(degrees) +
+      ", \"impact_parameter\": " + format_double(std::sin(impact.angle)) +
+      ", \"reduced_mass_kg\": " + format_double(mu) + ", \"specific_energy_J_kg\": " + format_double(q_r) +
+      ", \"mutual_escape_speed_m_s\": " + format_double(v_esc) +
+      ", \"start_distance_m\": " + format_double(start.position.norm()) +
+      ", \"time_to_contact_s\": " + format_double(start.time_to_contact) +
+      ", \"contact_distance_m\": " + format_double(start.contact_distance) + ", \"frame\": \"" +
+      (impact.target_frame ? "target" : "barycentric") + "\"}\n";
   return scene;
 }
 

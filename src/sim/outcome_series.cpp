@@ -1,15 +1,12 @@
 #include "gravel/sim/outcome_series.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 
 #include "gravel/analysis/outcome.hpp"
-#include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/core/units.hpp"
 
@@ -32,23 +29,18 @@ OutcomeSeries::OutcomeSeries(const config::Config& config, std::string path)
       window_(config.run.steady_window),
       path_(std::move(path)) {}
 
-bool OutcomeSeries::sample(const particles::ParticleSet& p, const parallel::Communicator& comm,
-                           std::int64_t step, double time) {
+OutcomeSeries::Sample OutcomeSeries::sample(const particles::ParticleSet& p,
+                                            const parallel::Communicator& comm, std::int64_t step,
+                                            double time) {
   const analysis::Outcome o = analysis::analyse_outcome(p, comm, {gap_, join_, G_});
   const analysis::LargestRemnant& lr = o.largest;
   const double b_over_a = lr.semi_axes[0] > 0 ? lr.semi_axes[1] / lr.semi_axes[0] : 0.0;
   const double c_over_a = lr.semi_axes[0] > 0 ? lr.semi_axes[2] / lr.semi_axes[0] : 0.0;
-  if (comm.is_root()) {
-    const bool header = !std::filesystem::exists(path_);
-    std::FILE* f = std::fopen(path_.c_str(), "a");
-    if (!f) throw IoError(path_ + ": cannot append to it (" + std::strerror(errno) + ").");
-    if (header) std::fprintf(f, "%s\n", kHeader);
-    std::fprintf(f, "%lld,%.17g,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%.17g,%.17g\n",
-                 static_cast<long long>(step), time, o.aggregates.size(), lr.mass_fraction,
-                 lr.mass_fraction * o.total_mass, lr.spin_period, b_over_a, c_over_a, o.satellites.size(),
-                 o.second_fraction, o.escaping_fraction);
-    std::fclose(f);
-  }
+  char row[512];
+  std::snprintf(row, sizeof row, "%lld,%.17g,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%.17g,%.17g",
+                static_cast<long long>(step), time, o.aggregates.size(), lr.mass_fraction,
+                lr.mass_fraction * o.total_mass, lr.spin_period, b_over_a, c_over_a, o.satellites.size(),
+                o.second_fraction, o.escaping_fraction);
   times_.push_back(time);
   fractions_.push_back(lr.mass_fraction);
   last_line_ = "outcome at step " + std::to_string(step) + ": " + std::to_string(o.aggregates.size()) +
@@ -61,7 +53,7 @@ bool OutcomeSeries::sample(const particles::ParticleSet& p, const parallel::Comm
     last_line_ += "; steady: M_lr / M_tot changed by less than " + format_sig(tolerance_) +
                   " over the last " + units::format_time(window_) +
                   " (run.stop_when = \"largest_remnant_steady\")";
-  return stop;
+  return {contact::EventLog{std::filesystem::path(path_).filename().string(), kHeader, {row}}, stop};
 }
 
 bool OutcomeSeries::steady(double time) const {

@@ -76,7 +76,9 @@ void Simulation::diagnose() {
 
 void Simulation::sample_outcome() {
   auto t = timers_.scope("analysis");
-  steady_ = outcomes_.sample(particles_, comm_, clock_.step, clock_.time);
+  const OutcomeSeries::Sample sample = outcomes_.sample(particles_, comm_, clock_.step, clock_.time);
+  output_.append_events(sample.row);
+  steady_ = sample.steady;
   progress_.clear();
   log_.info(outcomes_.last_line());
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gravel/config/config.hpp"
+#include "gravel/contact/collisions.hpp"
 #include "gravel/parallel/communicator.hpp"
 #include "gravel/particles/particle_set.hpp"
 
@@ -22,10 +23,15 @@ class OutcomeSeries {
   [[nodiscard]] bool enabled() const { return every_ > 0; }
   [[nodiscard]] bool due(std::int64_t step) const { return every_ > 0 && step % every_ == 0; }
 
-  /// Collective: analyses the particles, appends the row (rank 0) and returns whether the largest remnant
-  /// is now steady by the stopping rule (false without one). The same answer on every rank.
-  bool sample(const particles::ParticleSet& p, const parallel::Communicator& comm, std::int64_t step,
-              double time);
+  /// A sample: its row of analysis.csv, and whether the largest remnant is now steady by the stopping rule
+  /// (false without one; the same on every rank).
+  struct Sample {
+    contact::EventLog row;
+    bool steady = false;
+  };
+  /// Collective: analyses the particles.
+  Sample sample(const particles::ParticleSet& p, const parallel::Communicator& comm, std::int64_t step,
+                double time);
 
   /// After a restart at `step`: the samples the stopping rule needs, from analysis.csv's rows up to it
   /// (rank 0 reads, every rank gets them).
