@@ -28,7 +28,8 @@ commands:
   handoff CONFIG  turn an SPH end state into N-body initial conditions (-o IC.h5; the [handoff] section)
   ic KIND ...     generate initial conditions (uniform_sphere, plummer, kepler, sphere_cloud, sph-impact)
   compare A B     compare two snapshots particle by particle (e.g. a restart against a full run)
-  analyse SNAP    the aggregates of a snapshot: largest remnant, its spin and axes, the size distribution
+  analyse SNAP    the outcome of a snapshot or .ss: largest remnant (share, spin, shape, density),
+                  satellites, binaries, escaping mass, the size distribution
   suite SUITE     a base config and axes of values: run folders, run them (resumable), --status,
                   --slurm (a job array), --summary (summary.csv, M_lr/M_tot against Q_R, SFDs)
   bench gravity   time tree gravity and measure its force error against direct summation (JSON)
