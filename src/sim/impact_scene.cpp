@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "gravel/analysis/aggregates.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/core/units.hpp"
@@ -26,6 +27,7 @@ namespace {
 
 using Body = config::ImpactBody;
 
+constexpr double kTouchingGap = 0.1;  // gravel analyse's default: spheres this close (x the smaller radius)
 constexpr double kHcpPacking = std::numbers::pi / (3.0 * std::numbers::sqrt2);
 
 // HCP spheres whose centre is inside the ball, sized so that about n fall inside: the sphere radius is
@@ -145,11 +147,28 @@ double total_mass(const particles::ParticleSet& p) {
   return m;
 }
 
-double bounding_radius(const particles::ParticleSet& p) {
-  double r = 0.0;
-  for (std::size_t k = 0; k < p.size(); ++k) r = std::max(r, p.position[k].norm() + p.radius[k]);
-  return r;
-}
+// The spheres the aim takes for a body, about the whole body's centre of mass: a rubble pile whole; of a
+// file, its largest aggregate of touching spheres if that holds half its mass or more. A handoff output
+// carries spray and fragments far out (on the miluphcuda end state, a bounding ball 10^7 m across): the
+// impact is on the body, and a lone spray sphere there would make the first touch jump about with every aim.
+struct AimedBody {
+  std::vector<Vec3> positions;
+  std::vector<double> radii;
+  double bounding_radius = 0.0;
+  AimedBody(const particles::ParticleSet& p, const Body& b) {
+    std::vector<std::size_t> rows(p.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) rows[k] = k;
+    if (!is_pile(b)) {  // a loose cloud has no body: then all of it
+      const analysis::Aggregate largest = analysis::find_aggregates(p, kTouchingGap).front();
+      if (2.0 * largest.mass >= total_mass(p)) rows = largest.members;
+    }
+    for (const std::size_t k : rows) {
+      positions.push_back(p.position[k]);
+      radii.push_back(p.radius[k]);
+      bounding_radius = std::max(bounding_radius, p.position[k].norm() + p.radius[k]);
+    }
+  }
+};
 
 }  // namespace
 
@@ -157,11 +176,11 @@ ImpactScene build_impact_scene(const config::Impact& impact, double G, std::uint
   particles::ParticleSet target = make_body(impact.target, seed, "target");
   particles::ParticleSet impactor = make_body(impact.impactor, seed + 1, "impactor");
   const double m_t = total_mass(target), m_i = total_mass(impactor), m = m_t + m_i;
-  const ic::RigidBody rigid_t{target.position,         target.radius,         spin_of(impact.target), m_t,
-                              bounding_radius(target), is_pile(impact.target)};
-  const ic::RigidBody rigid_i{impactor.position,         impactor.radius,
-                              spin_of(impact.impactor),  m_i,
-                              bounding_radius(impactor), is_pile(impact.impactor)};
+  const AimedBody aimed_t(target, impact.target), aimed_i(impactor, impact.impactor);
+  const ic::RigidBody rigid_t{aimed_t.positions,       aimed_t.radii,         spin_of(impact.target), m_t,
+                              aimed_t.bounding_radius, is_pile(impact.target)};
+  const ic::RigidBody rigid_i{aimed_i.positions,       aimed_i.radii,           spin_of(impact.impactor), m_i,
+                              aimed_i.bounding_radius, is_pile(impact.impactor)};
   const ic::ImpactStart start =
       ic::aim_impact(rigid_t, rigid_i, {impact.speed, impact.angle, impact.separation, G});
   orient_and_spin(target, impact.target, start.target_turn);

@@ -164,6 +164,23 @@ PY
 then echo "ok   bodies from a snapshot and a .ss file: 300 + 40 particles, their masses, the target at rest"
 else fail "bodies from files: $(tail -2 files.log)"; fi
 
+# A file body with a spray sphere far out (a handoff output's kind): the aim, its radius and its first
+# touch are those of its body of touching spheres, not of a ball reaching the spray.
+"$PY" - <<'PY'
+import h5py, numpy as np
+g = np.arange(-4, 5) * 2.0 * (1 + 1e-9)
+x = np.array([(a, b, c) for a in g for b in g for c in g if a * a + b * b + c * c <= 64.0] + [[400.0, 0, 0]])
+with h5py.File("spray.h5", "w") as f:
+    f["id"] = np.arange(len(x), dtype=np.uint64); f["mass"] = np.full(len(x), 1e4); f["radius"] = np.ones(len(x))
+    f["position"] = x; f["velocity"] = np.zeros_like(x)
+PY
+sed 's/^file = "target.h5"/file = "spray.h5"/; s/^dir = "files"/dir = "spray"/' files.toml > spray.toml
+if "$GRAVEL" run spray.toml --quiet > spray.log 2>&1 &&
+  r=$("$PY" -c 'import json; print(json.load(open("spray/impact.json"))["target_radius_m"])') &&
+  "$PY" -c "import sys; sys.exit(0 if 8.0 < $r < 10.0 else 1)"; then
+  echo "ok   a target with spray 400 m out is aimed by its body: radius $r m (the body's 9 m)"
+else fail "spray: $(tail -2 spray.log) radius ${r:-?}"; fi
+
 bad() {  # bad NAME EXPECTED SED-EXPRESSION: the impact config edited by sed must fail with that one line
   sed "$3" impact.toml > "$1.toml"
   expect_error "$1" "$2" "$GRAVEL" check "$1.toml"

@@ -1,7 +1,9 @@
 // sim: the impact scene of [initial] kind = "impact" — a target and an impactor, each built (rubble piles
 // from ic's packings or handoff's settled ball) or read (snapshot, .ss), moved to its centre-of-mass frame
 // and turned with its spin, then set on the two-body orbit that makes them meet at the asked speed and
-// angle (ic::aim_impact). Serial: the run builds it on rank 0 and the first domain sync shares it out.
+// angle (ic::aim_impact). A file body is aimed by its largest aggregate of touching spheres (its radius and
+// first touch are the body's, not those of spray far out); its whole mass moves on the orbit. Serial: the run
+// builds it on rank 0 and the first domain sync shares it out.
 #pragma once
 
 #include <cstdint>
