@@ -137,7 +137,7 @@ gravel_module(handoff   DEPENDS gravel_contact gravel_gravity gravel_integrate g
                         EXTRA CGAL::CGAL nanoflann::nanoflann)
 # analysis: energy budget, the NaN guard, and the outcome of a run (aggregates, orbits, the largest
 # remnant's convex hull: CGAL in analysis/convex_hull.cpp alone).
-gravel_module(analysis  DEPENDS gravel_particles gravel_parallel gravel_core EXTRA CGAL::CGAL)
+gravel_module(analysis  DEPENDS gravel_domain gravel_particles gravel_parallel gravel_core EXTRA CGAL::CGAL)
 gravel_module(sim       DEPENDS gravel_gravity gravel_contact gravel_domain gravel_integrate gravel_analysis
                                 gravel_io gravel_ic gravel_handoff gravel_particles gravel_parallel
                                 gravel_config gravel_core)

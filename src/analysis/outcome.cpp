@@ -2,74 +2,41 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
-#include <span>
-#include <tuple>
 
-#include "gravel/analysis/convex_hull.hpp"
+#include "gravel/analysis/decomposed_aggregates.hpp"
+#include "gravel/analysis/sphere_hull.hpp"
 #include "gravel/analysis/two_body.hpp"
-#include "gravel/parallel/gather_by_id.hpp"
 
 namespace gravel::analysis {
 namespace {
 
-constexpr std::size_t kWidth = 11;  // mass, radius, position, velocity, spin
+/// The hull volume of one aggregate's spheres (collective in the decomposed analysis).
+using HullVolume = std::function<double(const Aggregate&)>;
 
-/// Every rank's particles, on every rank, in id order.
-particles::ParticleSet gather_all(const particles::ParticleSet& local, const parallel::Communicator& comm) {
-  const bool spins = comm.any(local.has(particles::Field::spin));
-  std::vector<double> rows;
-  rows.reserve(kWidth * local.size());
-  for (std::size_t i = 0; i < local.size(); ++i) {
-    const Vec3 w = local.has(particles::Field::spin) ? local.spin[i] : Vec3::Zero();
-    const Vec3 &x = local.position[i], &v = local.velocity[i];
-    rows.insert(rows.end(), {local.mass[i], local.radius[i], x.x(), x.y(), x.z(), v.x(), v.y(), v.z(), w.x(),
-                             w.y(), w.z()});
-  }
-  const parallel::RowsById all = parallel::all_gather_by_id(local.id, rows, kWidth, comm);
-  particles::ParticleSet p;
-  if (spins) p.require(particles::Field::spin);
-  p.resize(all.size());
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    const double* r = all.row(k);
-    p.id[k] = all.ids[k];
-    p.mass[k] = r[0], p.radius[k] = r[1];
-    p.position[k] = Vec3(r[2], r[3], r[4]);
-    p.velocity[k] = Vec3(r[5], r[6], r[7]);
-    if (spins) p.spin[k] = Vec3(r[8], r[9], r[10]);
-  }
-  return p;
-}
-
-/// Orbital and spin angular momentum of all particles about their centre of mass, and their mass.
-Vec3 total_angular_momentum(const particles::ParticleSet& p, double mass) {
+/// Orbital and spin angular momentum of all particles about their centre of mass, from the aggregates'
+/// records (each its own L about its centre plus that of its centre's motion); zero if it is rounding.
+Vec3 total_angular_momentum(const std::vector<Aggregate>& aggregates, double mass) {
   Vec3 centre = Vec3::Zero(), velocity = Vec3::Zero();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    centre += p.mass[i] * p.position[i], velocity += p.mass[i] * p.velocity[i];
+  for (const Aggregate& a : aggregates) centre += a.mass * a.centre, velocity += a.mass * a.velocity;
   centre /= mass, velocity /= mass;
   Vec3 L = Vec3::Zero();
-  const bool spins = p.has(particles::Field::spin);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    L += p.mass[i] * (p.position[i] - centre).cross(p.velocity[i] - velocity);
-    if (spins) L += 0.4 * p.mass[i] * p.radius[i] * p.radius[i] * p.spin[i];
+  double scale = 0.0;
+  for (const Aggregate& a : aggregates) {
+    const Vec3 d = a.centre - centre;
+    L += a.angular_momentum + a.mass * d.cross(a.velocity - velocity);
+    scale += a.angular_momentum_scale + a.mass * d.norm() * (a.velocity.norm() + velocity.norm());
   }
-  return L;
+  return L.norm() > kSpinRounding * scale ? L : Vec3::Zero();
 }
 
-/// The heaviest of the touching aggregates `fof` (heaviest first) inside `joined`: a join unites whole
-/// aggregates, so one member tells.
-const Aggregate& body_of(const Aggregate& joined, const std::vector<Aggregate>& fof) {
-  for (const Aggregate& a : fof)
-    if (std::binary_search(joined.members.begin(), joined.members.end(), a.members.front())) return a;
-  return joined;
-}
-
-LargestRemnant describe_largest(const particles::ParticleSet& p, const Aggregate& joined,
-                                const Aggregate& body, double total_mass, const Vec3& L) {
+LargestRemnant describe_largest(const Aggregate& joined, const Aggregate& body, double hull_volume,
+                                double total_mass, const Vec3& L) {
   LargestRemnant lr;
-  lr.n_members = joined.members.size();
+  lr.n_members = joined.n_members;
   lr.mass_fraction = joined.mass / total_mass;
-  lr.body_members = body.members.size();
+  lr.body_members = body.n_members;
   lr.body_fraction = body.mass / total_mass;
   lr.spin_period = body.spin_period;
   const double norms = body.spin.norm() * L.norm();
@@ -78,26 +45,9 @@ LargestRemnant describe_largest(const particles::ParticleSet& p, const Aggregate
   lr.semi_axes = body.semi_axes;
   lr.ellipsoid_density =
       body.mass / (4.0 / 3.0 * constants::pi * body.semi_axes[0] * body.semi_axes[1] * body.semi_axes[2]);
-  // The hull of the centres in a fixed order (by position), so that its rounding does not depend on the
-  // rows' order, which the rank count and the input file decide.
-  std::vector<std::size_t> order(body.members.begin(), body.members.end());
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
-    const Vec3 &x = p.position[i], &y = p.position[j];
-    return std::tie(x[0], x[1], x[2], i) < std::tie(y[0], y[1], y[2], j);
-  });
-  std::vector<Vec3> centres;
-  double spheres = 0.0;
-  for (const std::size_t i : order) {
-    centres.push_back(p.position[i]);
-    spheres += 4.0 / 3.0 * constants::pi * p.radius[i] * p.radius[i] * p.radius[i];
-  }
-  const ConvexHull hull = convex_hull(centres);
-  double r = 0.0;
-  for (const std::size_t k : hull.vertices) r += p.radius[order[k]];
-  r /= static_cast<double>(hull.vertices.size());
-  lr.hull_volume = hull.inflated_volume(r);
+  lr.hull_volume = hull_volume;
   lr.hull_density = body.mass / lr.hull_volume;
-  lr.porosity = 1.0 - spheres / lr.hull_volume;
+  lr.porosity = 1.0 - body.volume / lr.hull_volume;
   lr.equivalent_diameter = body.equivalent_diameter;
   return lr;
 }
@@ -129,25 +79,26 @@ std::vector<Binary> find_binaries(const std::vector<Aggregate>& aggregates,
   return out;
 }
 
-}  // namespace
-
-Outcome analyse_outcome(const particles::ParticleSet& all, const OutcomeOptions& options) {
+/// Everything after the search, from the touching aggregates (heaviest first) alone, but for the hull.
+Outcome outcome_of(std::vector<Aggregate> touching, const OutcomeOptions& options, const HullVolume& hull) {
   Outcome out;
   out.options = options;
-  out.n_particles = all.size();
-  if (all.empty()) return out;
-  for (const double m : all.mass) out.total_mass += m;
-  out.angular_momentum = total_angular_momentum(all, out.total_mass);
-  out.aggregates = find_aggregates(all, options.gap);
-  std::vector<Aggregate> touching;
+  for (const Aggregate& a : touching) out.n_particles += a.n_members, out.total_mass += a.mass;
+  if (out.n_particles == 0) return out;
+  out.angular_momentum = total_angular_momentum(touching, out.total_mass);
+  std::size_t body = 0;  // the heaviest touching aggregate in the largest remnant
   if (options.join_bound) {
-    touching = out.aggregates;
-    out.aggregates = join_colliding(all, std::move(out.aggregates), options.G, &out.n_joined);
+    Joined joined = join_colliding(touching, options.G);
+    out.n_joined = joined.joins;
+    while (joined.part_of[body] != 0) ++body;
+    out.aggregates = std::move(joined.aggregates);
+  } else {
+    out.aggregates = touching;
   }
   const std::vector<Aggregate>& aggregates = out.aggregates;
   const Aggregate& lr = aggregates.front();
-  const Aggregate& body = options.join_bound ? body_of(lr, touching) : lr;
-  out.largest = describe_largest(all, lr, body, out.total_mass, out.angular_momentum);
+  out.largest =
+      describe_largest(lr, touching[body], hull(touching[body]), out.total_mass, out.angular_momentum);
   out.second_fraction = aggregates.size() > 1 ? aggregates[1].mass / out.total_mass : 0.0;
   std::vector<std::size_t> rest;  // neither the largest remnant nor its satellite
   for (std::size_t k = 1; k < aggregates.size(); ++k) {
@@ -169,9 +120,37 @@ Outcome analyse_outcome(const particles::ParticleSet& all, const OutcomeOptions&
   return out;
 }
 
+}  // namespace
+
+Outcome analyse_outcome(const particles::ParticleSet& all, const OutcomeOptions& options) {
+  const HullVolume hull = [&](const Aggregate& body) {
+    Spheres s;
+    for (const std::size_t i : body.members) s.add(all.position[i], all.radius[i]);
+    return hull_volume(on_hull(s));
+  };
+  return outcome_of(find_aggregates(all, options.gap), options, hull);
+}
+
 Outcome analyse_outcome(const particles::ParticleSet& local, const parallel::Communicator& comm,
                         const OutcomeOptions& options) {
-  return analyse_outcome(gather_all(local, comm), options);
+  DecomposedAggregates found = find_aggregates(local, options.gap, comm);
+  const HullVolume hull = [&](const Aggregate& body) {
+    Spheres mine;
+    for (std::size_t i = 0; i < found.local.size(); ++i)
+      if (found.label[i] == body.label) mine.add(found.local.position[i], found.local.radius[i]);
+    const Spheres part = on_hull(mine);
+    std::vector<double> rows;
+    for (std::size_t k = 0; k < part.centres.size(); ++k) {
+      const Vec3& x = part.centres[k];
+      rows.insert(rows.end(), {x.x(), x.y(), x.z(), part.radii[k]});
+    }
+    const std::vector<double> all = comm.all_gather_v<double>(rows);
+    Spheres spheres;
+    for (std::size_t k = 0; k + 3 < all.size(); k += 4)
+      spheres.add(Vec3(all[k], all[k + 1], all[k + 2]), all[k + 3]);
+    return hull_volume(spheres);
+  };
+  return outcome_of(std::move(found.aggregates), options, hull);
 }
 
 }  // namespace gravel::analysis

@@ -33,36 +33,47 @@ bool will_collide(const Aggregate& a, const Aggregate& b, double G) {
   return o.bound && o.pericentre <= a.bounding_radius + b.bounding_radius;
 }
 
-std::vector<Aggregate> join_colliding(const particles::ParticleSet& p, std::vector<Aggregate> aggregates,
-                                      double G, std::size_t* joined) {
-  std::size_t joins = 0;
+Joined join_colliding(std::vector<Aggregate> aggregates, double G) {
+  Joined out;
+  sort_heaviest_first(aggregates);
+  // parts[k]: the input aggregates (their indices) that aggregates[k] holds.
+  std::vector<std::vector<std::size_t>> parts(aggregates.size());
+  for (std::size_t k = 0; k < parts.size(); ++k) parts[k] = {k};
   for (bool changed = true; changed;) {
     changed = false;
-    sort_heaviest_first(aggregates);
     std::vector<bool> gone(aggregates.size(), false);
     for (std::size_t i = 0; i < aggregates.size(); ++i) {
       if (gone[i]) continue;
       for (std::size_t j = i + 1; j < aggregates.size(); ++j) {
         if (gone[j] || !will_collide(aggregates[i], aggregates[j], G)) continue;
-        std::vector<std::size_t> members = std::move(aggregates[i].members);
-        members.insert(members.end(), aggregates[j].members.begin(), aggregates[j].members.end());
-        std::sort(members.begin(), members.end());
-        aggregates[i] = describe_aggregate(p, std::move(members));
-        gone[j] = true, changed = true, ++joins;
+        aggregates[i] = merged(aggregates[i], aggregates[j]);
+        parts[i].insert(parts[i].end(), parts[j].begin(), parts[j].end());
+        gone[j] = true, changed = true, ++out.joins;
       }
     }
-    std::size_t kept = 0;
-    for (std::size_t k = 0; k < aggregates.size(); ++k, ++kept) {
-      if (gone[k]) {
-        --kept;
-        continue;
-      }
-      if (kept != k) aggregates[kept] = std::move(aggregates[k]);  // (a self-move would empty it)
-    }
-    aggregates.resize(kept);
+    std::vector<std::size_t> order;  // the survivors, heaviest first
+    for (std::size_t k = 0; k < aggregates.size(); ++k)
+      if (!gone[k]) order.push_back(k);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+      const Aggregate &a = aggregates[x], &b = aggregates[y];
+      return a.mass != b.mass ? a.mass > b.mass : a.label < b.label;
+    });
+    std::vector<Aggregate> kept;
+    std::vector<std::vector<std::size_t>> kept_parts;
+    for (const std::size_t k : order)
+      kept.push_back(std::move(aggregates[k])), kept_parts.push_back(std::move(parts[k]));
+    aggregates = std::move(kept), parts = std::move(kept_parts);
   }
-  if (joined) *joined = joins;
-  return aggregates;
+  const std::size_t n_input = [&] {
+    std::size_t n = 0;
+    for (const auto& p : parts) n += p.size();
+    return n;
+  }();
+  out.part_of.assign(n_input, 0);
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    for (const std::size_t i : parts[k]) out.part_of[i] = k;
+  out.aggregates = std::move(aggregates);
+  return out;
 }
 
 }  // namespace gravel::analysis

@@ -29,7 +29,8 @@ The outcome of a reaccumulation in a gravel snapshot or checkpoint (.h5) or a pk
 apart by the file's first bytes). Aggregates: spheres linked by touching (friends of friends within
 R_i + R_j + E min(R_i, R_j); default E = 0.1), the heaviest first. With --join bound (the default), two
 aggregates gravitationally bound as a two-body pair whose orbit's pericentre lies inside the sum of their
-bounding radii (max over members of |x - centre| + R) will collide and are joined into one, heaviest
+bounding radii (max over members of |x - centre| + R; after a join, max over its parts of their
+distance from the new centre plus their bounding radius) will collide and are joined into one, heaviest
 first, until nothing joins; bound pairs whose pericentre is outside stay apart (satellites, binaries).
 --join none keeps the touching aggregates as they are.
 
@@ -57,8 +58,9 @@ escaping_fraction, escaping_speeds_m_s, escaping_masses_kg, sizes_m.
 distribution, log-log) and DIR/analyse_escapers.png (the escapers' speeds, mass-weighted) with
 /usr/bin/python3 scripts/plot_analyse.py.
 
-Runs on any number of ranks with the same result: each reads its share of the file, and the particles
-are gathered on every rank in id order for the analysis (not decomposed).
+Runs on any number of ranks with the same result (to the rounding of sums): each reads its share of the
+file; the aggregates are found on an ORB decomposition of the spheres (each rank its share and the
+ghosts near it), and only the aggregates' records are gathered.
 )";
 
 /// A JSON number; NaN and infinities (no spin, no obliquity) as null.

@@ -4,7 +4,7 @@
 # of the mass and its period as built, the size list as long; by default the singles, bound and falling
 # straight in, are joined (one aggregate, three joins). (2) A ball with a moon on a Kepler orbit (a = 60 m,
 # e = 0.3) and five singles leaving: one satellite with that a and e, the singles' mass escaping at the
-# speeds at infinity of their two-body orbits; the same JSON on 3 ranks as on 1, the same answers from a
+# speeds at infinity of their two-body orbits; the same JSON on 3 ranks as on 1 (to 1e-12), the same answers from a
 # pkdgrav .ss copy; --plot draws the PNGs. Bad options and files are one sentence.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
@@ -87,7 +87,30 @@ PY
 
 "$GRAVEL" analyse moon.h5 --json > moon1.json || fail "gravel analyse moon.h5 failed"
 "${MPIRUN[@]}" -np 3 "$GRAVEL" analyse moon.h5 --json > moon3.json || fail "gravel analyse on 3 ranks failed"
-cmp -s moon1.json moon3.json && echo "ok   the same JSON on 3 ranks as on 1" || fail "3 ranks differ from 1"
+# The same keys, counts and lists on 3 ranks as on 1; numbers to 1e-12 (the moments' partial sums are
+# grouped by rank, so the last bits may differ).
+if ! report=$("$PY" - moon1.json moon3.json <<'PY'
+import json, math, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+worst, errors = 0.0, []
+def same(x, y, where):
+    global worst
+    if isinstance(x, dict):
+        if x.keys() != y.keys(): errors.append(f"{where}: keys differ")
+        for k in x: same(x[k], y.get(k), f"{where}.{k}")
+    elif isinstance(x, list):
+        if not isinstance(y, list) or len(x) != len(y): errors.append(f"{where}: lengths differ"); return
+        for i, (u, w) in enumerate(zip(x, y)): same(u, w, f"{where}[{i}]")
+    elif isinstance(x, float) and isinstance(y, (int, float)) and not isinstance(y, bool):
+        r = abs(x - y) / max(abs(x), abs(y), 1e-300)
+        worst = max(worst, r)
+        if r > 1e-12: errors.append(f"{where}: {x} vs {y}")
+    elif x != y: errors.append(f"{where}: {x!r} vs {y!r}")
+same(a, b, "json")
+print("; ".join(errors[:5]) or f"the same JSON on 3 ranks as on 1 (numbers within {worst:.1e})")
+sys.exit(1 if errors else 0)
+PY
+); then fail "3 ranks differ from 1: $report"; else echo "ok   $report"; fi
 "$GRAVEL" analyse moon.ss --json > moon_ss.json || fail "gravel analyse moon.ss failed"
 if ! report=$("$PY" - moon1.json moon_ss.json expected_v_inf.txt <<'PY'
 import json, sys

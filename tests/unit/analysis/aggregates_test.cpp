@@ -35,6 +35,18 @@ TEST(Aggregates, SpinOfARigidlyTurningPile) {
   EXPECT_LE((a.velocity - drift).norm(), 1e-9);
 }
 
+// The same ball without turning, at rest and moving at 3 m/s: no spin (not the period of the rounding).
+TEST(Aggregates, APileThatDoesNotTurnHasNoSpin) {
+  for (const Vec3 drift : {Vec3(0.0, 0.0, 0.0), Vec3(3.0, -1.0, 0.5)}) {
+    particles::ParticleSet p = hcp_ellipsoid(1.0, 1e4, 12.0, 12.0, 12.0, Vec3(1e3, -2e3, 5e2));
+    for (auto& v : p.velocity) v = drift;
+    const auto aggregates = analysis::find_aggregates(p, 0.1);
+    ASSERT_EQ(aggregates.size(), 1u);
+    EXPECT_EQ(aggregates[0].spin, Vec3::Zero()) << "drift " << drift.transpose();
+    EXPECT_TRUE(std::isinf(aggregates[0].spin_period));
+  }
+}
+
 // An HCP ellipsoid of semi-axes 30, 21 and 15 sphere radii (ratios 0.7 and 0.5), turned by a rotation:
 // the uniform ellipsoid of its inertia has those ratios within 2 %.
 TEST(Aggregates, AxisRatiosOfATriaxialPile) {

@@ -3,10 +3,11 @@
 // (two_body.hpp), and of the largest remnant its share of the mass, spin, obliquity, shape, bulk density
 // and porosity; its satellites, the binaries among the other bodies, and the escaping mass.
 //
-// Collective but not decomposed: every rank's particles are gathered on every rank in id order
-// (parallel::all_gather_by_id, 11 doubles a particle) and every rank computes the same outcome from them,
-// so the result does not depend on the rank count or the rows' order, and every field (lists included) is
-// the same on every rank. The memory is that of all particles on each rank.
+// Collective: the aggregates are found on the domain decomposition (decomposed_aggregates.hpp: O(N/P)
+// particles per rank), then every rank works on the same aggregate records (O(K) for K aggregates; the
+// joins and binaries are O(K^2)), so every field (lists included) is the same on every rank, and the same
+// on every rank count but for the rounding of the moments' partial sums. Only the largest remnant's body
+// is looked at again: each rank's spheres of it are reduced to their convex hull's vertices, gathered.
 #pragma once
 
 #include <array>
@@ -80,7 +81,8 @@ struct Outcome {
   std::size_t n_particles = 0;           // 0: no particles, and nothing else is filled
   double total_mass = 0.0;               // kg
   Vec3 angular_momentum = Vec3::Zero();  // of all particles about their centre of mass [kg m^2/s]
-  /// Heaviest first; members are rows of all ranks' particles sorted by id.
+  /// Heaviest first, after joining. Without members from the decomposed analysis; the serial one fills
+  /// them for the touching aggregates (join_bound false) and leaves them empty for joined ones.
   std::vector<Aggregate> aggregates;
   std::size_t n_joined = 0;  // joins made by the boundness rule
   LargestRemnant largest;

@@ -7,7 +7,6 @@
 
 #include "gravel/analysis/aggregates.hpp"
 #include "gravel/core/vec3.hpp"
-#include "gravel/particles/particle_set.hpp"
 
 namespace gravel::analysis {
 
@@ -30,14 +29,18 @@ struct TwoBodyOrbit {
 /// bounding radii (an overlapping pair, r below that sum, is bound or not by its energy alone).
 [[nodiscard]] bool will_collide(const Aggregate& a, const Aggregate& b, double G);
 
+/// The aggregates after joining, and where each of the touching ones went.
+struct Joined {
+  std::vector<Aggregate> aggregates;  // heaviest first
+  std::vector<std::size_t> part_of;   // per input aggregate: the index of the joined one holding it
+  std::size_t joins = 0;
+};
+
 /// Joins the aggregates that will collide (will_collide), pkdgrav-style: in passes over the heaviest
-/// first, each aggregate takes in every lighter one that will collide with it, its mass, centre, velocity
-/// and bounding radius recomputed after each; passes repeat until one joins nothing. Bound pairs whose
-/// pericentre is outside their bounding radii (satellites, binaries) stay apart. Returns the aggregates
-/// with every property recomputed, heaviest first; `joined` (if given) counts the joins. O(K^2) per pass
-/// in the K aggregates.
-[[nodiscard]] std::vector<Aggregate> join_colliding(const particles::ParticleSet& p,
-                                                    std::vector<Aggregate> aggregates, double G,
-                                                    std::size_t* joined = nullptr);
+/// first, each aggregate takes in every lighter one that will collide with it (merged(): its mass, centre,
+/// velocity and bounding radius updated after each); passes repeat until one joins nothing. Bound pairs
+/// whose pericentre is outside their bounding radii (satellites, binaries) stay apart. Works on the
+/// records alone, so the same on every rank. O(K^2) per pass in the K aggregates.
+[[nodiscard]] Joined join_colliding(std::vector<Aggregate> aggregates, double G);
 
 }  // namespace gravel::analysis
