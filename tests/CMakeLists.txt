@@ -166,7 +166,7 @@ endforeach()
 if(TEST cli_hard_sphere_pile)
   set_tests_properties(cli_hard_sphere_pile PROPERTIES LABELS "cli;long" TIMEOUT 3600)
 endif()
-# configs/suites/rubble_piles.toml whole: six impacts, about 3 minutes.
+# configs/suites/rubble_piles.toml whole: six impacts, about 9 minutes.
 if(TEST cli_suite_rubble_piles)
   set_tests_properties(cli_suite_rubble_piles PROPERTIES LABELS "cli;long" TIMEOUT 1800)
 endif()

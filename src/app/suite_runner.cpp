@@ -3,11 +3,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "commands.hpp"
 #include "gravel/cli/mpirun.hpp"
@@ -36,6 +39,18 @@ void catch_stop_signals() {
   for (const int s : {SIGTERM, SIGINT, SIGHUP}) ::sigaction(s, &action, nullptr);
 }
 
+/// Each run's OpenMP threads, so that J runs of R ranks share the cores instead of each taking them all
+/// (4 threads on 2 cores made every step 2x slower): OMP_NUM_THREADS if the user set it, else
+/// cores / (J R), at least 1. Set in this process's environment, which mpirun passes to its local ranks.
+std::string share_threads(std::int64_t jobs, std::int64_t ranks) {
+  if (const char* set = std::getenv("OMP_NUM_THREADS"); set && *set)
+    return std::string(set) + " (OMP_NUM_THREADS)";
+  const long long cores = std::max(1u, std::thread::hardware_concurrency());
+  const long long threads = std::max(1LL, cores / std::max<long long>(1, jobs * ranks));
+  ::setenv("OMP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+  return std::to_string(threads) + " (" + std::to_string(cores) + " cores; set OMP_NUM_THREADS to choose)";
+}
+
 struct Job {
   const SuiteRun* run = nullptr;
   bool analysing = false;
@@ -58,9 +73,12 @@ class Runner {
                     r.name.c_str());
       if (state != RunState::done && state != RunState::running) queue.push_back(&r);
     }
-    std::printf("suite %s: %zu runs, %zu done, %zu to run, %lld at a time on %lld rank(s) each\n",
-                suite_.file.c_str(), suite_.runs.size(), done, queue.size(), static_cast<long long>(jobs_),
-                static_cast<long long>(suite_.ranks));
+    const std::string threads = share_threads(jobs_, suite_.ranks);
+    std::printf(
+        "suite %s: %zu runs, %zu done, %zu to run, %lld at a time on %lld rank(s) each, threads per rank "
+        "%s\n",
+        suite_.file.c_str(), suite_.runs.size(), done, queue.size(), static_cast<long long>(jobs_),
+        static_cast<long long>(suite_.ranks), threads.c_str());
     std::fflush(stdout);
     catch_stop_signals();
     std::size_t next = 0;

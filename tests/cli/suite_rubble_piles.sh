@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# configs/suites/rubble_piles.toml whole (label long, about 3 minutes on 2 cores): six runs done, a summary
+# configs/suites/rubble_piles.toml whole (label long, about 9 minutes on 2 cores): six runs done, a summary
 # row each, the two plots, and the physics a reader of the table expects: at each angle the largest
 # remnant shrinks as the speed grows, and at each speed the oblique impact loses less than the near
 # head-on one; Q*_RD fitted and printed.
