@@ -168,10 +168,19 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
   Section gravity = top.sub(keys::gravity);
   read_gravity(gravity, c.gravity);
   c.uniform_gravity = gravity.vector3(keys::gravity["uniform"]);
+  if (!std::holds_alternative<GravityNone>(c.gravity)) {
+    c.substeps.max = gravity.integer(keys::gravity["max_substeps"]);
+    c.substeps.eta = gravity.number(keys::gravity["substep_eta"]);
+  }
   gravity.reject_unknown_keys();
   Section contacts = top.sub(keys::contacts);
   read_contacts(contacts, c.run, c.contacts);
   contacts.reject_unknown_keys();
+  if (c.substeps.max > 1 && std::holds_alternative<HardSphere>(c.contacts))
+    gravity.fail(
+        "max_substeps",
+        "> 1 is not available with contacts.model = \"hard_sphere\" (its collisions inside the drift "
+        "count energy at the single-rate leapfrog's velocities); use 1, or contacts.model = \"ssdem\"");
   Section output = top.sub(keys::output);
   read_output(output, c.run, c.output);
   output.reject_unknown_keys();

@@ -25,6 +25,10 @@ const tree::Tree* sort_particles(Solver& solver, particles::ParticleSet& p) {
   return &tree->tree();
 }
 
+void positions_will_move(Solver& solver) {
+  if (auto* tree = std::get_if<TreeGravity>(&solver)) tree->forget_prepared();
+}
+
 std::string describe(const Solver& solver) {
   if (std::holds_alternative<NoGravity>(solver)) return "none";
   if (const auto* t = std::get_if<TreeGravity>(&solver)) {

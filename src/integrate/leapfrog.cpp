@@ -25,6 +25,10 @@ void kick(particles::ParticleSet& p, double dt) {
   if (p.has(particles::Field::spin) && p.has(particles::Field::spin_rate)) axpy(p.spin, dt, p.spin_rate);
 }
 
+void kick_slow(particles::ParticleSet& p, double dt) {
+  axpy(p.velocity, dt, p.slow_acceleration);
+}
+
 void drift(particles::ParticleSet& p, double dt) {
   axpy(p.position, dt, p.velocity);
 }

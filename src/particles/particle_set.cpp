@@ -31,6 +31,9 @@ void ParticleSet::require(Field field) {
     case Field::origin:
       origin.assign(n, 0);
       break;
+    case Field::slow_acceleration:
+      slow_acceleration.assign(n, Vec3::Zero());
+      break;
     case Field::count_:
       break;
   }
@@ -120,6 +123,7 @@ void ParticleSet::append(const ParticleSet& other, std::size_t i) {
   if (has(Field::potential)) potential.push_back(other.potential[i]);
   if (has(Field::work)) work.push_back(other.work[i]);
   if (has(Field::origin)) origin.push_back(other.origin[i]);
+  if (has(Field::slow_acceleration)) slow_acceleration.push_back(other.slow_acceleration[i]);
 }
 
 void ParticleSet::erase_if(std::span<const std::uint8_t> remove) {
@@ -144,6 +148,8 @@ std::string_view ParticleSet::name_of(Field field) {
       return "work";
     case Field::origin:
       return "origin";
+    case Field::slow_acceleration:
+      return "slow_acceleration";
     case Field::count_:
       break;
   }

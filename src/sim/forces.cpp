@@ -1,5 +1,8 @@
 #include "gravel/sim/forces.hpp"
 
+#include <algorithm>
+#include <utility>
+
 #include "gravel/integrate/leapfrog.hpp"
 
 namespace gravel::sim {
@@ -16,6 +19,25 @@ void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& co
   std::visit([&](auto& solver) { solver.add_accelerations(p, comm, potential); }, gravity_);
   if (uniform_gravity_ != Vec3::Zero())
     for (auto& a : p.acceleration) a += uniform_gravity_;
+}
+
+void Forces::compute_fast(particles::ParticleSet& p, const parallel::Communicator& comm, double dt,
+                          bool gravity_follows) {
+  collisions_->set_forces(p, dt, comm);
+  if (uniform_gravity_ != Vec3::Zero())
+    for (auto& a : p.acceleration) a += uniform_gravity_;
+  if (!gravity_follows) gravity::positions_will_move(gravity_);
+}
+
+void Forces::compute_slow(particles::ParticleSet& p, const parallel::Communicator& comm,
+                          bool with_potential) {
+  const bool potential = with_potential && p.has(particles::Field::potential);
+  // Gravity adds into p.acceleration: give it the zeroed slow column there, and swap back (a reorder by
+  // the tree in between permutes both columns alike).
+  std::fill(p.slow_acceleration.begin(), p.slow_acceleration.end(), Vec3::Zero());
+  std::swap(p.acceleration, p.slow_acceleration);
+  std::visit([&](auto& solver) { solver.add_accelerations(p, comm, potential); }, gravity_);
+  std::swap(p.acceleration, p.slow_acceleration);
 }
 
 void kdk_step(particles::ParticleSet& p, Forces& forces, const parallel::Communicator& comm, double dt,

@@ -29,6 +29,7 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
                 units::format_time(clock_.dt).c_str(), energy_error, angular_error, 1e3 * seconds_per_step_,
                 seconds_per_step_ > 0 ? format_duration(left * seconds_per_step_).c_str() : "?");
   std::string text = line;
+  if (config_.substeps.max > 1) text += "  gravity every k = " + std::to_string(substep_rule_) + " steps";
   if (comm_.size() > 1) {
     // Several ranks: how evenly the work is shared, and how many particles each rank holds.
     const auto& d = balancer_.stats();

@@ -58,7 +58,11 @@ std::vector<std::string> describe_modules(const config::Config& c) {
   out.push_back("gravity: " + gravity::describe(solver));
   out.push_back(std::string("integrator: leapfrog kick-drift-kick with spins, fixed dt = ") +
                 (c.run.dt_auto ? "auto (contact duration / contacts.ssdem.steps_per_contact)"
-                               : units::format_time(c.run.dt)));
+                               : units::format_time(c.run.dt)) +
+                (c.substeps.max > 1 ? "; multi-rate: gravity every k <= " + std::to_string(c.substeps.max) +
+                                          " steps, k dt <= " + format_double(c.substeps.eta) +
+                                          " min sqrt(R / |a_gravity|), kicking k dt / 2 at both ends"
+                                    : std::string()));
   out.push_back(contact::describe(c.contacts));
   if (c.uniform_gravity != std::array<double, 3>{0, 0, 0})
     out.push_back("uniform gravity: (" + format_double(c.uniform_gravity[0]) + ", " +

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 
 #include "gravel/analysis/finite_check.hpp"
 #include "gravel/core/units.hpp"
@@ -48,6 +49,13 @@ Simulation::Simulation(config::Config config, const parallel::Communicator& comm
       progress_(progress_enabled(config_.diagnostics, comm.is_root())) {}
 
 void Simulation::step() {
+  if (config_.substeps.max > 1)
+    multi_rate_step();
+  else
+    single_rate_step();
+}
+
+void Simulation::single_rate_step() {
   const double dt = clock_.dt;
   Clock next = clock_;
   next.advance();
@@ -66,6 +74,68 @@ void Simulation::step() {
   clock_ = next;
   diagnose();
   output_.append_events(collisions.take_events(clock_.step, start_time));
+}
+
+void Simulation::multi_rate_step() {
+  const double dt = clock_.dt;
+  const std::int64_t k = choose_substeps();
+  contact::Collisions& collisions = forces_.collisions();
+  const auto timed = [&](const char* phase, auto&& work) {
+    auto t = timers_.scope(phase);
+    work();
+  };
+  const double outer_kick = 0.5 * static_cast<double>(k) * dt;
+  timed("integrate", [&] { integrate::kick_slow(particles_, outer_kick); });
+  for (std::int64_t j = 1; j <= k; ++j) {
+    Clock next = clock_;
+    next.advance();
+    timed("integrate", [&] { collisions.kick_drift(particles_, dt, comm_); });
+    timed("domain", [&] { sync_domain(next.step, dt); });
+    timed("contacts", [&] { forces_.compute_fast(particles_, comm_, dt, j == k); });
+    if (j == k) timed("gravity", [&] { forces_.compute_slow(particles_, comm_, potential_wanted(next)); });
+    timed("integrate", [&] { integrate::kick(particles_, 0.5 * dt); });
+    const double start_time = clock_.time;
+    clock_ = next;
+    diagnose();
+    output_.append_events(collisions.take_events(clock_.step, start_time));
+  }
+  timed("integrate", [&] { integrate::kick_slow(particles_, outer_kick); });
+  last_substeps_ = k;
+}
+
+std::int64_t Simulation::choose_substeps() {
+  double shortest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    const double a = particles_.slow_acceleration[i].norm();
+    if (a > 0.0) shortest = std::min(shortest, std::sqrt(particles_.radius[i] / a));
+  }
+  shortest = comm_.min(shortest);
+  const double by_time = std::floor(config_.substeps.eta * shortest / clock_.dt);
+  const std::int64_t k = by_time >= static_cast<double>(config_.substeps.max)
+                             ? config_.substeps.max
+                             : std::max<std::int64_t>(1, static_cast<std::int64_t>(by_time));
+  substep_rule_ = k;
+  Clock c = clock_;
+  for (std::int64_t j = 1; j < k; ++j) {
+    c.advance();
+    if (boundary_due(c)) return j;
+  }
+  return k;
+}
+
+bool Simulation::boundary_due(const Clock& c) const {
+  const bool final = run_complete(c, config_.run);
+  return final || report_due(c) || outcomes_.due(c.step) || output_.snapshot_due(c, final) ||
+         output_.checkpoint_due_by_step(c);
+}
+
+void Simulation::evaluate_forces(double dt, bool with_potential) {
+  if (config_.substeps.max > 1) {
+    forces_.compute_fast(particles_, comm_, dt, true);
+    forces_.compute_slow(particles_, comm_, with_potential);
+  } else {
+    forces_.compute(particles_, comm_, with_potential, dt);
+  }
 }
 
 void Simulation::diagnose() {
@@ -106,7 +176,7 @@ Outcome Simulation::run() {
   const Clock first = clock_;
   while (!run_complete(clock_, config_.run) && !steady_) {
     step();
-    ++steps_since_report_;
+    steps_since_report_ += last_substeps_;  // contact steps (one, single-rate)
     if (outcomes_.due(clock_.step)) sample_outcome();
 
     const bool final = run_complete(clock_, config_.run) || steady_;
@@ -165,6 +235,7 @@ analysis::EnergyBudget Simulation::measure_budget() const {
 
 void Simulation::require_fields() {
   forces_.require_fields(particles_);
+  if (config_.substeps.max > 1) particles_.require(particles::Field::slow_acceleration);
   // Several ranks: each particle's measured cost travels with it (and into checkpoints), so the domains
   // can be balanced by work.
   if (comm_.size() > 1) particles_.require(particles::Field::work);

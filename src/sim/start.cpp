@@ -129,7 +129,7 @@ void Simulation::start_fresh(bool overwrite) {
     log_.info("  " + line);
 
   sync_domain(0, clock_.dt);
-  forces_.compute(particles_, comm_, true, 0.0);
+  evaluate_forces(0.0, true);
   forces_.collisions().check(0, clock_.time);
   const auto budget = measure_budget();
   initial_energy_ = budget.total();
@@ -160,6 +160,7 @@ void Simulation::start_from_checkpoint(const std::string& which) {
     throw IoError(message);
   }
   particles_ = std::move(checkpoint.particles);
+  const bool had_slow = comm_.any(particles_.has(particles::Field::slow_acceleration));
   require_fields();
   const auto& s = checkpoint.state;
   // The decomposition the run was using, if the rank count is the same (then the continuation routes
@@ -190,6 +191,7 @@ void Simulation::start_from_checkpoint(const std::string& which) {
   log_.info("gravel run " + config_.file + ": restarted from " + path + " at step " + std::to_string(s.step) +
             ", t = " + units::format_time(s.time) + ", " + std::to_string(checkpoint.n_total) +
             " particles on " + std::to_string(comm_.size()) + " rank(s)");
+  convert_rate(had_slow);
   if (s.dt != clock_.dt)
     log_.warn("run.dt is " + units::format_time(clock_.dt) + " but the checkpoint ran with " +
               units::format_time(s.dt) + "; continuing with run.dt (the continuation is not bit-identical)");
@@ -199,6 +201,23 @@ void Simulation::setup_collisions(std::optional<double> checkpoint_dt) {
   contact::Collisions& collisions =
       forces_.set_collisions(contact::make_collisions(config_, particles_, comm_));
   clock_.dt = collisions.choose_step(clock_.dt, config_.run.dt_auto, checkpoint_dt, config_.file);
+}
+
+void Simulation::convert_rate(bool checkpoint_was_multi_rate) {
+  const bool multi_rate = config_.substeps.max > 1;
+  if (multi_rate == checkpoint_was_multi_rate) return;
+  if (multi_rate) {
+    forces_.compute_slow(particles_, comm_, false);
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      particles_.acceleration[i] -= particles_.slow_acceleration[i];
+  } else {
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      particles_.acceleration[i] += particles_.slow_acceleration[i];
+  }
+  log_.warn(std::string("the checkpoint ran ") + (multi_rate ? "single" : "multi") +
+            "-rate and this run is " + (multi_rate ? "multi" : "single") +
+            "-rate (gravity.max_substeps): gravity's share of the " +
+            "accelerations was split off or added back (the continuation is not bit-identical)");
 }
 
 std::string Simulation::write_checkpoint(const char* why) {

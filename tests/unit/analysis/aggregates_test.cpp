@@ -37,7 +37,7 @@ TEST(Aggregates, SpinOfARigidlyTurningPile) {
 
 // The same ball without turning, at rest and moving at 3 m/s: no spin (not the period of the rounding).
 TEST(Aggregates, APileThatDoesNotTurnHasNoSpin) {
-  for (const Vec3 drift : {Vec3(0.0, 0.0, 0.0), Vec3(3.0, -1.0, 0.5)}) {
+  for (const Vec3& drift : {Vec3(0.0, 0.0, 0.0), Vec3(3.0, -1.0, 0.5)}) {
     particles::ParticleSet p = hcp_ellipsoid(1.0, 1e4, 12.0, 12.0, 12.0, Vec3(1e3, -2e3, 5e2));
     for (auto& v : p.velocity) v = drift;
     const auto aggregates = analysis::find_aggregates(p, 0.1);

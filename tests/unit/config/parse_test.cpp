@@ -83,6 +83,8 @@ TEST(ConfigParse, EveryKeyIsResolvedOnceAndDefaultsAreMarked) {
                                                "gravity.bucket_size",
                                                "gravity.softening",
                                                "gravity.uniform",
+                                               "gravity.max_substeps",
+                                               "gravity.substep_eta",
                                                "contacts.model",
                                                "output.dir",
                                                "output.snapshot_every",

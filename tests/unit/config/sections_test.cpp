@@ -585,5 +585,22 @@ TEST(ConfigDomain, ReproducibleNeedsAnOrderFreeGravity) {
   EXPECT_TRUE(contains(e, "\"direct\"")) << e;
 }
 
+// Multi-rate stepping: off by default, read with its bounds, refused with hard spheres (their collisions
+// count energy at the single-rate leapfrog's velocities) and without gravity.
+TEST(ConfigGravity, Substeps) {
+  EXPECT_EQ(parse_text(kBase).substeps.max, 1);
+  const Config c = parse_text(kBase + "[gravity]\nmax_substeps = 20\nsubstep_eta = 0.1\n");
+  EXPECT_EQ(c.substeps.max, 20);
+  EXPECT_DOUBLE_EQ(c.substeps.eta, 0.1);
+  EXPECT_TRUE(located(config_error(kBase + "[gravity]\nmax_substeps = 0\n"),
+                      "test.toml:10:", "gravity.max_substeps"));
+  const std::string hard =
+      config_error(kBase + "[gravity]\nmax_substeps = 5\n[contacts]\nmodel = \"hard_sphere\"\n");
+  EXPECT_TRUE(located(hard, "test.toml:10:", "gravity.max_substeps")) << hard;
+  EXPECT_TRUE(contains(hard, "hard_sphere")) << hard;
+  const std::string none = config_error(kBase + "[gravity]\nsolver = \"none\"\nmax_substeps = 5\n");
+  EXPECT_TRUE(located(none, "test.toml:11:", "gravity.max_substeps")) << none;
+}
+
 }  // namespace
 }  // namespace gravel::config

@@ -146,6 +146,12 @@ struct GravityTree {
 };
 using Gravity = std::variant<GravityNone, GravityDirect, GravityTree>;
 
+/// Multi-rate stepping ([gravity] max_substeps, substep_eta): gravity every k contact steps.
+struct Substeps {
+  std::int64_t max = keys::gravity["max_substeps"].integer;  // 1: gravity every step (single-rate)
+  double eta = keys::gravity["substep_eta"].number;          // k dt <= eta min sqrt(R / |a_gravity|)
+};
+
 // ---- [output], [checkpoint], [diagnostics] ---------------------------------------------------------------
 
 struct Output {
@@ -325,6 +331,7 @@ struct Config {
   Gravity gravity;
   std::array<double, 3> uniform_gravity =
       keys::gravity["uniform"].vector;  // m/s^2, [gravity] uniform (validation scenes)
+  Substeps substeps;
   Contacts contacts;
   Output output;
   Checkpoint checkpoint;

@@ -163,6 +163,13 @@ inline constexpr KeySpec gravity[] = {
      .doc = "most particles in a leaf of the tree (tree)"},
     {.name = "uniform", .type = T::vector3, .dimension = u::acceleration,
      .doc = "a uniform gravitational field added to every particle (validation scenes)"},
+    {.name = "max_substeps", .type = T::integer, .integer = 1, .range = closed(1, 1000),
+     .doc = "multi-rate stepping: gravity is evaluated every k contact steps (k <= max_substeps) and kicks "
+            "k dt / 2 at both ends of them (impulse splitting); 1 evaluates it every step",
+     .hint = "1 (every step), or 10-50 for a reaccumulation"},
+    {.name = "substep_eta", .number = 0.03, .range = open_closed(0, 1),
+     .doc = "multi-rate stepping: k dt <= substep_eta x min over particles of sqrt(R / |a_gravity|), the "
+            "time to fall one radius from rest"},
 };
 
 // ---- [contacts] -----------------------------------------------------------------------------------------

@@ -27,6 +27,10 @@ using Solver = std::variant<NoGravity, DirectSum, TreeGravity>;
 /// Call between the drift and the force pass, which then builds no tree of its own.
 [[nodiscard]] const tree::Tree* sort_particles(Solver& solver, particles::ParticleSet& p);
 
+/// The particles will move before the solver's next force evaluation (multi-rate stepping: contact
+/// steps between gravity's): drops the tree that sort_particles prepared.
+void positions_will_move(Solver& solver);
+
 /// Whether the solver computes potentials (then particles need Field::potential).
 [[nodiscard]] inline bool has_potential(const Solver& solver) {
   return !std::holds_alternative<NoGravity>(solver);

@@ -54,6 +54,8 @@ class TreeGravity {
   /// positions, reordering p into tree order; add_accelerations then uses it if p's rows have not
   /// changed since (ParticleSet::rows_version), and the positions must not have either.
   void prepare(particles::ParticleSet& p);
+  /// The positions will move before the next add_accelerations: a prepared tree would be stale.
+  void forget_prepared() { prepared_ = false; }
 
   [[nodiscard]] const config::GravityTree& params() const { return params_; }
   /// Groups of at most this many particles share one walk (default 64).

@@ -8,6 +8,9 @@ namespace gravel::integrate {
 /// v += a dt (and spin += spin_rate dt when spins exist). A KDK step kicks by dt/2 twice.
 void kick(particles::ParticleSet& p, double dt);
 
+/// v += slow_acceleration dt: the outer kicks of multi-rate stepping (needs Field::slow_acceleration).
+void kick_slow(particles::ParticleSet& p, double dt);
+
 /// x += v dt.
 void drift(particles::ParticleSet& p, double dt);
 

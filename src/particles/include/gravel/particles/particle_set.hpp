@@ -21,6 +21,7 @@ enum class Field : std::uint8_t {
   potential,  // specific gravitational potential [J/kg] (gravity diagnostics)
   work,       // cost of the particle's last force evaluation [interactions] (domain balancing)
   origin,     // the handoff's: the SPH row labelling the group it was made from (the group's smallest row)
+  slow_acceleration,  // gravity's acceleration, kicked every k contact steps [m/s^2] (multi-rate stepping)
   count_
 };
 
@@ -46,12 +47,13 @@ class ParticleSet {
   std::vector<Vec3> velocity;      // m/s
   std::vector<Vec3> acceleration;  // m/s^2, at the current positions (from the last force evaluation)
   // Optional: empty unless has(field).
-  std::vector<Vec3> spin;             // rad/s
-  std::vector<Vec3> spin_rate;        // rad/s^2
-  std::vector<std::int32_t> color;    // pkdgrav colour / material id
-  std::vector<double> potential;      // J/kg
-  std::vector<double> work;           // interactions (relative cost)
-  std::vector<std::uint64_t> origin;  // SPH row (Field::origin)
+  std::vector<Vec3> spin;               // rad/s
+  std::vector<Vec3> spin_rate;          // rad/s^2
+  std::vector<std::int32_t> color;      // pkdgrav colour / material id
+  std::vector<double> potential;        // J/kg
+  std::vector<double> work;             // interactions (relative cost)
+  std::vector<std::uint64_t> origin;    // SPH row (Field::origin)
+  std::vector<Vec3> slow_acceleration;  // m/s^2 (Field::slow_acceleration)
 
   [[nodiscard]] std::size_t size() const { return id.size(); }
   [[nodiscard]] bool empty() const { return id.empty(); }
@@ -107,6 +109,8 @@ class ParticleSet {
     // State: the next decomposition is computed from it, so a restart must see the same numbers.
     if (has(Field::work)) visit(ColumnInfo{"work", "", Role::state}, work);
     if (has(Field::origin)) visit(ColumnInfo{"origin", "", Role::state}, origin);
+    if (has(Field::slow_acceleration))
+      visit(ColumnInfo{"slow_acceleration", "m/s^2", Role::state}, slow_acceleration);
   }
   template <class Visitor>
   void for_each_column(Visitor&& visit) const {

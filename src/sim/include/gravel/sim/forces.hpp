@@ -43,6 +43,15 @@ class Forces {
   /// follows by itself, ParticleSet::rows_version).
   void compute(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential, double dt);
 
+  /// Multi-rate stepping, the fast part: the contacts' accelerations and spin rates and the uniform field,
+  /// without gravity. `gravity_follows`: compute_slow comes next at these positions (else the particles
+  /// move first, and a tree prepared for gravity is dropped).
+  void compute_fast(particles::ParticleSet& p, const parallel::Communicator& comm, double dt,
+                    bool gravity_follows);
+  /// Multi-rate stepping, the slow part: gravity's accelerations into p.slow_acceleration (and the
+  /// potentials with `with_potential`). p.acceleration is left as it was.
+  void compute_slow(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential);
+
   [[nodiscard]] const gravity::Solver& gravity() const { return gravity_; }
   [[nodiscard]] const Vec3& uniform_gravity() const { return uniform_gravity_; }
   [[nodiscard]] contact::Collisions& collisions() { return *collisions_; }

@@ -68,6 +68,21 @@ class Simulation {
   /// Collective, before the first force evaluation: builds the collision model the config asks for, and
   /// checks or chooses the step. `checkpoint_dt`: the step a restarted run was using.
   void setup_collisions(std::optional<double> checkpoint_dt);
+  /// One step of the contacts' dt, gravity with it (single-rate, gravity.max_substeps = 1).
+  void single_rate_step();
+  /// Multi-rate: k contact steps between gravity's kicks of k dt / 2 (impulse splitting).
+  void multi_rate_step();
+  /// Multi-rate: how many contact steps the next gravity step spans — k dt <= substep_eta x the shortest
+  /// sqrt(R / |a_gravity|), at most gravity.max_substeps, and ending at the first step where a report,
+  /// sample, snapshot, checkpoint or the end is due (they see synchronised velocities).
+  [[nodiscard]] std::int64_t choose_substeps();
+  /// Whether anything is written or decided after the step ending at `c`.
+  [[nodiscard]] bool boundary_due(const Clock& c) const;
+  /// The first force evaluation (before step 1, or converting a checkpoint of the other rate).
+  void evaluate_forces(double dt, bool with_potential);
+  /// After a restart: a checkpoint of the other rate continues at this one (single-rate checkpoints hold
+  /// gravity inside p.acceleration, multi-rate ones beside it in p.slow_acceleration).
+  void convert_rate(bool checkpoint_was_multi_rate);
   /// Fields every run needs beyond those of the force modules.
   void require_fields();
   std::string write_checkpoint(const char* why);
@@ -82,6 +97,8 @@ class Simulation {
   OutcomeSeries outcomes_;
   bool steady_ = false;  // the stopping rule of run.stop_when found the largest remnant steady
   Clock clock_;
+  std::int64_t last_substeps_ = 1;  // contact steps of the last gravity step (multi-rate)
+  std::int64_t substep_rule_ = 1;   // the k of the time-scale rule and the cap, before a due step cut it
   Rng rng_;
   PhaseTimers timers_;
   ProgressBar progress_;
