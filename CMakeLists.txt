@@ -149,7 +149,7 @@ set_source_files_properties(src/cli/mpirun.cpp PROPERTIES
 # bench: the benchmark and accuracy commands and their scenes (kernel timings, the head-on collision),
 # kept out of the physics libraries. The kernels' timings drive gravity's kernels through the public
 # kernel interface gravel/gravity/interaction_list.hpp.
-gravel_module(bench     DEPENDS gravel_cli gravel_sim gravel_handoff gravel_gravity gravel_contact gravel_merge
+gravel_module(bench     DEPENDS gravel_cli gravel_sim gravel_analysis gravel_handoff gravel_gravity gravel_contact gravel_merge
                                 gravel_dem gravel_domain gravel_integrate gravel_io gravel_ic
                                 gravel_particles gravel_parallel gravel_config gravel_core)
 # Only called by `gravel bench kernels` (after checking the CPU), to compare float with double.

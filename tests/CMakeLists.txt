@@ -153,7 +153,7 @@ set_tests_properties(layering_undeclared_include PROPERTIES
                      PASS_REGULAR_EXPRESSION "gravel/handoff/pipeline\\.hpp: No such file")
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
-foreach(script errors restart output contacts_guard contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot
+foreach(script errors restart output contacts_guard contact_levels contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot
                config_reference hard_sphere hard_sphere_pile hard_sphere_cloud analyse impact suite suite_errors
                suite_resume suite_rubble_piles)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh)

@@ -38,6 +38,7 @@ commands:
   accuracy gravity  the error-against-run-time table of tree gravity over theta and order
   accuracy contacts the error-against-run-time table of SSDEM over steps per contact
   accuracy handoff  the error-against-run-time table of the handoff stage over n_out and aggregate kind
+  accuracy integrator the error-against-run-time table of the leapfrog over dt and multi-rate k
   help            this text;  gravel <command> --help for a command's options
   --version       print the version
 

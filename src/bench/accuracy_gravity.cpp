@@ -185,15 +185,17 @@ int accuracy_command(Arguments& args, const parallel::Communicator& comm) {
   if (what == "gravity") return accuracy_gravity(args, comm);
   if (what == "contacts") return accuracy_contacts(args, comm);
   if (what == "handoff") return accuracy_handoff(args, comm);
+  if (what == "integrator") return accuracy_integrator(args, comm);
   if (args.wants_help() || what.empty()) {
     if (comm.is_root())
       std::puts(
-          "usage: gravel accuracy gravity|contacts|handoff [options]   (gravel accuracy gravity --help for "
+          "usage: gravel accuracy gravity|contacts|handoff|integrator [options]   (gravel accuracy gravity "
+          "--help for "
           "the options)");
     return what.empty() && !args.wants_help() ? 2 : 0;
   }
   throw UsageError("gravel accuracy: unknown table \"" + what +
-                   "\" (available: gravity, contacts, handoff).");
+                   "\" (available: gravity, contacts, handoff, integrator).");
 }
 
 }  // namespace gravel::bench

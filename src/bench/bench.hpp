@@ -96,5 +96,6 @@ int bench_collisions(Arguments& args, const parallel::Communicator& comm);
 int accuracy_gravity(Arguments& args, const parallel::Communicator& comm);
 int accuracy_contacts(Arguments& args, const parallel::Communicator& comm);
 int accuracy_handoff(Arguments& args, const parallel::Communicator& comm);
+int accuracy_integrator(Arguments& args, const parallel::Communicator& comm);
 
 }  // namespace gravel::bench

@@ -157,6 +157,22 @@ void Ssdem::pair_pass(double dt) {
                   ratio * std::min(state[pa[deepest]].radius, state[pb[deepest]].radius));
   }
 
+  // The contacts begun this step (age 1, owned pairs): their approach speed along the line of centres,
+  // which the guards hold against the max_speed k_n was derived from.
+  Extreme approach;
+  for (std::size_t c = 0; c < owned_chunks(); ++c) {
+    if (chunk_sweeps_[c].started == 0) continue;
+    for (std::size_t k = chunk_begin(c); k < chunk_end(c); ++k) {
+      if (P.age[k] != 1) continue;
+      const BodyState& A = state[pa[k]];
+      const BodyState& B = state[pb[k]];
+      const Vec3 dx = B.position - A.position;
+      const double d = dx.norm();
+      const double speed = d > 0.0 ? -(B.velocity - A.velocity).dot(dx) / d : 0.0;
+      if (speed > 0.0) approach.offer(speed, id[pa[k]], id[pb[k]], speed);
+    }
+  }
+
   // 3. Pairs closing so fast that they could pass through each other (rare: only fast bodies' pairs).
   for (const auto& list : fast_pairs_) {
     for (const std::uint32_t k : list) {
@@ -205,6 +221,7 @@ void Ssdem::pair_pass(double dt) {
   step_.stored = stored;
   step_.overlap = {overlap.value, overlap.id_a, overlap.id_b, overlap.detail};
   step_.tunnel = {tunnel.value, tunnel.id_a, tunnel.id_b, tunnel.detail};
+  step_.approach = {approach.value, approach.id_a, approach.id_b, approach.detail};
 }
 
 void Ssdem::evaluate(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) {

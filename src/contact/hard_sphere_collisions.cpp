@@ -34,7 +34,7 @@ void HardSphere::kick_drift(particles::ParticleSet& p, double dt, const parallel
   events_ = std::move(report.events);
 }
 
-void HardSphere::check(std::int64_t step, double time) const {
+void HardSphere::check(std::int64_t step, double time) {
   if (counts_.pushed_apart == 0 || !comm_->is_root()) return;
   std::fprintf(stderr,
                "step %lld, t = %.6g s: %llu overlapping pairs of hard spheres pushed apart to touching "

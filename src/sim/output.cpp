@@ -167,6 +167,7 @@ void Output::append_diagnostics(const DiagnosticsRow& r) {
   if (header) {
     std::fprintf(f, "%s", kDiagnosticsHeader);
     for (const auto& c : r.counters) std::fprintf(f, ",%s", c.name.c_str());
+    for (const auto& g : r.gauges) std::fprintf(f, ",%s", g.name.c_str());
     std::fprintf(f, "\n");
   }
   const auto& b = r.budget;
@@ -177,6 +178,7 @@ void Output::append_diagnostics(const DiagnosticsRow& r) {
       r.dissipated_energy, b.total() + r.dissipated_energy, r.energy_error, b.momentum.x(), b.momentum.y(),
       b.momentum.z(), L.x(), L.y(), L.z(), r.angular_momentum_error, r.seconds_per_step);
   for (const auto& c : r.counters) std::fprintf(f, ",%llu", static_cast<unsigned long long>(c.value));
+  for (const auto& g : r.gauges) std::fprintf(f, ",%.6e", g.value);
   std::fprintf(f, "\n");
   std::fclose(f);
 }

@@ -1,4 +1,5 @@
 // Simulation::report — the diagnostics line: energy error, angular momentum, speed, ETA.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -7,20 +8,32 @@
 
 namespace gravel::sim {
 
+Conservation Simulation::errors_of(const analysis::EnergyBudget& budget) const {
+  Conservation c;
+  const double energy = budget.total() + dissipated_energy_;
+  c.energy_error = initial_energy_ != 0.0 ? (energy - initial_energy_) / std::abs(initial_energy_) : 0.0;
+  const Vec3 L = analysis::angular_momentum_about_com(budget);
+  // Relative to |L0|, or to sum m|x||v| when the body does not rotate (a cold collapse has L0 ~ 0).
+  const double L0 = initial_angular_momentum_.norm();
+  const double L_ref = L0 > 1e-3 * budget.angular_momentum_scale ? L0 : budget.angular_momentum_scale;
+  c.angular_error = L_ref > 0.0 ? (L - initial_angular_momentum_).norm() / L_ref : 0.0;
+  c.worst_energy_error = std::max(worst_energy_error_, std::abs(c.energy_error));
+  return c;
+}
+
+Conservation Simulation::conservation() const {
+  return errors_of(measure_budget());
+}
+
 void Simulation::report(const analysis::EnergyBudget& budget) {
   if (steps_since_report_ > 0) {
     seconds_per_step_ = since_report_.seconds() / static_cast<double>(steps_since_report_);
     steps_since_report_ = 0;
     since_report_.reset();
   }
-  const double energy = budget.total() + dissipated_energy_;
-  const double energy_error =
-      initial_energy_ != 0.0 ? (energy - initial_energy_) / std::abs(initial_energy_) : 0.0;
-  const Vec3 L = analysis::angular_momentum_about_com(budget);
-  // Relative to |L0|, or to sum m|x||v| when the body does not rotate (a cold collapse has L0 ~ 0).
-  const double L0 = initial_angular_momentum_.norm();
-  const double L_ref = L0 > 1e-3 * budget.angular_momentum_scale ? L0 : budget.angular_momentum_scale;
-  const double angular_error = L_ref > 0.0 ? (L - initial_angular_momentum_).norm() / L_ref : 0.0;
+  const Conservation c = errors_of(budget);
+  const double energy_error = c.energy_error, angular_error = c.angular_error;
+  worst_energy_error_ = std::max(worst_energy_error_, std::abs(energy_error));
   const double left = steps_remaining(clock_, config_.run);
   char line[256];
   std::snprintf(line, sizeof line,
@@ -43,6 +56,9 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
   for (const auto& c : counters) text += "  " + c.name + " " + std::to_string(c.value);
   progress_.clear();
   log_.info(text);
+  // The guards' warnings, once per interval, naming the pair (the same on every rank).
+  const contact::GuardReport guards = forces_.collisions().take_guard_report();
+  for (const std::string& w : guards.warnings) log_.warn(w);
 
   DiagnosticsRow row;
   row.step = clock_.step;
@@ -54,6 +70,7 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
   row.angular_momentum_error = angular_error;
   row.seconds_per_step = seconds_per_step_;
   row.counters = counters;
+  row.gauges = guards.gauges;
   output_.append_diagnostics(row);
 }
 

@@ -74,6 +74,7 @@ void Simulation::single_rate_step() {
   clock_ = next;
   diagnose();
   output_.append_events(collisions.take_events(clock_.step, start_time));
+  ++gravity_evaluations_;
 }
 
 void Simulation::multi_rate_step() {
@@ -101,6 +102,7 @@ void Simulation::multi_rate_step() {
   }
   timed("integrate", [&] { integrate::kick_slow(particles_, outer_kick); });
   last_substeps_ = k;
+  ++gravity_evaluations_;
 }
 
 std::int64_t Simulation::choose_substeps() {
@@ -166,7 +168,9 @@ bool Simulation::report_due(const Clock& c) const {
 }
 
 bool Simulation::potential_wanted(const Clock& next) const {
-  return report_due(next) || output_.snapshot_due(next, run_complete(next, config_.run));
+  // The last step always reports: without its potentials the final energy would be a stale one's.
+  const bool final = run_complete(next, config_.run);
+  return final || report_due(next) || output_.snapshot_due(next, final);
 }
 
 Outcome Simulation::run() {
@@ -221,6 +225,7 @@ Outcome Simulation::run() {
     std::snprintf(buf, sizeof buf, "  %s %.3g s", phase.c_str(), seconds);
     phases += buf;
   }
+  if (const std::string guards = forces_.collisions().guard_summary(); !guards.empty()) log_.info(guards);
   log_.info("finished at step " + std::to_string(clock_.step) + ", t = " + units::format_time(clock_.time) +
             "; wall time:" + phases);
   return Outcome::finished;

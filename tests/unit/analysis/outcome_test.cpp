@@ -101,8 +101,9 @@ TEST(Outcome, BoundPairOnACollidingOrbitIsJoined) {
   const analysis::LargestRemnant &lr = joined.largest, &ball = apart.largest;
   EXPECT_NEAR(lr.body_fraction, m1 / (m1 + m2), 1e-12);
   EXPECT_EQ(lr.body_members, ball.n_members);
-  EXPECT_EQ(lr.porosity, ball.porosity);
-  EXPECT_EQ(lr.hull_density, ball.hull_density);
+  // The hull to rounding: CGAL triangulates a lattice's flat faces differently from call to call.
+  EXPECT_NEAR(lr.porosity, ball.porosity, 1e-12);
+  EXPECT_NEAR(lr.hull_density / ball.hull_density, 1.0, 1e-12);
   EXPECT_EQ(lr.semi_axes, ball.semi_axes);
   EXPECT_EQ(lr.spin_period, ball.spin_period);
 }

@@ -27,7 +27,9 @@ struct ConvexHull {
 };
 
 /// Exact predicates (CGAL's Epick kernel): lattice points on the hull's faces are handled. Empty input:
-/// an empty hull.
+/// an empty hull. The vertices are always the same, but CGAL triangulates flat faces with many points
+/// (a lattice's) differently from call to call on the same input, so the sums may differ in the last bits
+/// (measured: 1104.9722000490947 to ...954 on one 64-point hull).
 [[nodiscard]] ConvexHull convex_hull(std::span<const Vec3> points);
 
 }  // namespace gravel::analysis

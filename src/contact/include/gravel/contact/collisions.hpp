@@ -33,6 +33,18 @@ struct CollisionTally {
   Worst overlap;            // largest overlap / smaller radius this step
 };
 
+/// A value the model reports with each diagnostics row (largest overlap, approach speed).
+struct Gauge {
+  std::string name;  // column of diagnostics.csv
+  double value = 0.0;
+};
+
+/// What the guards saw over one diagnostics interval.
+struct GuardReport {
+  std::vector<std::string> warnings;  // one sentence each, for the log
+  std::vector<Gauge> gauges;
+};
+
 /// A run total the model counts (hard spheres: merges, bounces).
 struct Counter {
   std::string name;
@@ -83,9 +95,16 @@ class Collisions {
   /// without collisions); the other forces add theirs afterwards. dt: the step being taken, or 0 for the
   /// evaluation before the first step.
   virtual void set_forces(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) = 0;
-  /// After the force pass: throws PhysicsError (the same on every rank) if the step went wrong.
-  virtual void check(std::int64_t step, double time) const = 0;
+  /// After the force pass: throws PhysicsError (the same on every rank) if the step went wrong, and
+  /// records what the guards saw for take_guard_report.
+  virtual void check(std::int64_t step, double time) = 0;
   [[nodiscard]] virtual CollisionTally tally() const = 0;
+
+  /// What the guards saw since the last call (warnings to log, gauges for diagnostics.csv), and starts a
+  /// new interval. The same on every rank.
+  [[nodiscard]] virtual GuardReport take_guard_report() { return {}; }
+  /// The guards over the whole run, for its last log line ("" if the model has none).
+  [[nodiscard]] virtual std::string guard_summary() const { return {}; }
 
   /// Run totals for the log line and extra columns of diagnostics.csv (none for most models).
   [[nodiscard]] virtual std::vector<Counter> counters() const { return {}; }
@@ -119,7 +138,7 @@ class NoCollisions final : public Collisions {
   void after_sync(particles::ParticleSet&, double, const parallel::Communicator&,
                   const SortParticles&) override {}
   void set_forces(particles::ParticleSet& p, double, const parallel::Communicator&) override;
-  void check(std::int64_t, double) const override {}
+  void check(std::int64_t, double) override {}
   [[nodiscard]] CollisionTally tally() const override { return {}; }
   [[nodiscard]] std::vector<io::NamedArray> checkpoint_arrays() override { return {}; }
   void restore(const std::vector<io::NamedArray>&, const std::string&) override {}

@@ -42,7 +42,7 @@ class HardSphere final : public Collisions {
   /// No force between collisions: zero accelerations (and spin rates, if the particles carry them).
   void set_forces(particles::ParticleSet& p, double dt, const parallel::Communicator& comm) override;
   /// Says on stderr (rank 0) how many overlapping pairs the step pushed apart, if any.
-  void check(std::int64_t step, double time) const override;
+  void check(std::int64_t step, double time) override;
   /// What the particles' kinetic and potential energy lost in the step's collisions (the merged bodies'
   /// internal energy and heat), as the leapfrog counts it (merge/merge_ledger.hpp).
   [[nodiscard]] CollisionTally tally() const override { return {counts_.energy_taken, 0.0, {}}; }

@@ -30,7 +30,10 @@ struct ContactStats {
   std::uint64_t candidates = 0;  // pairs in the lists
   std::uint64_t touching = 0;    // contacts this step (boundary contacts included)
   Worst overlap;                 // largest overlap / smaller radius this step
-  Worst tunnel;             // largest closing distance in one step / (R_a + R_b), if > 1/4 and touching soon
+  Worst tunnel;  // largest closing distance in one step / (R_a + R_b), if > 1/4 and touching soon
+  /// Largest approach speed along the line of centres of the contacts begun this step [m/s] (value and
+  /// detail); the pair is named only when it is above max_speed.
+  Worst approach;
   double dissipated = 0.0;  // J, this step
   double stored = 0.0;      // J, in the springs after this step
   std::uint64_t rebuilds = 0;
@@ -40,8 +43,9 @@ struct ContactStats {
   double exchange_seconds = 0.0;  // ghost refresh and add-back
 };
 
-/// Overlap guard rails (PHYSICS.md §2.7, pkdgrav's dMinorFrac and dErrorFrac).
+/// Overlap guard rails (PHYSICS.md §2.7, pkdgrav's three levels): warn, warn loudly, stop.
 inline constexpr double kOverlapWarning = 0.03;
+inline constexpr double kOverlapLoud = 0.15;
 inline constexpr double kOverlapError = 0.5;
 /// A pair closing by more than this fraction of R_a + R_b in one step could pass through its partner.
 inline constexpr double kTunnelFraction = 0.25;
@@ -109,10 +113,17 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
     predict(p, dt);         // from a_n, before evaluate overwrites it
     evaluate(p, dt, comm);  // sets a and dw/dt: no pass that zeroes them first
   }
-  void check(std::int64_t step, double time) const override { check_guards(step, time); }
+  void check(std::int64_t step, double time) override {
+    check_guards(step, time);
+    watch(step, time);
+  }
+  [[nodiscard]] GuardReport take_guard_report() override;
+  [[nodiscard]] std::string guard_summary() const override;
   [[nodiscard]] CollisionTally tally() const override {
     return {stats_.dissipated, stats_.stored, stats_.overlap};
   }
+  /// The contacts of the last step (boundary contacts included), over all ranks.
+  [[nodiscard]] std::vector<Counter> counters() const override { return {{"contacts", stats_.touching}}; }
   /// The histories (ids, springs); and a rebuild at the next step, as the continuation will do.
   [[nodiscard]] std::vector<io::NamedArray> checkpoint_arrays() override;
   void restore(const std::vector<io::NamedArray>& extras, const std::string& path) override;
@@ -271,8 +282,21 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
   struct StepRecord {
     std::uint64_t touching = 0;
     double dissipated = 0.0, stored = 0.0;
-    Worst overlap, tunnel;
+    Worst overlap, tunnel, approach;
   } step_;  // this rank, this step
+  /// The guards' record (guards.cpp): the worst overlap and approach of the diagnostics interval and of
+  /// the run, each with its step and time.
+  struct Seen {
+    Worst worst;
+    std::int64_t step = 0;
+    double time = 0.0;
+    void offer(const Worst& w, std::int64_t s, double t) {
+      if (w.value > worst.value) worst = w, step = s, time = t;
+    }
+  };
+  Seen interval_overlap_, interval_approach_, run_overlap_, run_approach_;
+  /// Records this step's worst overlap and approach (after check_guards).
+  void watch(std::int64_t step, double time);
   ContactStats stats_;
 };
 

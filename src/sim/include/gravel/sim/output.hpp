@@ -23,6 +23,7 @@ struct DiagnosticsRow {
   double angular_momentum_error = 0.0;     // |L - L0| / reference
   double seconds_per_step = 0.0;           // wall clock
   std::vector<contact::Counter> counters;  // the collision model's run totals, as extra columns
+  std::vector<contact::Gauge> gauges;      // its guards over the interval (largest overlap ...), after them
 };
 
 class Output {

@@ -28,6 +28,14 @@ struct StartOptions {
 
 enum class Outcome { finished, stopped_by_signal };
 
+/// The conservation errors a report prints: energy (with the dissipated energy counted back) relative to
+/// |E_0|, and angular momentum relative to |L_0| (or to sum m |x| |v| when L_0 is ~0).
+struct Conservation {
+  double energy_error = 0.0;
+  double angular_error = 0.0;
+  double worst_energy_error = 0.0;  // the largest |energy_error| of any report so far
+};
+
 class Simulation {
  public:
   Simulation(config::Config config, const parallel::Communicator& comm, Log& log);
@@ -47,6 +55,12 @@ class Simulation {
   [[nodiscard]] const Clock& clock() const { return clock_; }
   [[nodiscard]] const config::Config& config() const { return config_; }
   [[nodiscard]] const Output& output() const { return output_; }
+  /// Collective: the errors at the current step.
+  [[nodiscard]] Conservation conservation() const;
+  /// Gravity's force evaluations in this process's steps (one a step single-rate, one a k-step multi-rate).
+  [[nodiscard]] std::int64_t gravity_evaluations() const { return gravity_evaluations_; }
+  /// The collision model's counters now (contacts, merges ...).
+  [[nodiscard]] std::vector<contact::Counter> counters() const { return forces_.collisions().counters(); }
 
  private:
   void start_fresh(bool overwrite);
@@ -55,6 +69,7 @@ class Simulation {
   [[nodiscard]] bool potential_wanted(const Clock& next) const;
   [[nodiscard]] bool report_due(const Clock& c) const;
   void report(const analysis::EnergyBudget& budget);
+  [[nodiscard]] Conservation errors_of(const analysis::EnergyBudget& budget) const;
   /// Collective: the energy budget with the uniform field's potential and the contact springs' energy.
   [[nodiscard]] analysis::EnergyBudget measure_budget() const;
   /// Collective, after a step: the collision model's guards, the dissipated energy, and the NaN check (which
@@ -98,7 +113,9 @@ class Simulation {
   bool steady_ = false;  // the stopping rule of run.stop_when found the largest remnant steady
   Clock clock_;
   std::int64_t last_substeps_ = 1;  // contact steps of the last gravity step (multi-rate)
-  std::int64_t substep_rule_ = 1;   // the k of the time-scale rule and the cap, before a due step cut it
+  std::int64_t substep_rule_ = 1;
+  std::int64_t gravity_evaluations_ =
+      0;  // the k of the time-scale rule and the cap, before a due step cut it
   Rng rng_;
   PhaseTimers timers_;
   ProgressBar progress_;
@@ -106,6 +123,7 @@ class Simulation {
   double initial_energy_ = 0.0;
   Vec3 initial_angular_momentum_ = Vec3::Zero();
   double dissipated_energy_ = 0.0;
+  double worst_energy_error_ = 0.0;
   // Wall-clock bookkeeping for the log.
   Stopwatch since_report_;
   std::int64_t steps_since_report_ = 0;
