@@ -72,43 +72,14 @@ struct Skipped {
   std::string reason;  // the stage's ConfigError
 };
 
-/// "a,b,c" -> {"a", "b", "c"}; an empty item is a UsageError naming the option.
-std::vector<std::string> comma_list(const std::string& option, const std::string& text) {
-  std::vector<std::string> items;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = text.find(',', start);
-    const std::string item =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (item.empty())
-      throw UsageError("gravel accuracy handoff: " + option + " needs a comma-separated list, got \"" + text +
-                       "\".");
-    items.push_back(item);
-    if (comma == std::string::npos) return items;
-    start = comma + 1;
-  }
-}
-
 std::vector<std::int64_t> n_out_list(const std::optional<std::string>& text) {
   if (!text) return {std::begin(kDefaultNOut), std::end(kDefaultNOut)};
-  std::vector<std::int64_t> counts;
-  for (const std::string& item : comma_list("--n-out", *text)) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(item, &used);  // accepts 1e5
-    } catch (const std::exception&) {
-    }
-    if (used != item.size() || !(value >= 1.0) || value != std::floor(value) || value > 1e12)
-      throw UsageError("gravel accuracy handoff: --n-out needs whole numbers >= 1, got \"" + item + "\".");
-    counts.push_back(static_cast<std::int64_t>(value));
-  }
-  return counts;
+  return whole_numbers("gravel accuracy handoff", "--n-out", *text);
 }
 
 std::vector<std::string> kind_list(const std::optional<std::string>& text) {
   if (!text) return kDefaultKinds;
-  std::vector<std::string> kinds = comma_list("--kinds", *text);
+  std::vector<std::string> kinds = comma_list("gravel accuracy handoff", "--kinds", *text);
   for (const std::string& kind : kinds) {
     bool built = false;
     for (const std::string& k : kBuiltKinds) built = built || k == kind;

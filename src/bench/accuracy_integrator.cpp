@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <stdexcept>
 
 #include "bench.hpp"
 #include "gravel/analysis/decomposed_aggregates.hpp"
@@ -111,30 +110,6 @@ Row run_once(const Scene& scene, std::vector<std::string> overrides, const std::
   return r;
 }
 
-std::vector<std::int64_t> parse_ks(const std::string& list) {
-  const auto refuse = [&] {
-    return UsageError("gravel accuracy integrator: --k takes whole numbers >= 1 separated by commas, got \"" +
-                      list + "\".");
-  };
-  std::vector<std::int64_t> ks;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t end = std::min(list.find(',', start), list.size());
-    const std::string word = list.substr(start, end - start);
-    std::size_t used = 0;
-    long long k = 0;
-    try {
-      k = std::stoll(word, &used);
-    } catch (const std::exception&) {
-      throw refuse();
-    }
-    if (used != word.size() || k < 1) throw refuse();
-    ks.push_back(k);
-    start = end + 1;
-  }
-  return ks;
-}
-
 }  // namespace
 
 int accuracy_integrator(Arguments& args, const parallel::Communicator& comm) {
@@ -142,7 +117,8 @@ int accuracy_integrator(Arguments& args, const parallel::Communicator& comm) {
     if (comm.is_root()) std::fputs(kHelp, stdout);
     return 0;
   }
-  const std::vector<std::int64_t> ks = parse_ks(args.option("--k").value_or("2,5,10,20,50"));
+  const std::vector<std::int64_t> ks =
+      whole_numbers("gravel accuracy integrator", "--k", args.option("--k").value_or("2,5,10,20,50"));
   const bool json = args.flag("--json");
   const std::vector<std::string> words = args.positional();
   if (words.size() > 1) throw UsageError("gravel accuracy integrator takes at most one config file.");

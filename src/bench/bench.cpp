@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include <string>
 #include <vector>
@@ -59,6 +60,39 @@ std::string relaunch_under_mpirun(std::int64_t ranks) {
   for (const std::string& word : cli::mpirun_words(ranks))
     command += (command.empty() ? "\"" : " \"") + word + "\"";
   return command;
+}
+
+std::vector<std::string> comma_list(const std::string& command, const std::string& option,
+                                    const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty())
+      throw UsageError(command + ": " + option + " needs a comma-separated list, got \"" + text + "\".");
+    items.push_back(item);
+    if (comma == std::string::npos) return items;
+    start = comma + 1;
+  }
+}
+
+std::vector<std::int64_t> whole_numbers(const std::string& command, const std::string& option,
+                                        const std::string& text) {
+  std::vector<std::int64_t> numbers;
+  for (const std::string& item : comma_list(command, option, text)) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);  // accepts 1e5
+    } catch (const std::exception&) {
+    }
+    if (used != item.size() || !(value >= 1.0) || value != std::floor(value) || value > 1e12)
+      throw UsageError(command + ": " + option + " needs whole numbers >= 1, got \"" + item + "\".");
+    numbers.push_back(static_cast<std::int64_t>(value));
+  }
+  return numbers;
 }
 
 double median(std::vector<double> values) {

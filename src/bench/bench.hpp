@@ -35,6 +35,14 @@ class BenchOptions {
 
 [[nodiscard]] double median(std::vector<double> values);
 
+/// "a,b,c" -> {"a", "b", "c"}; an empty item is a UsageError "<command>: <option> needs a
+/// comma-separated list, got ...".
+[[nodiscard]] std::vector<std::string> comma_list(const std::string& command, const std::string& option,
+                                                  const std::string& text);
+/// Such a list of whole numbers >= 1 (1e5 accepted); anything else a UsageError naming the item.
+[[nodiscard]] std::vector<std::int64_t> whole_numbers(const std::string& command, const std::string& option,
+                                                      const std::string& text);
+
 /// A help text with "{name}" replaced by each value: the defaults a bench takes from the config's key
 /// tables (keys.hpp) are printed from there, not written again.
 [[nodiscard]] std::string fill_in(std::string text,

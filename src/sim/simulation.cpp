@@ -55,50 +55,40 @@ void Simulation::step() {
     single_rate_step();
 }
 
-void Simulation::single_rate_step() {
+template <class ForcePass>
+void Simulation::contact_step(ForcePass&& force_pass) {
   const double dt = clock_.dt;
   Clock next = clock_;
   next.advance();
   contact::Collisions& collisions = forces_.collisions();
-  const auto timed = [&](const char* phase, auto&& work) {
-    auto t = timers_.scope(phase);
-    work();
-  };
   // Half kick and drift, as the collision model moves the particles (the contacts watch the one pass and
   // predict; hard spheres collide within the drift).
   timed("integrate", [&] { collisions.kick_drift(particles_, dt, comm_); });
   timed("domain", [&] { sync_domain(next.step, dt); });
-  timed("forces", [&] { forces_.compute(particles_, comm_, potential_wanted(next), dt); });
+  force_pass(next);
   timed("integrate", [&] { integrate::kick(particles_, 0.5 * dt); });
   const double start_time = clock_.time;
   clock_ = next;
   diagnose();
   output_.append_events(collisions.take_events(clock_.step, start_time));
+}
+
+void Simulation::single_rate_step() {
+  contact_step([&](const Clock& next) {
+    timed("forces", [&] { forces_.compute(particles_, comm_, potential_wanted(next), clock_.dt); });
+  });
   ++gravity_evaluations_;
 }
 
 void Simulation::multi_rate_step() {
-  const double dt = clock_.dt;
   const std::int64_t k = choose_substeps();
-  contact::Collisions& collisions = forces_.collisions();
-  const auto timed = [&](const char* phase, auto&& work) {
-    auto t = timers_.scope(phase);
-    work();
-  };
-  const double outer_kick = 0.5 * static_cast<double>(k) * dt;
+  const double outer_kick = 0.5 * static_cast<double>(k) * clock_.dt;
   timed("integrate", [&] { integrate::kick_slow(particles_, outer_kick); });
   for (std::int64_t j = 1; j <= k; ++j) {
-    Clock next = clock_;
-    next.advance();
-    timed("integrate", [&] { collisions.kick_drift(particles_, dt, comm_); });
-    timed("domain", [&] { sync_domain(next.step, dt); });
-    timed("contacts", [&] { forces_.compute_fast(particles_, comm_, dt, j == k); });
-    if (j == k) timed("gravity", [&] { forces_.compute_slow(particles_, comm_, potential_wanted(next)); });
-    timed("integrate", [&] { integrate::kick(particles_, 0.5 * dt); });
-    const double start_time = clock_.time;
-    clock_ = next;
-    diagnose();
-    output_.append_events(collisions.take_events(clock_.step, start_time));
+    contact_step([&](const Clock& next) {
+      timed("contacts", [&] { forces_.compute_fast(particles_, comm_, clock_.dt, j == k); });
+      if (j == k) timed("gravity", [&] { forces_.compute_slow(particles_, comm_, potential_wanted(next)); });
+    });
   }
   timed("integrate", [&] { integrate::kick_slow(particles_, outer_kick); });
   last_substeps_ = k;

@@ -83,6 +83,16 @@ class Simulation {
   /// Collective, before the first force evaluation: builds the collision model the config asks for, and
   /// checks or chooses the step. `checkpoint_dt`: the step a restarted run was using.
   void setup_collisions(std::optional<double> checkpoint_dt);
+  /// One step of the contacts' dt: half kick and drift, domain sync, force_pass(next clock), half kick,
+  /// the step's diagnostics and events.
+  template <class ForcePass>
+  void contact_step(ForcePass&& force_pass);
+  /// Times work() under a phase of the wall-time split.
+  template <class Work>
+  void timed(const char* phase, Work&& work) {
+    auto t = timers_.scope(phase);
+    work();
+  }
   /// One step of the contacts' dt, gravity with it (single-rate, gravity.max_substeps = 1).
   void single_rate_step();
   /// Multi-rate: k contact steps between gravity's kicks of k dt / 2 (impulse splitting).
