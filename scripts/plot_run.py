@@ -5,8 +5,11 @@ largest remnant over time.
 The remnant is the largest clump of touching spheres while it holds 10 % of the mass (a rubble pile, the
 core of a handoff), else the whole system; its centre and velocity are the frame of the radii and views.
 
+Particles retired by run.escape_radius are in OUTPUT_DIR/escapers.h5 (with their escape_step): every
+fraction here is of the whole mass, theirs included (they count as escaped, at infinity).
+
 usage: plot_run.py OUTPUT_DIR        (writes OUTPUT_DIR/plots/*.png)
-Reads only the HDF5 snapshots (h5py), so it also shows how to use them from Python.
+Reads only the HDF5 files (h5py), so it also shows how to use them from Python.
 """
 import glob
 import os
@@ -35,15 +38,26 @@ def load(path):
     return snap
 
 
+def retired_mass(out):
+    """A function of the step: the mass retired to escapers.h5 by then (0 without the file)."""
+    path = os.path.join(out, "escapers.h5")
+    if not os.path.exists(path):
+        return lambda step: 0.0
+    with h5py.File(path, "r") as f:
+        mass, step_of = f["mass"][()], f["escape_step"][()]
+    return lambda step: mass[step_of <= step].sum()
+
+
 def lagrangian_radii(snap, centre=None, fractions=(0.1, 0.5, 0.9)):
-    """Radii holding the fractions of the total mass about `centre` (default: the centre of mass)."""
+    """Radii holding the fractions of the whole mass about `centre` (default: the centre of mass); NaN for a
+    fraction only the retired escapers complete."""
     m, x = snap["mass"], snap["position"]
     if centre is None:
         centre = (m[:, None] * x).sum(axis=0) / m.sum()
     r = np.linalg.norm(x - centre, axis=1)
     order = np.argsort(r)
-    cumulative = np.cumsum(m[order]) / m.sum()
-    return [r[order][np.searchsorted(cumulative, f)] for f in fractions]
+    cumulative = np.cumsum(m[order]) / snap["whole_mass"]
+    return [r[order][k] if k < len(r) else np.nan for k in np.searchsorted(cumulative, fractions)]
 
 
 def largest_clump(snap):
@@ -65,13 +79,13 @@ def bound_fraction(snap, velocity):
     """Mass fraction with 1/2 |v - V|^2 + potential < 0, V the remnant's velocity."""
     m, v = snap["mass"], snap["velocity"]
     bound = 0.5 * np.sum((v - velocity) ** 2, axis=1) + snap["potential"] < 0.0
-    return m[bound].sum() / m.sum()
+    return m[bound].sum() / snap["whole_mass"]
 
 
 def remnant_frame(snap, clump):
     """Centre and velocity of the remnant: the largest clump if it holds 10 % of the mass, else of all."""
     m = snap["mass"]
-    if clump is None or m[clump].sum() < 0.1 * m.sum():
+    if clump is None or m[clump].sum() < 0.1 * snap["whole_mass"]:
         clump = np.arange(len(m))
     return ((m[clump, None] * snap["position"][clump]).sum(axis=0) / m[clump].sum(),
             (m[clump, None] * snap["velocity"][clump]).sum(axis=0) / m[clump].sum())
@@ -90,6 +104,9 @@ def main(out):
     if not files:
         sys.exit(f"plot_run.py: no snapshot_*.h5 in {out}")
     snaps = [load(f) for f in files]
+    retired = retired_mass(out)
+    for s in snaps:
+        s["whole_mass"] = s["mass"].sum() + retired(s["step"])
     plots = os.path.join(out, "plots")
     os.makedirs(plots, exist_ok=True)
     t = np.array([s["time"] for s in snaps]) / 60.0
@@ -105,7 +122,7 @@ def main(out):
     for k, label in enumerate(("10 %", "50 %", "90 %")):
         ax.plot(t, radii[:, k], "o-", label=f"{label} of the mass")
     ax.set(xlabel="time [min]", ylabel="Lagrangian radius [km]", title="Lagrangian radii about the remnant")
-    ax.set_ylim(0.0, 1.15 * radii.max())
+    ax.set_ylim(0.0, 1.15 * np.nanmax(radii))
     ax.legend(loc="lower right", fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(plots, "lagrangian_radii.png"), dpi=120)
@@ -133,7 +150,7 @@ def main(out):
         fig.savefig(os.path.join(plots, "energy.png"), dpi=120)
 
     if has_spheres and all("potential" in s for s in snaps):
-        clump_mass = np.array([s["mass"][c].sum() / s["mass"].sum() for s, c in zip(snaps, clumps)])
+        clump_mass = np.array([s["mass"][c].sum() / s["whole_mass"] for s, c in zip(snaps, clumps)])
         bound = np.array([bound_fraction(s, frame[1]) for s, frame in zip(snaps, frames)])
         fig, ax = plt.subplots(figsize=(6, 4))
         ax.plot(t, bound, "o-", label="bound to the remnant: 1/2 |v - V|^2 + potential < 0")

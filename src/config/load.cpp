@@ -181,6 +181,10 @@ Config parse(const std::string& text, const std::string& file_name, const std::v
         "max_substeps",
         "> 1 is not available with contacts.model = \"hard_sphere\" (its collisions inside the drift "
         "count energy at the single-rate leapfrog's velocities); use 1, or contacts.model = \"ssdem\"");
+  if (c.run.escape_radius && c.uniform_gravity != std::array<double, 3>{0.0, 0.0, 0.0})
+    run.fail("escape_radius",
+             "cannot be used with gravity.uniform (in a uniform field nothing escapes, and the ledger of "
+             "retired particles assumes they fly free)");
   Section output = top.sub(keys::output);
   read_output(output, c.run, c.output);
   output.reject_unknown_keys();

@@ -45,6 +45,7 @@ void read_run(Section& s, Run& run) {
     if (!window) s.fail("steady_window", "is required with stop_when = \"largest_remnant_steady\"");
     run.steady_window = *window;
   }
+  run.escape_radius = s.optional_number(K["escape_radius"]);
 }
 
 void read_analysis(Section& s, Analysis& a) {

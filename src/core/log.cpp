@@ -14,7 +14,7 @@ void Log::debug(std::string_view line) {
 
 void Log::warn(std::string_view line) {
   if (!root_) return;
-  std::cerr << "warning: " << line << '\n';
+  std::cerr << "warning: " + std::string(line) + '\n';  // one write: not split by the stdout lines
   if (file_.is_open()) file_ << "warning: " << line << '\n' << std::flush;
 }
 

@@ -52,7 +52,8 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
                   static_cast<unsigned long long>(d.particles_max), d.rebalanced ? "  (rebalanced)" : "");
     text += domains;
   }
-  const std::vector<contact::Counter> counters = forces_.collisions().counters();
+  std::vector<contact::Counter> counters = forces_.collisions().counters();
+  if (escapers_.enabled()) counters.push_back({"escaped", escapers_.ledger().count});
   for (const auto& c : counters) text += "  " + c.name + " " + std::to_string(c.value);
   progress_.clear();
   log_.info(text);
@@ -71,6 +72,7 @@ void Simulation::report(const analysis::EnergyBudget& budget) {
   row.seconds_per_step = seconds_per_step_;
   row.counters = counters;
   row.gauges = guards.gauges;
+  if (escapers_.enabled()) row.gauges.push_back({"escaped_mass_kg", escapers_.ledger().mass});
   output_.append_diagnostics(row);
 }
 

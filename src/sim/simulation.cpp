@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "gravel/analysis/finite_check.hpp"
+#include "gravel/core/strings.hpp"
 #include "gravel/core/units.hpp"
 #include "gravel/integrate/leapfrog.hpp"
 #include "gravel/sim/stop_signal.hpp"
@@ -45,6 +46,7 @@ Simulation::Simulation(config::Config config, const parallel::Communicator& comm
               Vec3(config_.uniform_gravity[0], config_.uniform_gravity[1], config_.uniform_gravity[2])),
       output_(config_, comm_),
       outcomes_(config_, config_.output.dir + "/analysis.csv"),
+      escapers_(config_, config_.output.dir + "/escapers.h5"),
       rng_(config_.run.seed),
       progress_(progress_enabled(config_.diagnostics, comm.is_root())) {}
 
@@ -138,7 +140,8 @@ void Simulation::diagnose() {
 
 void Simulation::sample_outcome() {
   auto t = timers_.scope("analysis");
-  const OutcomeSeries::Sample sample = outcomes_.sample(particles_, comm_, clock_.step, clock_.time);
+  const OutcomeSeries::Sample sample =
+      outcomes_.sample(particles_, comm_, clock_.step, clock_.time, escapers_.ledger().mass);
   output_.append_events(sample.row);
   steady_ = sample.steady;
   progress_.clear();
@@ -176,6 +179,7 @@ Outcome Simulation::run() {
     const bool final = run_complete(clock_, config_.run) || steady_;
     const bool snapshot = output_.snapshot_due(clock_, final);
     if (report_due(clock_) || snapshot || final) {
+      retire_escapers();  // the potentials are fresh; before the snapshot, which then no longer holds them
       const auto budget = measure_budget();
       if (report_due(clock_) || final) report(budget);
       if (snapshot) {
@@ -216,6 +220,13 @@ Outcome Simulation::run() {
     phases += buf;
   }
   if (const std::string guards = forces_.collisions().guard_summary(); !guards.empty()) log_.info(guards);
+  if (escapers_.enabled()) {
+    const analysis::RetiredLedger& gone = escapers_.ledger();
+    log_.info("escapers: " + std::to_string(gone.count) + " retired beyond " +
+              format_sig(escapers_.radius(), 4) + " m, " + format_sig(gone.mass, 4) + " kg (" +
+              format_sig(100.0 * gone.mass / measure_budget().mass, 3) + " % of the mass), in " +
+              config_.output.dir + "/escapers.h5");
+  }
   log_.info("finished at step " + std::to_string(clock_.step) + ", t = " + units::format_time(clock_.time) +
             "; wall time:" + phases);
   return Outcome::finished;
@@ -225,7 +236,23 @@ analysis::EnergyBudget Simulation::measure_budget() const {
   analysis::EnergyBudget b = analysis::measure(particles_, comm_);
   b.external = -forces_.uniform_gravity().dot(b.mass * b.centre_of_mass);
   b.contact = forces_.collisions().tally().stored;
-  return b;
+  return escapers_.whole(b, clock_.time);
+}
+
+void Simulation::retire_escapers() {
+  if (!escapers_.enabled()) return;
+  auto t = timers_.scope("escapers");
+  std::vector<Vec3>& gravity_acceleration =
+      config_.substeps.max > 1 ? particles_.slow_acceleration : particles_.acceleration;
+  const Escapers::Retired r = escapers_.retire(
+      particles_, gravity_acceleration, analysis::measure(particles_, comm_), config_.gravity, clock_, comm_);
+  if (r.count == 0) return;
+  const analysis::RetiredLedger& all = escapers_.ledger();
+  const double total = measure_budget().mass;
+  progress_.clear();
+  log_.info("retired " + std::to_string(r.count) + " escaper(s) beyond " + format_sig(escapers_.radius(), 4) +
+            " m (" + format_sig(100.0 * r.mass / total, 3) + " % of the mass); " + std::to_string(all.count) +
+            " in all, " + format_sig(100.0 * all.mass / total, 3) + " % of the mass, in escapers.h5");
 }
 
 void Simulation::require_fields() {

@@ -115,6 +115,7 @@ void Simulation::start_fresh(bool overwrite) {
   clock_.dt = config_.run.dt;
   setup_collisions(std::nullopt);    // may refuse the step: before anything is written
   output_.prepare_fresh(overwrite);  // only now: a bad input leaves no output folder behind
+  if (escapers_.enabled()) escapers_.start_fresh(comm_);
   log_.tee_to(output_.dir() + "/log.txt");
   if (comm_.is_root() && !impact_json.empty())
     io::write_text_atomically(output_.dir() + "/impact.json", impact_json);
@@ -130,6 +131,11 @@ void Simulation::start_fresh(bool overwrite) {
 
   sync_domain(0, clock_.dt);
   evaluate_forces(0.0, true);
+  escapers_.measure_initial_radius(particles_, comm_);
+  if (escapers_.enabled())
+    log_.info("  escapers leave the run beyond " + format_sig(escapers_.radius(), 4) +
+              " m from the centre of mass (" + format_sig(config_.run.escape_radius.value_or(0.0)) +
+              " x the initial radius)");
   forces_.collisions().check(0, clock_.time);
   const auto budget = measure_budget();
   initial_energy_ = budget.total();
@@ -178,6 +184,7 @@ void Simulation::start_from_checkpoint(const std::string& which) {
   clock_ = Clock{s.step, s.time, config_.run.dt};
   setup_collisions(s.dt);
   forces_.collisions().restore(checkpoint.extras, path);
+  escapers_.restore(s.doubles, clock_, path, comm_);
   rng_.set_state(s.rng_state);
   dissipated_energy_ = s.dissipated_energy;
   initial_energy_ = s.initial_energy;
@@ -232,6 +239,7 @@ std::string Simulation::write_checkpoint(const char* why) {
   s.run_name = config_.run.name;
   s.config_text = config_.text;
   for (int k = 0; k < 3; ++k) s.doubles.emplace_back(kAngularMomentum[k], initial_angular_momentum_[k]);
+  for (auto& value : escapers_.checkpoint_values()) s.doubles.push_back(std::move(value));
   s.integers.emplace_back(kLastRebalance, balancer_.last_rebalance());
   // The decomposition (the same on every rank) as rank 0's rows of an extra array.
   io::NamedArray decomposition{kDecomposition, "", 1, std::vector<double>{}};

@@ -602,5 +602,18 @@ TEST(ConfigGravity, Substeps) {
   EXPECT_TRUE(located(none, "test.toml:11:", "gravity.max_substeps")) << none;
 }
 
+// Escapers: off unless run.escape_radius is given; more than one initial radius; refused in a uniform field
+// (nothing escapes it, and the ledger assumes the retired fly free).
+TEST(ConfigRun, EscapeRadius) {
+  EXPECT_FALSE(parse_text(kBase).run.escape_radius);
+  EXPECT_EQ(parse_text(kBase, {"run.escape_radius=3"}).run.escape_radius, 3.0);
+  const std::string small = config_error(kBase, {"run.escape_radius=0.5"});
+  EXPECT_TRUE(contains(small, "run.escape_radius")) << small;
+  const std::string field =
+      config_error(kBase + "[gravity]\nuniform = [0, 0, -9.81]\n", {"run.escape_radius=3"});
+  EXPECT_TRUE(contains(field, "run.escape_radius")) << field;
+  EXPECT_TRUE(contains(field, "gravity.uniform")) << field;
+}
+
 }  // namespace
 }  // namespace gravel::config

@@ -15,13 +15,16 @@ struct EnergyBudget {
   double potential = 0.0;                // J, 1/2 sum m_i phi_i (0 without a potential field)
   double external = 0.0;                 // J, in a uniform field g: -g . sum m x (set by the caller)
   double contact = 0.0;                  // J, held by the contact springs (set by the caller)
+  double escaped = 0.0;                  // J, carried away by retired escapers (analysis::with_retired)
   Vec3 momentum = Vec3::Zero();          // kg m/s
   Vec3 angular_momentum = Vec3::Zero();  // kg m^2/s about the origin, orbital + spin
   Vec3 centre_of_mass = Vec3::Zero();    // m
   /// sum m |x| |v| (+ I |spin|): the angular momentum if every particle's were aligned. The scale against
   /// which a change of angular momentum is judged when the total itself is (nearly) zero.
   double angular_momentum_scale = 0.0;
-  [[nodiscard]] double total() const { return kinetic + spin_kinetic + potential + external + contact; }
+  [[nodiscard]] double total() const {
+    return kinetic + spin_kinetic + potential + external + contact + escaped;
+  }
 };
 
 /// Collective. Uses `potential` when the field exists.

@@ -31,6 +31,8 @@ struct Run {
   bool stop_when_steady = false;
   double steady_tolerance = keys::run["steady_tolerance"].number;
   double steady_window = 0.0;  // s
+  // Retire escapers beyond escape_radius x the initial system radius (absent: none are retired).
+  std::optional<double> escape_radius;
 };
 
 // ---- [initial]: where the particles come from --------------------------------------------------------

@@ -40,6 +40,10 @@ inline constexpr KeySpec run[] = {
     {.name = "steady_window", .type = T::quantity, .dimension = u::time, .need = N::optional,
      .range = above(0), .doc = "largest_remnant_steady: the simulated time over which it must hold "
      "(then required)"},
+    {.name = "escape_radius", .need = N::optional, .range = above(1),
+     .doc = "retire escapers: a particle beyond this many initial system radii from the centre of mass "
+            "(the farthest sphere surface at step 0), moving outward, unbound and touching nothing, leaves "
+            "the run for escapers.h5 at a diagnostics step; absent: none leave"},
 };
 
 // ---- [initial] ------------------------------------------------------------------------------------------

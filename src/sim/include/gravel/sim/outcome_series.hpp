@@ -29,14 +29,17 @@ class OutcomeSeries {
     contact::EventLog row;
     bool steady = false;
   };
-  /// Collective: analyses the particles.
+  /// Collective: analyses the particles; `retired_mass` (escapers no longer in the run) counts in the
+  /// whole mass and in the escaping share.
   Sample sample(const particles::ParticleSet& p, const parallel::Communicator& comm, std::int64_t step,
-                double time);
+                double time, double retired_mass = 0.0);
 
   /// After a restart at `step`: the samples the stopping rule needs, from analysis.csv's rows up to it
   /// (rank 0 reads, every rank gets them).
   void resume(const parallel::Communicator& comm, std::int64_t step);
 
+  /// The largest remnant's share of the mass at the last sample (0 before any).
+  [[nodiscard]] double last_fraction() const { return fractions_.empty() ? 0.0 : fractions_.back(); }
   /// One line for the log: the last sample, and when the rule stopped the run, why.
   [[nodiscard]] const std::string& last_line() const { return last_line_; }
 

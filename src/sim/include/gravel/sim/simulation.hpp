@@ -1,6 +1,7 @@
 // sim: the Simulation — owns the particles, the modules the config asks for and the clock; runs the steps.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "gravel/parallel/communicator.hpp"
 #include "gravel/particles/particle_set.hpp"
 #include "gravel/sim/clock.hpp"
+#include "gravel/sim/escapers.hpp"
 #include "gravel/sim/forces.hpp"
 #include "gravel/sim/outcome_series.hpp"
 #include "gravel/sim/output.hpp"
@@ -59,6 +61,11 @@ class Simulation {
   [[nodiscard]] Conservation conservation() const;
   /// Gravity's force evaluations in this process's steps (one a step single-rate, one a k-step multi-rate).
   [[nodiscard]] std::int64_t gravity_evaluations() const { return gravity_evaluations_; }
+  /// Wall seconds per phase of the step (integrate, domain, forces or contacts and gravity, output ...).
+  [[nodiscard]] const std::map<std::string, double>& phase_seconds() const { return timers_.totals(); }
+  /// The largest remnant's share of the whole mass at the last [analysis] sample (0 before any).
+  [[nodiscard]] double largest_fraction() const { return outcomes_.last_fraction(); }
+  [[nodiscard]] const Escapers& escapers() const { return escapers_; }
   /// The collision model's counters now (contacts, merges ...).
   [[nodiscard]] std::vector<contact::Counter> counters() const { return forces_.collisions().counters(); }
 
@@ -70,8 +77,11 @@ class Simulation {
   [[nodiscard]] bool report_due(const Clock& c) const;
   void report(const analysis::EnergyBudget& budget);
   [[nodiscard]] Conservation errors_of(const analysis::EnergyBudget& budget) const;
-  /// Collective: the energy budget with the uniform field's potential and the contact springs' energy.
+  /// Collective: the energy budget of the whole system (with the retired escapers), with the uniform field's
+  /// potential and the contact springs' energy.
   [[nodiscard]] analysis::EnergyBudget measure_budget() const;
+  /// Collective, at a step with fresh potentials: retires the escapers (run.escape_radius) and logs them.
+  void retire_escapers();
   /// Collective, after a step: the collision model's guards, the dissipated energy, and the NaN check (which
   /// stops the run naming the step, the time and the particle).
   void diagnose();
@@ -120,6 +130,7 @@ class Simulation {
   Forces forces_;
   Output output_;
   OutcomeSeries outcomes_;
+  Escapers escapers_;
   bool steady_ = false;  // the stopping rule of run.stop_when found the largest remnant steady
   Clock clock_;
   std::int64_t last_substeps_ = 1;  // contact steps of the last gravity step (multi-rate)
