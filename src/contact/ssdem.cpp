@@ -15,7 +15,7 @@ namespace gravel::contact {
 namespace {
 
 // How far ahead a body's margin looks: a fast body keeps its list for about this many steps.
-constexpr double kLookaheadSteps = 4.0;
+constexpr double kLookaheadSteps = 16.0;
 // Leaves of the trees the pair search walks: small enough that a leaf's box stays near its spheres.
 constexpr int kTreeLeafSize = 16;
 
