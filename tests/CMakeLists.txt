@@ -153,7 +153,8 @@ set_tests_properties(layering_undeclared_include PROPERTIES
                      PASS_REGULAR_EXPRESSION "gravel/handoff/pipeline\\.hpp: No such file")
 
 # The command line end to end: bad input, restarts, output files (bash scripts driving the gravel binary).
-foreach(script errors restart output contacts_guard contact_levels contacts_ranks bench_contacts handoff accuracy_handoff handoff_plot
+foreach(script errors restart output contacts_guard contact_levels contacts_ranks bench_contacts bench_reaccumulation handoff
+               accuracy_handoff handoff_plot
                config_reference hard_sphere hard_sphere_pile hard_sphere_cloud analyse impact suite suite_errors
                suite_resume suite_rubble_piles)
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh)
@@ -187,7 +188,7 @@ foreach(test_cost handoff_unit:100 cli_hard_sphere_cloud:93 cli_hard_sphere:70 c
   endif()
 endforeach()
 # The scripts that run gravel under mpirun on several ranks fill the machine (see gravel_test).
-foreach(script restart output contacts_ranks handoff handoff_plot suite suite_resume)
+foreach(script restart output contacts_ranks bench_reaccumulation handoff handoff_plot suite suite_resume)
   if(TEST cli_${script})
     set_tests_properties(cli_${script} PROPERTIES PROCESSORS 4)
   endif()

@@ -108,16 +108,18 @@ int bench_command(Arguments& args, const parallel::Communicator& comm) {
   if (what == "kernels") return bench_kernels(args, comm);
   if (what == "contacts") return bench_contacts(args, comm);
   if (what == "collisions") return bench_collisions(args, comm);
+  if (what == "reaccumulation") return bench_reaccumulation(args, comm);
   if (args.wants_help() || what.empty()) {
     if (comm.is_root())
       std::puts(
-          "usage: gravel bench gravity|kernels|contacts|collisions [options] [--json]   (gravel bench "
+          "usage: gravel bench gravity|kernels|contacts|collisions|reaccumulation [options] [--json]   "
+          "(gravel bench "
           "gravity --help "
           "for the options)");
     return what.empty() && !args.wants_help() ? 2 : 0;
   }
   throw UsageError("gravel bench: unknown benchmark \"" + what +
-                   "\" (available: gravity, kernels, contacts, collisions).");
+                   "\" (available: gravity, kernels, contacts, collisions, reaccumulation).");
 }
 
 int bench_kernels(Arguments& args, const parallel::Communicator& comm) {

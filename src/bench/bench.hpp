@@ -101,6 +101,7 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm);
 int bench_kernels(Arguments& args, const parallel::Communicator& comm);
 int bench_contacts(Arguments& args, const parallel::Communicator& comm);
 int bench_collisions(Arguments& args, const parallel::Communicator& comm);
+int bench_reaccumulation(Arguments& args, const parallel::Communicator& comm);
 int accuracy_gravity(Arguments& args, const parallel::Communicator& comm);
 int accuracy_contacts(Arguments& args, const parallel::Communicator& comm);
 int accuracy_handoff(Arguments& args, const parallel::Communicator& comm);

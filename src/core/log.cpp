@@ -5,7 +5,7 @@
 namespace gravel {
 
 void Log::info(std::string_view line) {
-  if (level_ >= LogLevel::info) write(line, false);
+  if (level_ >= LogLevel::info) write(line, info_to_stderr_);
 }
 
 void Log::debug(std::string_view line) {

@@ -25,11 +25,14 @@ class Log {
   [[nodiscard]] bool is_root() const { return root_; }
   [[nodiscard]] LogLevel level() const { return level_; }
   void set_level(LogLevel level) { level_ = level; }
+  /// Info lines on stderr instead of stdout (a command whose stdout is JSON still shows its progress).
+  void info_to_stderr(bool on) { info_to_stderr_ = on; }
 
  private:
   void write(std::string_view line, bool to_stderr);
   bool root_;
   LogLevel level_;
+  bool info_to_stderr_ = false;
   std::ofstream file_;
 };
 

@@ -66,6 +66,8 @@ class Simulation {
   /// The largest remnant's share of the whole mass at the last [analysis] sample (0 before any).
   [[nodiscard]] double largest_fraction() const { return outcomes_.last_fraction(); }
   [[nodiscard]] const Escapers& escapers() const { return escapers_; }
+  /// Whether run() stopped because the largest remnant was steady (run.stop_when).
+  [[nodiscard]] bool stopped_steady() const { return steady_; }
   /// The collision model's counters now (contacts, merges ...).
   [[nodiscard]] std::vector<contact::Counter> counters() const { return forces_.collisions().counters(); }
 
