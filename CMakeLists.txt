@@ -83,7 +83,7 @@ endfunction()
 
 gravel_module(core      DEPENDS Eigen3::Eigen)
 gravel_module(parallel  DEPENDS gravel_core MPI::MPI_CXX)
-gravel_module(particles DEPENDS gravel_core)
+gravel_module(particles DEPENDS gravel_core OpenMP::OpenMP_CXX)
 gravel_module(config    DEPENDS gravel_core toml11::toml11)
 gravel_module(ic        DEPENDS gravel_particles gravel_parallel gravel_config gravel_core DIR ic)
 gravel_module(io        DEPENDS gravel_particles gravel_parallel gravel_core EXTRA gravel_hdf5 ZLIB::ZLIB)

@@ -6,6 +6,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "gravel/core/huge_pages.hpp"
+
 namespace gravel::particles {
 
 void ParticleSet::require(Field field) {
@@ -76,16 +78,29 @@ void permute_columns(ParticleSet& p, std::span<const Index> order) {
   // column per tree build would fragment the heap and let the resident size creep up run after run.
   std::size_t widest = 0;
   p.for_each_column([&](const ColumnInfo&, auto& column) { widest = std::max(widest, sizeof(column[0])); });
-  std::vector<std::byte> scratch(order.size() * widest);
+  // On huge pages: on 4 KiB ones a fresh buffer costs a page fault per 4 KiB, each longer than copying them.
+  HugeVector<std::byte> scratch(order.size() * widest);
+  // On all threads for a large set (a tree build reorders every column of 10^6 particles); each row is a
+  // copy of its own, so the result is the same on any number of threads.
+  const auto n = static_cast<std::ptrdiff_t>(order.size());
+  const bool many = n > 20000;
   p.for_each_column([&](const ColumnInfo&, auto& column) {
     using T = typename std::decay_t<decltype(column)>::value_type;
     // Every column type is plain data (integers, doubles, Vec3 = three doubles), so bytes may be copied.
     static_assert(std::is_trivially_destructible_v<T>);
     std::byte* out = scratch.data();
-    for (std::size_t i = 0; i < order.size(); ++i)
-      std::memcpy(out + i * sizeof(T), &column[order[i]], sizeof(T));
+#pragma omp parallel for schedule(static) if (many)
+    for (std::ptrdiff_t i = 0; i < n; ++i) std::memcpy(out + i * sizeof(T), &column[order[i]], sizeof(T));
     column.resize(order.size());
-    std::memcpy(static_cast<void*>(column.data()), out, order.size() * sizeof(T));
+    // Back in blocks of memcpy (as fast as it gets: the streaming stores skip reading the column first).
+    const std::size_t bytes = order.size() * sizeof(T), block = std::size_t{1} << 20;
+    const auto blocks = static_cast<std::ptrdiff_t>((bytes + block - 1) / block);
+    auto* to = reinterpret_cast<std::byte*>(column.data());
+#pragma omp parallel for schedule(static) if (many)
+    for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+      const std::size_t at = static_cast<std::size_t>(b) * block;
+      std::memcpy(to + at, out + at, std::min(block, bytes - at));
+    }
   });
 }
 

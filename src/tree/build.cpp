@@ -5,29 +5,26 @@
 #include <cmath>
 #include <numeric>
 
+#include "gravel/core/huge_pages.hpp"
 #include "gravel/core/timer.hpp"
 #include "gravel/tree/tree.hpp"
+#include "partition.hpp"
 
 namespace gravel::tree {
 namespace {
-
-/// What the partition moves around: a float copy of the position (only used to choose splits), relative to
-/// a reference point, and the particle's index. 16 bytes, so a partition pass streams through memory.
-struct Entry {
-  float x[3];
-  std::uint32_t index;
-};
 
 // Beyond this depth, cells are split by count (median) instead of space: bounded depth whatever the
 // coordinates (a particle 10^6 times further out than the rest costs ~20 extra levels, not thousands).
 constexpr int kMaxSpatialDepth = 96;
 
 struct Partitioner {
-  std::vector<Entry>& entries;
+  Entry* entries;
+  Entry* scratch;  // as many as entries, for the parallel partition
   const std::vector<Vec3>& positions;
   int bucket_size;
 
   void bounds(std::uint32_t first, std::uint32_t count, float lo[3], float hi[3]) const {
+    if (count >= kParallelSplit) return parallel_bounds(entries + first, count, lo, hi);
     for (int d = 0; d < 3; ++d) lo[d] = hi[d] = entries[first].x[d];
     for (std::uint32_t i = first + 1; i < first + count; ++i)
       for (int d = 0; d < 3; ++d) {
@@ -50,6 +47,7 @@ struct Partitioner {
     }
     if (span < 1e-4f * reach) {
       const Vec3 reference = positions[entries[first].index];
+#pragma omp parallel for schedule(static) if (count >= kParallelSplit)
       for (std::uint32_t i = first; i < first + count; ++i) {
         const Vec3 d = positions[entries[i].index] - reference;
         for (int a = 0; a < 3; ++a) entries[i].x[a] = static_cast<float>(d[a]);
@@ -59,11 +57,15 @@ struct Partitioner {
     int axis = 0;
     for (int d = 1; d < 3; ++d)
       if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
-    const auto begin = entries.begin() + first, end = begin + count;
+    Entry* const begin = entries + first;
+    Entry* const end = begin + count;
     if (hi[axis] > lo[axis] && depth < kMaxSpatialDepth) {
       const float mid = lo[axis] + 0.5f * (hi[axis] - lo[axis]);
-      const auto cut = std::partition(begin, end, [&](const Entry& e) { return e.x[axis] < mid; });
-      const auto k = static_cast<std::uint32_t>(cut - begin);
+      const auto k =
+          count >= kParallelSplit
+              ? parallel_partition(begin, scratch + first, count, axis, mid)
+              : static_cast<std::uint32_t>(
+                    std::partition(begin, end, [&](const Entry& e) { return e.x[axis] < mid; }) - begin);
       if (k > 0 && k < count) return k;
     }
     // Coincident (or float-indistinguishable) positions, or too deep: halve by count along the axis.
@@ -91,18 +93,6 @@ struct Partitioner {
   }
 };
 
-/// Appends `sub` (a subtree in depth-first order, root at 0) to `out`, shifting its child indices.
-void append_subtree(std::vector<Cell>& out, const std::vector<Cell>& sub) {
-  const auto offset = static_cast<std::int32_t>(out.size());
-  for (Cell c : sub) {
-    if (!c.is_leaf()) {
-      c.left += offset;
-      c.right += offset;
-    }
-    out.push_back(c);
-  }
-}
-
 }  // namespace
 
 void Tree::build(particles::ParticleSet& p, int bucket_size) {
@@ -118,17 +108,21 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
     build_seconds_ = 0.0;
     return;
   }
-  std::vector<Entry> entries(n);
+  // On huge pages: a fresh array of 4 KiB pages costs a page fault per 256 entries, which took as long as
+  // the partition itself (10 us a fault on the benchmark machine, docs/performance.md).
+  HugeVector<Entry> entries(n);
+  HugeVector<Entry> scratch(n >= kParallelSplit ? n : 0);
 #pragma omp parallel for schedule(static)
   for (std::uint32_t i = 0; i < n; ++i) {
     entries[i] = {{static_cast<float>(p.position[i].x()), static_cast<float>(p.position[i].y()),
                    static_cast<float>(p.position[i].z())},
                   i};
   }
-  const Partitioner partitioner{entries, p.position, bucket_size_};
+  const Partitioner partitioner{entries.data(), scratch.data(), p.position, bucket_size_};
 
-  // The top of the tree serially, until there are enough independent subtrees for every thread; then the
-  // subtrees in parallel, each into its own array; then everything stitched together in depth-first order.
+  // The top of the tree one split at a time (those of large ranges on all threads), until there are
+  // enough independent subtrees for every thread; then the subtrees in parallel, each into its own array;
+  // then everything stitched together in depth-first order.
   struct Pending {
     std::uint32_t first, count;
     int depth;
@@ -136,8 +130,7 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
   const std::uint32_t grain =
       std::max<std::uint32_t>(4096, n / (8 * static_cast<std::uint32_t>(omp_get_max_threads())));
   std::vector<Cell> top;
-  std::vector<Pending> pending;           // subtrees still to build
-  std::vector<std::int32_t> placeholder;  // their cell in `top`
+  std::vector<Pending> pending;  // subtrees still to build
   const auto build_top = [&](auto&& self, std::uint32_t first, std::uint32_t count,
                              int depth) -> std::int32_t {
     const auto index = static_cast<std::int32_t>(top.size());
@@ -145,9 +138,9 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
     top[index].first = first;
     top[index].count = count;
     if (count <= grain || count <= static_cast<std::uint32_t>(partitioner.bucket_size)) {
-      top[index].left = -2;  // marks a placeholder
+      top[index].left = -2;  // marks a placeholder, for subtree `right`
+      top[index].right = static_cast<std::int32_t>(pending.size());
       pending.push_back({first, count, depth});
-      placeholder.push_back(index);
       return index;
     }
     const std::uint32_t k = partitioner.split(first, count, depth);
@@ -163,40 +156,60 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
   std::vector<std::vector<Cell>> subtrees(pending.size());
   std::vector<int> subtree_depth(pending.size(), 0);
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t s = 0; s < pending.size(); ++s)
+  for (std::size_t s = 0; s < pending.size(); ++s) {
+    // About 2 cells per 11 particles at bucket 16 (uniform sphere): with room for 4, the array does not
+    // grow (each growth a fresh allocation, whose pages fault in one by one).
+    subtrees[s].reserve(
+        4 * std::size_t{pending[s].count} / static_cast<std::size_t>(partitioner.bucket_size) + 1);
     partitioner.build(pending[s].first, pending[s].count, pending[s].depth, subtrees[s], subtree_depth[s]);
-  for (int d : subtree_depth) depth_ = std::max(depth_, d);
+  }
+  depth_ = std::max(depth_, *std::max_element(subtree_depth.begin(), subtree_depth.end()));
   // The partition is done: keep only the permutation (freeing the entries before the cells are stitched
   // together lowers the peak memory of a build).
+#pragma omp parallel for schedule(static)
   for (std::uint32_t i = 0; i < n; ++i) original_index_[i] = entries[i].index;
   entries = {};
+  scratch = {};
 
-  // Depth-first emission: a top cell, then its left subtree, then its right subtree.
+  // Depth-first order: a top cell, then its left part, then its right part. Only the few top cells are
+  // walked here, to place them and the subtrees; the subtrees are then copied into place in parallel.
   subtree_roots_.resize(pending.size());  // where each subtree lands in cells_
-  const auto emit = [&](auto&& self, std::int32_t t) -> std::int32_t {
+  std::vector<std::int32_t> top_at(top.size());
+  std::uint32_t placed = 0;
+  const auto place = [&](auto&& self, std::int32_t t) -> void {
+    top_at[t] = static_cast<std::int32_t>(placed);
     if (top[t].left == -2) {
-      const auto s = static_cast<std::size_t>(std::find(placeholder.begin(), placeholder.end(), t) -
-                                              placeholder.begin());
-      const auto at = static_cast<std::int32_t>(cells_.size());
-      append_subtree(cells_, subtrees[s]);
-      subtree_roots_[s] = static_cast<std::uint32_t>(at);
-      subtrees[s] = {};  // freed as soon as copied: the peak holds the cells about once
-      return at;
+      subtree_roots_[top[t].right] = placed;
+      placed += static_cast<std::uint32_t>(subtrees[top[t].right].size());
+      return;
     }
-    const auto at = static_cast<std::int32_t>(cells_.size());
-    cells_.push_back(top[t]);
-    const std::int32_t left = self(self, top[t].left);
-    const std::int32_t right = self(self, top[t].right);
-    cells_[at].left = left;
-    cells_[at].right = right;
-    return at;
+    ++placed;
+    self(self, top[t].left);
+    self(self, top[t].right);
   };
-  cells_.reserve(top.size() + [&] {
-    std::size_t total = 0;
-    for (const auto& s : subtrees) total += s.size();
-    return total;
-  }());
-  emit(emit, 0);
+  place(place, 0);
+  cells_.resize(placed);
+  for (std::size_t t = 0; t < top.size(); ++t) {
+    if (top[t].left == -2) continue;
+    Cell c = top[t];
+    c.left = top_at[c.left];
+    c.right = top_at[c.right];
+    cells_[top_at[t]] = c;
+  }
+  const auto n_subtrees = static_cast<std::ptrdiff_t>(subtrees.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::ptrdiff_t s = 0; s < n_subtrees; ++s) {
+    const auto offset = static_cast<std::int32_t>(subtree_roots_[s]);
+    Cell* out = cells_.data() + offset;
+    for (Cell c : subtrees[s]) {  // shifting the child indices
+      if (!c.is_leaf()) {
+        c.left += offset;
+        c.right += offset;
+      }
+      *out++ = c;
+    }
+    subtrees[s] = {};  // freed as soon as copied: the peak holds the cells about once
+  }
   for (std::uint32_t c = 0; c < cells_.size(); ++c)
     if (cells_[c].is_leaf()) leaves_.push_back(c);
 
@@ -204,7 +217,6 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
   p.permute(std::span<const std::uint32_t>(original_index_));
 
   // Geometry bottom-up: the subtrees in parallel, then the top cells.
-  const auto n_subtrees = static_cast<std::ptrdiff_t>(subtree_roots_.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::ptrdiff_t s = 0; s < n_subtrees; ++s) summarise(p, subtree_roots_[s], {});
   summarise(p, 0, subtree_roots_);

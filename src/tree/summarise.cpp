@@ -7,10 +7,23 @@ namespace gravel::tree {
 
 namespace {
 
+/// Cells of at least this many particles (the top cells, summarised after the subtrees on one thread) are
+/// scanned on all threads.
+constexpr std::uint32_t kParallelScan = std::uint32_t{1} << 16;
+
 /// max |x - com| over the cell's particles; stops early once `bound` (an upper bound) is reached.
 double exact_b_max(const particles::ParticleSet& p, const Cell& cell, double bound) {
   const double bound2 = bound * bound;
   double b2 = 0.0;
+  if (cell.count >= kParallelScan) {
+    // Without the early stop, but the same result: the largest distance (max is exact in any order),
+    // or the bound if that reaches it.
+    const auto end = static_cast<std::ptrdiff_t>(cell.first + cell.count);
+#pragma omp parallel for schedule(static) reduction(max : b2)
+    for (auto i = static_cast<std::ptrdiff_t>(cell.first); i < end; ++i)
+      b2 = std::max(b2, (p.position[i] - cell.com).squaredNorm());
+    return b2 >= bound2 ? bound : std::sqrt(b2);
+  }
   for (std::uint32_t i = cell.first; i < cell.first + cell.count; ++i) {
     b2 = std::max(b2, (p.position[i] - cell.com).squaredNorm());
     if (b2 >= bound2) return bound;

@@ -1,0 +1,77 @@
+// The parallel passes of the tree build over a large range of entries: bounds and a stable partition.
+#include "partition.hpp"
+
+#include <algorithm>
+#include <vector>
+
+namespace gravel::tree {
+namespace {
+
+std::uint32_t block_count(std::uint32_t count) {
+  return (count + kBlock - 1) / kBlock;
+}
+
+}  // namespace
+
+void parallel_bounds(const Entry* entries, std::uint32_t count, float lo[3], float hi[3]) {
+  // Per block, then the blocks in order: min and max are exact, so this is the serial scan's box.
+  const std::uint32_t blocks = block_count(count);
+  std::vector<float> box(6 * std::size_t{blocks});
+#pragma omp parallel for schedule(static)
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
+    float l[3], h[3];
+    for (int d = 0; d < 3; ++d) l[d] = h[d] = entries[begin].x[d];
+    for (std::uint32_t i = begin + 1; i < end; ++i)
+      for (int d = 0; d < 3; ++d) {
+        l[d] = std::min(l[d], entries[i].x[d]);
+        h[d] = std::max(h[d], entries[i].x[d]);
+      }
+    std::copy_n(l, 3, &box[6 * std::size_t{b}]);
+    std::copy_n(h, 3, &box[6 * std::size_t{b} + 3]);
+  }
+  for (int d = 0; d < 3; ++d) lo[d] = box[d], hi[d] = box[3 + d];
+  for (std::uint32_t b = 1; b < blocks; ++b)
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], box[6 * std::size_t{b} + d]);
+      hi[d] = std::max(hi[d], box[6 * std::size_t{b} + 3 + d]);
+    }
+}
+
+std::uint32_t parallel_partition(Entry* entries, Entry* scratch, std::uint32_t count, int axis, float mid) {
+  // Each block counts its first side; the prefix sums give every block where its two sides go; each block
+  // then copies its entries there (into scratch, and back), in order.
+  const std::uint32_t blocks = block_count(count);
+  std::vector<std::uint32_t> before(std::size_t{blocks} + 1, 0);  // first-side entries in earlier blocks
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::uint32_t b = 0; b < blocks; ++b) {
+      const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
+      std::uint32_t k = 0;
+      for (std::uint32_t i = begin; i < end; ++i) k += entries[i].x[axis] < mid ? 1u : 0u;
+      before[b + 1] = k;
+    }
+#pragma omp single
+    for (std::uint32_t b = 0; b < blocks; ++b) before[b + 1] += before[b];
+#pragma omp for schedule(static)
+    for (std::uint32_t b = 0; b < blocks; ++b) {
+      const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
+      std::uint32_t first = before[b], second = before[blocks] + (begin - before[b]);
+      for (std::uint32_t i = begin; i < end; ++i) {  // without a branch: the sides come at random
+        const std::uint32_t side = entries[i].x[axis] < mid ? 1u : 0u;
+        scratch[side ? first : second] = entries[i];
+        first += side;
+        second += 1u - side;
+      }
+    }
+#pragma omp for schedule(static)
+    for (std::uint32_t b = 0; b < blocks; ++b) {
+      const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
+      std::copy(scratch + begin, scratch + end, entries + begin);
+    }
+  }
+  return before[blocks];
+}
+
+}  // namespace gravel::tree
