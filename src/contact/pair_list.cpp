@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "gravel/core/huge_pages.hpp"
 #include "pair_kernel.hpp"
 
 namespace gravel::contact {
@@ -88,16 +89,24 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
     std::uint32_t a, b;
     const dem::History* history;
   };
-  std::vector<std::uint32_t> leaves;
-  for (std::uint32_t c = 0; c < local_tree.cells().size(); ++c)
-    if (local_tree.cells()[c].is_leaf()) leaves.push_back(c);  // depth first: in body order
+  const std::vector<std::uint32_t>& leaves = local_tree.leaves();  // in body order
   const int threads = omp_get_max_threads();
-  std::vector<std::vector<Found>> found(threads), mirrored(threads);
+  // found[t]: thread t's owned pairs; found[threads + t] its mirrors, which follow every owned pair. On huge
+  // pages: megabytes of fresh 4 KiB pages would fault in one at a time (docs/performance.md).
+  std::vector<HugeVector<Found>> found(2 * std::size_t(threads));
+  std::vector<std::size_t> touching(found.size(), 0);  // of each list's pairs, those in contact (age > 0)
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();
     const std::size_t leaf_begin = leaves.size() * t / threads, leaf_end = leaves.size() * (t + 1) / threads;
-    std::vector<Found>& out = found[t];
+    HugeVector<Found>& out = found[t];
+    HugeVector<Found>& mirrored = found[threads + t];
+    std::size_t touching_out = 0, touching_mirrored = 0;
+    const auto add = [&](HugeVector<Found>& list, std::size_t& in_contact, std::uint32_t a, std::uint32_t b) {
+      const dem::History* history = table.find(id[a], id[b]);
+      list.push_back({a, b, history});
+      in_contact += history && history->age > 0 ? 1 : 0;
+    };
     std::vector<std::uint32_t> near, partners, lower_ghosts;
     std::vector<double> near_x, near_y, near_z, near_reach;
     std::vector<double> close;  // 1: may touch (doubles: so that the test vectorises)
@@ -155,40 +164,76 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
         for (std::size_t j = 0; j < n_near; ++j)
           if (close[j] != 0.0) consider(near[j]);
         std::sort(partners.begin(), partners.end());
-        for (std::uint32_t b : partners) out.push_back({a, b, table.find(id[a], id[b])});
+        for (std::uint32_t b : partners) add(out, touching_out, a, b);
         std::sort(lower_ghosts.begin(), lower_ghosts.end());
-        for (std::uint32_t g : lower_ghosts) mirrored[t].push_back({g, a, table.find(id[g], id[a])});
+        for (std::uint32_t g : lower_ghosts) add(mirrored, touching_mirrored, g, a);
       }
     }
+    touching[t] = touching_out;
+    touching[threads + t] = touching_mirrored;
   }
-  owned_ = 0;
-  for (const auto& f : found) owned_ += f.size();
-  for (auto& f : mirrored) found.push_back(std::move(f));  // after every owned pair
-  std::size_t total = 0;
-  for (const auto& f : found) total += f.size();
+  // Each list's first pair, and the first record of its pairs in contact and of its others: the records
+  // go straight to where ContactArrays::arrange() would move them (the contacts' first, both in pair
+  // order), and the lists are copied in on all threads.
+  std::vector<std::size_t> pair_at(found.size() + 1, 0), touching_at(found.size() + 1, 0);
+  for (std::size_t l = 0; l < found.size(); ++l) {
+    pair_at[l + 1] = pair_at[l] + found[l].size();
+    touching_at[l + 1] = touching_at[l] + touching[l];
+  }
+  owned_ = pair_at[threads];
   contacts_.clear();  // every pair's history is set below: none of the old list's need keeping
-  contacts_.resize(total);
-  std::size_t k = 0;
+  contacts_.resize(pair_at.back());
+  const std::size_t n_touching = touching_at.back();
   const dem::History fresh;
-  for (const auto& f : found) {
-    for (const Found& c : f) {
+#pragma omp parallel num_threads(threads)
+  for (std::size_t l = omp_get_thread_num(); l < found.size(); l += threads) {
+    std::size_t k = pair_at[l];
+    auto in_contact = static_cast<std::uint32_t>(touching_at[l]);
+    auto apart = static_cast<std::uint32_t>(n_touching + pair_at[l] - touching_at[l]);
+    for (const Found& c : found[l]) {
       contacts_.a[k] = c.a;
       contacts_.b[k] = c.b;
+      contacts_.slot[k] = c.history && c.history->age > 0 ? in_contact++ : apart++;
       contacts_.set_history(k, c.history ? *c.history : fresh);
       ++k;
     }
   }
-  contacts_.arrange();
 }
 
 std::vector<Entry> PairList::touching(const Bodies& bodies, const dem::Law& law) const {
+  // In pair order, on all threads (every rebuild starts with it): each block of pairs counts its contacts,
+  // then writes them after those of the blocks before it. Blocks by index: the same on any thread count.
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t blocks = (owned_ + kBlock - 1) / kBlock;
+  std::vector<std::size_t> before(blocks + 1, 0);  // contacts in the blocks before each
   std::vector<Entry> out;
-  for (std::size_t k = 0; k < owned_; ++k) {
-    if (contacts_.age[k] == 0) continue;
-    const std::uint32_t a = contacts_.a[k], b = contacts_.b[k];
-    dem::History h = contacts_.history(k);
-    h.energy = detail::held_energy(law, h, bodies.state[a].radius, bodies.state[b].radius);
-    out.push_back(Entry{bodies.id[a], bodies.id[b], h});
+  const bool many = owned_ > 20000;  // else not worth a team
+#pragma omp parallel if (many)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t block = 0; block < blocks; ++block) {
+      const std::size_t end = std::min(owned_, (block + 1) * kBlock);
+      std::size_t count = 0;
+      for (std::size_t k = block * kBlock; k < end; ++k) count += contacts_.age[k] > 0 ? 1 : 0;
+      before[block + 1] = count;
+    }
+#pragma omp single
+    {
+      for (std::size_t block = 0; block < blocks; ++block) before[block + 1] += before[block];
+      out.resize(before[blocks]);
+    }
+#pragma omp for schedule(static)
+    for (std::size_t block = 0; block < blocks; ++block) {
+      const std::size_t end = std::min(owned_, (block + 1) * kBlock);
+      std::size_t at = before[block];
+      for (std::size_t k = block * kBlock; k < end; ++k) {
+        if (contacts_.age[k] == 0) continue;
+        const std::uint32_t a = contacts_.a[k], b = contacts_.b[k];
+        dem::History h = contacts_.history(k);
+        h.energy = detail::held_energy(law, h, bodies.state[a].radius, bodies.state[b].radius);
+        out[at++] = Entry{bodies.id[a], bodies.id[b], h};
+      }
+    }
   }
   return out;
 }

@@ -178,8 +178,10 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   margin_.resize(n);
   reference_.resize(n);
   inverse_.resize(n);
-  double margin_max = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
+  double margin_max = 0.0;  // a max: the same on any number of threads
+  const auto n_rows = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(max : margin_max) if (n > 20000)
+  for (std::ptrdiff_t k = 0; k < n_rows; ++k) {
     bodies_.state[k] = state_of(p, k, dt);
     inverse_[k] = {1.0 / p.mass[k], 1.0 / (0.4 * p.mass[k] * p.radius[k] * p.radius[k])};
     margin_[k] = margin_of(bodies_.state[k], p.velocity[k], config_.skin, dt);

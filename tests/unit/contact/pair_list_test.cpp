@@ -3,8 +3,11 @@
 // ghosts, with and without the mirrors of domain.reproducible. The tree walk it checks is once per leaf,
 // for all the leaf's bodies at once (pair_list.cpp).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
+#include <cstring>
+#include <map>
 #include <random>
 #include <tuple>
 #include <vector>
@@ -117,6 +120,60 @@ TEST(PairList, WithoutGhostsHoldsTheLocalPairs) {
   PairList list;
   list.rebuild(s.bodies, s.margin, s.local_tree, nullptr, {});
   EXPECT_EQ(listed(list), all_pairs(s, false));
+}
+
+// The same list, to the bits, on any number of threads (runs restart bit-identically whatever
+// OMP_NUM_THREADS): pairs, owned count, and every history carried over, in the records where arrange()
+// puts them (the contacts' first, each group in pair order).
+TEST(PairList, SameListOnOneTwoAndThreeThreads) {
+  const Scene s = make_scene(3000, 1500, 4);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  PairList first;
+  first.rebuild(s.bodies, s.margin, s.local_tree, &s.ghost_tree, {}, true);
+  // Histories for two pairs in three, a third of them not in contact (age 0), the mirrors' too.
+  std::vector<Entry> carried;
+  const ContactArrays& c0 = first.contacts();
+  for (std::size_t k = 0; k < c0.size(); k += 3) {
+    for (std::size_t j = k; j < std::min(k + 2, c0.size()); ++j) {
+      dem::History h;
+      h.shear = Vec3(1.0 + double(j), 2.0, 3.0);
+      h.twist = 0.5 * double(j);
+      h.age = static_cast<std::uint32_t>(j % 3);
+      carried.push_back({s.bodies.id[c0.a[j]], s.bodies.id[c0.b[j]], h});
+    }
+  }
+  std::vector<PairList> lists(3);
+  for (int threads = 1; threads <= 3; ++threads) {
+    omp_set_num_threads(threads);
+    lists[threads - 1].rebuild(s.bodies, s.margin, s.local_tree, &s.ghost_tree, carried, true);
+  }
+  omp_set_num_threads(saved);
+  const ContactArrays& one = lists[0].contacts();
+  ASSERT_GT(one.size(), 5000u);
+  std::size_t n_touching = 0;
+  for (std::size_t k = 0; k < one.size(); ++k) n_touching += one.age[k] > 0;
+  ASSERT_GT(n_touching, 1000u);
+  for (std::size_t k = 0, touching = 0, apart = n_touching; k < one.size(); ++k)
+    ASSERT_EQ(one.slot[k], one.age[k] > 0 ? touching++ : apart++) << "pair " << k;
+  std::map<std::pair<std::uint64_t, std::uint64_t>, dem::History> by_ids;
+  for (const Entry& e : carried) by_ids[{e.id_a, e.id_b}] = e.history;
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    const auto it = by_ids.find({s.bodies.id[one.a[k]], s.bodies.id[one.b[k]]});
+    const dem::History expected = it == by_ids.end() ? dem::History{} : it->second;
+    const dem::History h = one.history(k);
+    ASSERT_TRUE(h.shear == expected.shear && h.twist == expected.twist && h.age == expected.age) << k;
+  }
+  const auto same = [](const auto& x, const auto& y) {
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+  };
+  for (int threads = 2; threads <= 3; ++threads) {
+    const ContactArrays& other = lists[threads - 1].contacts();
+    EXPECT_EQ(lists[threads - 1].owned(), lists[0].owned()) << threads << " threads";
+    EXPECT_TRUE(same(one.a, other.a) && same(one.b, other.b)) << threads << " threads";
+    EXPECT_TRUE(same(one.slot, other.slot) && same(one.age, other.age)) << threads << " threads";
+    EXPECT_TRUE(same(one.records, other.records) && same(one.wake, other.wake)) << threads << " threads";
+  }
 }
 
 }  // namespace
