@@ -36,7 +36,9 @@ aggregates), then runs with SSDEM contacts (the demo's: max_speed 5 m/s, max_ove
 mu_s 0.5, mu_r = mu_t 0.1), tree gravity (theta 0.7) and escapers retired beyond 3 initial radii, until
 the largest remnant's share of the mass has changed by less than 0.1 % over the window (default 2 t_dyn,
 t_dyn = 1 / sqrt(G rho) = 39.3 min at the basalt's 2700 kg/m^3) or the model time reaches the cap
-(default 12 h). Once single-rate (gravity every step) and once multi-rate (gravity.max_substeps = K,
+(default 12 h). The largest remnant here is the largest aggregate of touching spheres (analysis.join =
+"none"): the body formed so far. (With join = "bound", the default of the analysis, it counts the bound
+fragments that will land on it too, and is already at its final mass at step 0.) Once single-rate (gravity every step) and once multi-rate (gravity.max_substeps = K,
 default 20), the same scene and seed. The runs write to a scratch folder, removed at the end.
 
 Per run: wall_s (the run, after the handoff), handoff_s, model_s, steps (contact steps), substeps (contact
@@ -70,7 +72,7 @@ std::string scene_text(const Options& o, const std::string& sph, const std::stri
          substeps +
          "[contacts]\nmodel = \"ssdem\"\n[contacts.ssdem]\nmax_speed = \"5 m/s\"\nmax_overlap = 0.02\n"
          "eps_n = 0.5\neps_t = 0.5\nmu_s = 0.5\nmu_r = 0.1\nmu_t = 0.1\nbeta = 0.5\n"
-         "[analysis]\nevery = 5000\n[output]\ndir = \"" +
+         "[analysis]\nevery = 5000\njoin = \"none\"\n[output]\ndir = \"" +
          out +
          "\"\ninitial_snapshot = false\nfinal_snapshot = false\n[checkpoint]\nat_end = false\n"
          "wall_interval = 0\n[diagnostics]\nevery = 5000\nprogress = \"off\"\n";
