@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <variant>
 
 #include "bench.hpp"
 #include "gravel/analysis/decomposed_aggregates.hpp"
@@ -102,7 +103,7 @@ Row run_once(const Scene& scene, std::vector<std::string> overrides, const std::
   r.energy_error = e.energy_error, r.worst_energy_error = e.worst_energy_error,
   r.angular_error = e.angular_error;
   const analysis::DecomposedAggregates found = analysis::find_aggregates(s.particles(), 0.1, comm);
-  double total = 0.0;
+  double total = s.escapers().ledger().mass;  // a share of the whole mass, retired escapers too
   for (const auto& a : found.aggregates) total += a.mass;
   r.largest_fraction = found.aggregates.empty() ? 0.0 : found.aggregates.front().mass / total;
   for (const auto& counter : s.counters())
@@ -138,11 +139,23 @@ int accuracy_integrator(Arguments& args, const parallel::Communicator& comm) {
   int index = 0;
   for (const Scene& scene : scenes) {
     const auto dir = [&] { return scratch + "/" + std::to_string(index++); };
-    const Row base = run_once(scene, {}, dir(), comm);
-    const bool auto_dt = config::parse(scene.text, scene.file).run.dt_auto;
-    if (!auto_dt) rows.push_back(run_once(scene, {"run.dt=" + format_double(0.5 * base.dt)}, dir(), comm));
+    const config::Config parsed = config::parse(scene.text, scene.file);
+    // The single-rate rows are single-rate even when the scene's config asks for multi-rate stepping.
+    const std::vector<std::string> single = std::holds_alternative<config::GravityNone>(parsed.gravity)
+                                                ? std::vector<std::string>{}
+                                                : std::vector<std::string>{"gravity.max_substeps=1"};
+    const auto with = [&](std::string extra) {
+      std::vector<std::string> o = single;
+      o.push_back(std::move(extra));
+      return o;
+    };
+    const Row base = run_once(scene, single, dir(), comm);
+    const bool auto_dt = parsed.run.dt_auto;
+    if (!auto_dt)
+      rows.push_back(run_once(scene, with("run.dt=" + format_double(0.5 * base.dt)), dir(), comm));
     rows.push_back(base);
-    if (!auto_dt) rows.push_back(run_once(scene, {"run.dt=" + format_double(2.0 * base.dt)}, dir(), comm));
+    if (!auto_dt)
+      rows.push_back(run_once(scene, with("run.dt=" + format_double(2.0 * base.dt)), dir(), comm));
     for (const std::int64_t k : ks)
       rows.push_back(run_once(scene, {"gravity.max_substeps=" + std::to_string(k), "gravity.substep_eta=1"},
                               dir(), comm));
