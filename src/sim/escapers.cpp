@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <numeric>
 #include <unordered_set>
 
+#include "gravel/analysis/aggregates.hpp"
 #include "gravel/core/error.hpp"
 #include "gravel/gravity/leaving_sources.hpp"
 #include "gravel/parallel/agree.hpp"
@@ -53,24 +53,17 @@ FarSet gather_far(const particles::ParticleSet& p, const Vec3& centre, double in
   return far;
 }
 
-/// Which members of `far` overlap another member (sweep along x).
+/// Which members of `far` touch or overlap another member (the aggregates' linking at gap 0).
 std::vector<std::uint8_t> touching(const FarSet& far) {
-  const std::size_t n = far.size();
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return far.position[a].x() < far.position[b].x(); });
-  const double r_max = n ? *std::max_element(far.radius.begin(), far.radius.end()) : 0.0;
-  std::vector<std::uint8_t> touches(n, 0);
-  for (std::size_t s = 0; s < n; ++s) {
-    const std::size_t a = order[s];
-    for (std::size_t t = s + 1; t < n; ++t) {
-      const std::size_t b = order[t];
-      if (far.position[b].x() - far.position[a].x() > far.radius[a] + r_max) break;
-      if ((far.position[b] - far.position[a]).norm() < far.radius[a] + far.radius[b])
-        touches[a] = touches[b] = 1;
-    }
-  }
+  particles::ParticleSet spheres;
+  spheres.resize(far.size());
+  spheres.id = far.id, spheres.position = far.position, spheres.radius = far.radius;
+  analysis::RowGroups groups(far.size());
+  analysis::link_touching(spheres, 0.0, groups);
+  std::vector<std::size_t> members(far.size(), 0);
+  for (std::size_t k = 0; k < far.size(); ++k) ++members[groups.root(k)];
+  std::vector<std::uint8_t> touches(far.size(), 0);
+  for (std::size_t k = 0; k < far.size(); ++k) touches[k] = members[groups.root(k)] > 1;
   return touches;
 }
 

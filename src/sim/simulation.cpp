@@ -244,11 +244,12 @@ void Simulation::retire_escapers() {
   auto t = timers_.scope("escapers");
   std::vector<Vec3>& gravity_acceleration =
       config_.substeps.max > 1 ? particles_.slow_acceleration : particles_.acceleration;
-  const Escapers::Retired r = escapers_.retire(
-      particles_, gravity_acceleration, analysis::measure(particles_, comm_), config_.gravity, clock_, comm_);
+  const analysis::EnergyBudget now = analysis::measure(particles_, comm_);
+  const double total = now.mass + escapers_.ledger().mass;  // the whole mass, the same after as before
+  const Escapers::Retired r =
+      escapers_.retire(particles_, gravity_acceleration, now, config_.gravity, clock_, comm_);
   if (r.count == 0) return;
   const analysis::RetiredLedger& all = escapers_.ledger();
-  const double total = measure_budget().mass;
   progress_.clear();
   log_.info("retired " + std::to_string(r.count) + " escaper(s) beyond " + format_sig(escapers_.radius(), 4) +
             " m (" + format_sig(100.0 * r.mass / total, 3) + " % of the mass); " + std::to_string(all.count) +

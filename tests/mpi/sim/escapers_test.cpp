@@ -61,6 +61,14 @@ particles::ParticleSet cluster(const parallel::Communicator& comm) {
   return p;
 }
 
+/// The cluster at rest, and particle 500 leaving its edge at 5x the escape speed, as a snapshot.
+void write_fast_particle_scene(const std::string& path, const parallel::Communicator& comm) {
+  particles::ParticleSet p = cluster(comm);
+  for (auto& v : p.velocity) v = Vec3::Zero();
+  add(p, comm, 500, 4.2e13, 100.0, {1.05e4, 0, 0}, {50, 0, 0});
+  io::write_snapshot(path, p, {}, comm);
+}
+
 void direct_forces(particles::ParticleSet& p, const parallel::Communicator& comm) {
   std::fill(p.acceleration.begin(), p.acceleration.end(), Vec3::Zero());
   gravity::DirectSum({kG, {}}).add_accelerations(p, comm, true);
@@ -152,11 +160,7 @@ TEST(Escapers, OnlyTheUnboundOutgoingLoneOnesLeaveAndTheLedgerCloses) {
 TEST(Escapers, AFastParticleLeavesAtTheRadiusAndEveryParticleIsKeptOnce) {
   const parallel::Communicator comm;
   const std::string dir = scratch(comm, "run");
-  // The cluster at rest, and one particle leaving its edge at 5x the escape speed.
-  particles::ParticleSet p = cluster(comm);
-  for (auto& v : p.velocity) v = Vec3::Zero();
-  add(p, comm, 500, 4.2e13, 100.0, {1.05e4, 0, 0}, {50, 0, 0});
-  io::write_snapshot(dir + "/start.h5", p, {}, comm);
+  write_fast_particle_scene(dir + "/start.h5", comm);
   const auto config = [&](const std::string& escape, const std::string& out) {
     return "[run]\nt_end = \"300 s\"\ndt = \"2 s\"\n" + escape + "[initial]\nkind = \"snapshot\"\nfile = \"" +
            dir + "/start.h5\"\n[gravity]\nsolver = \"direct\"\n[output]\ndir = \"" + dir + "/" + out +
@@ -243,10 +247,7 @@ End run_scene(const std::string& dir, const std::string& out, const std::string&
 TEST(Escapers, ARestartContinuesTheLedgerAndTheFileWithTheSameBits) {
   const parallel::Communicator comm;
   const std::string dir = scratch(comm, "restart");
-  particles::ParticleSet p = cluster(comm);
-  for (auto& v : p.velocity) v = Vec3::Zero();
-  add(p, comm, 500, 4.2e13, 100.0, {1.05e4, 0, 0}, {50, 0, 0});
-  io::write_snapshot(dir + "/start.h5", p, {}, comm);
+  write_fast_particle_scene(dir + "/start.h5", comm);
   const End whole = run_scene(dir, "whole", "t_end = \"300 s\"\n", {}, comm);
   ASSERT_EQ(whole.escaped, std::vector<std::uint64_t>{500});  // at step 110
   // From a checkpoint after the retirement (step 130): the ledger goes on.
