@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include "gravel/contact/ssdem.hpp"
 #include "gravel/core/timer.hpp"
@@ -25,6 +26,22 @@ struct Extreme {
 
 // Above this many candidate pairs, several threads share the sweep (each body's forces then gathered).
 constexpr std::size_t kThreadedPairs = 50000;
+
+/// The fastest normal approach among the contacts begun this step (age 1) in candidates [begin, end).
+Extreme fastest_start(const ContactArrays& P, std::span<const BodyState> state,
+                      std::span<const std::uint64_t> id, std::size_t begin, std::size_t end) {
+  Extreme approach;
+  for (std::size_t k = begin; k < end; ++k) {
+    if (P.age[k] != 1) continue;
+    const BodyState& A = state[P.a[k]];
+    const BodyState& B = state[P.b[k]];
+    const Vec3 dx = B.position - A.position;
+    const double d = dx.norm();
+    const double speed = d > 0.0 ? -(B.velocity - A.velocity).dot(dx) / d : 0.0;
+    if (speed > 0.0) approach.offer(speed, id[P.a[k]], id[P.b[k]], speed);
+  }
+  return approach;
+}
 
 }  // namespace
 
@@ -88,6 +105,10 @@ void Ssdem::pair_pass(double dt) {
     out.shared = pair_shared_.data();
   }
   out.loads = loads_.data();  // all zero: evaluate zeroes each load as it reads it
+  // The contacts begun this step, per owned chunk: their approach speed along the line of centres, which
+  // the guards hold against the max_speed k_n was derived from. Read while the chunk is in cache; the
+  // fastest does not depend on the order the chunks are merged in (Extreme breaks ties by the ids).
+  std::vector<Extreme> chunk_approach(owned_chunks());
 #pragma omp parallel num_threads(threaded ? threads : 1)
   {
     // Thread t takes the chunks build_incidence gave it; a smaller team than asked for (OMP_DYNAMIC)
@@ -104,6 +125,8 @@ void Ssdem::pair_pass(double dt) {
       mine.totals = &chunk_totals_[c];
       if (deferring) mine.deferred = &deferred_[static_cast<std::size_t>(t)];
       chunk_sweeps_[c] = sweep(law_, dt, flat, P, begin, end, travel_, fast, &fast_pairs_[c], mine);
+      if (c < chunk_approach.size() && chunk_sweeps_[c].started > 0)
+        chunk_approach[c] = fastest_start(P, state, id, begin, end);
     }
   }
   if (deferring) {
@@ -157,21 +180,8 @@ void Ssdem::pair_pass(double dt) {
                   ratio * std::min(state[pa[deepest]].radius, state[pb[deepest]].radius));
   }
 
-  // The contacts begun this step (age 1, owned pairs): their approach speed along the line of centres,
-  // which the guards hold against the max_speed k_n was derived from.
   Extreme approach;
-  for (std::size_t c = 0; c < owned_chunks(); ++c) {
-    if (chunk_sweeps_[c].started == 0) continue;
-    for (std::size_t k = chunk_begin(c); k < chunk_end(c); ++k) {
-      if (P.age[k] != 1) continue;
-      const BodyState& A = state[pa[k]];
-      const BodyState& B = state[pb[k]];
-      const Vec3 dx = B.position - A.position;
-      const double d = dx.norm();
-      const double speed = d > 0.0 ? -(B.velocity - A.velocity).dot(dx) / d : 0.0;
-      if (speed > 0.0) approach.offer(speed, id[pa[k]], id[pb[k]], speed);
-    }
-  }
+  for (const Extreme& e : chunk_approach) approach.merge(e);
 
   // 3. Pairs closing so fast that they could pass through each other (rare: only fast bodies' pairs).
   for (const auto& list : fast_pairs_) {

@@ -200,14 +200,13 @@ void PairList::rebuild(const Bodies& bodies, std::span<const double> margin, con
   }
 }
 
-std::vector<Entry> PairList::touching(const Bodies& bodies, const dem::Law& law) const {
+void PairList::touching(const Bodies& bodies, const dem::Law& law, std::vector<Entry>& out) const {
   // In pair order, on all threads (every rebuild starts with it): each block of pairs counts its contacts,
   // then writes them after those of the blocks before it. Blocks by index: the same on any thread count.
   constexpr std::size_t kBlock = 4096;
   const std::size_t blocks = (owned_ + kBlock - 1) / kBlock;
   std::vector<std::size_t> before(blocks + 1, 0);  // contacts in the blocks before each
-  std::vector<Entry> out;
-  const bool many = owned_ > 20000;  // else not worth a team
+  const bool many = owned_ > 20000;                // else not worth a team
 #pragma omp parallel if (many)
   {
 #pragma omp for schedule(static)
@@ -220,7 +219,12 @@ std::vector<Entry> PairList::touching(const Bodies& bodies, const dem::Law& law)
 #pragma omp single
     {
       for (std::size_t block = 0; block < blocks; ++block) before[block + 1] += before[block];
-      out.resize(before[blocks]);
+      const std::size_t n = before[blocks];
+      if (out.capacity() < n) {  // room to grow: a reallocation faults in fresh pages (ssdem.hpp, carried_)
+        out = {};
+        out.reserve(n + n / 4);
+      }
+      out.resize(n);
     }
 #pragma omp for schedule(static)
     for (std::size_t block = 0; block < blocks; ++block) {
@@ -235,7 +239,6 @@ std::vector<Entry> PairList::touching(const Bodies& bodies, const dem::Law& law)
       }
     }
   }
-  return out;
 }
 
 }  // namespace gravel::contact

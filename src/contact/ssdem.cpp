@@ -153,11 +153,19 @@ bool Ssdem::rebuild_due(const particles::ParticleSet& p, double dt, const parall
 }
 
 std::vector<Entry> Ssdem::histories() const {
-  if (!built_) return seeded_;
-  std::vector<Entry> out = pairs_.touching(bodies_, law_);
+  std::vector<Entry> out;
+  histories(out);
+  return out;
+}
+
+void Ssdem::histories(std::vector<Entry>& out) const {
+  if (!built_) {
+    out = seeded_;
+    return;
+  }
+  pairs_.touching(bodies_, law_, out);
   const std::vector<Entry> walls = boundaries_.touching(bodies_);
   out.insert(out.end(), walls.begin(), walls.end());
-  return out;
 }
 
 void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> histories,
@@ -213,6 +221,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   pairs_.rebuild(bodies_, margin_, local_tree, parallel ? &ghost_tree_ : nullptr, histories,
                  reproducible_ && parallel);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
+  carried_ = std::move(histories);  // its capacity, for the next sync's histories
   loads_.resize(bodies_.size());
   travel_ = 0.0, moved2_ = 0.0;  // every pair's wake is 0: all are tested next
   started_since_arranged_ = 0;   // the pair list arranged its records

@@ -46,8 +46,8 @@ class PairList {
   [[nodiscard]] const ContactArrays& contacts() const { return contacts_; }
 
   /// The histories of the owned pairs in contact (age > 0), by ids; their energies from their springs
-  /// under `law` (the records do not keep them).
-  [[nodiscard]] std::vector<Entry> touching(const Bodies& bodies, const dem::Law& law) const;
+  /// under `law` (the records do not keep them). Written over `out`, whose capacity is reused.
+  void touching(const Bodies& bodies, const dem::Law& law, std::vector<Entry>& out) const;
 
  private:
   ContactArrays contacts_;

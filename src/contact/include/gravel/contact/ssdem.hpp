@@ -104,7 +104,7 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
                               const parallel::Communicator& comm) override {
     return rebuild_due(p, dt, comm);
   }
-  void before_sync() override { carried_ = histories(); }
+  void before_sync() override { histories(carried_); }
   void after_sync(particles::ParticleSet& p, double dt, const parallel::Communicator& comm,
                   const SortParticles& sort) override {
     rebuild(p, dt, std::move(carried_), comm, sort ? sort() : nullptr);
@@ -138,6 +138,8 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
 
   /// The contact histories, by ids, to carry through a migration (then passed to rebuild).
   [[nodiscard]] std::vector<Entry> histories() const;
+  /// The same, written over `out` (its capacity reused).
+  void histories(std::vector<Entry>& out) const;
   /// Collective: rebuilds the list after the particles were migrated. Searches a spatial tree over the
   /// local particles — `sorted` if given (built over p as it is now, which is then already in its
   /// order), else its own, which reorders them — imports ghosts, finds the candidate pairs, and routes
@@ -247,9 +249,11 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
     double moved2 = 0.0;
   };
   std::vector<DriftTally> drift_tally_;  // per block of the drift's pass
-  std::vector<Entry> carried_;           // the histories carried through a domain sync
-  HugeVector<Load> loads_;               // per body (ghosts too), this step; zero between evaluates,
-                                         // which zero them as they read them
+  // The histories carried through a domain sync; kept between syncs for its capacity: at 10^5 spheres a
+  // fresh one faults in 18 MB of pages, 40 ms of one thread per rebuild, a fifth of the rebuild.
+  std::vector<Entry> carried_;
+  HugeVector<Load> loads_;  // per body (ghosts too), this step; zero between evaluates,
+                            // which zero them as they read them
   /// Per local body, from the last rebuild: 1 / m and 1 / I (I = 2/5 m R^2), which turn its load into
   /// accelerations. Apart from the bodies, whose second line evaluate would otherwise read for them alone.
   struct Inverse {
