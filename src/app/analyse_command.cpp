@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -13,6 +14,7 @@
 #include "gravel/core/error.hpp"
 #include "gravel/core/strings.hpp"
 #include "gravel/io/atomic_file.hpp"
+#include "gravel/io/escapers.hpp"
 #include "gravel/io/plot_script.hpp"
 #include "gravel/io/snapshot.hpp"
 #include "gravel/io/ss.hpp"
@@ -23,7 +25,8 @@ namespace gravel::app {
 namespace {
 
 constexpr const char* kHelp =
-    R"(usage: gravel analyse SNAPSHOT [--gap E] [--join bound|none] [--json] [--plot DIR]
+    R"(usage: gravel analyse SNAPSHOT [--gap E] [--join bound|none] [--escapers FILE|none] [--json]
+                              [--plot DIR]
 
 The outcome of a reaccumulation in a gravel snapshot or checkpoint (.h5) or a pkdgrav .ss file (told
 apart by the file's first bytes). Aggregates: spheres linked by touching (friends of friends within
@@ -43,7 +46,14 @@ of the spheres on it: exact for spheres of one radius; the density over the elli
 equivalent diameter; the second largest's share; its satellites (bound to it: semi-major axis,
 eccentricity, pericentre); binaries among the unbound bodies (pairs each other's most bound partner); the
 escaping mass (unbound from the largest remnant) and its speeds at infinity relative to it; and the
-cumulative size-frequency distribution (equivalent diameters, largest first). G is the snapshot's
+cumulative size-frequency distribution (equivalent diameters, largest first).
+
+Escapers a run retired (run.escape_radius) are no longer in its snapshots: they are in escapers.h5, which
+is read from the snapshot's folder (the run's output.dir; for a checkpoint, the folder above
+checkpoints/) or from --escapers FILE (--escapers none: not read). Those retired at or before the
+snapshot's step count in the whole mass: every share above is of the whole system, they are escaping
+mass, and their diameters are in the size distribution; their speeds are not in the escapers' speeds
+(they left from beyond the escape radius, where no remnant's pull is measured). G is the snapshot's
 [gravity] G if its stored config has one, else gravel's 6.674e-11 m^3 kg^-1 s^-2 (pkdgrav's .ss units
 are converted with that G too).
 
@@ -53,7 +63,8 @@ porosity describe), second_fraction, spin_period_s (null without spin), obliquit
 bulk_density_kg_m3 (over the hull), bulk_density_method ("convex_hull"), ellipsoid_density_kg_m3,
 porosity, equivalent_diameter_m, n_joined, n_satellites, satellites (mass_fraction, semi_major_axis_m,
 eccentricity, pericentre_m), n_binaries, binaries (mass_fractions, semi_major_axis_m, eccentricity),
-escaping_fraction, escaping_speeds_m_s, escaping_masses_kg, sizes_m.
+escaping_fraction, escaping_speeds_m_s, escaping_masses_kg, n_retired, retired_fraction (the retired
+escapers' share of the whole mass), escapers_file (null if none was read), sizes_m.
 --plot DIR: writes DIR/analyse_plot.json and draws DIR/analyse_sfd.png (the cumulative size-frequency
 distribution, log-log) and DIR/analyse_escapers.png (the escapers' speeds, mass-weighted) with
 /usr/bin/python3 scripts/plot_analyse.py.
@@ -75,6 +86,13 @@ std::string list(const std::vector<T>& items, F&& each) {
   return out + "]";
 }
 
+/// A JSON string: its quotes and backslashes escaped.
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+  return out + "\"";
+}
+
 std::string numbers(const std::vector<double>& xs) {
   return list(xs, [](double x) { return number(x); });
 }
@@ -90,6 +108,8 @@ struct Input {
   particles::ParticleSet local;
   double G = constants::G;
   std::string G_source = "gravel's constants::G";
+  bool snapshot = false;  // a gravel snapshot or checkpoint (not .ss): it has a step
+  std::int64_t step = 0;
 };
 
 /// Collective: this rank's share of the file, and the G of the run that wrote it.
@@ -109,6 +129,9 @@ Input read_input(const std::string& path, const parallel::Communicator& comm) {
   }
   io::Snapshot snapshot = io::read_snapshot(path, comm);
   in.local = std::move(snapshot.particles);
+  in.snapshot = true;
+  in.step = snapshot.meta.step;
+  comm.broadcast(in.step);
   if (!snapshot.meta.config_text.empty()) {
     try {  // the same text on every rank (rank 0's metadata), so every rank takes the same branch
       const config::Config c = config::parse(snapshot.meta.config_text, path + " (stored config)");
@@ -125,7 +148,41 @@ Input read_input(const std::string& path, const parallel::Communicator& comm) {
   return in;
 }
 
-std::string to_json(const analysis::Outcome& o, const std::string& join) {
+/// The escapers.h5 that goes with a snapshot: `option` if given ("none": none), else the one in the
+/// snapshot's folder, or in the folder above for a checkpoint in checkpoints/; "" if there is none.
+std::string escapers_file(const std::string& snapshot, const std::optional<std::string>& option,
+                          const parallel::Communicator& comm) {
+  if (option) {
+    if (*option == "none") return "";
+    parallel::agree(comm, [&] {
+      if (comm.is_root() && !std::filesystem::is_regular_file(*option))
+        throw IoError("gravel analyse: --escapers " + *option + " does not exist or is not a file.");
+    });
+    return *option;
+  }
+  const std::filesystem::path folder = std::filesystem::path(snapshot).parent_path();
+  std::filesystem::path found = folder / "escapers.h5";
+  if (!std::filesystem::is_regular_file(found) && folder.filename() == "checkpoints")
+    found = folder.parent_path() / "escapers.h5";
+  int exists = comm.is_root() && std::filesystem::is_regular_file(found) ? 1 : 0;
+  comm.broadcast(exists);
+  return exists ? found.string() : "";
+}
+
+/// Collective: counts in `o` the escapers of `path` retired at or before `step`.
+void count_retired_escapers(analysis::Outcome& o, const std::string& path, std::int64_t step,
+                            const parallel::Communicator& comm) {
+  const io::Escapers gone = io::read_escapers(path, comm);
+  std::vector<double> masses, radii;
+  for (std::size_t i = 0; i < gone.particles.size(); ++i) {
+    if (gone.step[i] > step) continue;  // retired after the snapshot was written: still in it
+    masses.push_back(gone.particles.mass[i]);
+    radii.push_back(gone.particles.radius[i]);
+  }
+  analysis::count_retired(o, comm.all_gather_v<double>(masses), comm.all_gather_v<double>(radii));
+}
+
+std::string to_json(const analysis::Outcome& o, const std::string& join, const std::string& escapers) {
   const analysis::LargestRemnant& lr = o.largest;
   const auto& aggregates = o.aggregates;
   std::vector<double> speeds, masses;
@@ -170,7 +227,10 @@ std::string to_json(const analysis::Outcome& o, const std::string& join) {
   key("escaping_fraction", number(o.escaping_fraction));
   key("escaping_speeds_m_s", numbers(speeds));
   key("escaping_masses_kg", numbers(masses));
-  key("sizes_m", numbers(analysis::cumulative_sizes(aggregates)));
+  key("n_retired", std::to_string(o.n_retired));
+  key("retired_fraction", number(o.total_mass > 0.0 ? o.retired_mass / o.total_mass : 0.0));
+  key("escapers_file", escapers.empty() ? "null" : quoted(escapers));
+  key("sizes_m", numbers(analysis::cumulative_sizes(o)));
   return j + "}\n";
 }
 
@@ -202,9 +262,13 @@ void print_text(const std::string& file, const analysis::Outcome& o, const std::
                 x.semi_major_axis, x.eccentricity);
   double fastest = 0.0;
   for (const auto& e : o.escapers) fastest = std::max(fastest, e.speed_at_infinity);
-  std::printf("escaping: %.6g of the mass in %zu bodies (fastest %.4g m/s at infinity)\n",
-              o.escaping_fraction, o.escapers.size(), fastest);
-  const std::vector<double> sizes = analysis::cumulative_sizes(o.aggregates);
+  std::printf("escaping: %.6g of the mass in %zu bodies (fastest %.4g m/s at infinity)", o.escaping_fraction,
+              o.escapers.size(), fastest);
+  if (o.n_retired > 0)
+    std::printf(", and %zu retired from the run (%.6g of the mass)", o.n_retired,
+                o.retired_mass / o.total_mass);
+  std::printf("\n");
+  const std::vector<double> sizes = analysis::cumulative_sizes(o);
   std::printf("cumulative sizes (equivalent diameter [m]: number at least as large):");
   for (std::size_t k = 0; k < sizes.size() && k < 20; ++k) std::printf(" %.4g:%zu", sizes[k], k + 1);
   std::printf(sizes.size() > 20 ? " ... (--json for all)\n" : "\n");
@@ -215,11 +279,9 @@ void draw_plots(const std::string& dir, const std::string& file, const analysis:
   io::create_directories(dir);
   std::vector<double> speeds, masses;
   for (const auto& e : o.escapers) speeds.push_back(e.speed_at_infinity), masses.push_back(e.mass);
-  std::string source;  // a JSON string: the file name with its quotes and backslashes escaped
-  for (const char c : file) source += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
   io::write_text_atomically(
       (std::filesystem::path(dir) / "analyse_plot.json").string(),
-      "{\"source\": \"" + source + "\", \"sizes_m\": " + numbers(analysis::cumulative_sizes(o.aggregates)) +
+      "{\"source\": " + quoted(file) + ", \"sizes_m\": " + numbers(analysis::cumulative_sizes(o)) +
           ", \"escaping_speeds_m_s\": " + numbers(speeds) + ", \"escaping_masses_kg\": " + numbers(masses) +
           ", \"total_mass_kg\": " + number(o.total_mass) + "}\n");
   for (const std::string& png : io::run_plot_script("plot_analyse.py", dir, "the analysis plots"))
@@ -236,6 +298,7 @@ int analyse_command(Arguments& args, const parallel::Communicator& comm) {
   const std::string gap_text = args.option("--gap").value_or("0.1");
   const std::string join = args.option("--join").value_or("bound");
   const std::optional<std::string> plot_dir = args.option("--plot");
+  const std::optional<std::string> escapers_option = args.option("--escapers");
   const bool json = args.flag("--json");
   const auto files = args.positional();
   if (files.size() != 1) throw UsageError("gravel analyse needs one snapshot (see gravel analyse --help).");
@@ -254,12 +317,17 @@ int analyse_command(Arguments& args, const parallel::Communicator& comm) {
 
   const Input in = read_input(files[0], comm);
   if (comm.sum(in.local.size()) == 0) throw IoError(files[0] + " holds no particles.");
-  const analysis::Outcome outcome =
+  analysis::Outcome outcome =
       analysis::analyse_outcome(in.local, comm, {.gap = gap, .join_bound = join == "bound", .G = in.G});
+  if (!in.snapshot && escapers_option && *escapers_option != "none")
+    throw UsageError("gravel analyse: --escapers needs a gravel snapshot (" + files[0] +
+                     " is a .ss file, which has no step to match the escapers' against).");
+  const std::string escapers = in.snapshot ? escapers_file(files[0], escapers_option, comm) : "";
+  if (!escapers.empty()) count_retired_escapers(outcome, escapers, in.step, comm);
   parallel::agree(comm, [&] {
     if (!comm.is_root()) return;
     if (json)
-      std::fputs(to_json(outcome, join).c_str(), stdout);
+      std::fputs(to_json(outcome, join, escapers).c_str(), stdout);
     else
       print_text(files[0], outcome, join, in.G_source);
     std::fflush(stdout);

@@ -31,17 +31,10 @@ OutcomeSeries::OutcomeSeries(const config::Config& config, std::string path)
 
 OutcomeSeries::Sample OutcomeSeries::sample(const particles::ParticleSet& p,
                                             const parallel::Communicator& comm, std::int64_t step,
-                                            double time, double retired_mass) {
+                                            double time, const analysis::RetiredLedger& retired) {
   analysis::Outcome o = analysis::analyse_outcome(p, comm, {gap_, join_, G_});
   // The shares are of the whole system's mass: the retired escapers are escaping mass too.
-  const double whole = o.total_mass + retired_mass;
-  if (retired_mass > 0.0 && whole > 0.0) {
-    const double scale = o.total_mass / whole;
-    o.largest.mass_fraction *= scale;
-    o.second_fraction *= scale;
-    o.escaping_fraction = o.escaping_fraction * scale + retired_mass / whole;
-    o.total_mass = whole;
-  }
+  analysis::count_retired(o, retired.count, retired.mass);
   const analysis::LargestRemnant& lr = o.largest;
   const double b_over_a = lr.semi_axes[0] > 0 ? lr.semi_axes[1] / lr.semi_axes[0] : 0.0;
   const double c_over_a = lr.semi_axes[0] > 0 ? lr.semi_axes[2] / lr.semi_axes[0] : 0.0;

@@ -141,7 +141,7 @@ void Simulation::diagnose() {
 void Simulation::sample_outcome() {
   auto t = timers_.scope("analysis");
   const OutcomeSeries::Sample sample =
-      outcomes_.sample(particles_, comm_, clock_.step, clock_.time, escapers_.ledger().mass);
+      outcomes_.sample(particles_, comm_, clock_.step, clock_.time, escapers_.ledger());
   output_.append_events(sample.row);
   steady_ = sample.steady;
   progress_.clear();

@@ -5,7 +5,8 @@
 # straight in, are joined (one aggregate, three joins). (2) A ball with a moon on a Kepler orbit (a = 60 m,
 # e = 0.3) and five singles leaving: one satellite with that a and e, the singles' mass escaping at the
 # speeds at infinity of their two-body orbits; the same JSON on 3 ranks as on 1 (to 1e-12), the same answers from a
-# pkdgrav .ss copy; --plot draws the PNGs. Bad options and files are one sentence.
+# pkdgrav .ss copy; --plot draws the PNGs. (3) Escapers retired to escapers.h5 count in the whole mass.
+# Bad options and files are one sentence.
 GRAVEL=$1
 source "$(dirname "$0")/lib.sh"
 
@@ -146,6 +147,62 @@ PY
 for png in analyse_sfd.png analyse_escapers.png; do
   if [ "$(head -c 4 "plots/$png" 2> /dev/null | tail -c 3)" = "PNG" ]; then echo "ok   plots/$png"; else fail "no plots/$png"; fi
 done
+
+# (3) Escapers retired by a run: a run folder holding a snapshot at step 100 (the ball and its three
+# singles) and escapers.h5 with three spheres retired at steps 40, 100 and 150. The first two left before
+# the snapshot was written, so they count in the whole mass; the third is still in it (not counted). Every
+# share is then that of the whole mass: with --escapers none the shares are of the snapshot's mass alone.
+"$PY" - <<'PY'
+import h5py, numpy as np, os, shutil
+os.makedirs("run/checkpoints")
+with h5py.File("scene.h5") as s, h5py.File("run/snapshot_000000100.h5", "w") as f:
+    for k in s: f[k] = s[k][()]
+    f.attrs["step"], f.attrs["time"] = np.int64(100), 1000.0
+shutil.copy("run/snapshot_000000100.h5", "run/checkpoints/checkpoint_000000100.h5")
+with h5py.File("run/escapers.h5", "w") as f:
+    f["id"] = np.array([900, 901, 902], dtype=np.uint64)
+    f["mass"], f["radius"] = np.full(3, 2e4), np.full(3, 1.5)
+    f["position"] = np.array([[3e3, 0, 0], [0, 3e3, 0], [0, 0, 3e3]])
+    f["velocity"], f["spin"] = np.full((3, 3), 1.0), np.zeros((3, 3))
+    f["escape_time"], f["escape_step"] = np.array([400.0, 1000.0, 1500.0]), np.array([40, 100, 150], dtype=np.int64)
+    f.attrs["step"], f.attrs["time"] = np.int64(150), 1500.0
+PY
+"$GRAVEL" analyse run/snapshot_000000100.h5 --json --join none > retired.json || fail "analyse with escapers.h5 failed"
+"$GRAVEL" analyse run/checkpoints/checkpoint_000000100.h5 --json --join none > retired_ckpt.json ||
+  fail "analyse of a checkpoint with escapers.h5 failed"
+"$GRAVEL" analyse run/snapshot_000000100.h5 --json --join none --escapers none > kept.json ||
+  fail "analyse --escapers none failed"
+if ! report=$("$PY" - retired.json retired_ckpt.json kept.json <<'PY'
+import json, sys
+r, c, k = (json.load(open(p)) for p in sys.argv[1:4])
+m_snap = k["n_particles"] * 1e4
+whole = m_snap + 2 * 2e4  # the two retired at or before step 100
+scale = m_snap / whole
+errors = []
+if r["n_retired"] != 2 or k["n_retired"] != 0: errors.append(f"retired {r['n_retired']} and {k['n_retired']}, not 2 and 0")
+if abs(r["retired_fraction"] - 4e4 / whole) > 1e-12: errors.append(f"retired fraction {r['retired_fraction']}")
+for key in ("largest_fraction", "body_fraction", "second_fraction"):
+    if abs(r[key] - k[key] * scale) > 1e-12: errors.append(f"{key} {r[key]}, not {k[key]} x {scale}")
+if abs(r["escaping_fraction"] - (k["escaping_fraction"] * scale + 4e4 / whole)) > 1e-12:
+    errors.append(f"escaping {r['escaping_fraction']}")
+if len(r["sizes_m"]) != r["n_aggregates"] + 2 or r["sizes_m"].count(3.0) != 2: errors.append(f"sizes {r['sizes_m']}")
+if not r["escapers_file"].endswith("run/escapers.h5") or k["escapers_file"] is not None:
+    errors.append(f"escapers_file {r['escapers_file']}, {k['escapers_file']}")
+def close(a, b):  # the hull's last bits vary from call to call on lattice faces (CGAL)
+    if isinstance(a, list): return len(a) == len(b) and all(close(x, y) for x, y in zip(a, b))
+    if isinstance(a, float): return abs(a - b) <= 1e-12 * max(abs(a), abs(b), 1e-300)
+    return a == b
+if c.keys() != r.keys() or not all(close(r[x], c[x]) for x in r if x != "escapers_file"):
+    errors.append("the checkpoint's answers differ from the snapshot's")
+print("; ".join(errors) or f"2 of 3 escapers retired by step 100 counted: largest {r['largest_fraction']:.6f} of the "
+      f"whole mass ({k['largest_fraction']:.6f} of the snapshot's), retired {r['retired_fraction']:.6f}; "
+      "the checkpoint finds ../escapers.h5")
+sys.exit(1 if errors else 0)
+PY
+); then fail "$report"; else echo "ok   $report"; fi
+expect_error escapers_missing "--escapers nowhere.h5 does not exist" \
+  "$GRAVEL" analyse run/snapshot_000000100.h5 --escapers nowhere.h5
+expect_error escapers_ss "--escapers needs a gravel snapshot" "$GRAVEL" analyse moon.ss --escapers run/escapers.h5
 
 echo "not a snapshot" > junk.txt
 expect_error gap "--gap must be a number >= 0" "$GRAVEL" analyse scene.h5 --gap -1

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "gravel/analysis/aggregates.hpp"
@@ -89,8 +90,13 @@ struct Outcome {
   double second_fraction = 0.0;       // the second heaviest aggregate's share of the mass (0 if none)
   std::vector<Satellite> satellites;  // heaviest first
   std::vector<Binary> binaries;       // in the order of their heavier member
-  double escaping_fraction = 0.0;     // the escapers' share of the mass
-  std::vector<Escaper> escapers;      // heaviest first
+  double escaping_fraction = 0.0;     // the escapers' share of the mass (retired ones included)
+  std::vector<Escaper> escapers;      // heaviest first (those still in the run)
+  /// Escapers retired from the run (run.escape_radius; count_retired): single spheres flying free, in
+  /// total_mass, every share of the mass and escaping_fraction, but in no aggregate nor in `escapers`.
+  std::size_t n_retired = 0;
+  double retired_mass = 0.0;              // kg
+  std::vector<double> retired_diameters;  // m
 };
 
 /// Collective over comm: every rank passes its own particles (ids unique over all ranks). Every rank gets
@@ -101,6 +107,17 @@ struct Outcome {
 /// binaries among the rest, and the escapers.
 [[nodiscard]] Outcome analyse_outcome(const particles::ParticleSet& local, const parallel::Communicator& comm,
                                       const OutcomeOptions& options);
+
+/// Makes `o`, the outcome of the particles still in a run, that of the whole system: the retired escapers
+/// (their masses and radii) join its mass, and every share (of the remnant, its body, the second largest,
+/// the satellites and binaries) becomes a share of the whole; they count as escaping mass.
+void count_retired(Outcome& o, std::span<const double> masses, std::span<const double> radii);
+/// The same when only their count and total mass are known (no diameters for the size distribution).
+void count_retired(Outcome& o, std::size_t count, double mass);
+
+/// Equivalent diameters of the aggregates and of the retired escapers, largest first: the cumulative
+/// size-frequency distribution (the k-th is the size that k bodies reach).
+[[nodiscard]] std::vector<double> cumulative_sizes(const Outcome& o);
 
 /// The same on particles already whole on the calling rank (serial; `all` in any row order, but the
 /// aggregates' member rows refer to it).

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gravel/analysis/retired_ledger.hpp"
 #include "gravel/config/config.hpp"
 #include "gravel/contact/collisions.hpp"
 #include "gravel/parallel/communicator.hpp"
@@ -29,10 +30,10 @@ class OutcomeSeries {
     contact::EventLog row;
     bool steady = false;
   };
-  /// Collective: analyses the particles; `retired_mass` (escapers no longer in the run) counts in the
-  /// whole mass and in the escaping share.
+  /// Collective: analyses the particles; the `retired` escapers (no longer in the run) count in the whole
+  /// mass and in the escaping share.
   Sample sample(const particles::ParticleSet& p, const parallel::Communicator& comm, std::int64_t step,
-                double time, double retired_mass = 0.0);
+                double time, const analysis::RetiredLedger& retired = {});
 
   /// After a restart at `step`: the samples the stopping rule needs, from analysis.csv's rows up to it
   /// (rank 0 reads, every rank gets them).
