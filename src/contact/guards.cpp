@@ -1,5 +1,7 @@
 // Ssdem: the step's totals over all ranks, and the guard rails that stop a run (PHYSICS.md §2.7).
+#include <array>
 #include <cstdio>
+#include <span>
 #include <string>
 
 #include "gravel/contact/ssdem.hpp"
@@ -33,12 +35,15 @@ Worst agree(const Worst& mine, double global_value, const parallel::Communicator
 }  // namespace
 
 void Ssdem::collect_stats(const parallel::Communicator& comm) {
-  stats_.candidates = comm.sum<std::uint64_t>(pairs_.owned() + boundaries_.contacts().size());
-  stats_.touching = comm.sum<std::uint64_t>(step_.touching);
-  std::vector<double> sums = {step_.dissipated, step_.stored};
+  // Two reductions a step (each a wait for the slowest rank): the counts ride with the energies, exact
+  // as doubles below 2^53.
+  std::array<double, 4> sums = {static_cast<double>(pairs_.owned() + boundaries_.contacts().size()),
+                                static_cast<double>(step_.touching), step_.dissipated, step_.stored};
   comm.sum_in_place(std::span<double>(sums));
-  stats_.dissipated = sums[0], stats_.stored = sums[1];
-  std::vector<double> worst = {step_.overlap.value, step_.tunnel.value, step_.approach.value};
+  stats_.candidates = static_cast<std::uint64_t>(sums[0]);
+  stats_.touching = static_cast<std::uint64_t>(sums[1]);
+  stats_.dissipated = sums[2], stats_.stored = sums[3];
+  std::array<double, 3> worst = {step_.overlap.value, step_.tunnel.value, step_.approach.value};
   comm.max_in_place(std::span<double>(worst));
   // Who it was is only worth a message when a warning or an error will name it.
   stats_.overlap =

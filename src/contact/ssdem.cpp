@@ -14,14 +14,24 @@
 namespace gravel::contact {
 namespace {
 
-// How far ahead a body's margin looks: a fast body keeps its list for about this many steps.
-constexpr double kLookaheadSteps = 16.0;
+// How far ahead a body's margin looks: a fast body keeps its list for about this many steps, unless it
+// travels more than two radii in them (its margin, and its candidates, would grow without bound). Each
+// fast body anywhere makes every rank rebuild when it leaves its margin: in the spray of a reaccumulation
+// a look-ahead of 16 steps rebuilt every ~15 steps; 64 cut the domain phase of the first 10 minutes of
+// `bench reaccumulation --n 20000` from 21.5 s to 6.6 s (docs/performance.md).
+constexpr double kLookaheadSteps = 64.0;
+constexpr double kLookaheadRadii = 2.0;
+// A candidate pair's step against tree gravity's work unit (a particle-particle interaction), for the
+// balancer: in the demo's reaccumulation on 2 ranks, 20.6 ns a candidate-step (the pair loop's time over
+// the candidates) and 0.68 ns a unit of gravity (the force pass over its work), AVX-512. Without it the
+// domain balanced gravity alone, and one rank's pair loop took twice the other's (sim/forces.cpp).
+constexpr double kCandidateWork = 30.0;
 // Leaves of the trees the pair search walks: small enough that a leaf's box stays near its spheres.
 constexpr int kTreeLeafSize = 16;
 
 /// The per-body margin: a skin in units of the body's radius, plus what it travels in a few steps.
 double margin_of(const BodyState& s, const Vec3& velocity, double skin, double dt) {
-  return skin * s.radius + kLookaheadSteps * velocity.norm() * dt;
+  return skin * s.radius + std::min(kLookaheadSteps * velocity.norm() * dt, kLookaheadRadii * s.radius);
 }
 
 /// The fields of a body's record that change every step: its position, predicted velocity and spin, and
@@ -362,6 +372,19 @@ bool Ssdem::flag_fast(std::size_t begin, std::size_t end, double dt) {
   }
   if (begin == 0 && end == bodies_.n_local) any_local_fast_ = any != 0, predict_dt_ = dt;
   return any != 0;
+}
+
+void Ssdem::add_work(particles::ParticleSet& p) {
+  follow_rows(p);
+  if (!built_ || rebuild_requested_ || !p.has(particles::Field::work) || p.size() != bodies_.n_local) return;
+  const ContactArrays& P = pairs_.contacts();
+  const std::size_t n = bodies_.n_local;
+  std::vector<std::uint32_t> pairs(n, 0);  // candidate pairs per local body, owned and mirrored
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    if (P.a[k] < n) ++pairs[P.a[k]];
+    if (P.b[k] < n) ++pairs[P.b[k]];
+  }
+  for (std::size_t k = 0; k < n; ++k) p.work[row(k)] += 0.5 * kCandidateWork * pairs[k];
 }
 
 void Ssdem::follow_rows(const particles::ParticleSet& p) {

@@ -17,6 +17,10 @@ void Forces::compute(particles::ParticleSet& p, const parallel::Communicator& co
   collisions_->set_forces(p, dt, comm);
   const bool potential = with_potential && p.has(particles::Field::potential);
   std::visit([&](auto& solver) { solver.add_accelerations(p, comm, potential); }, gravity_);
+  // Single-rate, the balancer weighs gravity's work alone, as before: its pass is several times the
+  // contacts' and each phase waits for its slowest rank, so balancing their sum would make gravity wait.
+  // Without gravity the contacts are the whole cost.
+  if (std::holds_alternative<gravity::NoGravity>(gravity_)) add_contact_work(p);
   if (uniform_gravity_ != Vec3::Zero())
     for (auto& a : p.acceleration) a += uniform_gravity_;
 }
@@ -29,8 +33,8 @@ void Forces::compute_fast(particles::ParticleSet& p, const parallel::Communicato
   if (!gravity_follows) gravity::positions_will_move(gravity_);
 }
 
-void Forces::compute_slow(particles::ParticleSet& p, const parallel::Communicator& comm,
-                          bool with_potential) {
+void Forces::compute_slow(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential,
+                          std::int64_t steps_per_evaluation) {
   const bool potential = with_potential && p.has(particles::Field::potential);
   // Gravity adds into p.acceleration: give it the zeroed slow column there, and swap back (a reorder by
   // the tree in between permutes both columns alike).
@@ -38,6 +42,19 @@ void Forces::compute_slow(particles::ParticleSet& p, const parallel::Communicato
   std::swap(p.acceleration, p.slow_acceleration);
   std::visit([&](auto& solver) { solver.add_accelerations(p, comm, potential); }, gravity_);
   std::swap(p.acceleration, p.slow_acceleration);
+  // The balancer's cost per step: gravity's work spread over the steps it serves, and the contacts' (at
+  // k = 10 in the demo the contacts' pass is twice gravity's share; weighed by gravity alone, one rank's
+  // pair loop took 5.3 s of 20 minutes and the other's 2.7 s; weighed so, 4.6 s and 3.4 s).
+  if (p.has(particles::Field::work) && steps_per_evaluation > 1)
+    for (double& w : p.work) w /= static_cast<double>(steps_per_evaluation);
+  add_contact_work(p);
+}
+
+void Forces::add_contact_work(particles::ParticleSet& p) {
+  // Direct summation costs the same for every particle: the counts balance it (p.work stays 0).
+  if (!p.has(particles::Field::work) || std::holds_alternative<gravity::DirectSum>(gravity_)) return;
+  if (std::holds_alternative<gravity::NoGravity>(gravity_)) std::fill(p.work.begin(), p.work.end(), 0.0);
+  collisions_->add_work(p);
 }
 
 void kdk_step(particles::ParticleSet& p, Forces& forces, const parallel::Communicator& comm, double dt,

@@ -89,7 +89,8 @@ void Simulation::multi_rate_step() {
   for (std::int64_t j = 1; j <= k; ++j) {
     contact_step([&](const Clock& next) {
       timed("contacts", [&] { forces_.compute_fast(particles_, comm_, clock_.dt, j == k); });
-      if (j == k) timed("gravity", [&] { forces_.compute_slow(particles_, comm_, potential_wanted(next)); });
+      if (j == k)
+        timed("gravity", [&] { forces_.compute_slow(particles_, comm_, potential_wanted(next), k); });
     });
   }
   timed("integrate", [&] { integrate::kick_slow(particles_, outer_kick); });
@@ -126,7 +127,7 @@ bool Simulation::boundary_due(const Clock& c) const {
 void Simulation::evaluate_forces(double dt, bool with_potential) {
   if (config_.substeps.max > 1) {
     forces_.compute_fast(particles_, comm_, dt, true);
-    forces_.compute_slow(particles_, comm_, with_potential);
+    forces_.compute_slow(particles_, comm_, with_potential, std::max<std::int64_t>(1, last_substeps_));
   } else {
     forces_.compute(particles_, comm_, with_potential, dt);
   }

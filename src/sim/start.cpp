@@ -214,7 +214,7 @@ void Simulation::convert_rate(bool checkpoint_was_multi_rate) {
   const bool multi_rate = config_.substeps.max > 1;
   if (multi_rate == checkpoint_was_multi_rate) return;
   if (multi_rate) {
-    forces_.compute_slow(particles_, comm_, false);
+    forces_.compute_slow(particles_, comm_, false, 1);
     for (std::size_t i = 0; i < particles_.size(); ++i)
       particles_.acceleration[i] -= particles_.slow_acceleration[i];
   } else {

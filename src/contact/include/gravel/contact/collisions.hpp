@@ -99,6 +99,10 @@ class Collisions {
   /// records what the guards saw for take_guard_report.
   virtual void check(std::int64_t step, double time) = 0;
   [[nodiscard]] virtual CollisionTally tally() const = 0;
+  /// Adds to p.work (the balancer's cost per particle and step, in units of tree gravity's work: a
+  /// particle-particle interaction) this model's cost per step, when it has one. Deterministic (counts,
+  /// not timings), so that the domain, and the run's bits, do not depend on the machine's load.
+  virtual void add_work(particles::ParticleSet& /*p*/) {}
 
   /// What the guards saw since the last call (warnings to log, gauges for diagnostics.csv), and starts a
   /// new interval. The same on every rank.

@@ -113,6 +113,8 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
     predict(p, dt);         // from a_n, before evaluate overwrites it
     evaluate(p, dt, comm);  // sets a and dw/dt: no pass that zeroes them first
   }
+  /// Each local body's share of its candidate pairs (half a pair each side) at kCandidateWork a pair.
+  void add_work(particles::ParticleSet& p) override;
   void check(std::int64_t step, double time) override {
     check_guards(step, time);
     watch(step, time);

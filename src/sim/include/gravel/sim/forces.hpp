@@ -49,8 +49,10 @@ class Forces {
   void compute_fast(particles::ParticleSet& p, const parallel::Communicator& comm, double dt,
                     bool gravity_follows);
   /// Multi-rate stepping, the slow part: gravity's accelerations into p.slow_acceleration (and the
-  /// potentials with `with_potential`). p.acceleration is left as it was.
-  void compute_slow(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential);
+  /// potentials with `with_potential`). p.acceleration is left as it was. `steps_per_evaluation`: the
+  /// contact steps this evaluation serves (for the balancer's cost per step, p.work).
+  void compute_slow(particles::ParticleSet& p, const parallel::Communicator& comm, bool with_potential,
+                    std::int64_t steps_per_evaluation);
 
   [[nodiscard]] const gravity::Solver& gravity() const { return gravity_; }
   [[nodiscard]] const Vec3& uniform_gravity() const { return uniform_gravity_; }
@@ -58,6 +60,11 @@ class Forces {
   [[nodiscard]] const contact::Collisions& collisions() const { return *collisions_; }
 
  private:
+  /// The balancer's cost per particle and step, p.work: tree gravity's interactions (per step: divided
+  /// by the steps an evaluation serves), plus the contacts' candidate pairs (Collisions::add_work);
+  /// multi-rate and without gravity only (Forces::compute says why).
+  void add_contact_work(particles::ParticleSet& p);
+
   gravity::Solver gravity_;
   Vec3 uniform_gravity_;
   std::unique_ptr<contact::Collisions> collisions_;
