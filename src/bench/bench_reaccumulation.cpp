@@ -38,8 +38,8 @@ the largest remnant's share of the mass has changed by less than 0.1 % over the 
 t_dyn = 1 / sqrt(G rho) = 39.3 min at the basalt's 2700 kg/m^3) or the model time reaches the cap
 (default 12 h). The largest remnant here is the largest aggregate of touching spheres (analysis.join =
 "none"): the body formed so far. (With join = "bound", the default of the analysis, it counts the bound
-fragments that will land on it too, and is already at its final mass at step 0.) Once single-rate (gravity every step) and once multi-rate (gravity.max_substeps = K,
-default 20), the same scene and seed. The runs write to a scratch folder, removed at the end.
+fragments that will land on it too, and is already at its final mass at step 0.) Once single-rate
+(gravity every step) and once multi-rate (gravity.max_substeps = K, default 20), the same scene and seed. The runs write to a scratch folder, removed at the end.
 
 Per run: wall_s (the run, after the handoff), handoff_s, model_s, steps (contact steps), substeps (contact
 steps per gravity evaluation), wall_s_per_model_hour, largest_fraction (M_lr / M_tot at the last sample),

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include "gravel/config/config.hpp"
 #include "gravel/contact/ssdem.hpp"
@@ -29,6 +31,16 @@ inline particles::ParticleSet pressed_cluster(std::int64_t n, std::int64_t cell,
     p.spin[i] = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
   }
   return p;
+}
+
+/// A random order of n rows (Fisher-Yates), as a tree build would put the particles in, for p.permute.
+inline std::vector<std::uint32_t> shuffled_rows(std::size_t n, Rng& rng) {
+  std::vector<std::uint32_t> order(n);
+  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (std::size_t i = n > 0 ? n - 1 : 0; i > 0; --i)
+    std::swap(order[i],
+              order[static_cast<std::size_t>(rng.uniform() * static_cast<double>(i + 1)) % (i + 1)]);
+  return order;
 }
 
 /// The full law: tangential (pkdgrav slip), rolling, twisting and cohesion; k_n from a 2 % overlap at 1 m/s.

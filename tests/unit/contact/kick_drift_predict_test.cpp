@@ -112,12 +112,7 @@ TEST(KickDriftPredict, FollowsAReorderingOfTheParticles) {
       half_kick(*x, h);
     }
     // Someone else (as a tree build would) puts q's particles in another order, and says nothing.
-    std::vector<std::uint32_t> order(q.size());
-    for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-    for (std::size_t i = order.size() - 1; i > 0; --i)
-      std::swap(order[i],
-                order[static_cast<std::size_t>(rng.uniform() * static_cast<double>(i + 1)) % (i + 1)]);
-    q.permute(order);
+    q.permute(test::shuffled_rows(q.size(), rng));
     ASSERT_TRUE(same_bits(by_id(p.position, p), by_id(q.position, q))) << "positions differ at step " << step;
     ASSERT_TRUE(same_bits(by_id(p.velocity, p), by_id(q.velocity, q)))
         << "velocities differ at step " << step;
