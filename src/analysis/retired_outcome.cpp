@@ -23,10 +23,13 @@ void count_retired(Outcome& o, std::size_t count, double mass) {
 }
 
 void count_retired(Outcome& o, std::span<const double> masses, std::span<const double> radii) {
-  double mass = 0.0;
-  for (const double m : masses) mass += m;
+  double mass = 0.0, heaviest = 0.0;
+  for (const double m : masses) mass += m, heaviest = std::max(heaviest, m);
   count_retired(o, masses.size(), mass);
   for (const double r : radii) o.retired_diameters.push_back(2.0 * r);
+  // A retired escaper is a body too: on a real end state the second largest (7 % of the mass) had left.
+  if (o.total_mass > 0.0 && heaviest <= o.largest.mass_fraction * o.total_mass)
+    o.second_fraction = std::max(o.second_fraction, heaviest / o.total_mass);
 }
 
 std::vector<double> cumulative_sizes(const Outcome& o) {

@@ -181,8 +181,11 @@ scale = m_snap / whole
 errors = []
 if r["n_retired"] != 2 or k["n_retired"] != 0: errors.append(f"retired {r['n_retired']} and {k['n_retired']}, not 2 and 0")
 if abs(r["retired_fraction"] - 4e4 / whole) > 1e-12: errors.append(f"retired fraction {r['retired_fraction']}")
-for key in ("largest_fraction", "body_fraction", "second_fraction"):
+for key in ("largest_fraction", "body_fraction"):
     if abs(r[key] - k[key] * scale) > 1e-12: errors.append(f"{key} {r[key]}, not {k[key]} x {scale}")
+# the second largest body: a retired escaper of 2e4 kg outweighs the snapshot's singles of 1e4 kg
+if abs(r["second_fraction"] - max(k["second_fraction"] * scale, 2e4 / whole)) > 1e-12:
+    errors.append(f"second_fraction {r['second_fraction']}, not the retired 2e4 kg of {whole}")
 if abs(r["escaping_fraction"] - (k["escaping_fraction"] * scale + 4e4 / whole)) > 1e-12:
     errors.append(f"escaping {r['escaping_fraction']}")
 if len(r["sizes_m"]) != r["n_aggregates"] + 2 or r["sizes_m"].count(3.0) != 2: errors.append(f"sizes {r['sizes_m']}")

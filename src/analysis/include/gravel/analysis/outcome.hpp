@@ -110,7 +110,8 @@ struct Outcome {
 
 /// Makes `o`, the outcome of the particles still in a run, that of the whole system: the retired escapers
 /// (their masses and radii) join its mass, and every share (of the remnant, its body, the second largest,
-/// the satellites and binaries) becomes a share of the whole; they count as escaping mass.
+/// the satellites and binaries) becomes a share of the whole; they count as escaping mass, and the
+/// heaviest of them is the second largest body if it outweighs the one in the run.
 void count_retired(Outcome& o, std::span<const double> masses, std::span<const double> radii);
 /// The same when only their count and total mass are known (no diameters for the size distribution).
 void count_retired(Outcome& o, std::size_t count, double mass);
