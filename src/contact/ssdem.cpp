@@ -231,6 +231,7 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   pairs_.rebuild(bodies_, margin_, local_tree, parallel ? &ghost_tree_ : nullptr, histories,
                  reproducible_ && parallel);
   if (!boundaries_.empty()) boundaries_.rebuild(bodies_, margin_, histories);
+  if (parallel) drop_unpaired_ghosts(comm);
   carried_ = std::move(histories);  // its capacity, for the next sync's histories
   loads_.resize(bodies_.size());
   travel_ = 0.0, moved2_ = 0.0;  // every pair's wake is 0: all are tested next
@@ -241,6 +242,37 @@ void Ssdem::rebuild(particles::ParticleSet& p, double dt, std::vector<Entry> his
   rebuild_requested_ = false;
   ++stats_.rebuilds;
   stats_.broad_seconds += clock.seconds();
+}
+
+void Ssdem::drop_unpaired_ghosts(const parallel::Communicator& comm) {
+  // The import took every body within twice the largest margin of this rank's box, which the fastest
+  // spray sets: in the demo three ghosts in four are in no pair here, and refreshing them would be three
+  // quarters of every step's exchange. The pairs keep their order (ghosts renumbered in order).
+  const std::size_t n = bodies_.n_local;
+  ContactArrays& P = pairs_.contacts();
+  std::vector<std::uint8_t> paired(bodies_.size() - n, 0);
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    if (P.a[k] >= n) paired[P.a[k] - n] = 1;
+    if (P.b[k] >= n) paired[P.b[k] - n] = 1;
+  }
+  std::vector<std::uint32_t> renumbered(paired.size());
+  std::size_t kept = n;
+  for (std::size_t g = 0; g < paired.size(); ++g) {
+    renumbered[g] = static_cast<std::uint32_t>(kept);
+    if (paired[g] == 0) continue;
+    bodies_.id[kept] = bodies_.id[n + g];
+    bodies_.state[kept] = bodies_.state[n + g];
+    margin_[kept] = margin_[n + g];
+    ++kept;
+  }
+  bodies_.id.resize(kept);
+  bodies_.state.resize(kept);
+  margin_.resize(kept);
+  for (std::size_t k = 0; k < P.size(); ++k) {
+    if (P.a[k] >= n) P.a[k] = renumbered[P.a[k] - n];
+    if (P.b[k] >= n) P.b[k] = renumbered[P.b[k] - n];
+  }
+  ghosts_.retain(paired, comm);
 }
 
 void Ssdem::build_incidence(int threads) {

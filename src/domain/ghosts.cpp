@@ -148,6 +148,45 @@ Ghosts import_ghosts(const particles::ParticleSet& local, double margin, const p
   return g;
 }
 
+void Ghosts::retain(std::span<const std::uint8_t> kept, const parallel::Communicator& comm) {
+  check_routes(kept.size(), n_local_, comm, "retain");
+  // To each owner, the positions of the kept ghosts within its group here (the ghosts are grouped by
+  // origin rank, in the order of that rank's exported rows to this one).
+  const auto P = static_cast<std::size_t>(comm.size());
+  std::vector<std::uint32_t> positions;
+  std::vector<int> kept_counts(P, 0);
+  std::size_t k = 0;
+  for (std::size_t r = 0; r < P; ++r)
+    for (std::uint32_t j = 0; j < static_cast<std::uint32_t>(import_counts_[r]); ++j, ++k)
+      if (kept[k] != 0) positions.push_back(j), ++kept_counts[r];
+  const std::vector<int> export_kept = comm.all_to_all_counts(kept_counts);
+  const std::vector<std::uint32_t> wanted =
+      comm.all_to_all_v<std::uint32_t>(positions, kept_counts, export_kept);
+
+  // The owner's side: each importer's group of exported rows cut to the positions it kept.
+  std::vector<std::uint64_t> rows;
+  rows.reserve(wanted.size());
+  std::size_t group = 0, at = 0;
+  for (std::size_t r = 0; r < P; ++r) {
+    for (int j = 0; j < export_kept[r]; ++j) rows.push_back(exported_rows_[group + wanted[at++]]);
+    group += static_cast<std::size_t>(export_counts_[r]);
+  }
+  exported_rows_ = std::move(rows);
+  export_counts_ = export_kept;
+
+  // This side: the layer cut to the kept ghosts.
+  std::vector<std::uint8_t> dropped(kept.size());
+  std::size_t n_kept = 0;
+  for (std::size_t g = 0; g < kept.size(); ++g) {
+    dropped[g] = kept[g] == 0;
+    if (kept[g] != 0) origin_rank_[n_kept] = origin_rank_[g], origin_row_[n_kept] = origin_row_[g], ++n_kept;
+  }
+  origin_rank_.resize(n_kept);
+  origin_row_.resize(n_kept);
+  particles_.erase_if(dropped);
+  import_counts_ = kept_counts;
+}
+
 void Ghosts::check_routes(std::size_t n_ghost_values, std::size_t n_local_values,
                           const parallel::Communicator& comm, const char* step) const {
   if (export_counts_.size() != static_cast<std::size_t>(comm.size()))

@@ -4,6 +4,7 @@
 // equal the brute-force forces per particle; refresh brings the owners' current values to the ghosts.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ghost_test_support.hpp"
@@ -206,6 +207,49 @@ TEST(GhostReverse, RefreshBringsTheOwnersCurrentValues) {
   EXPECT_EQ(ghosts.bytes_refresh<Vec3>(), ghosts.exported_rows().size() * 24);
 }
 
+// A layer cut to some of its ghosts (those of ids divisible by 3, or none) moves only those: refresh
+// brings each kept ghost its owner's value, add_back gives each owner one value from every rank that kept
+// it, and the owners' routes shrink to match (bytes_refresh).
+TEST(GhostReverse, RetainedGhostsAloneAreRefreshedAndAddedBack) {
+  parallel::Communicator comm;
+  auto local = distribute(scene(), comm);
+  for (std::size_t i = 0; i < local.size(); ++i) local.velocity[i] = Vec3(double(local.id[i]), 0.5, -2.0);
+  for (const bool keep_none : {false, true}) {
+    auto ghosts = domain::import_ghosts(local, 3.0, comm, domain::Reach::spheres);
+    const std::vector<std::uint64_t> imported = ghosts.particles().id;
+    std::vector<std::uint8_t> kept(imported.size());
+    for (std::size_t k = 0; k < kept.size(); ++k) kept[k] = !keep_none && imported[k] % 3 == 0;
+    ghosts.retain(kept, comm);
+
+    std::vector<std::uint64_t> expected_ids;
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      if (kept[k]) expected_ids.push_back(imported[k]);
+    EXPECT_EQ(ghosts.particles().id, expected_ids);
+    ASSERT_EQ(ghosts.origin_rank().size(), expected_ids.size());
+    const std::vector<Vec3> v = ghosts.refresh(local.velocity, comm);
+    std::size_t wrong = 0;
+    for (std::size_t k = 0; k < v.size(); ++k) wrong += v[k] != Vec3(double(expected_ids[k]), 0.5, -2.0);
+    EXPECT_EQ(wrong, 0u);
+
+    // Each owner row: one count from every rank that kept it (and imported it before the cut).
+    std::vector<std::int32_t> ones(ghosts.size(), 1), count(local.size(), 0);
+    ghosts.add_back(ones, count, comm);
+    std::vector<std::uint64_t> kept_anywhere = comm.all_gather_v<std::uint64_t>(expected_ids);
+    std::sort(kept_anywhere.begin(), kept_anywhere.end());
+    for (std::size_t i = 0; i < local.size(); ++i) {
+      const auto range = std::equal_range(kept_anywhere.begin(), kept_anywhere.end(), local.id[i]);
+      wrong += count[i] != range.second - range.first;
+    }
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_EQ(comm.sum<std::uint64_t>(ghosts.bytes_refresh<Vec3>()),
+              comm.sum<std::uint64_t>(expected_ids.size() * sizeof(Vec3)));
+    if (comm.size() > 1 && !keep_none) {
+      EXPECT_GT(comm.sum<std::uint64_t>(expected_ids.size()), 0u);
+      EXPECT_LT(comm.sum<std::uint64_t>(expected_ids.size()), comm.sum<std::uint64_t>(imported.size()));
+    }
+  }
+}
+
 TEST(GhostReverse, ImportIsDeterministic) {
   parallel::Communicator comm;
   const auto local = distribute(scene(), comm);
@@ -229,6 +273,9 @@ TEST(GhostReverse, RejectsArraysOfTheWrongSize) {
   EXPECT_THROW(ghosts.add_back(too_many, owners, comm), Error);
   std::vector<double> just_right(ghosts.size()), too_few_owners(local.size() + 2);
   EXPECT_THROW(ghosts.add_back(just_right, too_few_owners, comm), Error);
+  domain::Ghosts copy = ghosts;
+  const std::vector<std::uint8_t> one_too_many(ghosts.size() + 1, 1);
+  EXPECT_THROW(copy.retain(one_too_many, comm), Error);
   const domain::Ghosts never_imported;
   std::vector<double> none;
   EXPECT_THROW(never_imported.add_back(none, none, comm), Error);

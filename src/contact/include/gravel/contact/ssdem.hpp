@@ -223,6 +223,9 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
   /// fast_ for bodies [begin, end) with the step dt; whether any is fast.
   bool flag_fast(std::size_t begin, std::size_t end, double dt);
   void collect_stats(const parallel::Communicator& comm);
+  /// Collective, after a rebuild's search: drops from the bodies and the ghost layer the ghosts that are
+  /// in no pair of this rank.
+  void drop_unpaired_ghosts(const parallel::Communicator& comm);
   [[nodiscard]] std::size_t row(std::size_t body) const {
     return row_of_body_.empty() ? body : row_of_body_[body];
   }

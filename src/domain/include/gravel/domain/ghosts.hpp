@@ -94,6 +94,13 @@ class Ghosts {
     add_back<T>(std::span<const T>(ghost_values), std::span<T>(local_values), comm);
   }
 
+  /// Collective: keeps the ghosts k with kept[k] != 0, in their order, and drops the others from this
+  /// layer and from their owners' routes, so that refresh and add_back move only the kept ones. For a
+  /// caller whose import region is a conservative box: after its own search it knows which ghosts have a
+  /// partner here (in the demo's contacts, one in four), and the per-step exchanges need no others.
+  /// kept.size() != size() is a bug: Error before any message, as for refresh.
+  void retain(std::span<const std::uint8_t> kept, const parallel::Communicator& comm);
+
   /// Collective forward step along the same routes: returns, in ghost order, the owners' current
   /// local_values of each ghost (e.g. velocities after a kick) without selecting or moving particles again.
   template <class T>
