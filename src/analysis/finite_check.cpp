@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <span>
 #include <string>
 
 #include "gravel/core/error.hpp"
@@ -20,6 +21,24 @@ std::string describe(const Vec3& v) {
   return buf;
 }
 
+/// False if a value of these columns is NaN or infinite, and (rarely) if their sum overflows: a NaN or an
+/// infinity anywhere makes the sum non-finite. Eight sums, so that the adds do not wait on each other;
+/// the particle-by-particle scan then runs only when something is wrong.
+bool all_finite(std::span<const std::vector<Vec3>* const> columns) {
+  double sum[8] = {};
+  for (const std::vector<Vec3>* column : columns) {
+    const double* x = column->data()->data();
+    const std::size_t n = 3 * column->size();
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8)
+      for (int l = 0; l < 8; ++l) sum[l] += x[i + l];
+    for (; i < n; ++i) sum[0] += x[i];
+  }
+  double total = 0.0;
+  for (double s : sum) total += s;
+  return std::isfinite(total);
+}
+
 }  // namespace
 
 void require_finite(const particles::ParticleSet& p, const parallel::Communicator& comm, std::int64_t step,
@@ -28,7 +47,9 @@ void require_finite(const particles::ParticleSet& p, const parallel::Communicato
   std::uint64_t bad_id = none;
   std::string what;
   const bool spins = p.has(particles::Field::spin);
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::vector<Vec3>* columns[4] = {&p.position, &p.velocity, &p.acceleration, &p.spin};
+  const bool clean = all_finite(std::span(columns, spins ? 4 : 3));
+  for (std::size_t i = 0; i < (clean ? 0 : p.size()); ++i) {
     const char* field = nullptr;
     const Vec3* value = nullptr;
     if (!finite(p.position[i]))
