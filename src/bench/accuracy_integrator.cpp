@@ -27,15 +27,16 @@ constexpr const char* kHelp =
 The error of the time integration against its run time. For each scene, one run single-rate at dt / 2,
 dt and 2 dt (dt as given; with dt = "auto" only dt), and one multi-rate at each k of LIST (default
 2,5,10,20,50: gravity.max_substeps = k, substep_eta = 1, so k is the cap unless sqrt(R / |a|) is
-shorter). Each row: the scene, dt, the mean k (steps per gravity evaluation), the wall time and the wall
-time per model hour, the energy error at the end and the largest over the reports (dissipation counted
+shorter). Each row: the scene, dt, the mean k (steps per gravity evaluation), the wall time (the start
+too: initial conditions, a handoff) and the wall time per model hour (of the run, after the start: what
+a longer run pays for each hour), the energy error at the end and the largest over the reports (dissipation counted
 back), the angular momentum error at the end, and the outcome: the largest aggregate of touching spheres
 (its share of the mass) and the contacts at the end.
 
 Scenes without CONFIG: "kepler" (configs/examples/kepler.toml's binary, 5 orbits at 7.5 s), "collapse"
 (a cold uniform sphere of 3000 to 0.8 of its free-fall time, direct summation, 4 s) and "pile" (1000 spheres of a
 cloud at packing 0.5 settling onto SSDEM contacts under tree gravity for an hour, dt auto). With CONFIG,
-its scene as configured, its output switched off. Runs on any number of ranks (under mpirun).
+its scene as configured, its output switched off (the handoff's plots too). Runs on any number of ranks (under mpirun).
 )";
 
 struct Scene {
@@ -75,7 +76,8 @@ std::vector<Scene> builtin_scenes() {
 
 struct Row {
   std::string scene;
-  double dt = 0, k = 0, wall_s = 0, model_s = 0, energy_error = 0, worst_energy_error = 0, angular_error = 0;
+  double dt = 0, k = 0, wall_s = 0, run_s = 0, model_s = 0, energy_error = 0, worst_energy_error = 0,
+         angular_error = 0;
   double largest_fraction = 0;
   std::uint64_t contacts = 0;
 };
@@ -86,15 +88,19 @@ Row run_once(const Scene& scene, std::vector<std::string> overrides, const std::
   overrides.push_back("output.dir=\"" + dir + "\"");
   overrides.push_back("analysis.every=0");
   config::Config c = config::parse(scene.text, scene.file, overrides);
+  if (c.handoff) c.handoff->plot_dir.clear();  // output off: the handoff's plots are matplotlib's seconds
   Log quiet(false, LogLevel::quiet);
   sim::Simulation s(std::move(c), comm, quiet);
   comm.barrier();
   Stopwatch clock;
   s.start({.restart = std::nullopt, .overwrite = true});
+  comm.barrier();
+  const double start_s = clock.seconds();
   s.run();
   Row r;
   r.scene = scene.name;
   r.wall_s = comm.max(clock.seconds());
+  r.run_s = r.wall_s - start_s;
   r.dt = s.clock().dt;
   r.model_s = s.clock().time;
   r.k = static_cast<double>(s.clock().step) /
@@ -169,12 +175,13 @@ int accuracy_integrator(Arguments& args, const parallel::Communicator& comm) {
       const Row& r = rows[i];
       char line[512];
       std::snprintf(line, sizeof line,
-                    "%s{\"scene\": \"%s\", \"dt_s\": %s, \"k\": %s, \"wall_s\": %s, \"model_s\": %s, "
+                    "%s{\"scene\": \"%s\", \"dt_s\": %s, \"k\": %s, \"wall_s\": %s, \"run_s\": %s, "
+                    "\"model_s\": %s, "
                     "\"wall_s_per_model_hour\": %s, \"energy_error\": %s, \"worst_energy_error\": %s, "
                     "\"angular_error\": %s, \"largest_fraction\": %s, \"contacts\": %llu}",
                     i ? ", " : "", r.scene.c_str(), format_double(r.dt).c_str(), format_double(r.k).c_str(),
-                    format_double(r.wall_s).c_str(), format_double(r.model_s).c_str(),
-                    format_double(3600.0 * r.wall_s / r.model_s).c_str(),
+                    format_double(r.wall_s).c_str(), format_double(r.run_s).c_str(),
+                    format_double(r.model_s).c_str(), format_double(3600.0 * r.run_s / r.model_s).c_str(),
                     format_double(r.energy_error).c_str(), format_double(r.worst_energy_error).c_str(),
                     format_double(r.angular_error).c_str(), format_double(r.largest_fraction).c_str(),
                     static_cast<unsigned long long>(r.contacts));
@@ -187,7 +194,7 @@ int accuracy_integrator(Arguments& args, const parallel::Communicator& comm) {
               "wall/model h", "dE/E end", "|dE/E| max", "dL/L end", "M_lr", "contacts");
   for (const Row& r : rows)
     std::printf("%-10s %10.4g %6.2f %9.3g %12.3g %11.2e %11.2e %10.2e %8.4f %8llu\n", r.scene.c_str(), r.dt,
-                r.k, r.wall_s, 3600.0 * r.wall_s / r.model_s, r.energy_error, r.worst_energy_error,
+                r.k, r.wall_s, 3600.0 * r.run_s / r.model_s, r.energy_error, r.worst_energy_error,
                 r.angular_error, r.largest_fraction, static_cast<unsigned long long>(r.contacts));
   return 0;
 }
