@@ -27,7 +27,8 @@ constexpr const char* kHelp =
                            [--bucket B] [--threads K] [--repeat R] [--sample S] [--json]
 
 Times one complete tree-gravity force evaluation (build + moments + walk) on N particles, R times from the
-same unsorted initial order (medians reported), and measures its relative force error against direct
+same unsorted initial order (medians reported; after one evaluation not counted, whose allocations a run
+pays once), and measures its relative force error against direct
 summation on S random particles. Defaults: N = 100000, uniform, theta = {theta}, order {order}, bucket
 {bucket} (the [gravity] defaults), all threads, R = 5, S = 2000. With --json, prints one JSON object:
   n, ranks, threads, dist, theta, order, bucket_size, isa, build_s, moments_s, walk_s, decompose_s
@@ -92,7 +93,10 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
   solver.set_group_size(group);
   std::vector<double> build, moments, walk, total, decompose, exchange, rebalance, initial;
   particles::ParticleSet p;
-  for (int r = 0; r < repeat; ++r) {
+  // One evaluation first, not counted: the first ones pay the allocator's growth (the tree's per-subtree
+  // cell arrays and the reorder's buffers faulted in afresh: a build at 2 threads took 0.22, 0.12, 0.12,
+  // 0.097, 0.10 s in turn), which a run pays once; the medians are of the steady state a run's steps see.
+  for (int r = -1; r < repeat; ++r) {
     p = particles::ParticleSet{};  // free the last one first: two at once would inflate the peak RSS
     p = bench_distribution(dist, n, 12345, range);  // the same unsorted start every time (not timed)
     // Under mpirun the particles are generated in blocks of ids, spread over the whole volume. They are
@@ -106,11 +110,13 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
       Stopwatch start;
       decomposition = domain::Decomposition::balance(p, {}, comm);
       domain::migrate(p, decomposition, comm);
-      initial.push_back(comm.max(start.seconds()));
+      const double initial_s = comm.max(start.seconds());
+      if (r >= 0) initial.push_back(initial_s);
       comm.barrier();
       Stopwatch again;
       decomposition = domain::Decomposition::balance(p, {}, comm);
-      rebalance.push_back(comm.max(again.seconds()));
+      const double rebalance_s = comm.max(again.seconds());
+      if (r >= 0) rebalance.push_back(rebalance_s);
     }
     comm.barrier();
     Stopwatch clock;
@@ -118,6 +124,7 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
     const double decomposed = clock.seconds();
     solver.add_accelerations(p, comm, false);
     comm.barrier();
+    if (r < 0) continue;
     total.push_back(comm.max(clock.seconds()));
     decompose.push_back(comm.max(decomposed));
     exchange.push_back(comm.max(solver.stats().exchange_seconds));
