@@ -29,14 +29,15 @@ dt and 2 dt (dt as given; with dt = "auto" only dt), and one multi-rate at each 
 2,5,10,20,50: gravity.max_substeps = k, substep_eta = 1, so k is the cap unless sqrt(R / |a|) is
 shorter). Each row: the scene, dt, the mean k (steps per gravity evaluation), the wall time (the start
 too: initial conditions, a handoff) and the wall time per model hour (of the run, after the start: what
-a longer run pays for each hour), the energy error at the end and the largest over the reports (dissipation counted
-back), the angular momentum error at the end, and the outcome: the largest aggregate of touching spheres
-(its share of the mass) and the contacts at the end.
+a longer run pays for each hour), the energy error at the end and the largest over the reports
+(dissipation counted back), the angular momentum error at the end, and the outcome: the largest
+aggregate of touching spheres (its share of the mass) and the contacts at the end.
 
 Scenes without CONFIG: "kepler" (configs/examples/kepler.toml's binary, 5 orbits at 7.5 s), "collapse"
-(a cold uniform sphere of 3000 to 0.8 of its free-fall time, direct summation, 4 s) and "pile" (1000 spheres of a
-cloud at packing 0.5 settling onto SSDEM contacts under tree gravity for an hour, dt auto). With CONFIG,
-its scene as configured, its output switched off (the handoff's plots too). Runs on any number of ranks (under mpirun).
+(a cold uniform sphere of 3000 to 0.8 of its free-fall time, direct summation, 4 s) and "pile" (1000
+spheres of a cloud at packing 0.5 settling onto SSDEM contacts under tree gravity for an hour, dt auto).
+With CONFIG, its scene as configured, its output switched off (the handoff's plots too). Runs on any
+number of ranks (under mpirun).
 )";
 
 struct Scene {
@@ -173,7 +174,7 @@ int accuracy_integrator(Arguments& args, const parallel::Communicator& comm) {
     std::string out = "[";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
-      char line[512];
+      char line[768];
       std::snprintf(line, sizeof line,
                     "%s{\"scene\": \"%s\", \"dt_s\": %s, \"k\": %s, \"wall_s\": %s, \"run_s\": %s, "
                     "\"model_s\": %s, "

@@ -28,9 +28,9 @@ constexpr const char* kHelp =
 
 Times one complete tree-gravity force evaluation (build + moments + walk) on N particles, R times from the
 same unsorted initial order (medians reported; after one evaluation not counted, whose allocations a run
-pays once), and measures its relative force error against direct
-summation on S random particles. Defaults: N = 100000, uniform, theta = {theta}, order {order}, bucket
-{bucket} (the [gravity] defaults), all threads, R = 5, S = 2000. With --json, prints one JSON object:
+pays once), and measures its relative force error against direct summation on S random particles.
+Defaults: N = 100000, uniform, theta = {theta}, order {order}, bucket {bucket} (the [gravity] defaults),
+all threads, R = 5, S = 2000. With --json, prints one JSON object:
   n, ranks, threads, dist, theta, order, bucket_size, isa, build_s, moments_s, walk_s, decompose_s
   (routing + migration), exchange_s (essential trees), total_s (medians: everything a step of a run does,
   on all ranks), rebalance_s (recomputing the ORB), initial_decompose_s (from blocks of ids),
