@@ -36,8 +36,8 @@ aggregate of touching spheres (its share of the mass) and the contacts at the en
 Scenes without CONFIG: "kepler" (configs/examples/kepler.toml's binary, 5 orbits at 7.5 s), "collapse"
 (a cold uniform sphere of 3000 to 0.8 of its free-fall time, direct summation, 4 s) and "pile" (1000
 spheres of a cloud at packing 0.5 settling onto SSDEM contacts under tree gravity for an hour, dt auto).
-With CONFIG, its scene as configured, its output switched off (the handoff's plots too). Runs on any
-number of ranks (under mpirun).
+With CONFIG, its scene as configured, its output written to a scratch folder removed at the end, and
+the handoff's plots off. Runs on any number of ranks (under mpirun).
 )";
 
 struct Scene {
@@ -89,19 +89,19 @@ Row run_once(const Scene& scene, std::vector<std::string> overrides, const std::
   overrides.push_back("output.dir=\"" + dir + "\"");
   overrides.push_back("analysis.every=0");
   config::Config c = config::parse(scene.text, scene.file, overrides);
-  if (c.handoff) c.handoff->plot_dir.clear();  // output off: the handoff's plots are matplotlib's seconds
+  if (c.handoff) c.handoff->plot_dir.clear();  // matplotlib's seconds, not the integrator's
   Log quiet(false, LogLevel::quiet);
   sim::Simulation s(std::move(c), comm, quiet);
   comm.barrier();
   Stopwatch clock;
   s.start({.restart = std::nullopt, .overwrite = true});
   comm.barrier();
-  const double start_s = clock.seconds();
+  Stopwatch run_clock;
   s.run();
   Row r;
   r.scene = scene.name;
+  r.run_s = comm.max(run_clock.seconds());
   r.wall_s = comm.max(clock.seconds());
-  r.run_s = r.wall_s - start_s;
   r.dt = s.clock().dt;
   r.model_s = s.clock().time;
   r.k = static_cast<double>(s.clock().step) /

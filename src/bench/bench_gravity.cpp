@@ -97,6 +97,7 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
   // cell arrays and the reorder's buffers faulted in afresh: a build at 2 threads took 0.22, 0.12, 0.12,
   // 0.097, 0.10 s in turn), which a run pays once; the medians are of the steady state a run's steps see.
   for (int r = -1; r < repeat; ++r) {
+    const bool counted = r >= 0;
     p = particles::ParticleSet{};  // free the last one first: two at once would inflate the peak RSS
     p = bench_distribution(dist, n, 12345, range);  // the same unsorted start every time (not timed)
     // Under mpirun the particles are generated in blocks of ids, spread over the whole volume. They are
@@ -111,12 +112,12 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
       decomposition = domain::Decomposition::balance(p, {}, comm);
       domain::migrate(p, decomposition, comm);
       const double initial_s = comm.max(start.seconds());
-      if (r >= 0) initial.push_back(initial_s);
+      if (counted) initial.push_back(initial_s);
       comm.barrier();
       Stopwatch again;
       decomposition = domain::Decomposition::balance(p, {}, comm);
       const double rebalance_s = comm.max(again.seconds());
-      if (r >= 0) rebalance.push_back(rebalance_s);
+      if (counted) rebalance.push_back(rebalance_s);
     }
     comm.barrier();
     Stopwatch clock;
@@ -124,7 +125,7 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
     const double decomposed = clock.seconds();
     solver.add_accelerations(p, comm, false);
     comm.barrier();
-    if (r < 0) continue;
+    if (!counted) continue;
     total.push_back(comm.max(clock.seconds()));
     decompose.push_back(comm.max(decomposed));
     exchange.push_back(comm.max(solver.stats().exchange_seconds));

@@ -174,15 +174,17 @@ void Ghosts::retain(std::span<const std::uint8_t> kept, const parallel::Communic
   exported_rows_ = std::move(rows);
   export_counts_ = export_kept;
 
-  // This side: the layer cut to the kept ghosts.
+  // This side: the layer cut to the kept ghosts (their origin ranks follow from the counts).
   std::vector<std::uint8_t> dropped(kept.size());
   std::size_t n_kept = 0;
   for (std::size_t g = 0; g < kept.size(); ++g) {
     dropped[g] = kept[g] == 0;
-    if (kept[g] != 0) origin_rank_[n_kept] = origin_rank_[g], origin_row_[n_kept] = origin_row_[g], ++n_kept;
+    if (kept[g] != 0) origin_row_[n_kept++] = origin_row_[g];
   }
-  origin_rank_.resize(n_kept);
   origin_row_.resize(n_kept);
+  origin_rank_.clear();
+  for (std::size_t r = 0; r < P; ++r)
+    origin_rank_.insert(origin_rank_.end(), std::size_t(kept_counts[r]), int(r));
   particles_.erase_if(dropped);
   import_counts_ = kept_counts;
 }
