@@ -12,8 +12,8 @@ struct Pass {
   const particles::ParticleSet& p;
   int order;
   double theta;
-  std::vector<double>& r_open;
-  std::vector<float>& multipoles;
+  std::span<double> r_open;
+  std::span<float> multipoles;
 
   /// Fills cell c's subtree (post-order) and returns c's raw moments about its centre of mass; a cell
   /// in `done` was filled already and returns its moments from there.
@@ -49,8 +49,8 @@ struct Pass {
 void CellMoments::compute(const tree::Tree& t, const particles::ParticleSet& p, int order, double theta) {
   Stopwatch clock;
   const std::size_t n_cells = t.cells().size();
-  r_open_.assign(n_cells, 0.0);
-  multipoles_.assign(n_cells * terms::n_gradient_coefficients, 0.0f);
+  r_open_.resize(n_cells);
+  multipoles_.resize(n_cells * terms::n_gradient_coefficients);
   if (n_cells == 0) {
     seconds_ = 0.0;
     return;

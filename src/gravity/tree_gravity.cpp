@@ -193,7 +193,7 @@ void TreeGravity::evaluate(particles::ParticleSet& p, bool with_potential, std::
 }
 
 void TreeGravity::build_local_tree(particles::ParticleSet& p) {
-  tree_.build(p, params_.bucket_size);
+  tree_.build(p, params_.bucket_size, moments_.storage_to_lend());
   moments_.compute(tree_, p, params_.order, params_.theta);
   stats_.build_seconds = tree_.build_seconds();
   stats_.moments_seconds = moments_.seconds();

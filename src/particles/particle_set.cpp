@@ -70,16 +70,28 @@ void ParticleSet::reserve(std::size_t n) {
   for_each_column([n](const ColumnInfo&, auto& column) { column.reserve(n); });
 }
 
+std::size_t ParticleSet::scratch_bytes(std::size_t n) const {
+  std::size_t widest = 0;
+  for_each_column(
+      [&](const ColumnInfo&, const auto& column) { widest = std::max(widest, sizeof(column[0])); });
+  return n * widest;
+}
+
 namespace {
 
 template <class Index>
-void permute_columns(ParticleSet& p, std::span<const Index> order) {
+void permute_columns(ParticleSet& p, std::span<const Index> order, std::span<std::byte> lent) {
   // One scratch buffer for all columns, and every column keeps its own allocation: reallocating each
   // column per tree build would fragment the heap and let the resident size creep up run after run.
-  std::size_t widest = 0;
-  p.for_each_column([&](const ColumnInfo&, auto& column) { widest = std::max(widest, sizeof(column[0])); });
-  // On huge pages: on 4 KiB ones a fresh buffer costs a page fault per 4 KiB, each longer than copying them.
-  HugeVector<std::byte> scratch(order.size() * widest);
+  // The caller's memory if it lent enough, else a fresh buffer on huge pages (on 4 KiB ones it costs a page
+  // fault per 4 KiB, each longer than copying them), zeroed on one thread: faulting it in from both
+  // threads at once took longer still.
+  HugeVector<std::byte> own;
+  std::byte* scratch = lent.data();
+  if (lent.size() < p.scratch_bytes(order.size())) {
+    own.resize(p.scratch_bytes(order.size()));
+    scratch = own.data();
+  }
   // On all threads for a large set (a tree build reorders every column of 10^6 particles); each row is a
   // copy of its own, so the result is the same on any number of threads.
   const auto n = static_cast<std::ptrdiff_t>(order.size());
@@ -88,7 +100,7 @@ void permute_columns(ParticleSet& p, std::span<const Index> order) {
     using T = typename std::decay_t<decltype(column)>::value_type;
     // Every column type is plain data (integers, doubles, Vec3 = three doubles), so bytes may be copied.
     static_assert(std::is_trivially_destructible_v<T>);
-    std::byte* out = scratch.data();
+    std::byte* out = scratch;
 #pragma omp parallel for schedule(static) if (many)
     for (std::ptrdiff_t i = 0; i < n; ++i) std::memcpy(out + i * sizeof(T), &column[order[i]], sizeof(T));
     column.resize(order.size());
@@ -107,9 +119,9 @@ void permute_columns(ParticleSet& p, std::span<const Index> order) {
 }  // namespace
 
 template <class Index>
-void ParticleSet::permute_rows(std::span<const Index> order) {
+void ParticleSet::permute_rows(std::span<const Index> order, std::span<std::byte> lent) {
   const bool all = order.size() == size();
-  permute_columns(*this, order);
+  permute_columns(*this, order, lent);
   ++rows_version_;
   if (track_permutations_ && all) {
     last_permutation_.assign(order.begin(), order.end());
@@ -118,10 +130,10 @@ void ParticleSet::permute_rows(std::span<const Index> order) {
 }
 
 void ParticleSet::permute(std::span<const std::size_t> order) {
-  permute_rows(order);
+  permute_rows(order, {});
 }
-void ParticleSet::permute(std::span<const std::uint32_t> order) {
-  permute_rows(order);
+void ParticleSet::permute(std::span<const std::uint32_t> order, std::span<std::byte> lent) {
+  permute_rows(order, lent);
 }
 
 void ParticleSet::append(const ParticleSet& other, std::size_t i) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 #include "gravel/core/huge_pages.hpp"
@@ -76,7 +77,7 @@ struct Partitioner {
   }
 
   /// Builds the subtree of [first, first + count) into `cells` in depth-first order; returns its root.
-  std::int32_t build(std::uint32_t first, std::uint32_t count, int depth, std::vector<Cell>& cells,
+  std::int32_t build(std::uint32_t first, std::uint32_t count, int depth, std::vector<Tree::Split>& cells,
                      int& max_depth) const {
     const auto self = static_cast<std::int32_t>(cells.size());
     cells.emplace_back();
@@ -95,7 +96,7 @@ struct Partitioner {
 
 }  // namespace
 
-void Tree::build(particles::ParticleSet& p, int bucket_size) {
+void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte> lent) {
   Stopwatch clock;
   bucket_size_ = std::max(1, bucket_size);
   cells_.clear();
@@ -110,15 +111,23 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
   }
   // On huge pages: a fresh array of 4 KiB pages costs a page fault per 256 entries, which took as long as
   // the partition itself (10 us a fault on the benchmark machine, docs/performance.md).
-  HugeVector<Entry> entries(n);
-  HugeVector<Entry> scratch(n >= kParallelSplit ? n : 0);
+  HugeBuffer<Entry> entries(n);
+  // The partition's scratch: the lent memory if large enough (Entry is a trivial type: the bytes hold
+  // entries once written), else a fresh buffer, zeroed on one thread (faulting it in from both threads
+  // inside the partition was slower).
+  const std::size_t scratch_count = n >= kParallelSplit ? n : 0;
+  HugeVector<Entry> own_scratch(lent.size() >= scratch_count * sizeof(Entry) ? 0 : scratch_count);
+  Entry* const scratch = own_scratch.empty() ? std::uninitialized_default_construct_n(
+                                                   reinterpret_cast<Entry*>(lent.data()), scratch_count) -
+                                                   scratch_count
+                                             : own_scratch.data();
 #pragma omp parallel for schedule(static)
   for (std::uint32_t i = 0; i < n; ++i) {
     entries[i] = {{static_cast<float>(p.position[i].x()), static_cast<float>(p.position[i].y()),
                    static_cast<float>(p.position[i].z())},
                   i};
   }
-  const Partitioner partitioner{entries.data(), scratch.data(), p.position, bucket_size_};
+  const Partitioner partitioner{entries.data(), scratch, p.position, bucket_size_};
 
   // The top of the tree one split at a time (those of large ranges on all threads), until there are
   // enough independent subtrees for every thread; then the subtrees in parallel, each into its own array;
@@ -129,7 +138,7 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
   };
   const std::uint32_t grain =
       std::max<std::uint32_t>(4096, n / (8 * static_cast<std::uint32_t>(omp_get_max_threads())));
-  std::vector<Cell> top;
+  std::vector<Split> top;
   std::vector<Pending> pending;  // subtrees still to build
   const auto build_top = [&](auto&& self, std::uint32_t first, std::uint32_t count,
                              int depth) -> std::int32_t {
@@ -153,15 +162,19 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
   };
   build_top(build_top, 0, n, 0);
 
-  std::vector<std::vector<Cell>> subtrees(pending.size());
+  // Kept from one build to the next (Tree::staging_): clearing keeps their capacity.
+  std::vector<std::vector<Split>>& subtrees = staging_;
+  subtrees.resize(pending.size());
   std::vector<int> subtree_depth(pending.size(), 0);
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t s = 0; s < pending.size(); ++s) {
     // About 2 cells per 11 particles at bucket 16 (uniform sphere): with room for 4, the array does not
     // grow (each growth a fresh allocation, whose pages fault in one by one).
+    subtrees[s].clear();
     subtrees[s].reserve(
         4 * std::size_t{pending[s].count} / static_cast<std::size_t>(partitioner.bucket_size) + 1);
-    partitioner.build(pending[s].first, pending[s].count, pending[s].depth, subtrees[s], subtree_depth[s]);
+    const Pending& todo = pending[s];
+    partitioner.build(todo.first, todo.count, todo.depth, subtrees[s], subtree_depth[s]);
   }
   depth_ = std::max(depth_, *std::max_element(subtree_depth.begin(), subtree_depth.end()));
   // The partition is done: keep only the permutation (freeing the entries before the cells are stitched
@@ -169,7 +182,7 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
 #pragma omp parallel for schedule(static)
   for (std::uint32_t i = 0; i < n; ++i) original_index_[i] = entries[i].index;
   entries = {};
-  scratch = {};
+  own_scratch = {};
 
   // Depth-first order: a top cell, then its left part, then its right part. Only the few top cells are
   // walked here, to place them and the subtrees; the subtrees are then copied into place in parallel.
@@ -191,30 +204,27 @@ void Tree::build(particles::ParticleSet& p, int bucket_size) {
   cells_.resize(placed);
   for (std::size_t t = 0; t < top.size(); ++t) {
     if (top[t].left == -2) continue;
-    Cell c = top[t];
-    c.left = top_at[c.left];
-    c.right = top_at[c.right];
-    cells_[top_at[t]] = c;
+    Cell& c = cells_[top_at[t]];
+    c.first = top[t].first, c.count = top[t].count;
+    c.left = top_at[top[t].left], c.right = top_at[top[t].right];
   }
   const auto n_subtrees = static_cast<std::ptrdiff_t>(subtrees.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::ptrdiff_t s = 0; s < n_subtrees; ++s) {
     const auto offset = static_cast<std::int32_t>(subtree_roots_[s]);
     Cell* out = cells_.data() + offset;
-    for (Cell c : subtrees[s]) {  // shifting the child indices
-      if (!c.is_leaf()) {
-        c.left += offset;
-        c.right += offset;
-      }
-      *out++ = c;
+    for (const Split& c : subtrees[s]) {  // shifting the child indices
+      out->first = c.first, out->count = c.count;
+      out->left = c.left < 0 ? c.left : c.left + offset;
+      out->right = c.right < 0 ? c.right : c.right + offset;
+      ++out;
     }
-    subtrees[s] = {};  // freed as soon as copied: the peak holds the cells about once
   }
   for (std::uint32_t c = 0; c < cells_.size(); ++c)
     if (cells_[c].is_leaf()) leaves_.push_back(c);
 
   // Particles into tree order.
-  p.permute(std::span<const std::uint32_t>(original_index_));
+  p.permute(std::span<const std::uint32_t>(original_index_), lent);
 
   // Geometry bottom-up: the subtrees in parallel, then the top cells.
 #pragma omp parallel for schedule(dynamic, 1)

@@ -77,7 +77,9 @@ void Tree::summarise(const particles::ParticleSet& p, std::uint32_t c, std::span
 }
 
 std::size_t Tree::bytes() const {
-  return cells_.capacity() * sizeof(Cell) +
+  std::size_t staged = 0;
+  for (const auto& cells : staging_) staged += cells.capacity() * sizeof(Split);
+  return cells_.capacity() * sizeof(Cell) + staged +
          (leaves_.capacity() + subtree_roots_.capacity() + original_index_.capacity()) *
              sizeof(std::uint32_t);
 }

@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <sys/mman.h>
@@ -47,5 +49,30 @@ struct HugePageAllocator {
 /// A vector whose storage, once it reaches 2 MiB, lies on huge pages.
 template <class T>
 using HugeVector = std::vector<T, HugePageAllocator<T>>;
+
+/// As HugePageAllocator, but a value-initialising construct (what resize(n) calls) leaves a trivial T
+/// unwritten: for arrays every element of which is written right after, on all threads. std::vector
+/// would otherwise zero them first on one thread (a tree build's 16-byte entries of 10^6 particles: 16
+/// MB, and the pages' first faults, all serial).
+template <class T>
+struct UninitialisedHugePageAllocator : HugePageAllocator<T> {
+  UninitialisedHugePageAllocator() = default;
+  template <class U>
+  UninitialisedHugePageAllocator(const UninitialisedHugePageAllocator<U>&) {}  // NOLINT: rebinding
+
+  template <class U>
+  void construct(U* p) noexcept {
+    static_assert(std::is_trivially_default_constructible_v<U>);
+    ::new (static_cast<void*>(p)) U;  // default-initialised: unwritten
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
+/// A huge-page vector whose resize leaves new elements unwritten (see UninitialisedHugePageAllocator).
+template <class T>
+using HugeBuffer = std::vector<T, UninitialisedHugePageAllocator<T>>;
 
 }  // namespace gravel

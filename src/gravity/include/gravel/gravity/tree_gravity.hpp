@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gravel/config/config.hpp"
+#include "gravel/core/huge_pages.hpp"
 #include "gravel/gravity/cell_moments.hpp"
 #include "gravel/parallel/communicator.hpp"
 #include "gravel/particles/particle_set.hpp"
@@ -83,7 +84,9 @@ class TreeGravity {
   tree::Tree tree_;
   CellMoments moments_;
   TreeStats stats_;
-  std::vector<float> leaf_x_, leaf_y_, leaf_z_, mass_, radius_;
+  // The sources, relative to their leaf's centre: add_sources writes every particle of every leaf, so
+  // growing them need not zero them first; the walk reads them all over, on huge pages.
+  HugeBuffer<float> leaf_x_, leaf_y_, leaf_z_, mass_, radius_;
   std::vector<std::uint32_t> groups_;
   bool replicated_ = false;
   bool prepared_ = false;  // tree_ was built by prepare() over the rows of version prepared_rows_

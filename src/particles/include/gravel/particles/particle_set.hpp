@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -75,8 +76,13 @@ class ParticleSet {
   void clear() { resize(0); }
 
   /// Reorders every column: new[i] = old[order[i]]. `order` may also select a subset (len < size()).
+  /// `lent`: memory the caller has no use for until after the call (its content is lost), used as the
+  /// scratch if it holds the widest column (scratch_bytes(order.size())): a tree build reorders every
+  /// step, and a fresh buffer pays its page faults each time, on one thread.
   void permute(std::span<const std::size_t> order);
-  void permute(std::span<const std::uint32_t> order);
+  void permute(std::span<const std::uint32_t> order, std::span<std::byte> lent = {});
+  /// The scratch a permute of n rows needs.
+  [[nodiscard]] std::size_t scratch_bytes(std::size_t n) const;
   /// Appends particle `i` of `other` (which must carry at least this set's fields).
   void append(const ParticleSet& other, std::size_t i);
   /// Removes the particles whose `remove[i]` is true, keeping the order of the rest.
@@ -125,7 +131,7 @@ class ParticleSet {
  private:
   /// Both permute overloads: the columns, then the row bookkeeping.
   template <class Index>
-  void permute_rows(std::span<const Index> order);
+  void permute_rows(std::span<const Index> order, std::span<std::byte> lent);
 
   std::array<bool, static_cast<std::size_t>(Field::count_)> enabled_{};
   std::uint64_t rows_version_ = 0;

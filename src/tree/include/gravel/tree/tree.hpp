@@ -2,6 +2,7 @@
 // masses and radii; never forces (gravity adds its opening radii and multipoles), never MPI.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -16,11 +17,21 @@ namespace gravel::tree {
 /// into tree order, so every cell holds a contiguous range of them.
 class Tree {
  public:
+  /// A cell while the tree is being built (build.cpp's partitioner makes them): its particles and
+  /// children only; the geometry is filled in once the cells are in place.
+  struct Split {
+    std::uint32_t first = 0, count = 0;
+    std::int32_t left = -1, right = -1;
+  };
+
   /// Builds the tree over `p` with leaves of at most `bucket_size` particles (the caller's choice: tree
   /// gravity's [gravity] bucket_size, the contacts' own) and reorders `p` into tree order (all columns,
   /// recorded by ParticleSet::permute). Uses OpenMP threads. After: cells()[0] is the root (if p is not
   /// empty); every cell's children follow it (depth first); every cell's geometry is filled in.
-  void build(particles::ParticleSet& p, int bucket_size);
+  /// `lent`: memory the caller rewrites after the build anyway (tree gravity's multipole coefficients of
+  /// the last build), for the build's scratch if large enough: a fresh buffer faults its pages in on
+  /// every build (10^6 particles: 40 MB, ~30 ms of a 0.52 s force evaluation at 2 threads).
+  void build(particles::ParticleSet& p, int bucket_size, std::span<std::byte> lent = {});
 
   [[nodiscard]] const std::vector<Cell>& cells() const { return cells_; }
   [[nodiscard]] const Cell& root() const { return cells_.front(); }
@@ -55,6 +66,10 @@ class Tree {
   std::vector<std::uint32_t> leaves_;
   std::vector<std::uint32_t> subtree_roots_;
   std::vector<std::uint32_t> original_index_;
+  // The subtrees' cells, each built by one thread into its own array, kept from one build to the next
+  // (a fresh array per subtree paid its page faults in every build: 4,000 of them, 30 ms of a 10^6-particle
+  // build on one thread). Only the topology, 16 bytes a cell; the geometry is filled in after.
+  std::vector<std::vector<Split>> staging_;
   int depth_ = 0;
   double build_seconds_ = 0.0;
 };
