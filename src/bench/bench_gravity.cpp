@@ -93,9 +93,9 @@ int bench_gravity(Arguments& args, const parallel::Communicator& comm) {
   solver.set_group_size(group);
   std::vector<double> build, moments, walk, total, decompose, exchange, rebalance, initial;
   particles::ParticleSet p;
-  // One evaluation first, not counted: the first ones pay the allocator's growth (the tree's per-subtree
-  // cell arrays and the reorder's buffers faulted in afresh: a build at 2 threads took 0.22, 0.12, 0.12,
-  // 0.097, 0.10 s in turn), which a run pays once; the medians are of the steady state a run's steps see.
+  // One evaluation first, not counted: the first one pays the allocator's growth (the tree's staged cells,
+  // and the moments that later builds borrow as scratch), which a run pays once; the medians are of the
+  // steady state a run's steps see.
   for (int r = -1; r < repeat; ++r) {
     const bool counted = r >= 0;
     p = particles::ParticleSet{};  // free the last one first: two at once would inflate the peak RSS

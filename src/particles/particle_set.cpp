@@ -70,13 +70,6 @@ void ParticleSet::reserve(std::size_t n) {
   for_each_column([n](const ColumnInfo&, auto& column) { column.reserve(n); });
 }
 
-std::size_t ParticleSet::scratch_bytes(std::size_t n) const {
-  std::size_t widest = 0;
-  for_each_column(
-      [&](const ColumnInfo&, const auto& column) { widest = std::max(widest, sizeof(column[0])); });
-  return n * widest;
-}
-
 namespace {
 
 template <class Index>
@@ -86,10 +79,12 @@ void permute_columns(ParticleSet& p, std::span<const Index> order, std::span<std
   // The caller's memory if it lent enough, else a fresh buffer on huge pages (on 4 KiB ones it costs a page
   // fault per 4 KiB, each longer than copying them), zeroed on one thread: faulting it in from both
   // threads at once took longer still.
+  std::size_t widest = 0;
+  p.for_each_column([&](const ColumnInfo&, auto& column) { widest = std::max(widest, sizeof(column[0])); });
   HugeVector<std::byte> own;
   std::byte* scratch = lent.data();
-  if (lent.size() < p.scratch_bytes(order.size())) {
-    own.resize(p.scratch_bytes(order.size()));
+  if (lent.size() < order.size() * widest) {
+    own.resize(order.size() * widest);
     scratch = own.data();
   }
   // On all threads for a large set (a tree build reorders every column of 10^6 particles); each row is a

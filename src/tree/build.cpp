@@ -117,10 +117,11 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
   // inside the partition was slower).
   const std::size_t scratch_count = n >= kParallelSplit ? n : 0;
   HugeVector<Entry> own_scratch(lent.size() >= scratch_count * sizeof(Entry) ? 0 : scratch_count);
-  Entry* const scratch = own_scratch.empty() ? std::uninitialized_default_construct_n(
-                                                   reinterpret_cast<Entry*>(lent.data()), scratch_count) -
-                                                   scratch_count
-                                             : own_scratch.data();
+  Entry* scratch = own_scratch.data();
+  if (own_scratch.empty()) {
+    scratch = reinterpret_cast<Entry*>(lent.data());
+    std::uninitialized_default_construct_n(scratch, scratch_count);  // no code: only their lifetime begins
+  }
 #pragma omp parallel for schedule(static)
   for (std::uint32_t i = 0; i < n; ++i) {
     entries[i] = {{static_cast<float>(p.position[i].x()), static_cast<float>(p.position[i].y()),

@@ -77,12 +77,10 @@ class ParticleSet {
 
   /// Reorders every column: new[i] = old[order[i]]. `order` may also select a subset (len < size()).
   /// `lent`: memory the caller has no use for until after the call (its content is lost), used as the
-  /// scratch if it holds the widest column (scratch_bytes(order.size())): a tree build reorders every
-  /// step, and a fresh buffer pays its page faults each time, on one thread.
+  /// scratch if it holds order.size() values of the widest column: a tree build reorders every step,
+  /// and a fresh buffer pays its page faults each time, on one thread.
   void permute(std::span<const std::size_t> order);
   void permute(std::span<const std::uint32_t> order, std::span<std::byte> lent = {});
-  /// The scratch a permute of n rows needs.
-  [[nodiscard]] std::size_t scratch_bytes(std::size_t n) const;
   /// Appends particle `i` of `other` (which must carry at least this set's fields).
   void append(const ParticleSet& other, std::size_t i);
   /// Removes the particles whose `remove[i]` is true, keeping the order of the rest.
