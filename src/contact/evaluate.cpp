@@ -116,8 +116,8 @@ void Ssdem::pair_pass(double dt) {
     const int t = omp_get_thread_num();
     std::size_t first = 0, last = t == 0 ? n_chunks : 0;
     if (threaded && omp_get_num_threads() == threads) {
-      first = first_chunk(n_chunks, t, threads);
-      last = first_chunk(n_chunks, t + 1, threads);
+      first = thread_chunks_[static_cast<std::size_t>(t)];
+      last = thread_chunks_[static_cast<std::size_t>(t) + 1];
     }
     for (std::size_t c = first; c < last; ++c) {
       const std::size_t begin = chunk_begin(c), end = chunk_end(c);

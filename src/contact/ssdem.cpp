@@ -275,6 +275,36 @@ void Ssdem::drop_unpaired_ghosts(const parallel::Communicator& comm) {
   ghosts_.retain(paired, comm);
 }
 
+void Ssdem::balance_chunks(int threads) {
+  // Measured on the dense cluster at 10^5 spheres: 7.5 ns a candidate and 16 ns more a contact. Equal
+  // runs of chunks left the thread with the denser half 4-7 % behind the other at every step.
+  constexpr std::size_t kContactCost = 2;  // in candidates
+  const ContactArrays& P = pairs_.contacts();
+  const std::size_t n_chunks = chunk_count();
+  std::vector<std::size_t> cost(n_chunks + 1, 0);  // cost[c + 1]: of chunk c, then of chunks [0, c]
+  const auto chunks = static_cast<std::ptrdiff_t>(n_chunks);
+#pragma omp parallel for schedule(static) if (P.size() > 20000)
+  for (std::ptrdiff_t c = 0; c < chunks; ++c) {
+    const std::size_t begin = chunk_begin(static_cast<std::size_t>(c)),
+                      end = chunk_end(static_cast<std::size_t>(c));
+    std::size_t touching = 0;
+    for (std::size_t k = begin; k < end; ++k) touching += P.age[k] > 0 ? 1 : 0;
+    cost[static_cast<std::size_t>(c) + 1] = (end - begin) + kContactCost * touching;
+  }
+  for (std::size_t c = 0; c < n_chunks; ++c) cost[c + 1] += cost[c];
+  // Thread t starts at the chunk boundary nearest to t / threads of the total cost (its runs may be empty).
+  thread_chunks_.assign(static_cast<std::size_t>(threads) + 1, n_chunks);
+  thread_chunks_[0] = 0;
+  for (int t = 1; t < threads; ++t) {
+    const double target = static_cast<double>(cost[n_chunks]) * t / threads;
+    std::size_t c = thread_chunks_[static_cast<std::size_t>(t) - 1];
+    while (c < n_chunks && static_cast<double>(cost[c + 1]) <= target) ++c;
+    if (c < n_chunks && target - static_cast<double>(cost[c]) > static_cast<double>(cost[c + 1]) - target)
+      ++c;
+    thread_chunks_[static_cast<std::size_t>(t)] = c;
+  }
+}
+
 void Ssdem::build_incidence(int threads) {
   const ContactArrays& P = pairs_.contacts();
   const std::size_t n_local = bodies_.n_local;
@@ -283,14 +313,14 @@ void Ssdem::build_incidence(int threads) {
   incidence_.clear();
   incidence_stale_ = false;
   incidence_threads_ = threads;
+  balance_chunks(threads);
   if (!reproducible_) {
     // The thread whose run of chunks holds each body's first pair; a side on a later thread is deferred.
-    const std::size_t n_chunks = chunk_count();
     constexpr int kNone = -1;
     std::vector<int> first_thread(bodies_.size(), kNone);
     for (int t = 0; t < threads; ++t) {
-      const std::size_t end = chunk_begin(first_chunk(n_chunks, t + 1, threads));
-      for (std::size_t k = chunk_begin(first_chunk(n_chunks, t, threads)); k < end; ++k) {
+      const std::size_t end = chunk_begin(thread_chunks_[static_cast<std::size_t>(t) + 1]);
+      for (std::size_t k = chunk_begin(thread_chunks_[static_cast<std::size_t>(t)]); k < end; ++k) {
         if (first_thread[P.a[k]] == kNone) first_thread[P.a[k]] = t;
         if (first_thread[P.b[k]] == kNone) first_thread[P.b[k]] = t;
         pair_shared_[k] = static_cast<std::uint8_t>((first_thread[P.a[k]] != t ? 1u : 0u) |

@@ -201,10 +201,9 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
   /// body's first pair is on an earlier thread), after a rebuild. Reproducible: every local side, and
   /// every local body's pairs in the order of the partners' ids.
   void build_incidence(int threads);
-  /// Thread t of `threads` sweeps chunks [first_chunk(t), first_chunk(t + 1)) of the candidates.
-  [[nodiscard]] static std::size_t first_chunk(std::size_t n_chunks, int t, int threads) {
-    return n_chunks * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-  }
+  /// Splits the chunks among `threads` threads into runs of about equal cost (thread_chunks_), by the
+  /// contacts of the last step: a pair in contact costs the sweep about twice one apart.
+  void balance_chunks(int threads);
   static constexpr std::size_t kChunkPairs = 8192;  // candidates per chunk of the sweep (evaluate.cpp)
   /// The chunks: of kChunkPairs candidates each, the owned pairs' first and the mirrors' after them, so
   /// that no chunk holds both (the owned ones' give the totals).
@@ -283,7 +282,9 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
   std::vector<std::uint32_t> incidence_offset_, incidence_;  // reproducible: the local bodies' pairs
   bool incidence_stale_ = true;                              // the pair list changed since they were built
   int incidence_threads_ = 0;                                // the thread count they were built for
-  PairResults results_;                                      // reproducible: per candidate pair, this step
+  std::vector<std::size_t>
+      thread_chunks_;                     // thread t sweeps chunks [thread_chunks_[t], thread_chunks_[t + 1])
+  PairResults results_;                   // reproducible: per candidate pair, this step
   std::vector<PairTotals> chunk_totals_;  // per chunk of candidates, this step (evaluate.cpp)
   std::vector<SweepResult> chunk_sweeps_;
   std::vector<std::vector<std::uint32_t>> fast_pairs_;  // per chunk: the candidates with a fast body
