@@ -58,10 +58,14 @@ void CellMoments::compute(const tree::Tree& t, const particles::ParticleSet& p, 
   const Pass pass{t.cells(), p, order, theta, r_open_, multipoles_};
   // The tree's parallel subtrees in parallel, then the cells above them.
   const std::vector<std::uint32_t>& roots = t.subtree_roots();
+  const std::vector<std::uint32_t>& largest_first = t.subtrees_largest_first();
   std::vector<RawMoments> root_moments(roots.size());
   const auto n_roots = static_cast<std::ptrdiff_t>(roots.size());
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::ptrdiff_t s = 0; s < n_roots; ++s) root_moments[s] = pass.fill(roots[s], {}, {});
+  for (std::ptrdiff_t i = 0; i < n_roots; ++i) {
+    const std::uint32_t s = largest_first[i];
+    root_moments[s] = pass.fill(roots[s], {}, {});
+  }
   pass.fill(0, roots, root_moments);
   seconds_ = clock.seconds();
 }

@@ -102,6 +102,7 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
   cells_.clear();
   leaves_.clear();
   subtree_roots_.clear();
+  largest_first_.clear();
   depth_ = 0;
   const auto n = static_cast<std::uint32_t>(p.size());
   original_index_.resize(n);
@@ -163,12 +164,18 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
   };
   build_top(build_top, 0, n, 0);
 
+  largest_first_.resize(pending.size());
+  std::iota(largest_first_.begin(), largest_first_.end(), 0u);
+  std::stable_sort(largest_first_.begin(), largest_first_.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return pending[a].count > pending[b].count; });
   // Kept from one build to the next (Tree::staging_): clearing keeps their capacity.
   std::vector<std::vector<Split>>& subtrees = staging_;
   subtrees.resize(pending.size());
   std::vector<int> subtree_depth(pending.size(), 0);
+  std::vector<std::uint32_t> leaves_before(pending.size() + 1, 0);  // [s + 1]: subtree s's, then a prefix sum
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t s = 0; s < pending.size(); ++s) {
+  for (std::size_t i = 0; i < pending.size(); ++i) {
+    const std::size_t s = largest_first_[i];
     // About 2 cells per 11 particles at bucket 16 (uniform sphere): with room for 4, the array does not
     // grow (each growth a fresh allocation, whose pages fault in one by one).
     subtrees[s].clear();
@@ -176,7 +183,9 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
         4 * std::size_t{pending[s].count} / static_cast<std::size_t>(partitioner.bucket_size) + 1);
     const Pending& todo = pending[s];
     partitioner.build(todo.first, todo.count, todo.depth, subtrees[s], subtree_depth[s]);
+    for (const Split& c : subtrees[s]) leaves_before[s + 1] += c.left < 0 ? 1u : 0u;
   }
+  for (std::size_t s = 0; s < pending.size(); ++s) leaves_before[s + 1] += leaves_before[s];
   depth_ = std::max(depth_, *std::max_element(subtree_depth.begin(), subtree_depth.end()));
   // The partition is done: keep only the permutation (freeing the entries before the cells are stitched
   // together lowers the peak memory of a build).
@@ -203,6 +212,7 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
   };
   place(place, 0);
   cells_.resize(placed);
+  leaves_.resize(leaves_before.back());
   for (std::size_t t = 0; t < top.size(); ++t) {
     if (top[t].left == -2) continue;
     Cell& c = cells_[top_at[t]];
@@ -211,25 +221,28 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
   }
   const auto n_subtrees = static_cast<std::ptrdiff_t>(subtrees.size());
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::ptrdiff_t s = 0; s < n_subtrees; ++s) {
+  for (std::ptrdiff_t i = 0; i < n_subtrees; ++i) {
+    const std::uint32_t s = largest_first_[i];
     const auto offset = static_cast<std::int32_t>(subtree_roots_[s]);
     Cell* out = cells_.data() + offset;
+    // Every leaf is in a subtree (a top cell has more particles than a bucket), so a subtree's leaves
+    // follow those of the subtrees before it in leaves_.
+    std::uint32_t* leaf = leaves_.data() + leaves_before[s];
     for (const Split& c : subtrees[s]) {  // shifting the child indices
       out->first = c.first, out->count = c.count;
       out->left = c.left < 0 ? c.left : c.left + offset;
       out->right = c.right < 0 ? c.right : c.right + offset;
+      if (c.left < 0) *leaf++ = static_cast<std::uint32_t>(out - cells_.data());
       ++out;
     }
   }
-  for (std::uint32_t c = 0; c < cells_.size(); ++c)
-    if (cells_[c].is_leaf()) leaves_.push_back(c);
 
   // Particles into tree order.
   p.permute(std::span<const std::uint32_t>(original_index_), lent);
 
   // Geometry bottom-up: the subtrees in parallel, then the top cells.
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::ptrdiff_t s = 0; s < n_subtrees; ++s) summarise(p, subtree_roots_[s], {});
+  for (std::ptrdiff_t i = 0; i < n_subtrees; ++i) summarise(p, subtree_roots_[largest_first_[i]], {});
   summarise(p, 0, subtree_roots_);
   build_seconds_ = clock.seconds();
 }

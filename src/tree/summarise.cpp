@@ -80,7 +80,8 @@ std::size_t Tree::bytes() const {
   std::size_t staged = 0;
   for (const auto& cells : staging_) staged += cells.capacity() * sizeof(Split);
   return cells_.capacity() * sizeof(Cell) + staged +
-         (leaves_.capacity() + subtree_roots_.capacity() + original_index_.capacity()) *
+         (leaves_.capacity() + subtree_roots_.capacity() + largest_first_.capacity() +
+          original_index_.capacity()) *
              sizeof(std::uint32_t);
 }
 

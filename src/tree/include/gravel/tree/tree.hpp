@@ -42,6 +42,10 @@ class Tree {
   /// every leaf, and every cell above them is an ancestor of one. A bottom-up pass can do them in
   /// parallel, then the few cells above.
   [[nodiscard]] const std::vector<std::uint32_t>& subtree_roots() const { return subtree_roots_; }
+  /// Indices into subtree_roots(), the subtree with the most particles first: the order for a dynamic
+  /// schedule over them, which then ends with small ones. (In depth-first order, the last of ~20 subtrees
+  /// of unequal size could leave one thread working alone for a twentieth of the pass.)
+  [[nodiscard]] const std::vector<std::uint32_t>& subtrees_largest_first() const { return largest_first_; }
   [[nodiscard]] int bucket_size() const { return bucket_size_; }
   [[nodiscard]] int depth() const { return depth_; }
   /// For the tree order: the particle now at index i was at index original_index()[i] before build().
@@ -65,6 +69,7 @@ class Tree {
   std::vector<Cell> cells_;
   std::vector<std::uint32_t> leaves_;
   std::vector<std::uint32_t> subtree_roots_;
+  std::vector<std::uint32_t> largest_first_;
   std::vector<std::uint32_t> original_index_;
   // The subtrees' cells, each built by one thread into its own array, kept from one build to the next
   // (a fresh array per subtree paid its page faults in every build: 4,000 of them, 30 ms of a 10^6-particle
