@@ -6,6 +6,10 @@
 #include <type_traits>
 #include <utility>
 
+#if defined(__x86_64__)
+#include <emmintrin.h>
+#endif
+
 #include "gravel/core/huge_pages.hpp"
 
 namespace gravel::particles {
@@ -72,6 +76,31 @@ void ParticleSet::reserve(std::size_t n) {
 
 namespace {
 
+// The reorder is bound by memory bandwidth on two threads, and a plain store first reads the line it
+// writes into: with non-temporal stores (x86-64), the gather writes its scratch and the copy back writes
+// the column without reading either, a third less traffic. Each thread fences its own stores before the
+// barrier at the end of its loop, so that the other threads then see them.
+template <class T>
+void copy_rows(std::byte* to, const std::byte* from, std::size_t bytes) {
+#if defined(__x86_64__)
+  if constexpr (sizeof(T) % 8 == 0 && alignof(T) >= 8) {  // all but the 4-byte colours
+    for (std::size_t at = 0; at < bytes; at += 8) {
+      long long word;
+      std::memcpy(&word, from + at, 8);
+      _mm_stream_si64(reinterpret_cast<long long*>(to + at), word);
+    }
+    return;
+  }
+#endif
+  std::memcpy(to, from, bytes);
+}
+
+void fence_stores() {
+#if defined(__x86_64__)
+  _mm_sfence();
+#endif
+}
+
 template <class Index>
 void permute_columns(ParticleSet& p, std::span<const Index> order, std::span<std::byte> lent) {
   // One scratch buffer for all columns, and every column keeps its own allocation: reallocating each
@@ -96,17 +125,26 @@ void permute_columns(ParticleSet& p, std::span<const Index> order, std::span<std
     // Every column type is plain data (integers, doubles, Vec3 = three doubles), so bytes may be copied.
     static_assert(std::is_trivially_destructible_v<T>);
     std::byte* out = scratch;
-#pragma omp parallel for schedule(static) if (many)
-    for (std::ptrdiff_t i = 0; i < n; ++i) std::memcpy(out + i * sizeof(T), &column[order[i]], sizeof(T));
+    const auto* from = reinterpret_cast<const std::byte*>(column.data());
+#pragma omp parallel if (many)
+    {
+#pragma omp for schedule(static) nowait
+      for (std::ptrdiff_t i = 0; i < n; ++i)
+        copy_rows<T>(out + i * sizeof(T), from + std::size_t{order[i]} * sizeof(T), sizeof(T));
+      fence_stores();
+    }
     column.resize(order.size());
-    // Back in blocks of memcpy (as fast as it gets: the streaming stores skip reading the column first).
     const std::size_t bytes = order.size() * sizeof(T), block = std::size_t{1} << 20;
     const auto blocks = static_cast<std::ptrdiff_t>((bytes + block - 1) / block);
     auto* to = reinterpret_cast<std::byte*>(column.data());
-#pragma omp parallel for schedule(static) if (many)
-    for (std::ptrdiff_t b = 0; b < blocks; ++b) {
-      const std::size_t at = static_cast<std::size_t>(b) * block;
-      std::memcpy(to + at, out + at, std::min(block, bytes - at));
+#pragma omp parallel if (many)
+    {
+#pragma omp for schedule(static) nowait
+      for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+        const std::size_t at = static_cast<std::size_t>(b) * block;
+        copy_rows<T>(to + at, out + at, std::min(block, bytes - at));
+      }
+      fence_stores();
     }
   });
 }

@@ -2,13 +2,72 @@
 #include "partition.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <vector>
+
+#if defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 namespace gravel::tree {
 namespace {
 
 std::uint32_t block_count(std::uint32_t count) {
   return (count + kBlock - 1) / kBlock;
+}
+
+// A range this large (4 MiB of entries) is not in the cache when it is next read: its passes write with
+// non-temporal stores (x86-64), which skip reading each line before writing it: a plain store's read
+// is a third more of the traffic of a pass bound by memory bandwidth on two threads. Smaller ranges
+// write plainly, so that the next pass finds them in the cache.
+constexpr std::uint32_t kStreamed = std::uint32_t{1} << 18;
+
+template <bool streamed>
+void store(Entry* to, const Entry& e) {
+#if defined(__x86_64__)
+  if constexpr (streamed) {
+    static_assert(sizeof(Entry) == 16);
+    long long words[2];  // two 8-byte stores: unlike a 16-byte one, they need no 16-byte alignment
+    std::memcpy(words, &e, 16);
+    _mm_stream_si64(reinterpret_cast<long long*>(to), words[0]);
+    _mm_stream_si64(reinterpret_cast<long long*>(to) + 1, words[1]);
+    return;
+  }
+#endif
+  *to = e;
+}
+
+void fence_stores() {
+#if defined(__x86_64__)
+  _mm_sfence();
+#endif
+}
+
+/// Each block's entries to where the prefix sums `before` place its two sides, then all back in place.
+template <bool streamed>
+void scatter_and_copy_back(Entry* entries, Entry* scratch, std::uint32_t count, int axis, float mid,
+                           const std::vector<std::uint32_t>& before) {
+  const std::uint32_t blocks = block_count(count);
+#pragma omp for schedule(static) nowait
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
+    std::uint32_t first = before[b], second = before[blocks] + (begin - before[b]);
+    for (std::uint32_t i = begin; i < end; ++i) {  // without a branch: the sides come at random
+      const std::uint32_t side = entries[i].x[axis] < mid ? 1u : 0u;
+      store<streamed>(scratch + (side ? first : second), entries[i]);
+      first += side;
+      second += 1u - side;
+    }
+  }
+  if (streamed) fence_stores();
+#pragma omp barrier
+#pragma omp for schedule(static) nowait
+  for (std::uint32_t b = 0; b < blocks; ++b) {
+    const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
+    for (std::uint32_t i = begin; i < end; ++i) store<streamed>(entries + i, scratch[i]);
+  }
+  if (streamed) fence_stores();
+#pragma omp barrier
 }
 
 }  // namespace
@@ -54,22 +113,10 @@ std::uint32_t parallel_partition(Entry* entries, Entry* scratch, std::uint32_t c
     }
 #pragma omp single
     for (std::uint32_t b = 0; b < blocks; ++b) before[b + 1] += before[b];
-#pragma omp for schedule(static)
-    for (std::uint32_t b = 0; b < blocks; ++b) {
-      const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
-      std::uint32_t first = before[b], second = before[blocks] + (begin - before[b]);
-      for (std::uint32_t i = begin; i < end; ++i) {  // without a branch: the sides come at random
-        const std::uint32_t side = entries[i].x[axis] < mid ? 1u : 0u;
-        scratch[side ? first : second] = entries[i];
-        first += side;
-        second += 1u - side;
-      }
-    }
-#pragma omp for schedule(static)
-    for (std::uint32_t b = 0; b < blocks; ++b) {
-      const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
-      std::copy(scratch + begin, scratch + end, entries + begin);
-    }
+    if (count >= kStreamed)
+      scatter_and_copy_back<true>(entries, scratch, count, axis, mid, before);
+    else
+      scatter_and_copy_back<false>(entries, scratch, count, axis, mid, before);
   }
   return before[blocks];
 }
