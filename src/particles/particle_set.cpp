@@ -6,11 +6,8 @@
 #include <type_traits>
 #include <utility>
 
-#if defined(__x86_64__)
-#include <emmintrin.h>
-#endif
-
 #include "gravel/core/huge_pages.hpp"
+#include "gravel/core/streaming_stores.hpp"
 
 namespace gravel::particles {
 
@@ -76,29 +73,14 @@ void ParticleSet::reserve(std::size_t n) {
 
 namespace {
 
-// The reorder is bound by memory bandwidth on two threads, and a plain store first reads the line it
-// writes into: with non-temporal stores (x86-64), the gather writes its scratch and the copy back writes
-// the column without reading either, a third less traffic. Each thread fences its own stores before the
-// barrier at the end of its loop, so that the other threads then see them.
+// The reorder is bound by memory bandwidth on two threads: its gather writes the scratch and its copy
+// back writes the column with streaming stores, which do not read either first.
 template <class T>
 void copy_rows(std::byte* to, const std::byte* from, std::size_t bytes) {
-#if defined(__x86_64__)
-  if constexpr (sizeof(T) % 8 == 0 && alignof(T) >= 8) {  // all but the 4-byte colours
-    for (std::size_t at = 0; at < bytes; at += 8) {
-      long long word;
-      std::memcpy(&word, from + at, 8);
-      _mm_stream_si64(reinterpret_cast<long long*>(to + at), word);
-    }
-    return;
-  }
-#endif
-  std::memcpy(to, from, bytes);
-}
-
-void fence_stores() {
-#if defined(__x86_64__)
-  _mm_sfence();
-#endif
+  if constexpr (sizeof(T) % 8 == 0 && alignof(T) >= 8)  // all but the 4-byte colours
+    copy_streaming(to, from, bytes);
+  else
+    std::memcpy(to, from, bytes);
 }
 
 template <class Index>
@@ -131,7 +113,7 @@ void permute_columns(ParticleSet& p, std::span<const Index> order, std::span<std
 #pragma omp for schedule(static) nowait
       for (std::ptrdiff_t i = 0; i < n; ++i)
         copy_rows<T>(out + i * sizeof(T), from + std::size_t{order[i]} * sizeof(T), sizeof(T));
-      fence_stores();
+      fence_streaming_stores();
     }
     column.resize(order.size());
     const std::size_t bytes = order.size() * sizeof(T), block = std::size_t{1} << 20;
@@ -144,7 +126,7 @@ void permute_columns(ParticleSet& p, std::span<const Index> order, std::span<std
         const std::size_t at = static_cast<std::size_t>(b) * block;
         copy_rows<T>(to + at, out + at, std::min(block, bytes - at));
       }
-      fence_stores();
+      fence_streaming_stores();
     }
   });
 }

@@ -2,12 +2,9 @@
 #include "partition.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <vector>
 
-#if defined(__x86_64__)
-#include <emmintrin.h>
-#endif
+#include "gravel/core/streaming_stores.hpp"
 
 namespace gravel::tree {
 namespace {
@@ -17,30 +14,16 @@ std::uint32_t block_count(std::uint32_t count) {
 }
 
 // A range this large (4 MiB of entries) is not in the cache when it is next read: its passes write with
-// non-temporal stores (x86-64), which skip reading each line before writing it: a plain store's read
-// is a third more of the traffic of a pass bound by memory bandwidth on two threads. Smaller ranges
-// write plainly, so that the next pass finds them in the cache.
+// streaming stores (core/streaming_stores.hpp), a third less traffic in passes bound by memory bandwidth
+// on two threads. Smaller ranges write plainly, so that the next pass finds them in the cache.
 constexpr std::uint32_t kStreamed = std::uint32_t{1} << 18;
 
 template <bool streamed>
 void store(Entry* to, const Entry& e) {
-#if defined(__x86_64__)
-  if constexpr (streamed) {
-    static_assert(sizeof(Entry) == 16);
-    long long words[2];  // two 8-byte stores: unlike a 16-byte one, they need no 16-byte alignment
-    std::memcpy(words, &e, 16);
-    _mm_stream_si64(reinterpret_cast<long long*>(to), words[0]);
-    _mm_stream_si64(reinterpret_cast<long long*>(to) + 1, words[1]);
-    return;
-  }
-#endif
-  *to = e;
-}
-
-void fence_stores() {
-#if defined(__x86_64__)
-  _mm_sfence();
-#endif
+  if constexpr (streamed)
+    copy_streaming(reinterpret_cast<std::byte*>(to), reinterpret_cast<const std::byte*>(&e), sizeof(Entry));
+  else
+    *to = e;
 }
 
 /// Each block's entries to where the prefix sums `before` place its two sides, then all back in place.
@@ -59,14 +42,14 @@ void scatter_and_copy_back(Entry* entries, Entry* scratch, std::uint32_t count, 
       second += 1u - side;
     }
   }
-  if (streamed) fence_stores();
+  if (streamed) fence_streaming_stores();
 #pragma omp barrier
 #pragma omp for schedule(static) nowait
   for (std::uint32_t b = 0; b < blocks; ++b) {
     const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
     for (std::uint32_t i = begin; i < end; ++i) store<streamed>(entries + i, scratch[i]);
   }
-  if (streamed) fence_stores();
+  if (streamed) fence_streaming_stores();
 #pragma omp barrier
 }
 

@@ -202,7 +202,7 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
   /// every local body's pairs in the order of the partners' ids.
   void build_incidence(int threads);
   /// Splits the chunks among `threads` threads into runs of about equal cost (thread_chunks_), by the
-  /// contacts of the last step: a pair in contact costs the sweep about twice one apart.
+  /// pairs in contact at the rebuild: a contact costs the sweep about twice a pair apart.
   void balance_chunks(int threads);
   static constexpr std::size_t kChunkPairs = 8192;  // candidates per chunk of the sweep (evaluate.cpp)
   /// The chunks: of kChunkPairs candidates each, the owned pairs' first and the mirrors' after them, so
@@ -282,8 +282,8 @@ class Ssdem final : public Collisions, private integrate::DriftWatch {
   std::vector<std::uint32_t> incidence_offset_, incidence_;  // reproducible: the local bodies' pairs
   bool incidence_stale_ = true;                              // the pair list changed since they were built
   int incidence_threads_ = 0;                                // the thread count they were built for
-  std::vector<std::size_t>
-      thread_chunks_;                     // thread t sweeps chunks [thread_chunks_[t], thread_chunks_[t + 1])
+  // Several threads: thread t sweeps chunks [thread_chunks_[t], thread_chunks_[t + 1]).
+  std::vector<std::size_t> thread_chunks_;
   PairResults results_;                   // reproducible: per candidate pair, this step
   std::vector<PairTotals> chunk_totals_;  // per chunk of candidates, this step (evaluate.cpp)
   std::vector<SweepResult> chunk_sweeps_;
