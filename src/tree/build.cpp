@@ -18,26 +18,40 @@ namespace {
 // coordinates (a particle 10^6 times further out than the rest costs ~20 extra levels, not thousands).
 constexpr int kMaxSpatialDepth = 96;
 
+/// Partitions ranges of entries in place, but a range of at least kParallelSplit entries goes from the buffer
+/// it is in (entries or scratch) to the other one in the same positions: the parts of a split are then in
+/// the other buffer (`in_scratch` follows them). A range that is split serially, or is a leaf, is first
+/// moved back into entries, so that at the end all of them are there.
 struct Partitioner {
   Entry* entries;
-  Entry* scratch;  // as many as entries, for the parallel partition
+  Entry* scratch;  // as many as entries, if there are at least kParallelSplit
   const std::vector<Vec3>& positions;
   int bucket_size;
 
-  void bounds(std::uint32_t first, std::uint32_t count, float lo[3], float hi[3]) const {
-    if (count >= kParallelSplit) return parallel_bounds(entries + first, count, lo, hi);
-    for (int d = 0; d < 3; ++d) lo[d] = hi[d] = entries[first].x[d];
-    for (std::uint32_t i = first + 1; i < first + count; ++i)
+  [[nodiscard]] Entry* buffer(bool in_scratch) const { return in_scratch ? scratch : entries; }
+
+  void settle(std::uint32_t first, std::uint32_t count, bool& in_scratch) const {
+    if (!in_scratch) return;
+    std::copy_n(scratch + first, count, entries + first);
+    in_scratch = false;
+  }
+
+  static void bounds(const Entry* data, std::uint32_t count, float lo[3], float hi[3]) {
+    if (count >= kParallelSplit) return parallel_bounds(data, count, lo, hi);
+    for (int d = 0; d < 3; ++d) lo[d] = hi[d] = data[0].x[d];
+    for (std::uint32_t i = 1; i < count; ++i)
       for (int d = 0; d < 3; ++d) {
-        lo[d] = std::min(lo[d], entries[i].x[d]);
-        hi[d] = std::max(hi[d], entries[i].x[d]);
+        lo[d] = std::min(lo[d], data[i].x[d]);
+        hi[d] = std::max(hi[d], data[i].x[d]);
       }
   }
 
   /// Splits [first, first + count) in two; returns the size of the first part (0 < k < count).
-  std::uint32_t split(std::uint32_t first, std::uint32_t count, int depth) const {
+  std::uint32_t split(std::uint32_t first, std::uint32_t count, int depth, bool& in_scratch) const {
+    if (count < kParallelSplit) settle(first, count, in_scratch);
+    Entry* begin = buffer(in_scratch) + first;
     float lo[3], hi[3];
-    bounds(first, count, lo, hi);
+    bounds(begin, count, lo, hi);
     // A cell small against its distance from the float reference point (a rubble pile 1 au from the
     // origin) would have indistinguishable float coordinates: re-express its entries relative to its own
     // first particle, in double first, so the split keeps seeing its real geometry.
@@ -47,47 +61,52 @@ struct Partitioner {
       reach = std::max({reach, std::abs(lo[d]), std::abs(hi[d])});
     }
     if (span < 1e-4f * reach) {
-      const Vec3 reference = positions[entries[first].index];
+      const Vec3 reference = positions[begin[0].index];
 #pragma omp parallel for schedule(static) if (count >= kParallelSplit)
-      for (std::uint32_t i = first; i < first + count; ++i) {
-        const Vec3 d = positions[entries[i].index] - reference;
-        for (int a = 0; a < 3; ++a) entries[i].x[a] = static_cast<float>(d[a]);
+      for (std::uint32_t i = 0; i < count; ++i) {
+        const Vec3 d = positions[begin[i].index] - reference;
+        for (int a = 0; a < 3; ++a) begin[i].x[a] = static_cast<float>(d[a]);
       }
-      bounds(first, count, lo, hi);
+      bounds(begin, count, lo, hi);
     }
     int axis = 0;
     for (int d = 1; d < 3; ++d)
       if (hi[d] - lo[d] > hi[axis] - lo[axis]) axis = d;
-    Entry* const begin = entries + first;
-    Entry* const end = begin + count;
     if (hi[axis] > lo[axis] && depth < kMaxSpatialDepth) {
       const float mid = lo[axis] + 0.5f * (hi[axis] - lo[axis]);
-      const auto k =
-          count >= kParallelSplit
-              ? parallel_partition(begin, scratch + first, count, axis, mid)
-              : static_cast<std::uint32_t>(
-                    std::partition(begin, end, [&](const Entry& e) { return e.x[axis] < mid; }) - begin);
+      std::uint32_t k = 0;
+      if (count >= kParallelSplit) {
+        k = parallel_partition(begin, buffer(!in_scratch) + first, count, axis, mid);
+        in_scratch = !in_scratch;
+        begin = buffer(in_scratch) + first;
+      } else {
+        k = static_cast<std::uint32_t>(
+            std::partition(begin, begin + count, [&](const Entry& e) { return e.x[axis] < mid; }) - begin);
+      }
       if (k > 0 && k < count) return k;
     }
     // Coincident (or float-indistinguishable) positions, or too deep: halve by count along the axis.
     const std::uint32_t k = count / 2;
-    std::nth_element(begin, begin + k, end,
+    std::nth_element(begin, begin + k, begin + count,
                      [&](const Entry& a, const Entry& b) { return a.x[axis] < b.x[axis]; });
     return k;
   }
 
   /// Builds the subtree of [first, first + count) into `cells` in depth-first order; returns its root.
-  std::int32_t build(std::uint32_t first, std::uint32_t count, int depth, std::vector<Tree::Split>& cells,
-                     int& max_depth) const {
+  std::int32_t build(std::uint32_t first, std::uint32_t count, int depth, bool in_scratch,
+                     std::vector<Tree::Split>& cells, int& max_depth) const {
     const auto self = static_cast<std::int32_t>(cells.size());
     cells.emplace_back();
     cells[self].first = first;
     cells[self].count = count;
     max_depth = std::max(max_depth, depth);
-    if (count <= static_cast<std::uint32_t>(bucket_size)) return self;
-    const std::uint32_t k = split(first, count, depth);
-    const std::int32_t left = build(first, k, depth + 1, cells, max_depth);
-    const std::int32_t right = build(first + k, count - k, depth + 1, cells, max_depth);
+    if (count <= static_cast<std::uint32_t>(bucket_size)) {
+      settle(first, count, in_scratch);
+      return self;
+    }
+    const std::uint32_t k = split(first, count, depth, in_scratch);
+    const std::int32_t left = build(first, k, depth + 1, in_scratch, cells, max_depth);
+    const std::int32_t right = build(first + k, count - k, depth + 1, in_scratch, cells, max_depth);
     cells[self].left = left;
     cells[self].right = right;
     return self;
@@ -137,13 +156,14 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
   struct Pending {
     std::uint32_t first, count;
     int depth;
+    bool in_scratch;
   };
   const std::uint32_t grain =
       std::max<std::uint32_t>(4096, n / (8 * static_cast<std::uint32_t>(omp_get_max_threads())));
   std::vector<Split> top;
   std::vector<Pending> pending;  // subtrees still to build
-  const auto build_top = [&](auto&& self, std::uint32_t first, std::uint32_t count,
-                             int depth) -> std::int32_t {
+  const auto build_top = [&](auto&& self, std::uint32_t first, std::uint32_t count, int depth,
+                             bool in_scratch) -> std::int32_t {
     const auto index = static_cast<std::int32_t>(top.size());
     top.emplace_back();
     top[index].first = first;
@@ -151,18 +171,18 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
     if (count <= grain || count <= static_cast<std::uint32_t>(partitioner.bucket_size)) {
       top[index].left = -2;  // marks a placeholder, for subtree `right`
       top[index].right = static_cast<std::int32_t>(pending.size());
-      pending.push_back({first, count, depth});
+      pending.push_back({first, count, depth, in_scratch});
       return index;
     }
-    const std::uint32_t k = partitioner.split(first, count, depth);
-    const std::int32_t left = self(self, first, k, depth + 1);
-    const std::int32_t right = self(self, first + k, count - k, depth + 1);
+    const std::uint32_t k = partitioner.split(first, count, depth, in_scratch);
+    const std::int32_t left = self(self, first, k, depth + 1, in_scratch);
+    const std::int32_t right = self(self, first + k, count - k, depth + 1, in_scratch);
     top[index].left = left;
     top[index].right = right;
     depth_ = std::max(depth_, depth);
     return index;
   };
-  build_top(build_top, 0, n, 0);
+  build_top(build_top, 0, n, 0, false);
 
   largest_first_.resize(pending.size());
   std::iota(largest_first_.begin(), largest_first_.end(), 0u);
@@ -182,7 +202,7 @@ void Tree::build(particles::ParticleSet& p, int bucket_size, std::span<std::byte
     subtrees[s].reserve(
         4 * std::size_t{pending[s].count} / static_cast<std::size_t>(partitioner.bucket_size) + 1);
     const Pending& todo = pending[s];
-    partitioner.build(todo.first, todo.count, todo.depth, subtrees[s], subtree_depth[s]);
+    partitioner.build(todo.first, todo.count, todo.depth, todo.in_scratch, subtrees[s], subtree_depth[s]);
     for (const Split& c : subtrees[s]) leaves_before[s + 1] += c.left < 0 ? 1u : 0u;
   }
   for (std::size_t s = 0; s < pending.size(); ++s) leaves_before[s + 1] += leaves_before[s];

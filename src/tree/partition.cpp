@@ -26,31 +26,23 @@ void store(Entry* to, const Entry& e) {
     *to = e;
 }
 
-/// Each block's entries to where the prefix sums `before` place its two sides, then all back in place.
+/// Each block's entries of `from` to where the prefix sums `before` place its two sides in `to`.
 template <bool streamed>
-void scatter_and_copy_back(Entry* entries, Entry* scratch, std::uint32_t count, int axis, float mid,
-                           const std::vector<std::uint32_t>& before) {
+void scatter(const Entry* from, Entry* to, std::uint32_t count, int axis, float mid,
+             const std::vector<std::uint32_t>& before) {
   const std::uint32_t blocks = block_count(count);
 #pragma omp for schedule(static) nowait
   for (std::uint32_t b = 0; b < blocks; ++b) {
     const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
     std::uint32_t first = before[b], second = before[blocks] + (begin - before[b]);
     for (std::uint32_t i = begin; i < end; ++i) {  // without a branch: the sides come at random
-      const std::uint32_t side = entries[i].x[axis] < mid ? 1u : 0u;
-      store<streamed>(scratch + (side ? first : second), entries[i]);
+      const std::uint32_t side = from[i].x[axis] < mid ? 1u : 0u;
+      store<streamed>(to + (side ? first : second), from[i]);
       first += side;
       second += 1u - side;
     }
   }
   if (streamed) fence_streaming_stores();
-#pragma omp barrier
-#pragma omp for schedule(static) nowait
-  for (std::uint32_t b = 0; b < blocks; ++b) {
-    const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
-    for (std::uint32_t i = begin; i < end; ++i) store<streamed>(entries + i, scratch[i]);
-  }
-  if (streamed) fence_streaming_stores();
-#pragma omp barrier
 }
 
 }  // namespace
@@ -80,9 +72,9 @@ void parallel_bounds(const Entry* entries, std::uint32_t count, float lo[3], flo
     }
 }
 
-std::uint32_t parallel_partition(Entry* entries, Entry* scratch, std::uint32_t count, int axis, float mid) {
+std::uint32_t parallel_partition(const Entry* from, Entry* to, std::uint32_t count, int axis, float mid) {
   // Each block counts its first side; the prefix sums give every block where its two sides go; each block
-  // then copies its entries there (into scratch, and back), in order.
+  // then copies its entries there, in order.
   const std::uint32_t blocks = block_count(count);
   std::vector<std::uint32_t> before(std::size_t{blocks} + 1, 0);  // first-side entries in earlier blocks
 #pragma omp parallel
@@ -91,15 +83,15 @@ std::uint32_t parallel_partition(Entry* entries, Entry* scratch, std::uint32_t c
     for (std::uint32_t b = 0; b < blocks; ++b) {
       const std::uint32_t begin = b * kBlock, end = std::min(count, begin + kBlock);
       std::uint32_t k = 0;
-      for (std::uint32_t i = begin; i < end; ++i) k += entries[i].x[axis] < mid ? 1u : 0u;
+      for (std::uint32_t i = begin; i < end; ++i) k += from[i].x[axis] < mid ? 1u : 0u;
       before[b + 1] = k;
     }
 #pragma omp single
     for (std::uint32_t b = 0; b < blocks; ++b) before[b + 1] += before[b];
     if (count >= kStreamed)
-      scatter_and_copy_back<true>(entries, scratch, count, axis, mid, before);
+      scatter<true>(from, to, count, axis, mid, before);
     else
-      scatter_and_copy_back<false>(entries, scratch, count, axis, mid, before);
+      scatter<false>(from, to, count, axis, mid, before);
   }
   return before[blocks];
 }

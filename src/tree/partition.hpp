@@ -22,8 +22,9 @@ constexpr std::uint32_t kBlock = std::uint32_t{1} << 14;
 /// The float bounding box of entries [0, count).
 void parallel_bounds(const Entry* entries, std::uint32_t count, float lo[3], float hi[3]);
 
-/// Stable partition of entries [0, count): those with x[axis] < mid first, each side in its old order
-/// (the one result of any thread count). Goes through scratch [0, count); returns the first side's size.
-std::uint32_t parallel_partition(Entry* entries, Entry* scratch, std::uint32_t count, int axis, float mid);
+/// Stable partition of from[0, count) into to[0, count): those with x[axis] < mid first, each side in its
+/// old order (the one result of any thread count); returns the first side's size. Not in place: a copy
+/// back would be a third of the pass's memory traffic, so the tree build alternates between two buffers.
+std::uint32_t parallel_partition(const Entry* from, Entry* to, std::uint32_t count, int axis, float mid);
 
 }  // namespace gravel::tree
