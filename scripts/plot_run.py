@@ -139,8 +139,14 @@ def main(out):
         fig, (top, bottom) = plt.subplots(2, 1, figsize=(6, 6), sharex=True)
         top.plot(td, (kinetic - kinetic[0]) / w0, label="kinetic (+ spin)")
         top.plot(td, (d["potential_J"] - d["potential_J"][0]) / w0, label="potential")
-        if "dissipated_J" in columns and d["dissipated_J"].any():
-            top.plot(td, d["dissipated_J"] / w0, label="dissipated by contacts")
+        dissipated = d["dissipated_J"] if "dissipated_J" in columns else np.zeros_like(td)
+        if dissipated.any():
+            top.plot(td, dissipated / w0, label="dissipated by contacts")
+        # total_J keeps the retired escapers' energy in the ledger: what the live particles no longer hold
+        # and the contacts did not dissipate left with the escapers.
+        if "escaped" in columns and d["escaped"].any():
+            carried = d["total_J"] - (kinetic + d["potential_J"]) - dissipated
+            top.plot(td, carried / w0, label="carried off by escapers")
         top.axhline(0.0, color="0.6", lw=0.8)
         top.set(ylabel="change since t = 0 / |W(0)|", title="Energy budget")
         top.legend(fontsize=8)
